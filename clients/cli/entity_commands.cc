@@ -1,0 +1,280 @@
+// qstrr entity ...: the instance base's entities (EntityService).
+#include <iostream>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "clients/cli/command.h"
+#include "clients/cli/output.h"
+#include "clients/cli/shape_flags.h"
+#include "clients/cli/values.h"
+#include "qstrr/v1/entity.grpc.pb.h"
+
+namespace qstrr::cli {
+namespace {
+
+using qstrr::v1::Entity;
+using qstrr::v1::EntityService;
+
+std::unique_ptr<EntityService::Stub> Stub(Context& ctx) {
+  return EntityService::NewStub(ctx.channel());
+}
+
+std::string Recorded(const qstrr::v1::RecordInfo& record) {
+  return TimeOrDash(record.has_record_time(), record.record_time());
+}
+
+std::string OrDash(const std::string& s) { return s.empty() ? "-" : s; }
+
+void PrintEntity(const Entity& e, std::ostream& out) {
+  Table t({"id", e.id()});
+  t.Add({"concept", e.concept_name()});
+  t.Add({"type", QualitativeTypeName(e.qualitative_type())});
+  t.Add({"label", OrDash(e.label())});
+  t.Add({"valid from", TimeOrDash(e.has_valid_from(), e.valid_from())});
+  t.Add({"version", absl::StrCat(e.record().version(), " (recorded ", Recorded(e.record()), ")")});
+  t.Add({"shape", ShapeSummary(e.shape())});
+  const qstrr::v1::PhysicalAttributes& a = e.attributes();
+  if (a.has_mass()) t.Add({"mass", FormatDouble(a.mass())});
+  if (a.has_center_of_mass()) t.Add({"center of mass", FormatVector(a.center_of_mass())});
+  if (a.inertia_size() > 0) {
+    std::vector<std::string> values;
+    for (double v : a.inertia()) values.push_back(FormatDouble(v));
+    t.Add({"inertia", absl::StrJoin(values, ",")});
+  }
+  if (!a.material().empty()) t.Add({"material", a.material()});
+  if (a.has_friction()) t.Add({"friction", FormatDouble(a.friction())});
+  if (a.has_restitution()) t.Add({"restitution", FormatDouble(a.restitution())});
+  t.Print(out);
+}
+
+// Prints one entity response: JSON, or the key-value block.
+int PrintOne(Context& ctx, const Entity& e) {
+  if (ctx.json()) {
+    PrintJson(e, std::cout);
+  } else {
+    PrintEntity(e, std::cout);
+  }
+  return kExitOk;
+}
+
+int RunCreate(Context& ctx, const ParsedArgs& args) {
+  ArgReader r(&args);
+  qstrr::v1::CreateEntityRequest req;
+  Entity* e = req.mutable_entity();
+  e->set_concept_name(r.String("--concept"));
+  e->set_id(r.String("--id"));
+  e->set_label(r.String("--label"));
+  ReadShapeFlags(r, e->mutable_shape());
+  if (!ReadAttributeFlags(r, e->mutable_attributes())) e->clear_attributes();
+  if (auto t = r.Time("--valid-time")) *req.mutable_valid_time() = *t;
+  if (!r.ok()) return ctx.UsageError(r.status());
+  if (e->shape().kind_case() == qstrr::v1::Shape::KIND_NOT_SET) {
+    e->clear_shape();
+  }
+  Entity resp;
+  auto stub = Stub(ctx);
+  if (auto s = Call(ctx, *stub, &EntityService::Stub::CreateEntity, req, &resp); !s.ok()) {
+    return ctx.RpcError(s);
+  }
+  return PrintOne(ctx, resp);
+}
+
+int RunUpdate(Context& ctx, const ParsedArgs& args) {
+  ArgReader r(&args);
+  qstrr::v1::UpdateEntityRequest req;
+  Entity* e = req.mutable_entity();
+  e->set_id(r.Positional(0));
+  auto* mask = req.mutable_update_mask();
+  if (r.Has("--concept")) {
+    e->set_concept_name(r.String("--concept"));
+    mask->add_paths("concept_name");
+  }
+  if (r.Has("--label")) {
+    e->set_label(r.String("--label"));
+    mask->add_paths("label");
+  }
+  if (ReadShapeFlags(r, e->mutable_shape())) mask->add_paths("shape");
+  qstrr::v1::PhysicalAttributes attrs;
+  bool has_attrs = ReadAttributeFlags(r, &attrs);
+  if (auto t = r.Time("--valid-time")) *req.mutable_valid_time() = *t;
+  if (r.ok() && mask->paths().empty() && !has_attrs) {
+    r.Fail("nothing to update: give --concept, --label, a shape flag or an attribute flag");
+  }
+  if (!r.ok()) return ctx.UsageError(r.status());
+  if (e->shape().kind_case() == qstrr::v1::Shape::KIND_NOT_SET) {
+    e->clear_shape();
+  }
+  auto stub = Stub(ctx);
+  if (has_attrs) {
+    // The mask replaces the attributes as a group: start from the stored ones so that the
+    // attributes not given on the command line stay.
+    qstrr::v1::GetEntityRequest get;
+    get.set_id(e->id());
+    Entity current;
+    if (auto s = Call(ctx, *stub, &EntityService::Stub::GetEntity, get, &current); !s.ok()) {
+      return ctx.RpcError(s);
+    }
+    *e->mutable_attributes() = current.attributes();
+    ReadAttributeFlags(r, e->mutable_attributes());
+    mask->add_paths("attributes");
+  }
+  Entity resp;
+  if (auto s = Call(ctx, *stub, &EntityService::Stub::UpdateEntity, req, &resp); !s.ok()) {
+    return ctx.RpcError(s);
+  }
+  return PrintOne(ctx, resp);
+}
+
+int RunDelete(Context& ctx, const ParsedArgs& args) {
+  ArgReader r(&args);
+  qstrr::v1::DeleteEntityRequest req;
+  req.set_id(r.Positional(0));
+  if (auto t = r.Time("--valid-time")) *req.mutable_valid_time() = *t;
+  if (!r.ok()) return ctx.UsageError(r.status());
+  qstrr::v1::DeleteEntityResponse resp;
+  auto stub = Stub(ctx);
+  if (auto s = Call(ctx, *stub, &EntityService::Stub::DeleteEntity, req, &resp); !s.ok()) {
+    return ctx.RpcError(s);
+  }
+  if (ctx.json()) {
+    PrintJson(resp, std::cout);
+  } else {
+    std::cout << "deleted " << req.id() << " (version " << resp.record().version()
+              << ", recorded " << Recorded(resp.record()) << ")\n";
+  }
+  return kExitOk;
+}
+
+int RunGet(Context& ctx, const ParsedArgs& args) {
+  ArgReader r(&args);
+  qstrr::v1::GetEntityRequest req;
+  req.set_id(r.Positional(0));
+  if (auto t = r.Time("--at")) *req.mutable_valid_time() = *t;
+  if (auto t = r.Time("--as-of")) *req.mutable_read()->mutable_as_of() = *t;
+  if (!r.ok()) return ctx.UsageError(r.status());
+  Entity resp;
+  auto stub = Stub(ctx);
+  if (auto s = Call(ctx, *stub, &EntityService::Stub::GetEntity, req, &resp); !s.ok()) {
+    return ctx.RpcError(s);
+  }
+  return PrintOne(ctx, resp);
+}
+
+int RunList(Context& ctx, const ParsedArgs& args) {
+  ArgReader r(&args);
+  qstrr::v1::ListEntitiesRequest req;
+  req.set_concept_name(r.String("--concept"));
+  if (auto t = r.Time("--at")) *req.mutable_valid_time() = *t;
+  if (auto t = r.Time("--as-of")) *req.mutable_read()->mutable_as_of() = *t;
+  req.set_without_shapes(r.Has("--without-shapes"));
+  std::optional<int64_t> limit = r.Int("--limit", 1, INT64_MAX);
+  if (!r.ok()) return ctx.UsageError(r.status());
+  auto stub = Stub(ctx);
+  qstrr::v1::ListEntitiesResponse all;
+  grpc::Status s = FetchAll(
+      limit, 1000, r.String("--page-token"),
+      [&](int32_t page_size, const std::string& token, qstrr::v1::ListEntitiesResponse* page) {
+        req.set_page_size(page_size);
+        req.set_page_token(token);
+        return Call(ctx, *stub, &EntityService::Stub::ListEntities, req, page);
+      },
+      [](qstrr::v1::ListEntitiesResponse& resp) { return resp.mutable_entities(); }, &all);
+  if (!s.ok()) return ctx.RpcError(s);
+  if (ctx.json()) {
+    PrintJson(all, std::cout);
+    return kExitOk;
+  }
+  Table table({"ID", "CONCEPT", "TYPE", "LABEL", "VALID_FROM", "VERSION", "SHAPE"});
+  for (const Entity& e : all.entities()) {
+    table.Add({e.id(), e.concept_name(), QualitativeTypeName(e.qualitative_type()),
+               OrDash(e.label()), TimeOrDash(e.has_valid_from(), e.valid_from()),
+               absl::StrCat(e.record().version()),
+               req.without_shapes() ? "(left out)" : ShapeSummary(e.shape())});
+  }
+  table.Print(std::cout);
+  return kExitOk;
+}
+
+int RunHistory(Context& ctx, const ParsedArgs& args) {
+  ArgReader r(&args);
+  qstrr::v1::GetEntityHistoryRequest req;
+  req.set_id(r.Positional(0));
+  if (auto t = r.Time("--as-of")) *req.mutable_read()->mutable_as_of() = *t;
+  if (!r.ok()) return ctx.UsageError(r.status());
+  qstrr::v1::GetEntityHistoryResponse resp;
+  auto stub = Stub(ctx);
+  if (auto s = Call(ctx, *stub, &EntityService::Stub::GetEntityHistory, req, &resp); !s.ok()) {
+    return ctx.RpcError(s);
+  }
+  if (ctx.json()) {
+    PrintJson(resp, std::cout);
+    return kExitOk;
+  }
+  Table table({"VERSION", "RECORDED", "VALID_FROM", "STATE", "CONCEPT", "LABEL", "SHAPE"});
+  for (const auto& v : resp.versions()) {
+    const Entity& e = v.entity();
+    table.Add({absl::StrCat(e.record().version()), Recorded(e.record()),
+               TimeOrDash(e.has_valid_from(), e.valid_from()), v.deleted() ? "deleted" : "live",
+               e.concept_name(), OrDash(e.label()), ShapeSummary(e.shape())});
+  }
+  table.Print(std::cout);
+  return kExitOk;
+}
+
+std::vector<FlagSpec> Concat(std::vector<FlagSpec> a, const std::vector<FlagSpec>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+}  // namespace
+
+std::vector<CommandSpec> EntityCommands() {
+  const FlagSpec at = {"--at", "T", "the entity as it was at valid time T (default: latest)"};
+  const std::string shapes_doc =
+      "Shapes (one of the shape flags): numbers are comma-separated. --extrude takes polygons "
+      "separated by '|', the rings of a polygon by ';' (the outer ring first, then its holes), "
+      "points by ',' and x from y by a blank:\n"
+      "  --extrude \"0 0, 4 0, 4 3, 0 3; 1 1, 2 1, 2 2 | 5 0, 6 0, 6 1\" --z 0,2.5\n"
+      "--mesh reads an ASCII OFF file of triangles; --shape-json a qstrr.v1.Shape such as\n"
+      "  {\"box\": {\"min\": {\"x\": 0}, \"max\": {\"x\": 1, \"y\": 1, \"z\": 1}}}";
+  return {
+      {"entity", "create", "", 0, 0,
+       Concat(Concat({{"--concept", "C", "the entity's concept", true},
+                      {"--id", "ID", "the id ([A-Za-z0-9_.:-], at most 128; default: generated)"},
+                      {"--label", "LABEL", "the semantic label"},
+                      {"--valid-time", "T", "when it began to exist (default: now)"}},
+                     ShapeFlags()),
+              AttributeFlags()),
+       "create an entity and print it", shapes_doc, RunCreate},
+      {"entity", "update", "ID", 1, 1,
+       Concat(Concat({{"--concept", "C", "a new concept"},
+                      {"--label", "LABEL", "a new label"},
+                      {"--valid-time", "T", "when the new version began to hold (default: now)"}},
+                     ShapeFlags()),
+              AttributeFlags()),
+       "change the concept, label, shape or attributes given, and print the new version",
+       "Only the groups given change (the update mask). Attribute flags change the attributes "
+       "named and keep the others: the client reads the stored attributes first.\n" +
+           shapes_doc,
+       RunUpdate},
+      {"entity", "delete", "ID", 1, 1,
+       {{"--valid-time", "T", "when it ceased to exist (default: now)"}},
+       "delete an entity (a tombstone: its history stays)", "", RunDelete},
+      {"entity", "get", "ID", 1, 1, {at, AsOfFlag()}, "print one entity", "", RunGet},
+      {"entity", "list", "", 0, 0,
+       {{"--concept", "C", "only entities of C or a subconcept"},
+        {"--at", "T", "the entities that existed at valid time T (default: now)"},
+        AsOfFlag(),
+        {"--without-shapes", "", "leave the shapes out (they can be large)"},
+        LimitFlag(),
+        PageTokenFlag()},
+       "list entities, one a line",
+       "With --json, prints one qstrr.v1.ListEntitiesResponse holding the entities of all the "
+       "pages read.",
+       RunList},
+      {"entity", "history", "ID", 1, 1, {AsOfFlag()},
+       "list the versions of an entity, oldest first, tombstones included", "", RunHistory},
+  };
+}
+
+}  // namespace qstrr::cli

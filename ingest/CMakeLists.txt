@@ -1,0 +1,1 @@
+# ingest/: filled by its issue (see DESIGN.md).

@@ -1,0 +1,142 @@
+// The instance base IB = <I_C, I_R, I_E> as plain values: entities with their shapes and physical
+// attributes, pose samples, and asserted relations, with the bitemporal metadata the store adds.
+// The shapes here are descriptions as the API gives them; geometry/ turns them into meshes.
+#ifndef QSTRR_ONTOLOGY_INSTANCE_H_
+#define QSTRR_ONTOLOGY_INSTANCE_H_
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "ontology/time.h"
+
+namespace qstrr::ontology {
+
+struct Vec3 {
+  double x = 0, y = 0, z = 0;
+  bool operator==(const Vec3&) const = default;
+};
+
+// A unit quaternion (w, x, y, z).
+struct Quat {
+  double w = 1, x = 0, y = 0, z = 0;
+  bool operator==(const Quat&) const = default;
+};
+
+// A rigid transform: local point p maps to orientation * p + position (metres; REP 103 frames).
+struct Pose {
+  Vec3 position;
+  Quat orientation;
+  bool operator==(const Pose&) const = default;
+};
+
+// A closed triangle mesh: xyz triples and three indices per triangle. single_precision records
+// that the client sent float32 coordinates (kept so the shape round-trips as sent).
+struct MeshShape {
+  std::vector<double> vertices;
+  std::vector<uint32_t> indices;
+  bool single_precision = false;
+  bool operator==(const MeshShape&) const = default;
+};
+
+struct BoxShape {
+  Vec3 min, max;
+  bool operator==(const BoxShape&) const = default;
+};
+
+struct OrientedBoxShape {
+  Pose center;
+  Vec3 half_extents;
+  bool operator==(const OrientedBoxShape&) const = default;
+};
+
+struct ConvexHullShape {
+  std::vector<double> points;  // xyz triples
+  bool operator==(const ConvexHullShape&) const = default;
+};
+
+struct Ring {
+  std::vector<double> xy;  // x, y pairs; the first point is not repeated
+  bool operator==(const Ring&) const = default;
+};
+
+struct PolygonWithHoles {
+  Ring outer;
+  std::vector<Ring> holes;
+  bool operator==(const PolygonWithHoles&) const = default;
+};
+
+struct ExtrudedPolygonShape {
+  std::vector<PolygonWithHoles> polygons;
+  double z_min = 0, z_max = 0;
+  bool operator==(const ExtrudedPolygonShape&) const = default;
+};
+
+// Apex at apex.position, looking along the apex frame's +x; full fields of view in radians.
+struct FrustumShape {
+  Pose apex;
+  double horizontal_fov = 0, vertical_fov = 0, near = 0, far = 0;
+  bool operator==(const FrustumShape&) const = default;
+};
+
+// monostate: the entity has no shape (yet).
+using Shape = std::variant<std::monostate, MeshShape, BoxShape, OrientedBoxShape,
+                           ConvexHullShape, ExtrudedPolygonShape, FrustumShape>;
+
+struct PhysicalAttributes {
+  std::optional<double> mass;            // kg
+  std::optional<Vec3> center_of_mass;    // m, local frame
+  std::vector<double> inertia;           // kg m^2, row-major 3x3, or empty
+  std::string material;
+  std::optional<double> friction;
+  std::optional<double> restitution;
+  bool operator==(const PhysicalAttributes&) const = default;
+};
+
+struct Entity {
+  std::string id;
+  std::string concept_name;
+  std::string label;
+  PhysicalAttributes attributes;
+  Shape shape;
+  bool operator==(const Entity&) const = default;
+};
+
+// What the store adds to every record.
+struct RecordInfo {
+  TimeNs record_time = 0;
+  int64_t version = 0;
+};
+
+// One version of an entity: it holds from valid_from until the next version's valid_from.
+struct EntityVersion {
+  Entity entity;
+  TimeNs valid_from = 0;
+  RecordInfo record;
+  bool deleted = false;  // a tombstone
+};
+
+struct PoseSample {
+  std::string entity_id;
+  TimeNs valid_time = 0;
+  std::string frame_id;
+  Pose pose;
+  TimeNs record_time = 0;  // set by the store
+};
+
+struct RelationAssertion {
+  std::string id;
+  std::string subject_id;
+  std::string relation;
+  std::string object_id;
+  Interval valid;
+  std::string source;
+  RecordInfo record;                  // set by the store
+  std::optional<TimeNs> retracted_at;  // set by the store
+};
+
+}  // namespace qstrr::ontology
+
+#endif  // QSTRR_ONTOLOGY_INSTANCE_H_

@@ -1,0 +1,153 @@
+// The store interface the instance base and the ontology's extensions are kept behind.
+// storage/ implements it (SQLite is the embedded default); nothing outside storage/ knows which
+// implementation it holds.
+//
+// Contract of every implementation:
+// - Append-only and bitemporal: nothing is overwritten. Every write is one transaction, stamped
+//   with a record time that strictly increases from one transaction to the next; a write
+//   returns only after its transaction committed (it is then durable), and a failed write
+//   changes nothing.
+// - Every read takes ReadOptions::as_of and answers what the store held at that record time.
+// - The store checks what depends on stored state (an id that exists, a sample not older than
+//   the entity's newest); the caller has checked the request itself (ids, numbers, ontology).
+//
+// Thread safety: every method may be called from any thread concurrently.
+#ifndef QSTRR_ONTOLOGY_STORE_H_
+#define QSTRR_ONTOLOGY_STORE_H_
+
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "ontology/instance.h"
+#include "ontology/time.h"
+
+namespace qstrr::ontology {
+
+struct ReadOptions {
+  TimeNs as_of = kTimeMax;  // kTimeMax: now
+};
+
+// One extension of the ontology: a definition line of the ontology file format.
+struct OntologyChange {
+  int64_t version = 0;
+  TimeNs record_time = 0;
+  std::string definition;
+};
+
+struct EntityQuery {
+  std::vector<std::string> concepts;  // empty: any concept
+  TimeNs valid_time = kTimeMax;       // the entity as it was then; kTimeMax: latest version
+  ReadOptions read;
+  std::string after_id;  // page after this id (ids are listed in ascending order)
+  int limit = 100;
+  bool without_shapes = false;
+};
+
+struct EntityPage {
+  std::vector<EntityVersion> entities;
+  std::string next_after_id;  // empty on the last page
+};
+
+struct PoseBatch {
+  std::vector<PoseSample> samples;
+  bool correction = false;
+};
+
+// The stored samples around a valid time t: the newest at or before t, and the first after it.
+struct PoseNeighbours {
+  std::optional<PoseSample> at_or_before;
+  std::optional<PoseSample> after;
+};
+
+struct PoseQuery {
+  std::string entity_id;
+  TimeNs begin = kTimeMin;  // [begin, end)
+  TimeNs end = kTimeMax;
+  ReadOptions read;
+  int limit = 1000;
+};
+
+struct PosePage {
+  std::vector<PoseSample> samples;
+  std::optional<TimeNs> next_begin;  // where the next page starts; unset on the last page
+};
+
+struct RelationQuery {
+  std::string entity_id;               // subject or object; empty: any
+  std::vector<std::string> relations;  // empty: any
+  Interval window;                     // assertions whose valid interval overlaps it
+  ReadOptions read;
+  bool include_retracted = false;
+  std::string after_id;
+  int limit = 100;
+};
+
+struct RelationPage {
+  std::vector<RelationAssertion> assertions;
+  std::string next_after_id;
+};
+
+class Store {
+ public:
+  virtual ~Store() = default;
+
+  // The ontology's extensions, oldest first (versions 1, 2, ...).
+  virtual absl::StatusOr<std::vector<OntologyChange>> ListOntologyChanges(ReadOptions read) = 0;
+  // Appends one extension; returns it with its version and record time.
+  virtual absl::StatusOr<OntologyChange> AppendOntologyChange(std::string definition) = 0;
+
+  // Creates an entity valid from `valid_from` (kTimeMax: the record time). ALREADY_EXISTS when
+  // the id was ever used (ids are not reused after a delete).
+  virtual absl::StatusOr<EntityVersion> CreateEntity(const Entity& entity, TimeNs valid_from) = 0;
+
+  // Appends a new version of an entity: `update` is applied to a copy of the version holding at
+  // `valid_from` (kTimeMax: the record time) and may refuse with a status. NOT_FOUND for an
+  // unknown id or one deleted then; FAILED_PRECONDITION for a valid_from before the entity's
+  // creation.
+  virtual absl::StatusOr<EntityVersion> UpdateEntity(
+      const std::string& id, TimeNs valid_from,
+      const std::function<absl::Status(Entity&)>& update) = 0;
+
+  // Appends a tombstone valid from `valid_from`. NOT_FOUND as for UpdateEntity.
+  virtual absl::StatusOr<EntityVersion> DeleteEntity(const std::string& id, TimeNs valid_from) = 0;
+
+  // The version holding at valid time `valid_time` as of `read`. NOT_FOUND for an unknown id, a
+  // time before its creation, or a tombstone (the message says which).
+  virtual absl::StatusOr<EntityVersion> GetEntity(const std::string& id, TimeNs valid_time,
+                                                  ReadOptions read) = 0;
+
+  virtual absl::StatusOr<EntityPage> ListEntities(const EntityQuery& query) = 0;
+
+  // Every version of an entity as of `read`, in record order, tombstones included.
+  virtual absl::StatusOr<std::vector<EntityVersion>> EntityHistory(const std::string& id,
+                                                                   ReadOptions read) = 0;
+
+  // Appends a batch of samples atomically and returns its record time. NOT_FOUND for an unknown
+  // entity; FAILED_PRECONDITION for a deleted one, or, without `correction`, for a sample not
+  // newer than the entity's newest stored one. \pre valid times increase per entity in the batch.
+  virtual absl::StatusOr<TimeNs> AppendPoses(const PoseBatch& batch) = 0;
+
+  // NOT_FOUND for an unknown entity.
+  virtual absl::StatusOr<PoseNeighbours> GetPoseNeighbours(const std::string& entity_id, TimeNs t,
+                                                           ReadOptions read) = 0;
+
+  // Samples with valid time in [begin, end), ascending; the latest record of each valid time.
+  virtual absl::StatusOr<PosePage> ListPoses(const PoseQuery& query) = 0;
+
+  // Appends an assertion. ALREADY_EXISTS for a used id; NOT_FOUND for an unknown subject or
+  // object; FAILED_PRECONDITION for one deleted before the interval begins.
+  virtual absl::StatusOr<RelationAssertion> AssertRelation(const RelationAssertion& assertion) = 0;
+
+  // Retracts an assertion (a tombstone; history keeps it). NOT_FOUND for an unknown id,
+  // FAILED_PRECONDITION for one already retracted. Returns the record time.
+  virtual absl::StatusOr<TimeNs> RetractRelation(const std::string& id) = 0;
+
+  virtual absl::StatusOr<RelationPage> ListRelations(const RelationQuery& query) = 0;
+};
+
+}  // namespace qstrr::ontology
+
+#endif  // QSTRR_ONTOLOGY_STORE_H_

@@ -1,0 +1,348 @@
+#include "reasoner/knowledge_base.h"
+
+#include <algorithm>
+#include <random>
+#include <utility>
+
+#include "absl/container/flat_hash_map.h"
+#include "absl/strings/ascii.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "geometry/pose.h"
+#include "ontology/ontology_format.h"
+#include "ontology/validate.h"
+
+namespace qstrr::reasoner {
+
+using ontology::EntityVersion;
+using ontology::FormatTime;
+using ontology::kTimeMax;
+using ontology::Ontology;
+using ontology::OntologyChange;
+using ontology::TimeNs;
+
+namespace {
+
+absl::Status Prefixed(absl::string_view prefix, const absl::Status& s) {
+  return absl::Status(s.code(), absl::StrCat(prefix, s.message()));
+}
+
+// Applies one stored definition line to `ontology`.
+absl::Status ApplyDefinition(Ontology& ontology, const std::string& line,
+                             const std::string& where) {
+  auto defs = ontology::ParseOntologyText(line, where);
+  if (!defs.ok()) return defs.status();
+  for (auto& c : defs->concepts) {
+    if (auto s = ontology.AddConcept(std::move(c)); !s.ok()) return s;
+  }
+  for (auto& r : defs->relation_types) {
+    if (auto s = ontology.AddRelationType(std::move(r)); !s.ok()) return s;
+  }
+  for (auto& e : defs->event_types) {
+    if (auto s = ontology.AddEventType(std::move(e)); !s.ok()) return s;
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<Ontology> Replay(const ontology::Definitions& base,
+                                const std::vector<OntologyChange>& changes) {
+  auto ontology = Ontology::Build(base);
+  if (!ontology.ok()) return ontology.status();
+  for (const OntologyChange& change : changes) {
+    std::string where = absl::StrCat("stored ontology change ", change.version);
+    if (auto s = ApplyDefinition(*ontology, change.definition, where); !s.ok()) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          "the ontology extension recorded as version ", change.version, " (", change.definition,
+          ") no longer fits the ontology file: ", s.message()));
+    }
+    ontology->set_version(change.version);
+  }
+  return ontology;
+}
+
+std::string GenerateId(absl::string_view prefix) {
+  thread_local std::mt19937_64 random{std::random_device{}()};
+  return absl::StrFormat("%s-%012x", absl::AsciiStrToLower(prefix),
+                         random() & 0xffffffffffffULL);
+}
+
+absl::Status CheckEntityContent(const Ontology& ontology, const ontology::Entity& e,
+                                EntityFields fields) {
+  if (fields.concept_name) {
+    if (e.concept_name.empty()) return absl::InvalidArgumentError("entity.concept_name is empty");
+    if (ontology.FindConcept(e.concept_name) == nullptr) {
+      return absl::InvalidArgumentError(absl::StrCat("entity.concept_name: unknown concept '",
+                                                     e.concept_name, "'"));
+    }
+  }
+  if (fields.label && e.label.size() > 1024) {
+    return absl::InvalidArgumentError("entity.label is longer than 1024 bytes");
+  }
+  if (fields.attributes) {
+    if (auto s = ontology::ValidateAttributes(e.attributes); !s.ok()) {
+      return Prefixed("entity.attributes: ", s);
+    }
+  }
+  if (fields.shape) {
+    if (auto s = ontology::ValidateShape(e.shape); !s.ok()) return Prefixed("entity.shape: ", s);
+  }
+  return absl::OkStatus();
+}
+
+geometry::Pose ToGeometry(const ontology::Pose& p) {
+  return geometry::Pose{
+      Eigen::Vector3d(p.position.x, p.position.y, p.position.z),
+      Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z)};
+}
+
+ontology::Pose FromGeometry(const geometry::Pose& p) {
+  return ontology::Pose{{p.translation.x(), p.translation.y(), p.translation.z()},
+                        {p.rotation.w(), p.rotation.x(), p.rotation.y(), p.rotation.z()}};
+}
+
+}  // namespace
+
+absl::StatusOr<std::unique_ptr<KnowledgeBase>> KnowledgeBase::Open(ontology::Definitions base,
+                                                                   ontology::Store* store) {
+  auto changes = store->ListOntologyChanges({});
+  if (!changes.ok()) return changes.status();
+  auto current = Replay(base, *changes);
+  if (!current.ok()) return current.status();
+  return std::unique_ptr<KnowledgeBase>(
+      new KnowledgeBase(std::move(base), *std::move(current), store));
+}
+
+absl::StatusOr<Ontology> KnowledgeBase::GetOntology(ontology::ReadOptions read) const {
+  if (read.as_of == kTimeMax) {
+    absl::ReaderMutexLock lock(&mutex_);
+    return current_;
+  }
+  auto changes = store_->ListOntologyChanges(read);
+  if (!changes.ok()) return changes.status();
+  return Replay(base_, *changes);
+}
+
+std::optional<ontology::QualitativeType> KnowledgeBase::QualitativeTypeOf(
+    const std::string& concept_name) const {
+  absl::ReaderMutexLock lock(&mutex_);
+  const ontology::Concept* c = current_.FindConcept(concept_name);
+  if (c == nullptr) return std::nullopt;
+  return c->qualitative_type;
+}
+
+absl::StatusOr<OntologyChange> KnowledgeBase::Extend(
+    const std::string& definition, const std::function<absl::Status(Ontology&)>& add) {
+  absl::MutexLock lock(&mutex_);
+  Ontology next = current_;
+  if (auto s = add(next); !s.ok()) return s;
+  auto change = store_->AppendOntologyChange(definition);
+  if (!change.ok()) return change.status();
+  next.set_version(change->version);
+  current_ = std::move(next);
+  return change;
+}
+
+absl::StatusOr<OntologyChange> KnowledgeBase::AddConcept(ontology::Concept c) {
+  c.location = {};
+  std::string line = ontology::FormatConcept(c);
+  return Extend(line, [&](Ontology& o) { return o.AddConcept(c); });
+}
+
+absl::StatusOr<OntologyChange> KnowledgeBase::AddRelationType(ontology::RelationType r) {
+  r.location = {};
+  std::string line = ontology::FormatRelationType(r);
+  return Extend(line, [&](Ontology& o) { return o.AddRelationType(r); });
+}
+
+absl::StatusOr<OntologyChange> KnowledgeBase::AddEventType(ontology::EventType e) {
+  e.location = {};
+  std::string line = ontology::FormatEventType(e);
+  return Extend(line, [&](Ontology& o) { return o.AddEventType(e); });
+}
+
+absl::StatusOr<EntityVersion> KnowledgeBase::CreateEntity(ontology::Entity entity,
+                                                          TimeNs valid_from) {
+  {
+    absl::ReaderMutexLock lock(&mutex_);
+    if (auto s = CheckEntityContent(current_, entity, EntityFields::All()); !s.ok()) return s;
+  }
+  if (entity.id.empty()) {
+    entity.id = GenerateId(entity.concept_name);
+  } else if (auto s = ontology::ValidateId(entity.id); !s.ok()) {
+    return Prefixed("entity.id: ", s);
+  }
+  return store_->CreateEntity(entity, valid_from);
+}
+
+absl::StatusOr<EntityVersion> KnowledgeBase::UpdateEntity(ontology::Entity entity,
+                                                          EntityFields fields,
+                                                          TimeNs valid_from) {
+  if (auto s = ontology::ValidateId(entity.id); !s.ok()) return Prefixed("entity.id: ", s);
+  {
+    absl::ReaderMutexLock lock(&mutex_);
+    if (auto s = CheckEntityContent(current_, entity, fields); !s.ok()) return s;
+  }
+  return store_->UpdateEntity(entity.id, valid_from, [&](ontology::Entity& e) {
+    if (fields.concept_name) e.concept_name = entity.concept_name;
+    if (fields.label) e.label = entity.label;
+    if (fields.attributes) e.attributes = entity.attributes;
+    if (fields.shape) e.shape = entity.shape;
+    return absl::OkStatus();
+  });
+}
+
+absl::StatusOr<EntityVersion> KnowledgeBase::DeleteEntity(const std::string& id,
+                                                          TimeNs valid_from) {
+  if (auto s = ontology::ValidateId(id); !s.ok()) return Prefixed("id: ", s);
+  return store_->DeleteEntity(id, valid_from);
+}
+
+absl::StatusOr<EntityVersion> KnowledgeBase::GetEntity(const std::string& id, TimeNs valid_time,
+                                                       ontology::ReadOptions read) {
+  if (auto s = ontology::ValidateId(id); !s.ok()) return Prefixed("id: ", s);
+  return store_->GetEntity(id, valid_time, read);
+}
+
+absl::StatusOr<ontology::EntityPage> KnowledgeBase::ListEntities(ontology::EntityQuery query) {
+  if (query.concepts.size() > 1) {
+    return absl::InvalidArgumentError("at most one concept filter");
+  }
+  if (!query.concepts.empty()) {
+    absl::ReaderMutexLock lock(&mutex_);
+    const std::string name = query.concepts[0];
+    if (current_.FindConcept(name) == nullptr) {
+      return absl::InvalidArgumentError(absl::StrCat("concept_name: unknown concept '", name, "'"));
+    }
+    query.concepts = current_.Subconcepts(name, /*include_self=*/true);
+  }
+  return store_->ListEntities(query);
+}
+
+absl::StatusOr<std::vector<EntityVersion>> KnowledgeBase::EntityHistory(
+    const std::string& id, ontology::ReadOptions read) {
+  if (auto s = ontology::ValidateId(id); !s.ok()) return Prefixed("id: ", s);
+  return store_->EntityHistory(id, read);
+}
+
+absl::StatusOr<TimeNs> KnowledgeBase::AppendPoses(ontology::PoseBatch batch) {
+  if (batch.samples.empty()) return absl::InvalidArgumentError("samples is empty");
+  absl::flat_hash_map<absl::string_view, TimeNs> last;
+  for (size_t i = 0; i < batch.samples.size(); ++i) {
+    ontology::PoseSample& s = batch.samples[i];
+    auto where = [&](absl::string_view field) { return absl::StrCat("samples[", i, "].", field, ": "); };
+    if (auto st = ontology::ValidateId(s.entity_id); !st.ok()) return Prefixed(where("entity_id"), st);
+    if (auto st = ontology::ValidateFrameId(s.frame_id); !st.ok()) {
+      return Prefixed(where("frame_id"), st);
+    }
+    if (auto st = ontology::ValidatePose(s.pose); !st.ok()) return Prefixed(where("pose"), st);
+    auto [it, first] = last.emplace(s.entity_id, s.valid_time);
+    if (!first) {
+      if (s.valid_time <= it->second) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            where("valid_time"), FormatTime(s.valid_time), " is not after the batch's previous ",
+            "sample of entity '", s.entity_id, "' at ", FormatTime(it->second),
+            " (valid times must increase per entity within a batch)"));
+      }
+      it->second = s.valid_time;
+    }
+  }
+  return store_->AppendPoses(batch);
+}
+
+absl::StatusOr<PoseAt> KnowledgeBase::GetPose(const std::string& entity_id, TimeNs t,
+                                              ontology::ReadOptions read) {
+  if (auto s = ontology::ValidateId(entity_id); !s.ok()) return Prefixed("entity_id: ", s);
+  auto around = store_->GetPoseNeighbours(entity_id, t, read);
+  if (!around.ok()) return around.status();
+  if (!around->at_or_before) {
+    if (!around->after) {
+      return absl::OutOfRangeError(
+          absl::StrCat("entity '", entity_id, "' has no pose samples"));
+    }
+    return absl::OutOfRangeError(absl::StrCat("entity '", entity_id, "' has no pose at ",
+                                              FormatTime(t), ": its first sample is at ",
+                                              FormatTime(around->after->valid_time)));
+  }
+  const ontology::PoseSample& a = *around->at_or_before;
+  if (a.valid_time == t || !around->after) return PoseAt{a, false};
+  const ontology::PoseSample& b = *around->after;
+  if (a.frame_id != b.frame_id) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "entity '", entity_id, "': the samples around ", FormatTime(t), " are in different frames ('",
+        a.frame_id, "' at ", FormatTime(a.valid_time), ", '", b.frame_id, "' at ",
+        FormatTime(b.valid_time), "); there is no motion to interpolate"));
+  }
+  const double fraction = static_cast<double>(static_cast<long double>(t - a.valid_time) /
+                                              static_cast<long double>(b.valid_time - a.valid_time));
+  PoseAt out{a, true};
+  out.sample.valid_time = t;
+  out.sample.record_time = std::max(a.record_time, b.record_time);
+  out.sample.pose = FromGeometry(geometry::Interpolate(ToGeometry(a.pose), ToGeometry(b.pose), fraction));
+  return out;
+}
+
+absl::StatusOr<ontology::PosePage> KnowledgeBase::ListPoses(const ontology::PoseQuery& query) {
+  if (auto s = ontology::ValidateId(query.entity_id); !s.ok()) return Prefixed("entity_id: ", s);
+  if (query.end < query.begin) {
+    return absl::InvalidArgumentError("window: end precedes begin");
+  }
+  return store_->ListPoses(query);
+}
+
+absl::StatusOr<ontology::RelationAssertion> KnowledgeBase::AssertRelation(
+    ontology::RelationAssertion a) {
+  if (auto s = ontology::ValidateId(a.subject_id); !s.ok()) return Prefixed("subject_id: ", s);
+  if (auto s = ontology::ValidateId(a.object_id); !s.ok()) return Prefixed("object_id: ", s);
+  if (a.valid.end && *a.valid.end <= a.valid.begin) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "valid: end ", FormatTime(*a.valid.end), " is not after begin ",
+        FormatTime(a.valid.begin), " (intervals are half-open and not empty)"));
+  }
+  if (a.source.size() > 1024) return absl::InvalidArgumentError("source is longer than 1024 bytes");
+  {
+    absl::ReaderMutexLock lock(&mutex_);
+    const ontology::RelationType* type = current_.FindRelationType(a.relation);
+    if (type == nullptr) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("relation: unknown relation type '", a.relation, "'"));
+    }
+    if (type->irreflexive && a.subject_id == a.object_id) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "relation '", a.relation, "' is irreflexive: an entity cannot be in it with itself"));
+    }
+  }
+  if (a.id.empty()) {
+    a.id = GenerateId(a.relation);
+  } else if (auto s = ontology::ValidateId(a.id); !s.ok()) {
+    return Prefixed("id: ", s);
+  }
+  return store_->AssertRelation(a);
+}
+
+absl::StatusOr<TimeNs> KnowledgeBase::RetractRelation(const std::string& id) {
+  if (auto s = ontology::ValidateId(id); !s.ok()) return Prefixed("id: ", s);
+  return store_->RetractRelation(id);
+}
+
+absl::StatusOr<ontology::RelationPage> KnowledgeBase::ListRelations(
+    ontology::RelationQuery query) {
+  if (!query.entity_id.empty()) {
+    if (auto s = ontology::ValidateId(query.entity_id); !s.ok()) return Prefixed("entity_id: ", s);
+  }
+  if (query.window.end && *query.window.end < query.window.begin) {
+    return absl::InvalidArgumentError("window: end precedes begin");
+  }
+  if (query.relations.size() > 1) return absl::InvalidArgumentError("at most one relation filter");
+  if (!query.relations.empty()) {
+    absl::ReaderMutexLock lock(&mutex_);
+    const std::string name = query.relations[0];
+    if (current_.FindRelationType(name) == nullptr) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("relation: unknown relation type '", name, "'"));
+    }
+    query.relations = current_.Subrelations(name, /*include_self=*/true);
+  }
+  return store_->ListRelations(query);
+}
+
+}  // namespace qstrr::reasoner

@@ -1,0 +1,116 @@
+// The knowledge base: the semantic model SM = <O, IB> behind one object. It keeps the current
+// ontology in memory (the ontology file's definitions plus the extensions recorded in the
+// store), checks every request against the ontology and the instance-data rules, and applies it
+// to the store. The gRPC handlers of server/ and the tests call it; it knows nothing of gRPC.
+//
+// Errors: INVALID_ARGUMENT for a request that is wrong whatever the state (the message names
+// the field), and the store's NOT_FOUND / ALREADY_EXISTS / FAILED_PRECONDITION for state; a
+// rejected request changes nothing.
+//
+// Thread safety: thread-safe.
+#ifndef QSTRR_REASONER_KNOWLEDGE_BASE_H_
+#define QSTRR_REASONER_KNOWLEDGE_BASE_H_
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/base/thread_annotations.h"
+#include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
+#include "ontology/instance.h"
+#include "ontology/ontology.h"
+#include "ontology/store.h"
+
+namespace qstrr::reasoner {
+
+// Which parts of an entity an update replaces.
+struct EntityFields {
+  bool concept_name = false;
+  bool label = false;
+  bool attributes = false;
+  bool shape = false;
+
+  static EntityFields All() { return {true, true, true, true}; }
+};
+
+struct PoseAt {
+  ontology::PoseSample sample;
+  bool interpolated = false;
+};
+
+class KnowledgeBase {
+ public:
+  // Builds the ontology from `base` (the ontology file's definitions) and replays the
+  // extensions recorded in `store`. FAILED_PRECONDITION when a recorded extension no longer
+  // fits the file (the message names the version and both definitions). `store` is borrowed and
+  // must outlive the knowledge base.
+  static absl::StatusOr<std::unique_ptr<KnowledgeBase>> Open(ontology::Definitions base,
+                                                             ontology::Store* store);
+
+  // The ontology as of a record time (a copy; the current one when as_of is now).
+  absl::StatusOr<ontology::Ontology> GetOntology(ontology::ReadOptions read) const;
+
+  // The qualitative type of a concept of the current ontology; nullopt for an unknown one.
+  std::optional<ontology::QualitativeType> QualitativeTypeOf(const std::string& concept_name) const;
+
+  // Extensions; each is checked against the current ontology, recorded, and returned with the
+  // version it created.
+  absl::StatusOr<ontology::OntologyChange> AddConcept(ontology::Concept concept_def);
+  absl::StatusOr<ontology::OntologyChange> AddRelationType(ontology::RelationType relation_type);
+  absl::StatusOr<ontology::OntologyChange> AddEventType(ontology::EventType event_type);
+
+  // Creates an entity; an empty id gets a generated one ("<concept>-<12 hex digits>").
+  // valid_from kTimeMax means the record time.
+  absl::StatusOr<ontology::EntityVersion> CreateEntity(ontology::Entity entity,
+                                                       ontology::TimeNs valid_from);
+  // Replaces `fields` of the entity `entity.id` with those of `entity`.
+  absl::StatusOr<ontology::EntityVersion> UpdateEntity(ontology::Entity entity,
+                                                       EntityFields fields,
+                                                       ontology::TimeNs valid_from);
+  absl::StatusOr<ontology::EntityVersion> DeleteEntity(const std::string& id,
+                                                       ontology::TimeNs valid_from);
+  absl::StatusOr<ontology::EntityVersion> GetEntity(const std::string& id,
+                                                    ontology::TimeNs valid_time,
+                                                    ontology::ReadOptions read);
+  // `query.concepts` holds at most one concept: it is expanded to its subconcepts here.
+  absl::StatusOr<ontology::EntityPage> ListEntities(ontology::EntityQuery query);
+  absl::StatusOr<std::vector<ontology::EntityVersion>> EntityHistory(const std::string& id,
+                                                                     ontology::ReadOptions read);
+
+  // Checks and normalises the samples (ids, frames, finite positions, unit quaternions,
+  // increasing valid times per entity) and appends them atomically. Returns the record time.
+  absl::StatusOr<ontology::TimeNs> AppendPoses(ontology::PoseBatch batch);
+  // The pose at valid time t: interpolated between the samples around t, held after the
+  // newest; OUT_OF_RANGE before the first sample.
+  absl::StatusOr<PoseAt> GetPose(const std::string& entity_id, ontology::TimeNs t,
+                                 ontology::ReadOptions read);
+  absl::StatusOr<ontology::PosePage> ListPoses(const ontology::PoseQuery& query);
+
+  // Checks the relation type exists, the interval, and the relation's axioms (an irreflexive
+  // relation of an entity to itself is refused); an empty id gets a generated one.
+  absl::StatusOr<ontology::RelationAssertion> AssertRelation(ontology::RelationAssertion a);
+  absl::StatusOr<ontology::TimeNs> RetractRelation(const std::string& id);
+  // `query.relations` holds at most one relation type: it is expanded to its specialisations.
+  absl::StatusOr<ontology::RelationPage> ListRelations(ontology::RelationQuery query);
+
+ private:
+  KnowledgeBase(ontology::Definitions base, ontology::Ontology current, ontology::Store* store)
+      : base_(std::move(base)), store_(store), current_(std::move(current)) {}
+
+  // Applies `add` to a copy of the current ontology, records `definition`, then installs it.
+  absl::StatusOr<ontology::OntologyChange> Extend(
+      const std::string& definition,
+      const std::function<absl::Status(ontology::Ontology&)>& add);
+
+  const ontology::Definitions base_;
+  ontology::Store* const store_;
+
+  mutable absl::Mutex mutex_;
+  ontology::Ontology current_ ABSL_GUARDED_BY(mutex_);
+};
+
+}  // namespace qstrr::reasoner
+
+#endif  // QSTRR_REASONER_KNOWLEDGE_BASE_H_

@@ -1,0 +1,24 @@
+# server/: one handler per RPC area, proto <-> domain conversion, status mapping, qstrrd.
+
+# The default ontology, built into qstrrd (re-generated when the file changes).
+file(READ ${QSTRR_DEFAULT_ONTOLOGY} QSTRR_DEFAULT_ONTOLOGY_TEXT)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${QSTRR_DEFAULT_ONTOLOGY})
+configure_file(default_ontology.cc.in ${CMAKE_CURRENT_BINARY_DIR}/default_ontology.cc @ONLY)
+
+add_library(qstrr_server STATIC
+  convert.cc
+  entity_service.cc
+  ontology_service.cc
+  pose_service.cc
+  relation_service.cc
+  server.cc
+  status.cc
+  ${CMAKE_CURRENT_BINARY_DIR}/default_ontology.cc)
+target_include_directories(qstrr_server PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(qstrr_server
+  PUBLIC qstrr_proto qstrr_reasoner qstrr_storage qstrr_ontology absl::time
+  PRIVATE gRPC::grpc++_reflection absl::strings)
+
+add_executable(qstrrd main.cc)
+target_link_libraries(qstrrd PRIVATE qstrr_server absl::flags absl::flags_parse absl::flags_usage)
+

@@ -1,0 +1,133 @@
+#include "server/entity_service.h"
+
+#include "absl/strings/str_cat.h"
+#include "server/convert.h"
+#include "server/status.h"
+
+namespace qstrr::server {
+namespace {
+
+using ontology::kTimeMax;
+using ontology::TimeNs;
+
+// An optional valid time: kTimeMax when unset (the record time, or the latest version).
+absl::StatusOr<TimeNs> ValidTime(bool has, const google::protobuf::Timestamp& t,
+                                 absl::string_view field) {
+  if (!has) return kTimeMax;
+  return FromProto(t, field);
+}
+
+}  // namespace
+
+void EntityService::ToProto(const ontology::EntityVersion& v, v1::Entity* out) const {
+  server::ToProto(v, kb_->QualitativeTypeOf(v.entity.concept_name), out);
+}
+
+grpc::Status EntityService::CreateEntity(grpc::ServerContext*, const v1::CreateEntityRequest* r,
+                                         v1::Entity* out) {
+  auto valid_from = ValidTime(r->has_valid_time(), r->valid_time(), "valid_time");
+  if (!valid_from.ok()) return ToGrpcStatus(valid_from.status());
+  auto entity = FromProto(r->entity());
+  if (!entity.ok()) return ToGrpcStatus(entity.status());
+  auto created = kb_->CreateEntity(*std::move(entity), *valid_from);
+  if (!created.ok()) return ToGrpcStatus(created.status());
+  ToProto(*created, out);
+  return grpc::Status::OK;
+}
+
+grpc::Status EntityService::UpdateEntity(grpc::ServerContext*, const v1::UpdateEntityRequest* r,
+                                         v1::Entity* out) {
+  auto valid_from = ValidTime(r->has_valid_time(), r->valid_time(), "valid_time");
+  if (!valid_from.ok()) return ToGrpcStatus(valid_from.status());
+  reasoner::EntityFields fields;
+  if (r->update_mask().paths_size() == 0) fields = reasoner::EntityFields::All();
+  for (const std::string& path : r->update_mask().paths()) {
+    if (path == "concept_name") {
+      fields.concept_name = true;
+    } else if (path == "label") {
+      fields.label = true;
+    } else if (path == "attributes") {
+      fields.attributes = true;
+    } else if (path == "shape") {
+      fields.shape = true;
+    } else {
+      return ToGrpcStatus(absl::InvalidArgumentError(absl::StrCat(
+          "update_mask: unknown path '", path,
+          "' (one of: concept_name, label, attributes, shape)")));
+    }
+  }
+  auto entity = FromProto(r->entity());
+  if (!entity.ok()) return ToGrpcStatus(entity.status());
+  auto updated = kb_->UpdateEntity(*std::move(entity), fields, *valid_from);
+  if (!updated.ok()) return ToGrpcStatus(updated.status());
+  ToProto(*updated, out);
+  return grpc::Status::OK;
+}
+
+grpc::Status EntityService::DeleteEntity(grpc::ServerContext*, const v1::DeleteEntityRequest* r,
+                                         v1::DeleteEntityResponse* out) {
+  auto valid_from = ValidTime(r->has_valid_time(), r->valid_time(), "valid_time");
+  if (!valid_from.ok()) return ToGrpcStatus(valid_from.status());
+  auto deleted = kb_->DeleteEntity(r->id(), *valid_from);
+  if (!deleted.ok()) return ToGrpcStatus(deleted.status());
+  *out->mutable_record()->mutable_record_time() = server::ToProto(deleted->record.record_time);
+  out->mutable_record()->set_version(deleted->record.version);
+  return grpc::Status::OK;
+}
+
+grpc::Status EntityService::GetEntity(grpc::ServerContext*, const v1::GetEntityRequest* r,
+                                      v1::Entity* out) {
+  auto read = FromProto(r->read(), r->has_read());
+  if (!read.ok()) return ToGrpcStatus(read.status());
+  auto valid_time = ValidTime(r->has_valid_time(), r->valid_time(), "valid_time");
+  if (!valid_time.ok()) return ToGrpcStatus(valid_time.status());
+  auto v = kb_->GetEntity(r->id(), *valid_time, *read);
+  if (!v.ok()) return ToGrpcStatus(v.status());
+  ToProto(*v, out);
+  return grpc::Status::OK;
+}
+
+grpc::Status EntityService::ListEntities(grpc::ServerContext*, const v1::ListEntitiesRequest* r,
+                                         v1::ListEntitiesResponse* out) {
+  ontology::EntityQuery query;
+  auto read = FromProto(r->read(), r->has_read());
+  if (!read.ok()) return ToGrpcStatus(read.status());
+  query.read = *read;
+  auto valid_time = ValidTime(r->has_valid_time(), r->valid_time(), "valid_time");
+  if (!valid_time.ok()) return ToGrpcStatus(valid_time.status());
+  query.valid_time = *valid_time;
+  auto limit = PageSize(r->page_size(), 100, 1000);
+  if (!limit.ok()) return ToGrpcStatus(limit.status());
+  query.limit = *limit;
+  if (!r->page_token().empty()) {
+    auto after = DecodePageToken("entities", r->page_token());
+    if (!after.ok()) return ToGrpcStatus(after.status());
+    query.after_id = *after;
+  }
+  if (!r->concept_name().empty()) query.concepts.push_back(r->concept_name());
+  query.without_shapes = r->without_shapes();
+  auto page = kb_->ListEntities(std::move(query));
+  if (!page.ok()) return ToGrpcStatus(page.status());
+  for (const auto& v : page->entities) ToProto(v, out->add_entities());
+  if (!page->next_after_id.empty()) {
+    out->set_next_page_token(EncodePageToken("entities", page->next_after_id));
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status EntityService::GetEntityHistory(grpc::ServerContext*,
+                                             const v1::GetEntityHistoryRequest* r,
+                                             v1::GetEntityHistoryResponse* out) {
+  auto read = FromProto(r->read(), r->has_read());
+  if (!read.ok()) return ToGrpcStatus(read.status());
+  auto versions = kb_->EntityHistory(r->id(), *read);
+  if (!versions.ok()) return ToGrpcStatus(versions.status());
+  for (const auto& v : *versions) {
+    auto* version = out->add_versions();
+    ToProto(v, version->mutable_entity());
+    version->set_deleted(v.deleted);
+  }
+  return grpc::Status::OK;
+}
+
+}  // namespace qstrr::server

@@ -1,0 +1,35 @@
+// EntityService: create, update, delete, get and list the entities of the instance base.
+#ifndef QSTRR_SERVER_ENTITY_SERVICE_H_
+#define QSTRR_SERVER_ENTITY_SERVICE_H_
+
+#include "qstrr/v1/entity.grpc.pb.h"
+#include "reasoner/knowledge_base.h"
+
+namespace qstrr::server {
+
+class EntityService final : public v1::EntityService::Service {
+ public:
+  // `kb` is borrowed and outlives the service.
+  explicit EntityService(reasoner::KnowledgeBase* kb) : kb_(kb) {}
+
+  grpc::Status CreateEntity(grpc::ServerContext*, const v1::CreateEntityRequest*,
+                            v1::Entity*) override;
+  grpc::Status UpdateEntity(grpc::ServerContext*, const v1::UpdateEntityRequest*,
+                            v1::Entity*) override;
+  grpc::Status DeleteEntity(grpc::ServerContext*, const v1::DeleteEntityRequest*,
+                            v1::DeleteEntityResponse*) override;
+  grpc::Status GetEntity(grpc::ServerContext*, const v1::GetEntityRequest*, v1::Entity*) override;
+  grpc::Status ListEntities(grpc::ServerContext*, const v1::ListEntitiesRequest*,
+                            v1::ListEntitiesResponse*) override;
+  grpc::Status GetEntityHistory(grpc::ServerContext*, const v1::GetEntityHistoryRequest*,
+                                v1::GetEntityHistoryResponse*) override;
+
+ private:
+  void ToProto(const ontology::EntityVersion& v, v1::Entity* out) const;
+
+  reasoner::KnowledgeBase* const kb_;
+};
+
+}  // namespace qstrr::server
+
+#endif  // QSTRR_SERVER_ENTITY_SERVICE_H_

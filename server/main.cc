@@ -1,0 +1,61 @@
+// qstrrd: the qstrr knowledge-base service.
+//
+//   qstrrd [--listen HOST:PORT] [--db PATH] [--ontology FILE]
+//
+// Stops on SIGTERM or SIGINT: finishes the calls in flight, closes the store, exits 0.
+#include <signal.h>
+
+#include <cstdio>
+#include <thread>
+
+#include "absl/flags/flag.h"
+#include "absl/flags/parse.h"
+#include "absl/flags/usage.h"
+#include "absl/strings/str_cat.h"
+#include "server/server.h"
+
+ABSL_FLAG(std::string, listen, "127.0.0.1:50051", "HOST:PORT to serve on (port 0: any free)");
+ABSL_FLAG(std::string, db, "var/qstrr.db", "the SQLite database file (created if missing)");
+ABSL_FLAG(std::string, ontology, "",
+          "an ontology file (docs/ontology-format.md); default: the built-in default ontology");
+ABSL_FLAG(int, shutdown_grace_ms, 5000,
+          "on SIGTERM/SIGINT, how long calls in flight may take to finish");
+
+int main(int argc, char** argv) {
+  absl::SetProgramUsageMessage(
+      "the qstrr knowledge-base service.\n"
+      "  qstrrd [--listen HOST:PORT] [--db PATH] [--ontology FILE]");
+  absl::ParseCommandLine(argc, argv);
+
+  // Block the stop signals in every thread; one thread waits for them below.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGTERM);
+  sigaddset(&stop_signals, SIGINT);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
+  qstrr::server::ServerOptions options;
+  options.listen = absl::GetFlag(FLAGS_listen);
+  options.db_path = absl::GetFlag(FLAGS_db);
+  options.ontology_path = absl::GetFlag(FLAGS_ontology);
+  auto server = qstrr::server::Server::Start(options);
+  if (!server.ok()) {
+    std::fprintf(stderr, "qstrrd: %s\n", std::string(server.status().message()).c_str());
+    return 1;
+  }
+  std::fprintf(stderr, "qstrrd: serving on %s (port %d), database %s, ontology %s version %lld\n",
+               options.listen.c_str(), (*server)->port(), options.db_path.c_str(),
+               options.ontology_path.empty() ? "built-in" : options.ontology_path.c_str(),
+               static_cast<long long>((*server)->ontology_version()));
+
+  std::thread stopper([&] {
+    int signal = 0;
+    sigwait(&stop_signals, &signal);
+    std::fprintf(stderr, "qstrrd: %s received, shutting down\n", strsignal(signal));
+    (*server)->Shutdown(absl::Milliseconds(absl::GetFlag(FLAGS_shutdown_grace_ms)));
+  });
+  (*server)->Wait();
+  stopper.join();
+  std::fprintf(stderr, "qstrrd: stopped\n");
+  return 0;
+}

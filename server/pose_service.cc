@@ -1,0 +1,105 @@
+#include "server/pose_service.h"
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "server/convert.h"
+#include "server/status.h"
+
+namespace qstrr::server {
+
+absl::Status PoseService::Append(const v1::AppendPosesRequest& request,
+                                 v1::AppendPosesResponse* out) {
+  if (request.samples_size() > kMaxSamplesPerBatch) {
+    return absl::ResourceExhaustedError(absl::StrCat("batch has ", request.samples_size(),
+                                                     " samples; at most ", kMaxSamplesPerBatch));
+  }
+  ontology::PoseBatch batch;
+  batch.correction = request.correction();
+  batch.samples.reserve(request.samples_size());
+  for (int i = 0; i < request.samples_size(); ++i) {
+    auto sample = FromProto(request.samples(i), absl::StrCat("samples[", i, "]"));
+    if (!sample.ok()) return sample.status();
+    batch.samples.push_back(*std::move(sample));
+  }
+  auto record_time = kb_->AppendPoses(std::move(batch));
+  if (!record_time.ok()) return record_time.status();
+  out->set_batch_id(request.batch_id());
+  out->set_accepted(request.samples_size());
+  *out->mutable_record_time() = ToProto(*record_time);
+  return absl::OkStatus();
+}
+
+grpc::Status PoseService::AppendPoses(grpc::ServerContext*, const v1::AppendPosesRequest* r,
+                                      v1::AppendPosesResponse* out) {
+  return ToGrpcStatus(Append(*r, out));
+}
+
+grpc::Status PoseService::StreamPoses(
+    grpc::ServerContext* context,
+    grpc::ServerReaderWriter<v1::AppendPosesResponse, v1::AppendPosesRequest>* stream) {
+  v1::AppendPosesRequest request;
+  v1::AppendPosesResponse ack;
+  while (stream->Read(&request)) {
+    ack.Clear();
+    if (absl::Status s = Append(request, &ack); !s.ok()) {
+      return ToGrpcStatus(absl::Status(
+          s.code(), absl::StrCat("batch ", request.batch_id(), ": ", s.message())));
+    }
+    if (!stream->Write(ack)) {
+      // The client went away; what was committed stays, it just was not acknowledged.
+      return grpc::Status(grpc::StatusCode::CANCELLED, "the client closed the stream");
+    }
+  }
+  if (context->IsCancelled()) {
+    return grpc::Status(grpc::StatusCode::CANCELLED, "the stream was cancelled");
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status PoseService::GetPose(grpc::ServerContext*, const v1::GetPoseRequest* r,
+                                  v1::GetPoseResponse* out) {
+  auto read = FromProto(r->read(), r->has_read());
+  if (!read.ok()) return ToGrpcStatus(read.status());
+  if (!r->has_time()) return ToGrpcStatus(absl::InvalidArgumentError("time is required"));
+  auto t = FromProto(r->time(), "time");
+  if (!t.ok()) return ToGrpcStatus(t.status());
+  auto pose = kb_->GetPose(r->entity_id(), *t, *read);
+  if (!pose.ok()) return ToGrpcStatus(pose.status());
+  ToProto(pose->sample, out->mutable_sample());
+  out->set_interpolated(pose->interpolated);
+  return grpc::Status::OK;
+}
+
+grpc::Status PoseService::ListPoses(grpc::ServerContext*, const v1::ListPosesRequest* r,
+                                    v1::ListPosesResponse* out) {
+  ontology::PoseQuery query;
+  query.entity_id = r->entity_id();
+  auto read = FromProto(r->read(), r->has_read());
+  if (!read.ok()) return ToGrpcStatus(read.status());
+  query.read = *read;
+  auto window = FromProto(r->window(), r->has_window(), /*begin_required=*/false, "window");
+  if (!window.ok()) return ToGrpcStatus(window.status());
+  query.begin = window->begin;
+  query.end = window->EndOrMax();
+  auto limit = PageSize(r->page_size(), 1000, 100000);
+  if (!limit.ok()) return ToGrpcStatus(limit.status());
+  query.limit = *limit;
+  if (!r->page_token().empty()) {
+    auto position = DecodePageToken("poses", r->page_token());
+    int64_t begin = 0;
+    if (position.ok() && !absl::SimpleAtoi(*position, &begin)) {
+      position = absl::InvalidArgumentError("page_token: malformed");
+    }
+    if (!position.ok()) return ToGrpcStatus(position.status());
+    query.begin = std::max(query.begin, begin);
+  }
+  auto page = kb_->ListPoses(query);
+  if (!page.ok()) return ToGrpcStatus(page.status());
+  for (const auto& s : page->samples) ToProto(s, out->add_samples());
+  if (page->next_begin) {
+    out->set_next_page_token(EncodePageToken("poses", absl::StrCat(*page->next_begin)));
+  }
+  return grpc::Status::OK;
+}
+
+}  // namespace qstrr::server

@@ -1,0 +1,105 @@
+#include "server/server.h"
+
+#include <filesystem>
+#include <system_error>
+
+#include "absl/strings/str_cat.h"
+#include "grpcpp/ext/proto_server_reflection_plugin.h"
+#include "grpcpp/grpcpp.h"
+#include "grpcpp/health_check_service_interface.h"
+#include "ontology/ontology_format.h"
+#include "reasoner/knowledge_base.h"
+#include "server/entity_service.h"
+#include "server/ontology_service.h"
+#include "server/pose_service.h"
+#include "server/relation_service.h"
+#include "storage/sqlite_store.h"
+
+namespace qstrr::server {
+
+// Destroyed in reverse order: the gRPC server first, the store last.
+struct Server::State {
+  std::unique_ptr<storage::SqliteStore> store;
+  std::unique_ptr<reasoner::KnowledgeBase> kb;
+  std::unique_ptr<OntologyService> ontology_service;
+  std::unique_ptr<EntityService> entity_service;
+  std::unique_ptr<PoseService> pose_service;
+  std::unique_ptr<RelationService> relation_service;
+  std::unique_ptr<grpc::Server> grpc_server;
+  int port = 0;
+};
+
+absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerOptions& options) {
+  absl::StatusOr<ontology::Definitions> definitions =
+      options.ontology_path.empty()
+          ? ontology::ParseOntologyText(kDefaultOntologyText, "built-in default ontology")
+          : ontology::ReadOntologyFile(options.ontology_path);
+  if (!definitions.ok()) return definitions.status();
+
+  std::filesystem::path db(options.db_path);
+  if (db.has_parent_path()) {
+    std::error_code error;
+    std::filesystem::create_directories(db.parent_path(), error);
+    if (error) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          "cannot create the folder of --db '", options.db_path, "': ", error.message()));
+    }
+  }
+  auto state = std::make_unique<State>();
+  auto store = storage::SqliteStore::Open(options.db_path);
+  if (!store.ok()) return store.status();
+  state->store = *std::move(store);
+  auto kb = reasoner::KnowledgeBase::Open(*std::move(definitions), state->store.get());
+  if (!kb.ok()) return kb.status();
+  state->kb = *std::move(kb);
+
+  state->ontology_service = std::make_unique<OntologyService>(state->kb.get());
+  state->entity_service = std::make_unique<EntityService>(state->kb.get());
+  state->pose_service = std::make_unique<PoseService>(state->kb.get());
+  state->relation_service = std::make_unique<RelationService>(state->kb.get());
+
+  grpc::EnableDefaultHealthCheckService(true);
+  grpc::reflection::InitProtoReflectionServerBuilderPlugin();
+  grpc::ServerBuilder builder;
+  builder.AddListeningPort(options.listen, grpc::InsecureServerCredentials(), &state->port);
+  // Meshes and batches can be large; past this gRPC answers RESOURCE_EXHAUSTED.
+  builder.SetMaxReceiveMessageSize(64 << 20);
+  builder.RegisterService(state->ontology_service.get());
+  builder.RegisterService(state->entity_service.get());
+  builder.RegisterService(state->pose_service.get());
+  builder.RegisterService(state->relation_service.get());
+  state->grpc_server = builder.BuildAndStart();
+  if (state->grpc_server == nullptr || state->port == 0) {
+    return absl::UnavailableError(
+        absl::StrCat("cannot listen on '", options.listen, "' (in use, or not HOST:PORT)"));
+  }
+  state->grpc_server->GetHealthCheckService()->SetServingStatus(true);
+  return std::unique_ptr<Server>(new Server(std::move(state)));
+}
+
+Server::Server(std::unique_ptr<State> state) : state_(std::move(state)) {}
+
+Server::~Server() = default;
+
+int Server::port() const { return state_->port; }
+
+int64_t Server::ontology_version() const {
+  auto o = state_->kb->GetOntology({});
+  return o.ok() ? o->version() : 0;
+}
+
+void Server::Shutdown(absl::Duration grace) {
+  state_->grpc_server->GetHealthCheckService()->SetServingStatus(false);
+  state_->grpc_server->Shutdown(
+      std::chrono::system_clock::now() + absl::ToChronoMilliseconds(grace));
+}
+
+void Server::Wait() {
+  state_->grpc_server->Wait();
+  // Every call has returned: close the store (finishing its queued writes).
+  state_->grpc_server.reset();
+  state_->kb.reset();
+  state_->store.reset();
+}
+
+}  // namespace qstrr::server

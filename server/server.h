@@ -1,0 +1,54 @@
+// qstrrd assembled: the store, the knowledge base and the gRPC server with its services,
+// grpc.health.v1 and server reflection. main.cc wraps it in a process; tests start it in process.
+//
+// Thread safety: Shutdown and Wait may be called from any thread, each once.
+#ifndef QSTRR_SERVER_SERVER_H_
+#define QSTRR_SERVER_SERVER_H_
+
+#include <memory>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "absl/time/time.h"
+
+namespace qstrr::server {
+
+struct ServerOptions {
+  // HOST:PORT; port 0 picks a free one (see Server::port()).
+  std::string listen = "127.0.0.1:50051";
+  std::string db_path = "var/qstrr.db";
+  // An ontology file; empty for the built-in default ontology (ontology/default.qont).
+  std::string ontology_path;
+};
+
+class Server {
+ public:
+  // Opens the store (creating the database's folder if missing), loads the ontology, starts
+  // serving, and reports SERVING on grpc.health.v1. Errors: the store's (a database in use by
+  // another qstrrd is FAILED_PRECONDITION), the ontology file's with file and line, UNAVAILABLE
+  // when the address cannot be bound.
+  static absl::StatusOr<std::unique_ptr<Server>> Start(const ServerOptions& options);
+  ~Server();
+
+  int port() const;
+  // The ontology version after replaying the stored extensions.
+  int64_t ontology_version() const;
+
+  // Stops accepting calls, lets the calls in flight finish for up to `grace` (then cancels
+  // them), and closes the store.
+  void Shutdown(absl::Duration grace);
+  // Blocks until Shutdown has finished.
+  void Wait();
+
+ private:
+  struct State;
+  explicit Server(std::unique_ptr<State> state);
+  std::unique_ptr<State> state_;
+};
+
+// The text of ontology/default.qont, built into the binary.
+extern const char kDefaultOntologyText[];
+
+}  // namespace qstrr::server
+
+#endif  // QSTRR_SERVER_SERVER_H_

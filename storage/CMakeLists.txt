@@ -1,0 +1,14 @@
+# storage/: implementations of ontology::Store. SQLite, the embedded default, is the only one.
+add_library(qstrr_storage STATIC
+  codec.cc
+  schema.cc
+  sqlite_connection.cc
+  sqlite_entities.cc
+  sqlite_poses.cc
+  sqlite_relations.cc
+  sqlite_store.cc)
+target_include_directories(qstrr_storage PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(qstrr_storage
+  PUBLIC qstrr_ontology absl::synchronization
+  PRIVATE SQLite::SQLite3 absl::strings absl::flat_hash_map)
+

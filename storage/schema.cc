@@ -1,0 +1,103 @@
+#include "storage/schema.h"
+
+#include "absl/strings/str_cat.h"
+
+namespace qstrr::storage {
+namespace {
+
+// Migration i takes the schema from version i to version i + 1. Never edit one that has
+// shipped: append a new one.
+//
+// Every table is append-only. Times are int64 nanoseconds since the Unix epoch (UTC).
+constexpr const char* kMigrations[] = {
+    // 0 -> 1: the instance base and the ontology's extensions.
+    R"sql(
+CREATE TABLE store_meta(
+  key TEXT PRIMARY KEY,
+  value INTEGER NOT NULL) WITHOUT ROWID;
+INSERT INTO store_meta(key, value) VALUES ('last_record_time', 0);
+
+CREATE TABLE ontology_changes(
+  version INTEGER PRIMARY KEY,
+  record_time INTEGER NOT NULL,
+  definition TEXT NOT NULL);
+
+CREATE TABLE entities(
+  key INTEGER PRIMARY KEY,
+  id TEXT NOT NULL UNIQUE,
+  record_time INTEGER NOT NULL);
+
+CREATE TABLE entity_versions(
+  entity_key INTEGER NOT NULL REFERENCES entities(key),
+  version INTEGER NOT NULL,
+  valid_from INTEGER NOT NULL,
+  record_time INTEGER NOT NULL,
+  deleted INTEGER NOT NULL,
+  concept TEXT NOT NULL,
+  label TEXT NOT NULL,
+  attributes BLOB NOT NULL,
+  shape BLOB NOT NULL,
+  PRIMARY KEY(entity_key, version)) WITHOUT ROWID;
+
+CREATE TABLE frames(
+  key INTEGER PRIMARY KEY,
+  name TEXT NOT NULL UNIQUE);
+
+CREATE TABLE pose_samples(
+  entity_key INTEGER NOT NULL REFERENCES entities(key),
+  valid_time INTEGER NOT NULL,
+  record_time INTEGER NOT NULL,
+  frame_key INTEGER NOT NULL REFERENCES frames(key),
+  px REAL NOT NULL, py REAL NOT NULL, pz REAL NOT NULL,
+  qw REAL NOT NULL, qx REAL NOT NULL, qy REAL NOT NULL, qz REAL NOT NULL,
+  PRIMARY KEY(entity_key, valid_time, record_time)) WITHOUT ROWID;
+
+CREATE TABLE relation_assertions(
+  key INTEGER PRIMARY KEY,
+  id TEXT NOT NULL UNIQUE,
+  subject_key INTEGER NOT NULL REFERENCES entities(key),
+  relation TEXT NOT NULL,
+  object_key INTEGER NOT NULL REFERENCES entities(key),
+  valid_begin INTEGER NOT NULL,
+  valid_end INTEGER,
+  source TEXT NOT NULL,
+  record_time INTEGER NOT NULL);
+
+CREATE TABLE relation_retractions(
+  assertion_key INTEGER PRIMARY KEY REFERENCES relation_assertions(key),
+  record_time INTEGER NOT NULL);
+)sql",
+    // 1 -> 2: relation assertions by entity, for ListRelations filtered by an entity.
+    R"sql(
+CREATE INDEX relation_assertions_by_subject ON relation_assertions(subject_key);
+CREATE INDEX relation_assertions_by_object ON relation_assertions(object_key);
+)sql",
+};
+
+static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kSchemaVersion);
+
+}  // namespace
+
+absl::Status Migrate(Connection& connection, int target) {
+  auto version = connection.UserVersion();
+  if (!version.ok()) return version.status();
+  if (*version > kSchemaVersion) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("database schema version ", *version, " is newer than this qstrrd (",
+                     kSchemaVersion, "); use a newer qstrrd"));
+  }
+  for (int v = *version; v < target; ++v) {
+    if (auto s = connection.Exec("BEGIN IMMEDIATE"); !s.ok()) return s;
+    absl::Status s = connection.Exec(kMigrations[v]);
+    if (s.ok()) s = connection.Exec(absl::StrCat("PRAGMA user_version = ", v + 1));
+    if (s.ok()) s = connection.Exec("COMMIT");
+    if (!s.ok()) {
+      (void)connection.Exec("ROLLBACK");
+      return absl::Status(s.code(), absl::StrCat("migrating the schema from version ", v,
+                                                 " to ", v + 1, ": ", s.message()));
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace qstrr::storage

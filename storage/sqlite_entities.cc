@@ -1,0 +1,284 @@
+// SqliteStore: entities and their versions. Each version holds from its valid_from until the
+// next version's; corrections of the past are versions with a later record time, and the
+// version holding at valid time t as of record time r is the one with the greatest
+// (valid_from, record_time) among those with valid_from <= t and record_time <= r.
+#include <string_view>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "storage/codec.h"
+#include "storage/sqlite_connection.h"
+#include "storage/sqlite_internal.h"
+#include "storage/sqlite_store.h"
+
+namespace qstrr::storage {
+
+using ontology::Entity;
+using ontology::EntityVersion;
+using ontology::FormatTime;
+using ontology::kTimeMax;
+using ontology::TimeNs;
+
+namespace internal {
+
+absl::StatusOr<int64_t> EntityKey(Connection& db, const std::string& id, TimeNs as_of) {
+  auto stmt = db.Prepare("SELECT key FROM entities WHERE id = ?1 AND record_time <= ?2");
+  if (!stmt.ok()) return stmt.status();
+  (*stmt)->Bind(1, id).Bind(2, as_of);
+  auto row = (*stmt)->Step();
+  if (!row.ok()) return row.status();
+  if (!*row) return absl::NotFoundError(absl::StrCat("entity '", id, "' does not exist"));
+  return (*stmt)->Int(0);
+}
+
+absl::StatusOr<std::optional<TimeNs>> DeletedFrom(Connection& db, int64_t key, TimeNs as_of) {
+  auto stmt = db.Prepare(
+      "SELECT MIN(valid_from) FROM entity_versions "
+      "WHERE entity_key = ?1 AND deleted = 1 AND record_time <= ?2");
+  if (!stmt.ok()) return stmt.status();
+  (*stmt)->Bind(1, key).Bind(2, as_of);
+  auto row = (*stmt)->Step();
+  if (!row.ok()) return row.status();
+  if ((*stmt)->IsNull(0)) return std::optional<TimeNs>();
+  return std::optional<TimeNs>((*stmt)->Int(0));
+}
+
+}  // namespace internal
+
+namespace {
+
+constexpr const char* kVersionAt =
+    "SELECT version, valid_from, record_time, deleted, concept, label, attributes, shape "
+    "FROM entity_versions WHERE entity_key = ?1 AND record_time <= ?2 AND valid_from <= ?3 "
+    "ORDER BY valid_from DESC, record_time DESC LIMIT 1";
+
+// Reads columns [first, first + 8) of a version row: version, valid_from, record_time, deleted,
+// concept, label, attributes, shape (the shape may be NULL: left out).
+absl::StatusOr<EntityVersion> ReadVersion(Statement& stmt, int first, std::string id) {
+  EntityVersion v;
+  v.entity.id = std::move(id);
+  v.record.version = stmt.Int(first);
+  v.valid_from = stmt.Int(first + 1);
+  v.record.record_time = stmt.Int(first + 2);
+  v.deleted = stmt.Int(first + 3) != 0;
+  v.entity.concept_name = stmt.Text(first + 4);
+  v.entity.label = stmt.Text(first + 5);
+  auto attributes = DecodeAttributes(stmt.Blob(first + 6));
+  if (!attributes.ok()) return attributes.status();
+  v.entity.attributes = *std::move(attributes);
+  if (!stmt.IsNull(first + 7)) {
+    auto shape = DecodeShape(stmt.Blob(first + 7));
+    if (!shape.ok()) return shape.status();
+    v.entity.shape = *std::move(shape);
+  }
+  return v;
+}
+
+// The version of entity `key` holding at valid time t as of record time `as_of`, if any.
+absl::StatusOr<std::optional<EntityVersion>> VersionAt(Connection& db, int64_t key,
+                                                       const std::string& id, TimeNs t,
+                                                       TimeNs as_of) {
+  auto stmt = db.Prepare(kVersionAt);
+  if (!stmt.ok()) return stmt.status();
+  (*stmt)->Bind(1, key).Bind(2, as_of).Bind(3, t);
+  auto row = (*stmt)->Step();
+  if (!row.ok()) return row.status();
+  if (!*row) return std::optional<EntityVersion>();
+  auto v = ReadVersion(**stmt, 0, id);
+  if (!v.ok()) return v.status();
+  return std::optional<EntityVersion>(*std::move(v));
+}
+
+absl::Status InsertVersion(Connection& db, int64_t key, const EntityVersion& v) {
+  auto stmt = db.Prepare(
+      "INSERT INTO entity_versions(entity_key, version, valid_from, record_time, deleted, "
+      "concept, label, attributes, shape) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
+  if (!stmt.ok()) return stmt.status();
+  return (*stmt)
+      ->Bind(1, key)
+      .Bind(2, v.record.version)
+      .Bind(3, v.valid_from)
+      .Bind(4, v.record.record_time)
+      .Bind(5, int64_t{v.deleted})
+      .Bind(6, v.entity.concept_name)
+      .Bind(7, v.entity.label)
+      .BindBlob(8, EncodeAttributes(v.entity.attributes))
+      .BindBlob(9, EncodeShape(v.entity.shape))
+      .Run();
+}
+
+// The version a change at valid time `valid_from` builds on, with the checks of UpdateEntity and
+// DeleteEntity; `next_version` is set to the number the new version gets.
+absl::StatusOr<EntityVersion> CurrentForChange(Connection& db, int64_t key, const std::string& id,
+                                               TimeNs valid_from, int64_t& next_version) {
+  auto stmt = db.Prepare(
+      "SELECT MAX(version), (SELECT valid_from FROM entity_versions "
+      "WHERE entity_key = ?1 AND version = 1) FROM entity_versions WHERE entity_key = ?1");
+  if (!stmt.ok()) return stmt.status();
+  (*stmt)->Bind(1, key);
+  auto row = (*stmt)->Step();
+  if (!row.ok()) return row.status();
+  next_version = (*stmt)->Int(0) + 1;
+  TimeNs created = (*stmt)->Int(1);
+  if (valid_from < created) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "entity '", id, "' did not exist yet at ", FormatTime(valid_from), " (it exists from ",
+        FormatTime(created), ")"));
+  }
+  auto current = VersionAt(db, key, id, valid_from, kTimeMax);
+  if (!current.ok()) return current.status();
+  if ((*current)->deleted) {
+    return absl::NotFoundError(absl::StrCat("entity '", id, "' was deleted at ",
+                                            FormatTime((*current)->valid_from)));
+  }
+  return **std::move(current);
+}
+
+}  // namespace
+
+absl::StatusOr<EntityVersion> SqliteStore::CreateEntity(const Entity& entity, TimeNs valid_from) {
+  EntityVersion created{entity, valid_from, {0, 1}, false};
+  absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {
+    auto existing = internal::EntityKey(db, entity.id, kTimeMax);
+    if (existing.ok()) {
+      return absl::AlreadyExistsError(absl::StrCat(
+          "entity '", entity.id, "' already exists (ids are never reused, also after a delete)"));
+    }
+    if (!absl::IsNotFound(existing.status())) return existing.status();
+    auto stmt = db.Prepare("INSERT INTO entities(id, record_time) VALUES (?1, ?2) RETURNING key");
+    if (!stmt.ok()) return stmt.status();
+    (*stmt)->Bind(1, entity.id).Bind(2, record_time);
+    auto row = (*stmt)->Step();
+    if (!row.ok()) return row.status();
+    int64_t key = (*stmt)->Int(0);
+    if (auto done = (*stmt)->Run(); !done.ok()) return done;
+    created.record.record_time = record_time;
+    if (valid_from == kTimeMax) created.valid_from = record_time;
+    return InsertVersion(db, key, created);
+  });
+  if (!s.ok()) return s;
+  return created;
+}
+
+absl::StatusOr<EntityVersion> SqliteStore::UpdateEntity(
+    const std::string& id, TimeNs valid_from, const std::function<absl::Status(Entity&)>& update) {
+  EntityVersion next;
+  absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {
+    auto key = internal::EntityKey(db, id, kTimeMax);
+    if (!key.ok()) return key.status();
+    TimeNs from = valid_from == kTimeMax ? record_time : valid_from;
+    int64_t version = 0;
+    auto current = CurrentForChange(db, *key, id, from, version);
+    if (!current.ok()) return current.status();
+    next = *std::move(current);
+    if (auto u = update(next.entity); !u.ok()) return u;
+    next.entity.id = id;
+    next.valid_from = from;
+    next.record = {record_time, version};
+    return InsertVersion(db, *key, next);
+  });
+  if (!s.ok()) return s;
+  return next;
+}
+
+absl::StatusOr<EntityVersion> SqliteStore::DeleteEntity(const std::string& id, TimeNs valid_from) {
+  EntityVersion tombstone;
+  absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {
+    auto key = internal::EntityKey(db, id, kTimeMax);
+    if (!key.ok()) return key.status();
+    TimeNs from = valid_from == kTimeMax ? record_time : valid_from;
+    int64_t version = 0;
+    auto current = CurrentForChange(db, *key, id, from, version);
+    if (!current.ok()) return current.status();
+    tombstone = *std::move(current);
+    tombstone.deleted = true;
+    tombstone.valid_from = from;
+    tombstone.record = {record_time, version};
+    return InsertVersion(db, *key, tombstone);
+  });
+  if (!s.ok()) return s;
+  return tombstone;
+}
+
+absl::StatusOr<EntityVersion> SqliteStore::GetEntity(const std::string& id, TimeNs valid_time,
+                                                     ontology::ReadOptions read) {
+  EntityVersion out;
+  absl::Status s = Read([&](Connection& db) -> absl::Status {
+    auto key = internal::EntityKey(db, id, read.as_of);
+    if (!key.ok()) return key.status();
+    auto v = VersionAt(db, *key, id, valid_time, read.as_of);
+    if (!v.ok()) return v.status();
+    if (!v->has_value()) {
+      return absl::NotFoundError(
+          absl::StrCat("entity '", id, "' did not exist yet at ", FormatTime(valid_time)));
+    }
+    if ((*v)->deleted) {
+      return absl::NotFoundError(absl::StrCat("entity '", id, "' was deleted at ",
+                                              FormatTime((*v)->valid_from)));
+    }
+    out = **std::move(v);
+    return absl::OkStatus();
+  });
+  if (!s.ok()) return s;
+  return out;
+}
+
+absl::StatusOr<ontology::EntityPage> SqliteStore::ListEntities(const ontology::EntityQuery& q) {
+  ontology::EntityPage page;
+  absl::Status s = Read([&](Connection& db) -> absl::Status {
+    auto stmt = db.Prepare(
+        "SELECT e.id, v.version, v.valid_from, v.record_time, v.deleted, v.concept, v.label, "
+        "v.attributes, CASE WHEN ?5 THEN NULL ELSE v.shape END "
+        "FROM entities e JOIN entity_versions v ON v.entity_key = e.key AND v.version = ("
+        "  SELECT version FROM entity_versions WHERE entity_key = e.key AND record_time <= ?1 "
+        "  AND valid_from <= ?2 ORDER BY valid_from DESC, record_time DESC LIMIT 1) "
+        "WHERE e.id > ?3 AND e.record_time <= ?1 AND v.deleted = 0 "
+        "AND (?4 IS NULL OR v.concept IN (SELECT value FROM json_each(?4))) "
+        "ORDER BY e.id LIMIT ?6");
+    if (!stmt.ok()) return stmt.status();
+    (*stmt)->Bind(1, q.read.as_of).Bind(2, q.valid_time).Bind(3, q.after_id);
+    if (q.concepts.empty()) {
+      (*stmt)->BindNull(4);
+    } else {
+      // Concept names are identifiers ([A-Za-z][A-Za-z0-9_]*): no JSON escaping needed.
+      (*stmt)->Bind(4, absl::StrCat("[\"", absl::StrJoin(q.concepts, "\",\""), "\"]"));
+    }
+    (*stmt)->Bind(5, int64_t{q.without_shapes}).Bind(6, int64_t{q.limit} + 1);
+    return internal::ForEachRow(**stmt, [&](Statement& row) -> absl::StatusOr<bool> {
+      if (static_cast<int>(page.entities.size()) == q.limit) {
+        page.next_after_id = page.entities.back().entity.id;
+        return false;
+      }
+      auto v = ReadVersion(row, 1, row.Text(0));
+      if (!v.ok()) return v.status();
+      page.entities.push_back(*std::move(v));
+      return true;
+    });
+  });
+  if (!s.ok()) return s;
+  return page;
+}
+
+absl::StatusOr<std::vector<EntityVersion>> SqliteStore::EntityHistory(const std::string& id,
+                                                                      ontology::ReadOptions read) {
+  std::vector<EntityVersion> versions;
+  absl::Status s = Read([&](Connection& db) -> absl::Status {
+    auto key = internal::EntityKey(db, id, read.as_of);
+    if (!key.ok()) return key.status();
+    auto stmt = db.Prepare(
+        "SELECT version, valid_from, record_time, deleted, concept, label, attributes, shape "
+        "FROM entity_versions WHERE entity_key = ?1 AND record_time <= ?2 ORDER BY version");
+    if (!stmt.ok()) return stmt.status();
+    (*stmt)->Bind(1, *key).Bind(2, read.as_of);
+    return internal::ForEachRow(**stmt, [&](Statement& row) -> absl::StatusOr<bool> {
+      auto v = ReadVersion(row, 0, id);
+      if (!v.ok()) return v.status();
+      versions.push_back(*std::move(v));
+      return true;
+    });
+  });
+  if (!s.ok()) return s;
+  return versions;
+}
+
+}  // namespace qstrr::storage

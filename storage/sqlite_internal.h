@@ -1,0 +1,37 @@
+// Queries shared by the parts of SqliteStore (entities, poses, relations). Private to storage/.
+#ifndef QSTRR_STORAGE_SQLITE_INTERNAL_H_
+#define QSTRR_STORAGE_SQLITE_INTERNAL_H_
+
+#include <optional>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "ontology/instance.h"
+#include "ontology/time.h"
+#include "storage/sqlite_connection.h"
+
+namespace qstrr::storage::internal {
+
+// The row key of an entity id recorded by `as_of`; NOT_FOUND naming the id otherwise.
+absl::StatusOr<int64_t> EntityKey(Connection& db, const std::string& id, ontology::TimeNs as_of);
+
+// The valid time from which the entity is deleted (its newest tombstone as of `as_of`), if any.
+absl::StatusOr<std::optional<ontology::TimeNs>> DeletedFrom(Connection& db, int64_t key,
+                                                            ontology::TimeNs as_of);
+
+// Runs `stmt` and calls `row` for each result row until it returns false or rows run out.
+template <typename RowFn>
+absl::Status ForEachRow(Statement& stmt, RowFn&& row) {
+  while (true) {
+    auto has_row = stmt.Step();
+    if (!has_row.ok()) return has_row.status();
+    if (!*has_row) return absl::OkStatus();
+    absl::StatusOr<bool> more = row(stmt);
+    if (!more.ok()) return more.status();
+    if (!*more) return absl::OkStatus();
+  }
+}
+
+}  // namespace qstrr::storage::internal
+
+#endif  // QSTRR_STORAGE_SQLITE_INTERNAL_H_

@@ -1,0 +1,205 @@
+// SqliteStore: pose samples. A sample is keyed by (entity, valid time, record time); a
+// correction of the past is a new row with a later record time, and a read as of record time r
+// takes, for each valid time, the latest row recorded by r.
+#include <optional>
+#include "absl/strings/string_view.h"
+
+#include "absl/container/flat_hash_map.h"
+#include "absl/strings/str_cat.h"
+#include "storage/sqlite_connection.h"
+#include "storage/sqlite_internal.h"
+#include "storage/sqlite_store.h"
+
+namespace qstrr::storage {
+
+using ontology::FormatTime;
+using ontology::kTimeMax;
+using ontology::PoseSample;
+using ontology::TimeNs;
+
+namespace {
+
+// What a batch needs to know of each entity it touches.
+struct EntityState {
+  int64_t key = 0;
+  std::optional<TimeNs> deleted_from;
+  std::optional<TimeNs> newest;  // the newest valid time stored or added by this batch
+};
+
+absl::StatusOr<EntityState> LoadEntityState(Connection& db, const std::string& id,
+                                            bool correction) {
+  EntityState state;
+  auto key = internal::EntityKey(db, id, kTimeMax);
+  if (!key.ok()) return key.status();
+  state.key = *key;
+  auto deleted = internal::DeletedFrom(db, state.key, kTimeMax);
+  if (!deleted.ok()) return deleted.status();
+  state.deleted_from = *deleted;
+  if (!correction) {
+    auto stmt = db.Prepare("SELECT MAX(valid_time) FROM pose_samples WHERE entity_key = ?1");
+    if (!stmt.ok()) return stmt.status();
+    (*stmt)->Bind(1, state.key);
+    auto row = (*stmt)->Step();
+    if (!row.ok()) return row.status();
+    if (!(*stmt)->IsNull(0)) state.newest = (*stmt)->Int(0);
+  }
+  return state;
+}
+
+absl::StatusOr<int64_t> FrameKey(Connection& db, const std::string& name) {
+  auto find = db.Prepare("SELECT key FROM frames WHERE name = ?1");
+  if (!find.ok()) return find.status();
+  (*find)->Bind(1, name);
+  auto row = (*find)->Step();
+  if (!row.ok()) return row.status();
+  if (*row) return (*find)->Int(0);
+  auto insert = db.Prepare("INSERT INTO frames(name) VALUES (?1) RETURNING key");
+  if (!insert.ok()) return insert.status();
+  (*insert)->Bind(1, name);
+  row = (*insert)->Step();
+  if (!row.ok()) return row.status();
+  int64_t key = (*insert)->Int(0);
+  if (auto s = (*insert)->Run(); !s.ok()) return s;
+  return key;
+}
+
+// Columns: valid_time, record_time, frame name, px, py, pz, qw, qx, qy, qz.
+constexpr const char* kSampleColumns =
+    "p.valid_time, p.record_time, f.name, p.px, p.py, p.pz, p.qw, p.qx, p.qy, p.qz";
+
+PoseSample ReadSample(const Statement& row, const std::string& entity_id) {
+  PoseSample s;
+  s.entity_id = entity_id;
+  s.valid_time = row.Int(0);
+  s.record_time = row.Int(1);
+  s.frame_id = row.Text(2);
+  s.pose.position = {row.Double(3), row.Double(4), row.Double(5)};
+  s.pose.orientation = {row.Double(6), row.Double(7), row.Double(8), row.Double(9)};
+  return s;
+}
+
+}  // namespace
+
+absl::StatusOr<TimeNs> SqliteStore::AppendPoses(const ontology::PoseBatch& batch) {
+  TimeNs committed = 0;
+  absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {
+    absl::flat_hash_map<absl::string_view, EntityState> entities;
+    absl::flat_hash_map<absl::string_view, int64_t> frames;
+    // Within one record time a second correction of the same sample replaces the first.
+    auto insert = db.Prepare(
+        batch.correction
+            ? "INSERT OR REPLACE INTO pose_samples(entity_key, valid_time, record_time, "
+              "frame_key, px, py, pz, qw, qx, qy, qz) "
+              "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)"
+            : "INSERT INTO pose_samples(entity_key, valid_time, record_time, frame_key, px, py, "
+              "pz, qw, qx, qy, qz) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
+    if (!insert.ok()) return insert.status();
+    for (size_t i = 0; i < batch.samples.size(); ++i) {
+      const PoseSample& sample = batch.samples[i];
+      auto it = entities.find(sample.entity_id);
+      if (it == entities.end()) {
+        auto state = LoadEntityState(db, sample.entity_id, batch.correction);
+        if (!state.ok()) {
+          return absl::Status(state.status().code(),
+                              absl::StrCat("sample ", i, ": ", state.status().message()));
+        }
+        it = entities.emplace(sample.entity_id, *state).first;
+      }
+      EntityState& state = it->second;
+      if (state.deleted_from && sample.valid_time >= *state.deleted_from) {
+        return absl::FailedPreconditionError(absl::StrCat(
+            "sample ", i, ": entity '", sample.entity_id, "' was deleted at ",
+            FormatTime(*state.deleted_from), ", before the sample's time ",
+            FormatTime(sample.valid_time)));
+      }
+      if (!batch.correction) {
+        if (state.newest && sample.valid_time <= *state.newest) {
+          return absl::FailedPreconditionError(absl::StrCat(
+              "sample ", i, ": entity '", sample.entity_id, "' at ",
+              FormatTime(sample.valid_time), " is not newer than its newest sample at ",
+              FormatTime(*state.newest), " (send it as a correction to change the past)"));
+        }
+        state.newest = sample.valid_time;
+      }
+      auto frame = frames.find(sample.frame_id);
+      if (frame == frames.end()) {
+        auto key = FrameKey(db, sample.frame_id);
+        if (!key.ok()) return key.status();
+        frame = frames.emplace(sample.frame_id, *key).first;
+      }
+      const auto& p = sample.pose.position;
+      const auto& q = sample.pose.orientation;
+      Statement& row = **insert;
+      row.Bind(1, state.key).Bind(2, sample.valid_time).Bind(3, record_time);
+      row.Bind(4, frame->second).Bind(5, p.x).Bind(6, p.y).Bind(7, p.z);
+      row.Bind(8, q.w).Bind(9, q.x).Bind(10, q.y).Bind(11, q.z);
+      if (auto r = row.Run(); !r.ok()) return r;
+      row.Reset();
+    }
+    committed = record_time;
+    return absl::OkStatus();
+  });
+  if (!s.ok()) return s;
+  return committed;
+}
+
+absl::StatusOr<ontology::PoseNeighbours> SqliteStore::GetPoseNeighbours(
+    const std::string& entity_id, TimeNs t, ontology::ReadOptions read) {
+  ontology::PoseNeighbours out;
+  absl::Status s = Read([&](Connection& db) -> absl::Status {
+    auto key = internal::EntityKey(db, entity_id, read.as_of);
+    if (!key.ok()) return key.status();
+    // The valid time of each neighbour first (an index seek), then its latest record.
+    static const std::string before = absl::StrCat(
+        "SELECT ", kSampleColumns, " FROM pose_samples p JOIN frames f ON f.key = p.frame_key "
+        "WHERE p.entity_key = ?1 AND p.record_time <= ?3 AND p.valid_time = ("
+        "  SELECT MAX(valid_time) FROM pose_samples WHERE entity_key = ?1 AND valid_time <= ?2 "
+        "  AND record_time <= ?3) ORDER BY p.record_time DESC LIMIT 1");
+    static const std::string after = absl::StrCat(
+        "SELECT ", kSampleColumns, " FROM pose_samples p JOIN frames f ON f.key = p.frame_key "
+        "WHERE p.entity_key = ?1 AND p.record_time <= ?3 AND p.valid_time = ("
+        "  SELECT MIN(valid_time) FROM pose_samples WHERE entity_key = ?1 AND valid_time > ?2 "
+        "  AND record_time <= ?3) ORDER BY p.record_time DESC LIMIT 1");
+    for (auto [sql, slot] : {std::pair{&before, &out.at_or_before}, std::pair{&after, &out.after}}) {
+      auto stmt = db.Prepare(sql->c_str());
+      if (!stmt.ok()) return stmt.status();
+      (*stmt)->Bind(1, *key).Bind(2, t).Bind(3, read.as_of);
+      auto row = (*stmt)->Step();
+      if (!row.ok()) return row.status();
+      if (*row) *slot = ReadSample(**stmt, entity_id);
+    }
+    return absl::OkStatus();
+  });
+  if (!s.ok()) return s;
+  return out;
+}
+
+absl::StatusOr<ontology::PosePage> SqliteStore::ListPoses(const ontology::PoseQuery& q) {
+  ontology::PosePage page;
+  absl::Status s = Read([&](Connection& db) -> absl::Status {
+    auto key = internal::EntityKey(db, q.entity_id, q.read.as_of);
+    if (!key.ok()) return key.status();
+    static const std::string sql = absl::StrCat(
+        "SELECT ", kSampleColumns, " FROM pose_samples p JOIN frames f ON f.key = p.frame_key "
+        "WHERE p.entity_key = ?1 AND p.valid_time >= ?2 AND p.valid_time < ?3 "
+        "AND p.record_time <= ?4 ORDER BY p.valid_time, p.record_time DESC");
+    auto stmt = db.Prepare(sql.c_str());
+    if (!stmt.ok()) return stmt.status();
+    (*stmt)->Bind(1, *key).Bind(2, q.begin).Bind(3, q.end).Bind(4, q.read.as_of);
+    return internal::ForEachRow(**stmt, [&](Statement& row) -> absl::StatusOr<bool> {
+      TimeNs valid_time = row.Int(0);
+      // Rows of one valid time come latest record first: keep only that one.
+      if (!page.samples.empty() && page.samples.back().valid_time == valid_time) return true;
+      if (static_cast<int>(page.samples.size()) == q.limit) {
+        page.next_begin = valid_time;
+        return false;
+      }
+      page.samples.push_back(ReadSample(row, q.entity_id));
+      return true;
+    });
+  });
+  if (!s.ok()) return s;
+  return page;
+}
+
+}  // namespace qstrr::storage

@@ -1,0 +1,150 @@
+// SqliteStore: asserted relations. An assertion is immutable once recorded; a retraction is a
+// row of its own, so a read as of an earlier record time still sees the assertion.
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "storage/sqlite_connection.h"
+#include "storage/sqlite_internal.h"
+#include "storage/sqlite_store.h"
+
+namespace qstrr::storage {
+
+using ontology::FormatTime;
+using ontology::kTimeMax;
+using ontology::RelationAssertion;
+using ontology::TimeNs;
+
+absl::StatusOr<RelationAssertion> SqliteStore::AssertRelation(const RelationAssertion& a) {
+  RelationAssertion out = a;
+  absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {
+    auto find = db.Prepare("SELECT 1 FROM relation_assertions WHERE id = ?1");
+    if (!find.ok()) return find.status();
+    (*find)->Bind(1, a.id);
+    auto row = (*find)->Step();
+    if (!row.ok()) return row.status();
+    if (*row) {
+      return absl::AlreadyExistsError(absl::StrCat("relation assertion '", a.id,
+                                                   "' already exists"));
+    }
+    int64_t keys[2];
+    const std::string* ids[2] = {&a.subject_id, &a.object_id};
+    for (int i = 0; i < 2; ++i) {
+      auto key = internal::EntityKey(db, *ids[i], kTimeMax);
+      if (!key.ok()) {
+        return absl::NotFoundError(absl::StrCat(i == 0 ? "subject: " : "object: ",
+                                                key.status().message()));
+      }
+      auto deleted = internal::DeletedFrom(db, *key, kTimeMax);
+      if (!deleted.ok()) return deleted.status();
+      if (*deleted && **deleted <= a.valid.begin) {
+        return absl::FailedPreconditionError(absl::StrCat(
+            i == 0 ? "subject" : "object", " '", *ids[i], "' was deleted at ",
+            FormatTime(**deleted), ", before the relation begins at ",
+            FormatTime(a.valid.begin)));
+      }
+      keys[i] = *key;
+    }
+    auto insert = db.Prepare(
+        "INSERT INTO relation_assertions(id, subject_key, relation, object_key, valid_begin, "
+        "valid_end, source, record_time) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+    if (!insert.ok()) return insert.status();
+    out.record = {record_time, 1};
+    out.retracted_at.reset();
+    return (*insert)
+        ->Bind(1, a.id)
+        .Bind(2, keys[0])
+        .Bind(3, a.relation)
+        .Bind(4, keys[1])
+        .Bind(5, a.valid.begin)
+        .Bind(6, a.valid.end)
+        .Bind(7, a.source)
+        .Bind(8, record_time)
+        .Run();
+  });
+  if (!s.ok()) return s;
+  return out;
+}
+
+absl::StatusOr<TimeNs> SqliteStore::RetractRelation(const std::string& id) {
+  TimeNs retracted = 0;
+  absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {
+    auto find = db.Prepare(
+        "SELECT a.key, r.record_time FROM relation_assertions a "
+        "LEFT JOIN relation_retractions r ON r.assertion_key = a.key WHERE a.id = ?1");
+    if (!find.ok()) return find.status();
+    (*find)->Bind(1, id);
+    auto row = (*find)->Step();
+    if (!row.ok()) return row.status();
+    if (!*row) {
+      return absl::NotFoundError(absl::StrCat("relation assertion '", id, "' does not exist"));
+    }
+    if (!(*find)->IsNull(1)) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          "relation assertion '", id, "' was already retracted at ", FormatTime((*find)->Int(1))));
+    }
+    int64_t key = (*find)->Int(0);
+    auto insert = db.Prepare(
+        "INSERT INTO relation_retractions(assertion_key, record_time) VALUES (?1, ?2)");
+    if (!insert.ok()) return insert.status();
+    retracted = record_time;
+    return (*insert)->Bind(1, key).Bind(2, record_time).Run();
+  });
+  if (!s.ok()) return s;
+  return retracted;
+}
+
+absl::StatusOr<ontology::RelationPage> SqliteStore::ListRelations(
+    const ontology::RelationQuery& q) {
+  ontology::RelationPage page;
+  absl::Status s = Read([&](Connection& db) -> absl::Status {
+    std::optional<int64_t> entity_key;
+    if (!q.entity_id.empty()) {
+      auto key = internal::EntityKey(db, q.entity_id, q.read.as_of);
+      if (!key.ok()) return key.status();
+      entity_key = *key;
+    }
+    auto stmt = db.Prepare(
+        "SELECT a.id, s.id, a.relation, o.id, a.valid_begin, a.valid_end, a.source, "
+        "a.record_time, r.record_time "
+        "FROM relation_assertions a JOIN entities s ON s.key = a.subject_key "
+        "JOIN entities o ON o.key = a.object_key "
+        "LEFT JOIN relation_retractions r ON r.assertion_key = a.key AND r.record_time <= ?1 "
+        "WHERE a.record_time <= ?1 AND a.id > ?2 "
+        "AND (?3 IS NULL OR a.subject_key = ?3 OR a.object_key = ?3) "
+        "AND (?4 IS NULL OR a.relation IN (SELECT value FROM json_each(?4))) "
+        "AND a.valid_begin < ?6 AND (a.valid_end IS NULL OR a.valid_end > ?5) "
+        "AND (?7 OR r.record_time IS NULL) "
+        "ORDER BY a.id LIMIT ?8");
+    if (!stmt.ok()) return stmt.status();
+    (*stmt)->Bind(1, q.read.as_of).Bind(2, q.after_id).Bind(3, entity_key);
+    if (q.relations.empty()) {
+      (*stmt)->BindNull(4);
+    } else {
+      // Relation names are identifiers ([A-Za-z][A-Za-z0-9_]*): no JSON escaping needed.
+      (*stmt)->Bind(4, absl::StrCat("[\"", absl::StrJoin(q.relations, "\",\""), "\"]"));
+    }
+    (*stmt)->Bind(5, q.window.begin).Bind(6, q.window.EndOrMax());
+    (*stmt)->Bind(7, int64_t{q.include_retracted}).Bind(8, int64_t{q.limit} + 1);
+    return internal::ForEachRow(**stmt, [&](Statement& row) -> absl::StatusOr<bool> {
+      if (static_cast<int>(page.assertions.size()) == q.limit) {
+        page.next_after_id = page.assertions.back().id;
+        return false;
+      }
+      RelationAssertion a;
+      a.id = row.Text(0);
+      a.subject_id = row.Text(1);
+      a.relation = row.Text(2);
+      a.object_id = row.Text(3);
+      a.valid.begin = row.Int(4);
+      if (!row.IsNull(5)) a.valid.end = row.Int(5);
+      a.source = row.Text(6);
+      a.record = {row.Int(7), 1};
+      if (!row.IsNull(8)) a.retracted_at = row.Int(8);
+      page.assertions.push_back(std::move(a));
+      return true;
+    });
+  });
+  if (!s.ok()) return s;
+  return page;
+}
+
+}  // namespace qstrr::storage

@@ -1,0 +1,118 @@
+// The embedded SQLite implementation of ontology::Store: one database file in WAL mode, one
+// writer thread that commits the queued writes of many callers together (group commit), and
+// readers on connections of their own. A write returns after its transaction committed with
+// synchronous=FULL, so an acknowledged write survives the process being killed.
+//
+// A lock file beside the database (PATH.lock, holding the owner's pid) keeps a second process
+// from opening the same database.
+//
+// Thread safety: thread-safe; see ontology::Store.
+#ifndef QSTRR_STORAGE_SQLITE_STORE_H_
+#define QSTRR_STORAGE_SQLITE_STORE_H_
+
+#include <deque>
+#include <functional>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "absl/base/thread_annotations.h"
+#include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
+#include "ontology/store.h"
+
+namespace qstrr::storage {
+
+class Connection;
+
+struct SqliteOptions {
+  // Most writes committed in one transaction.
+  int max_group = 512;
+  // Largest number of reader connections kept open.
+  int max_readers = 8;
+};
+
+class SqliteStore final : public ontology::Store {
+ public:
+  // Opens (creating if missing) and migrates the database at `path`. FAILED_PRECONDITION when
+  // another process holds it, or its schema is newer than this build; the SQLite error
+  // otherwise.
+  static absl::StatusOr<std::unique_ptr<SqliteStore>> Open(const std::string& path,
+                                                           SqliteOptions options = {});
+
+  // Finishes the queued writes, then closes every connection and releases the lock.
+  ~SqliteStore() override;
+
+  absl::StatusOr<std::vector<ontology::OntologyChange>> ListOntologyChanges(
+      ontology::ReadOptions read) override;
+  absl::StatusOr<ontology::OntologyChange> AppendOntologyChange(std::string definition) override;
+
+  absl::StatusOr<ontology::EntityVersion> CreateEntity(const ontology::Entity& entity,
+                                                       ontology::TimeNs valid_from) override;
+  absl::StatusOr<ontology::EntityVersion> UpdateEntity(
+      const std::string& id, ontology::TimeNs valid_from,
+      const std::function<absl::Status(ontology::Entity&)>& update) override;
+  absl::StatusOr<ontology::EntityVersion> DeleteEntity(const std::string& id,
+                                                       ontology::TimeNs valid_from) override;
+  absl::StatusOr<ontology::EntityVersion> GetEntity(const std::string& id,
+                                                    ontology::TimeNs valid_time,
+                                                    ontology::ReadOptions read) override;
+  absl::StatusOr<ontology::EntityPage> ListEntities(const ontology::EntityQuery& query) override;
+  absl::StatusOr<std::vector<ontology::EntityVersion>> EntityHistory(
+      const std::string& id, ontology::ReadOptions read) override;
+
+  absl::StatusOr<ontology::TimeNs> AppendPoses(const ontology::PoseBatch& batch) override;
+  absl::StatusOr<ontology::PoseNeighbours> GetPoseNeighbours(const std::string& entity_id,
+                                                             ontology::TimeNs t,
+                                                             ontology::ReadOptions read) override;
+  absl::StatusOr<ontology::PosePage> ListPoses(const ontology::PoseQuery& query) override;
+
+  absl::StatusOr<ontology::RelationAssertion> AssertRelation(
+      const ontology::RelationAssertion& assertion) override;
+  absl::StatusOr<ontology::TimeNs> RetractRelation(const std::string& id) override;
+  absl::StatusOr<ontology::RelationPage> ListRelations(
+      const ontology::RelationQuery& query) override;
+
+ private:
+  // One queued write: `apply` runs inside the group's transaction (in a savepoint of its own)
+  // on the writer thread, with the group's record time.
+  struct WriteOp;
+  using WriteFn = std::function<absl::Status(Connection&, ontology::TimeNs record_time)>;
+
+  SqliteStore(std::string path, SqliteOptions options, int lock_fd,
+              std::unique_ptr<Connection> writer, ontology::TimeNs last_record_time);
+
+  // Queues `apply` and waits until its group committed (or failed). On failure nothing of it
+  // is kept.
+  absl::Status Write(WriteFn apply);
+  void WriterLoop();
+  // Commits one group; fills in each op's status.
+  void CommitGroup(std::vector<WriteOp*>& group);
+
+  // Runs `read` on a reader connection inside a read transaction (one snapshot).
+  absl::Status Read(const std::function<absl::Status(Connection&)>& read);
+  absl::StatusOr<std::unique_ptr<Connection>> AcquireReader();
+  void ReleaseReader(std::unique_ptr<Connection> reader);
+
+  const std::string path_;
+  const SqliteOptions options_;
+  const int lock_fd_;
+
+  // Used only on the writer thread once it runs.
+  std::unique_ptr<Connection> writer_;
+  ontology::TimeNs last_record_time_;
+
+  absl::Mutex queue_mutex_;
+  std::deque<WriteOp*> queue_ ABSL_GUARDED_BY(queue_mutex_);
+  bool stopping_ ABSL_GUARDED_BY(queue_mutex_) = false;
+
+  absl::Mutex readers_mutex_;
+  std::vector<std::unique_ptr<Connection>> idle_readers_ ABSL_GUARDED_BY(readers_mutex_);
+
+  std::thread writer_thread_;
+};
+
+}  // namespace qstrr::storage
+
+#endif  // QSTRR_STORAGE_SQLITE_STORE_H_
