@@ -1,1 +1,4 @@
-# bench/: see DESIGN.md.
+# Benchmarks (Google Benchmark), run by hand: build/bin/<name>. Each reports the baseline it is
+# compared with, measured in the same run.
+add_executable(pose_ingest_bench pose_ingest_bench.cc)
+target_link_libraries(pose_ingest_bench PRIVATE qstrr_server SQLite::SQLite3 benchmark::benchmark)

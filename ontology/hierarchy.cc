@@ -9,13 +9,6 @@
 #include "boost/graph/breadth_first_search.hpp"
 
 namespace qstrr::ontology {
-namespace {
-
-// Debian 12's abseil (20220623) has its own string_view, to which absl::string_view does not
-// convert implicitly; lookups in absl containers take this.
-absl::string_view AbslView(absl::string_view s) { return absl::string_view(s.data(), s.size()); }
-
-}  // namespace
 
 // Vertices are numbered in insertion order (vecS), edges go from a child to a parent.
 struct Hierarchy::Impl {
@@ -27,7 +20,7 @@ struct Hierarchy::Impl {
   absl::flat_hash_map<std::string, Vertex> index;
 
   std::optional<Vertex> Find(absl::string_view name) const {
-    auto it = index.find(AbslView(name));
+    auto it = index.find(name);
     if (it == index.end()) return std::nullopt;
     return it->second;
   }
@@ -77,13 +70,13 @@ Hierarchy::Hierarchy(Hierarchy&&) noexcept = default;
 Hierarchy& Hierarchy::operator=(Hierarchy&&) noexcept = default;
 
 bool Hierarchy::AddNode(absl::string_view name) {
-  if (impl_->index.contains(AbslView(name))) return false;
+  if (impl_->index.contains(name)) return false;
   Impl::Vertex v = boost::add_vertex(std::string(name), impl_->graph);
   impl_->index.emplace(std::string(name), v);
   return true;
 }
 
-bool Hierarchy::Contains(absl::string_view name) const { return impl_->index.contains(AbslView(name)); }
+bool Hierarchy::Contains(absl::string_view name) const { return impl_->index.contains(name); }
 
 size_t Hierarchy::size() const { return boost::num_vertices(impl_->graph); }
 

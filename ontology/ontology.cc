@@ -10,10 +10,6 @@
 namespace qstrr::ontology {
 namespace {
 
-// Debian 12's abseil (20220623) has its own string_view, to which absl::string_view does not
-// convert implicitly; absl calls take this.
-absl::string_view AbslView(absl::string_view s) { return absl::string_view(s.data(), s.size()); }
-
 absl::Status Error(const SourceLocation& where, absl::string_view what) {
   return absl::InvalidArgumentError(absl::StrCat(where.ToString(), ": ", what));
 }
@@ -82,8 +78,8 @@ absl::Status Inherit(std::vector<Def>& defs, const Hierarchy& hierarchy,
       } else if (*inherited != *value) {
         return Error(def.location,
                      absl::StrCat(kind, " '", name, "' inherits ", attribute, " ",
-                                  AbslView(name_of(*inherited)), " from '", from, "' and ",
-                                  AbslView(name_of(*value)), " from '", parent, "'; set ", key,
+                                  name_of(*inherited), " from '", from, "' and ",
+                                  name_of(*value), " from '", parent, "'; set ", key,
                                   "= explicitly"));
       }
     }
@@ -247,17 +243,17 @@ absl::Status Ontology::AddEventType(EventType event_type) {
 }
 
 const Concept* Ontology::FindConcept(absl::string_view name) const {
-  auto it = concept_index_.find(AbslView(name));
+  auto it = concept_index_.find(name);
   return it == concept_index_.end() ? nullptr : &concepts_[it->second];
 }
 
 const RelationType* Ontology::FindRelationType(absl::string_view name) const {
-  auto it = relation_index_.find(AbslView(name));
+  auto it = relation_index_.find(name);
   return it == relation_index_.end() ? nullptr : &relation_types_[it->second];
 }
 
 const EventType* Ontology::FindEventType(absl::string_view name) const {
-  auto it = event_index_.find(AbslView(name));
+  auto it = event_index_.find(name);
   return it == event_index_.end() ? nullptr : &declared_.event_types[it->second];
 }
 

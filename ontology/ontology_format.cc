@@ -14,10 +14,6 @@
 namespace qstrr::ontology {
 namespace {
 
-// Debian 12's abseil (20220623) has its own string_view, to which absl::string_view does not
-// convert implicitly; absl calls take this.
-absl::string_view AbslView(absl::string_view s) { return absl::string_view(s.data(), s.size()); }
-
 struct Token {
   std::string key;    // empty for a bare word
   std::string value;  // the word, or the value after '='
@@ -79,7 +75,7 @@ absl::StatusOr<std::vector<Token>> Tokenize(absl::string_view line) {
 }
 
 std::vector<std::string> SplitList(absl::string_view value) {
-  return absl::StrSplit(AbslView(value), ',', absl::SkipEmpty());
+  return absl::StrSplit(value, ',', absl::SkipEmpty());
 }
 
 std::string Quote(absl::string_view text) {
@@ -193,8 +189,7 @@ absl::Status ParseDefinition(const std::vector<Token>& tokens, const SourceLocat
 absl::StatusOr<Definitions> ParseOntologyText(absl::string_view text, absl::string_view file) {
   Definitions out;
   int line_number = 0;
-  for (absl::string_view split : absl::StrSplit(AbslView(text), '\n')) {
-    absl::string_view line(split.data(), split.size());
+  for (absl::string_view line : absl::StrSplit(text, '\n')) {
     ++line_number;
     SourceLocation where{std::string(file), line_number};
     auto tokens = Tokenize(line);
@@ -225,7 +220,7 @@ std::string FormatConcept(const Concept& c) {
   std::string line = absl::StrCat("concept ", c.name);
   if (!c.parents.empty()) absl::StrAppend(&line, " is_a=", absl::StrJoin(c.parents, ","));
   if (c.qualitative_type) {
-    absl::StrAppend(&line, " type=", AbslView(QualitativeTypeName(*c.qualitative_type)));
+    absl::StrAppend(&line, " type=", QualitativeTypeName(*c.qualitative_type));
   }
   if (!c.doc.empty()) absl::StrAppend(&line, " doc=", Quote(c.doc));
   return line;
@@ -234,7 +229,7 @@ std::string FormatConcept(const Concept& c) {
 std::string FormatRelationType(const RelationType& r) {
   std::string line = absl::StrCat("relation ", r.name);
   if (!r.parents.empty()) absl::StrAppend(&line, " is_a=", absl::StrJoin(r.parents, ","));
-  if (r.family) absl::StrAppend(&line, " family=", AbslView(RelationFamilyName(*r.family)));
+  if (r.family) absl::StrAppend(&line, " family=", RelationFamilyName(*r.family));
   std::vector<absl::string_view> axioms;
   if (r.transitive) axioms.push_back("transitive");
   if (r.symmetric) axioms.push_back("symmetric");

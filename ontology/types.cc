@@ -11,10 +11,6 @@
 namespace qstrr::ontology {
 namespace {
 
-// Debian 12's abseil (20220623) has its own string_view, to which absl::string_view does not
-// convert implicitly; absl calls take this.
-absl::string_view AbslView(absl::string_view s) { return absl::string_view(s.data(), s.size()); }
-
 constexpr std::array<std::pair<QualitativeType, absl::string_view>, 5> kQualitativeTypes = {{
     {QualitativeType::kRealPhysicalObject, "real_physical_object"},
     {QualitativeType::kFunctionalSpace, "functional_space"},
@@ -43,10 +39,10 @@ absl::StatusOr<Enum> Parse(const std::array<std::pair<Enum, absl::string_view>, 
   std::string known;
   for (const auto& [value, name] : table) {
     if (name == text) return value;
-    absl::StrAppend(&known, known.empty() ? "" : ", ", AbslView(name));
+    absl::StrAppend(&known, known.empty() ? "" : ", ", name);
   }
   return absl::InvalidArgumentError(
-      absl::StrCat("unknown ", AbslView(what), " '", AbslView(text), "' (one of: ", known, ")"));
+      absl::StrCat("unknown ", what, " '", text, "' (one of: ", known, ")"));
 }
 
 }  // namespace

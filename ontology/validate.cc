@@ -12,10 +12,6 @@
 namespace qstrr::ontology {
 namespace {
 
-// Debian 12's abseil (20220623) has its own string_view, to which absl::string_view does not
-// convert implicitly; absl calls take this.
-absl::string_view AbslView(absl::string_view s) { return absl::string_view(s.data(), s.size()); }
-
 absl::Status Invalid(absl::string_view message) { return absl::InvalidArgumentError(message); }
 
 absl::Status CheckFinite(double v, absl::string_view what) {
@@ -141,7 +137,9 @@ struct ShapeChecker {
     }
     if (!(f.horizontal_fov > 0 && f.horizontal_fov < M_PI && f.vertical_fov > 0 &&
           f.vertical_fov < M_PI)) {
-      return Invalid("frustum: fields of view must be in (0, pi) radians");
+      return Invalid(absl::StrFormat(
+          "frustum: horizontal_fov %g and vertical_fov %g must be in (0, pi) radians",
+          f.horizontal_fov, f.vertical_fov));
     }
     if (!(f.near >= 0 && f.near < f.far)) {
       return Invalid("frustum: needs 0 <= near < far");
@@ -162,7 +160,7 @@ absl::Status ValidateId(absl::string_view id) {
     if (!ok) {
       return Invalid(absl::StrFormat(
           "id '%s' has '%c' at position %d (allowed: letters, digits, _ . : -)",
-          absl::CHexEscape(AbslView(id)), c, i));
+          absl::CHexEscape(id), c, i));
     }
   }
   return absl::OkStatus();
@@ -173,7 +171,7 @@ absl::Status ValidateFrameId(absl::string_view frame_id) {
   if (frame_id.size() > 256) return Invalid("frame_id is longer than 256 characters");
   for (char c : frame_id) {
     if (c <= ' ' || c > '~') {
-      return Invalid(absl::StrCat("frame_id '", absl::CHexEscape(AbslView(frame_id)),
+      return Invalid(absl::StrCat("frame_id '", absl::CHexEscape(frame_id),
                                   "' has a space or non-printable character"));
     }
   }

@@ -122,6 +122,16 @@ absl::StatusOr<Ontology> KnowledgeBase::GetOntology(ontology::ReadOptions read) 
   return Replay(base_, *changes);
 }
 
+template <typename Def>
+absl::Status KnowledgeBase::CheckNew(absl::string_view kind, const std::string& name,
+                                     const Def* (Ontology::*find)(absl::string_view) const) const {
+  absl::ReaderMutexLock lock(&mutex_);
+  const Def* existing = (current_.*find)(name);
+  if (existing == nullptr) return absl::OkStatus();
+  return absl::AlreadyExistsError(absl::StrCat(kind, " '", name, "' already exists (defined at ",
+                                               existing->location.ToString(), ")"));
+}
+
 std::optional<ontology::QualitativeType> KnowledgeBase::QualitativeTypeOf(
     const std::string& concept_name) const {
   absl::ReaderMutexLock lock(&mutex_);
@@ -144,18 +154,21 @@ absl::StatusOr<OntologyChange> KnowledgeBase::Extend(
 
 absl::StatusOr<OntologyChange> KnowledgeBase::AddConcept(ontology::Concept c) {
   c.location = {};
+  if (auto s = CheckNew("concept", c.name, &Ontology::FindConcept); !s.ok()) return s;
   std::string line = ontology::FormatConcept(c);
   return Extend(line, [&](Ontology& o) { return o.AddConcept(c); });
 }
 
 absl::StatusOr<OntologyChange> KnowledgeBase::AddRelationType(ontology::RelationType r) {
   r.location = {};
+  if (auto s = CheckNew("relation type", r.name, &Ontology::FindRelationType); !s.ok()) return s;
   std::string line = ontology::FormatRelationType(r);
   return Extend(line, [&](Ontology& o) { return o.AddRelationType(r); });
 }
 
 absl::StatusOr<OntologyChange> KnowledgeBase::AddEventType(ontology::EventType e) {
   e.location = {};
+  if (auto s = CheckNew("event type", e.name, &Ontology::FindEventType); !s.ok()) return s;
   std::string line = ontology::FormatEventType(e);
   return Extend(line, [&](Ontology& o) { return o.AddEventType(e); });
 }

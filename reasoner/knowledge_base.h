@@ -56,7 +56,8 @@ class KnowledgeBase {
   std::optional<ontology::QualitativeType> QualitativeTypeOf(const std::string& concept_name) const;
 
   // Extensions; each is checked against the current ontology, recorded, and returned with the
-  // version it created.
+  // version it created. ALREADY_EXISTS for a name already defined, INVALID_ARGUMENT for the
+  // other errors of Ontology::Build.
   absl::StatusOr<ontology::OntologyChange> AddConcept(ontology::Concept concept_def);
   absl::StatusOr<ontology::OntologyChange> AddRelationType(ontology::RelationType relation_type);
   absl::StatusOr<ontology::OntologyChange> AddEventType(ontology::EventType event_type);
@@ -98,6 +99,11 @@ class KnowledgeBase {
  private:
   KnowledgeBase(ontology::Definitions base, ontology::Ontology current, ontology::Store* store)
       : base_(std::move(base)), store_(store), current_(std::move(current)) {}
+
+  // ALREADY_EXISTS when the current ontology has a definition of this kind and name.
+  template <typename Def>
+  absl::Status CheckNew(absl::string_view kind, const std::string& name,
+                        const Def* (ontology::Ontology::*find)(absl::string_view) const) const;
 
   // Applies `add` to a copy of the current ontology, records `definition`, then installs it.
   absl::StatusOr<ontology::OntologyChange> Extend(

@@ -12,3 +12,7 @@ target_link_libraries(qstrr_storage
   PUBLIC qstrr_ontology absl::synchronization
   PRIVATE SQLite::SQLite3 absl::strings absl::flat_hash_map)
 
+
+qstrr_add_test(NAME storage_sqlite_store_test SOURCES sqlite_store_test.cc
+               LIBS qstrr_storage SQLite::SQLite3)
+qstrr_add_test(NAME storage_codec_test SOURCES codec_test.cc LIBS qstrr_storage)

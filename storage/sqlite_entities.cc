@@ -122,8 +122,8 @@ absl::StatusOr<EntityVersion> CurrentForChange(Connection& db, int64_t key, cons
   TimeNs created = (*stmt)->Int(1);
   if (valid_from < created) {
     return absl::FailedPreconditionError(absl::StrCat(
-        "entity '", id, "' did not exist yet at ", FormatTime(valid_from), " (it exists from ",
-        FormatTime(created), ")"));
+        "valid_time ", FormatTime(valid_from), " is before entity '", id,
+        "' was created (it exists from ", FormatTime(created), ")"));
   }
   auto current = VersionAt(db, key, id, valid_from, kTimeMax);
   if (!current.ok()) return current.status();

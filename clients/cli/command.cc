@@ -5,8 +5,8 @@
 
 #include "absl/status/status.h"
 #include "grpcpp/create_channel.h"
-#include "grpcpp/support/channel_arguments.h"
 #include "grpcpp/security/credentials.h"
+#include "grpcpp/support/channel_arguments.h"
 
 namespace qstrr::cli {
 

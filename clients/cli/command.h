@@ -62,9 +62,9 @@ class Context {
 };
 
 struct CommandSpec {
-  std::string area;   // "entity"; "health" for the one command without a verb
-  std::string verb;   // "create"; empty for `qstrr health`
-  std::string args;   // the positional arguments for the usage line: "ID", "FILE|-"
+  std::string area;  // "entity"; "health" for the one command without a verb
+  std::string verb;  // "create"; empty for `qstrr health`
+  std::string args;  // the positional arguments for the usage line: "ID", "FILE|-"
   int min_positional = 0;
   int max_positional = 0;
   std::vector<FlagSpec> flags;

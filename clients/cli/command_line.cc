@@ -57,11 +57,6 @@ absl::StatusOr<ParsedArgs> ParseArgs(const std::vector<std::string>& args,
           absl::StrCat(name, " needs a value (", name, " ", spec->value_name, ")"));
     }
   }
-  for (const FlagSpec& f : flags) {
-    if (f.required && !out.flags.contains(f.name)) {
-      return absl::InvalidArgumentError(absl::StrCat(f.name, " is required"));
-    }
-  }
   int n = static_cast<int>(out.positional.size());
   if (n < min_positional && static_cast<int>(positional_names.size()) >= min_positional) {
     std::vector<std::string> missing(positional_names.begin() + n,
@@ -69,13 +64,18 @@ absl::StatusOr<ParsedArgs> ParseArgs(const std::vector<std::string>& args,
     return absl::InvalidArgumentError(absl::StrCat("missing ", absl::StrJoin(missing, " ")));
   }
   if (n < min_positional) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "missing argument", min_positional - n > 1 ? "s" : "", " (expected ", min_positional,
-        ", got ", n, ")"));
+    return absl::InvalidArgumentError(absl::StrCat("missing argument",
+                                                   min_positional - n > 1 ? "s" : "", " (expected ",
+                                                   min_positional, ", got ", n, ")"));
   }
   if (n > max_positional) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "unexpected argument \"", out.positional[max_positional], "\""));
+    return absl::InvalidArgumentError(
+        absl::StrCat("unexpected argument \"", out.positional[max_positional], "\""));
+  }
+  for (const FlagSpec& f : flags) {
+    if (f.required && !out.flags.contains(f.name)) {
+      return absl::InvalidArgumentError(absl::StrCat(f.name, " is required"));
+    }
   }
   return out;
 }
@@ -133,8 +133,8 @@ std::optional<int64_t> ArgReader::Int(const std::string& flag, int64_t min, int6
   if (!absl::SimpleAtoi(String(flag), &v) || v < min || v > max) {
     Fail(max == INT64_MAX
              ? absl::StrCat(flag, ": \"", String(flag), "\" is not an integer >= ", min)
-             : absl::StrCat(flag, ": \"", String(flag), "\" is not an integer from ", min,
-                            " to ", max));
+             : absl::StrCat(flag, ": \"", String(flag), "\" is not an integer from ", min, " to ",
+                            max));
     return std::nullopt;
   }
   return v;
@@ -162,8 +162,8 @@ std::vector<double> ArgReader::NumberMultiple(const std::string& flag, size_t mu
     return {};
   }
   if (v->empty() || v->size() % multiple != 0) {
-    Fail(absl::StrCat(flag, ": expected a multiple of ", multiple,
-                      " comma-separated numbers, got ", v->size()));
+    Fail(absl::StrCat(flag, ": expected a multiple of ", multiple, " comma-separated numbers, got ",
+                      v->size()));
     return {};
   }
   return *std::move(v);

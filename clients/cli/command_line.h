@@ -44,8 +44,8 @@ struct ParsedArgs {
 // required flag missing, fewer than `min_positional` or more than `max_positional` positional
 // arguments. `positional_names` ("ID") name the missing ones in the message.
 absl::StatusOr<ParsedArgs> ParseArgs(const std::vector<std::string>& args,
-                                     const std::vector<FlagSpec>& flags,
-                                     int min_positional, int max_positional,
+                                     const std::vector<FlagSpec>& flags, int min_positional,
+                                     int max_positional,
                                      const std::vector<std::string>& positional_names = {});
 
 // Reads typed values out of ParsedArgs. The first error is kept (its message names the flag or

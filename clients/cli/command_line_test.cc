@@ -9,9 +9,11 @@ namespace {
 
 using ::testing::HasSubstr;
 
-const std::vector<FlagSpec> kFlags = {
-    {"--concept", "C", "", true}, {"--strict", "", ""}, {"--limit", "N", ""},
-    {"--at", "T", ""}, {"--box", "...", ""}};
+const std::vector<FlagSpec> kFlags = {{"--concept", "C", "", true},
+                                      {"--strict", "", ""},
+                                      {"--limit", "N", ""},
+                                      {"--at", "T", ""},
+                                      {"--box", "...", ""}};
 
 absl::StatusOr<ParsedArgs> Parse(std::vector<std::string> args, int min = 0, int max = 2) {
   return ParseArgs(args, kFlags, min, max);

@@ -139,8 +139,8 @@ int RunDelete(Context& ctx, const ParsedArgs& args) {
   if (ctx.json()) {
     PrintJson(resp, std::cout);
   } else {
-    std::cout << "deleted " << req.id() << " (version " << resp.record().version()
-              << ", recorded " << Recorded(resp.record()) << ")\n";
+    std::cout << "deleted " << req.id() << " (version " << resp.record().version() << ", recorded "
+              << Recorded(resp.record()) << ")\n";
   }
   return kExitOk;
 }
@@ -237,6 +237,8 @@ std::vector<CommandSpec> EntityCommands() {
       "  --extrude \"0 0, 4 0, 4 3, 0 3; 1 1, 2 1, 2 2 | 5 0, 6 0, 6 1\" --z 0,2.5\n"
       "--mesh reads an ASCII OFF file of triangles; --shape-json a qstrr.v1.Shape such as\n"
       "  {\"box\": {\"min\": {\"x\": 0}, \"max\": {\"x\": 1, \"y\": 1, \"z\": 1}}}";
+  // A table, one command per entry.
+  // clang-format off
   return {
       {"entity", "create", "", 0, 0,
        Concat(Concat({{"--concept", "C", "the entity's concept", true},
@@ -272,9 +274,11 @@ std::vector<CommandSpec> EntityCommands() {
        "With --json, prints one qstrr.v1.ListEntitiesResponse holding the entities of all the "
        "pages read.",
        RunList},
-      {"entity", "history", "ID", 1, 1, {AsOfFlag()},
+      {"entity", "history", "ID", 1, 1,
+       {AsOfFlag()},
        "list the versions of an entity, oldest first, tombstones included", "", RunHistory},
   };
+  // clang-format on
 }
 
 }  // namespace qstrr::cli

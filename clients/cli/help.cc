@@ -74,8 +74,8 @@ std::string CommandName(const CommandSpec& c) {
 
 std::vector<CommandSpec> AllCommands() {
   std::vector<CommandSpec> all;
-  for (auto area : {HealthCommands, OntologyCommands, EntityCommands, PoseCommands,
-                    RelationCommands}) {
+  for (auto area :
+       {HealthCommands, OntologyCommands, EntityCommands, PoseCommands, RelationCommands}) {
     for (CommandSpec& c : area()) all.push_back(std::move(c));
   }
   return all;
@@ -111,7 +111,8 @@ void PrintOverview(const std::vector<CommandSpec>& commands, std::ostream& out) 
     out << "  " << name << std::string(width + 2 - name.size(), ' ')
         << Wrap(c.summary, width + 4, width + 4) << "\n";
   }
-  out << "\n" << kNotes
+  out << "\n"
+      << kNotes
       << "\nRun 'qstrr AREA --help' or 'qstrr AREA VERB --help' for the arguments and flags of "
          "a command;\ndocs/cli.md has the full manual.\n";
 }

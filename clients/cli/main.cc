@@ -64,24 +64,31 @@ int Main(const std::vector<std::string>& argv) {
   const std::vector<CommandSpec> commands = AllCommands();
   Context usage_ctx("", false, std::nullopt);  // reports usage errors before the real one exists
 
-  // The global flags before AREA.
+  // The global flags before AREA (and between AREA and VERB) are collected here; those after
+  // the verb are parsed with the command's own flags.
   std::vector<FlagSpec> globals_only = FlagsWithGlobals({});
   std::vector<std::string> before;
   size_t i = 0;
-  while (i < argv.size() && argv[i].size() > 1 && argv[i][0] == '-') {
-    if (IsHelp(argv[i])) {
-      PrintOverview(commands, std::cout);
-      return kExitOk;
+  auto take_globals = [&] {
+    while (i < argv.size() && argv[i].size() > 1 && argv[i][0] == '-' && !IsHelp(argv[i])) {
+      const std::string flag = argv[i++];
+      before.push_back(flag);
+      for (const FlagSpec& f : globals_only) {
+        // "--server ADDR": the value is the next argument ("--server=ADDR" carries its own).
+        if (f.name == flag && !f.value_name.empty() && i < argv.size()) {
+          before.push_back(argv[i++]);
+        }
+      }
     }
-    const std::string flag = argv[i++];
-    before.push_back(flag);
-    for (const FlagSpec& f : globals_only) {
-      // "--server ADDR": the value is the next argument ("--server=ADDR" carries its own).
-      if (f.name == flag && !f.value_name.empty() && i < argv.size()) before.push_back(argv[i++]);
-    }
+  };
+  take_globals();
+  if (i < argv.size() && IsHelp(argv[i])) {
+    PrintOverview(commands, std::cout);
+    return kExitOk;
   }
-  absl::StatusOr<ParsedArgs> leading = ParseArgs(before, globals_only, 0, 0);
-  if (!leading.ok()) return usage_ctx.UsageError(leading.status());
+  if (absl::StatusOr<ParsedArgs> early = ParseArgs(before, globals_only, 0, 0); !early.ok()) {
+    return usage_ctx.UsageError(early.status());
+  }
 
   if (i >= argv.size()) {
     PrintOverview(commands, std::cerr);
@@ -117,11 +124,12 @@ int Main(const std::vector<std::string>& argv) {
     if (c.area == area && c.verb.empty()) command = &c;
   }
   if (std::find(areas.begin(), areas.end(), area) == areas.end()) {
-    return usage_ctx.UsageError(absl::InvalidArgumentError(absl::StrCat(
-        "unknown area \"", area, "\" (one of ", absl::StrJoin(areas, ", "),
-        "); try 'qstrr help'")));
+    return usage_ctx.UsageError(absl::InvalidArgumentError(
+        absl::StrCat("unknown area \"", area, "\" (one of ", absl::StrJoin(areas, ", "),
+                     "); try 'qstrr help'")));
   }
   if (command == nullptr) {
+    take_globals();
     if (i >= argv.size()) {
       std::cerr << "qstrr: " << area << ": missing verb\n";
       PrintArea(commands, area, std::cerr);
@@ -147,6 +155,8 @@ int Main(const std::vector<std::string>& argv) {
   const std::string name = command->verb.empty() ? area : absl::StrCat(area, " ", command->verb);
   usage_ctx.set_command(name);
 
+  absl::StatusOr<ParsedArgs> leading = ParseArgs(before, globals_only, 0, 0);
+  if (!leading.ok()) return usage_ctx.UsageError(leading.status());
   std::vector<std::string> rest(argv.begin() + i, argv.end());
   if (WantsHelp(rest)) {
     PrintCommand(*command, std::cout);

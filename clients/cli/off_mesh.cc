@@ -52,7 +52,8 @@ absl::StatusOr<qstrr::v1::Mesh> ParseOff(absl::string_view text, absl::string_vi
       counts = lines[++at].words;
     }
   } else if (absl::StrContains(counts[0], "OFF")) {
-    return error(lines[0].number, absl::StrCat("\"", counts[0], "\" files are not supported; "
+    return error(lines[0].number, absl::StrCat("\"", counts[0],
+                                               "\" files are not supported; "
                                                "only plain ASCII OFF"));
   } else {
     return error(lines[0].number, "not an OFF file (the first line must be \"OFF\")");
@@ -60,8 +61,8 @@ absl::StatusOr<qstrr::v1::Mesh> ParseOff(absl::string_view text, absl::string_vi
   const int counts_line = lines[at].number;
   int64_t nv = 0, nf = 0, ne = 0;
   if (counts.size() < 2 || counts.size() > 3 || !absl::SimpleAtoi(counts[0], &nv) ||
-      !absl::SimpleAtoi(counts[1], &nf) || (counts.size() == 3 && !absl::SimpleAtoi(counts[2], &ne)) ||
-      nv < 0 || nf < 0) {
+      !absl::SimpleAtoi(counts[1], &nf) ||
+      (counts.size() == 3 && !absl::SimpleAtoi(counts[2], &ne)) || nv < 0 || nf < 0) {
     return error(counts_line, "expected the counts \"VERTICES FACES [EDGES]\"");
   }
   ++at;
@@ -80,7 +81,8 @@ absl::StatusOr<qstrr::v1::Mesh> ParseOff(absl::string_view text, absl::string_vi
     }
     for (const std::string& w : line.words) {
       absl::StatusOr<double> c = ParseDouble(w);
-      if (!c.ok()) return error(line.number, absl::StrCat("vertex ", v, ": ", c.status().message()));
+      if (!c.ok())
+        return error(line.number, absl::StrCat("vertex ", v, ": ", c.status().message()));
       mesh.add_vertices_f64(*c);
     }
   }
@@ -96,7 +98,8 @@ absl::StatusOr<qstrr::v1::Mesh> ParseOff(absl::string_view text, absl::string_vi
       return error(line.number, absl::StrCat("face ", f, ": expected \"3 I J K\""));
     }
     if (n != 3) {
-      return error(line.number, absl::StrCat("face ", f, " has ", n, " vertices; only triangles "
+      return error(line.number, absl::StrCat("face ", f, " has ", n,
+                                             " vertices; only triangles "
                                              "are supported (triangulate the mesh first)"));
     }
     if (line.words.size() < 4) {

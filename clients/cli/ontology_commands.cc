@@ -94,7 +94,8 @@ int RunConcepts(Context& ctx, const ParsedArgs& args) {
   }
   Table table({"NAME", "TYPE", "PARENTS"});
   for (const auto& c : resp.concepts()) {
-    table.Add({c.name(), QualitativeTypeName(c.qualitative_type()), JoinOrDash(Names(c.parents()))});
+    table.Add(
+        {c.name(), QualitativeTypeName(c.qualitative_type()), JoinOrDash(Names(c.parents()))});
   }
   table.Print(std::cout);
   return kExitOk;
@@ -307,11 +308,16 @@ int RunAddEvent(Context& ctx, const ParsedArgs& args) {
 std::vector<CommandSpec> OntologyCommands() {
   const FlagSpec doc = {"--doc", "TEXT", "a description"};
   const FlagSpec is_a = {"--is-a", "P1,P2", "the direct parents in the hierarchy"};
+  // A table, one command per entry.
+  // clang-format off
   return {
-      {"ontology", "get", "", 0, 0, {AsOfFlag()},
+      {"ontology", "get", "", 0, 0,
+       {AsOfFlag()},
        "print the ontology's version and the number of concepts, relation and event types",
-       "With --json, prints the whole qstrr.v1.Ontology message.", RunGet},
-      {"ontology", "export", "", 0, 0, {AsOfFlag()},
+       "With --json, prints the whole qstrr.v1.Ontology message.",
+       RunGet},
+      {"ontology", "export", "", 0, 0,
+       {AsOfFlag()},
        "print the ontology in its readable file format (docs/ontology-format.md)", "", RunExport},
       {"ontology", "concepts", "", 0, 0,
        {{"--under", "C", "only C and its subconcepts"},
@@ -319,17 +325,21 @@ std::vector<CommandSpec> OntologyCommands() {
         AsOfFlag()},
        "list concepts: name, qualitative type, parents", "", RunConcepts},
       {"ontology", "concept", "NAME", 1, 1, {AsOfFlag()}, "print one concept", "", RunConcept},
-      {"ontology", "is-a", "CONCEPT ANCESTOR", 2, 2, {AsOfFlag()},
+      {"ontology", "is-a", "CONCEPT ANCESTOR", 2, 2,
+       {AsOfFlag()},
        "print yes when CONCEPT is ANCESTOR or one of its subconcepts, else no",
-       "Exits 0 for yes and for no; an unknown concept is a NOT_FOUND error (exit 1).", RunIsA},
+       "Exits 0 for yes and for no; an unknown concept is a NOT_FOUND error (exit 1).",
+       RunIsA},
       {"ontology", "relations", "", 0, 0,
        {{"--under", "R", "only R and its specialisations"},
         {"--strict", "", "with --under: leave R itself out"},
         AsOfFlag()},
        "list relation types: name, family, parents, axioms, inverse", "", RunRelations},
-      {"ontology", "relation", "NAME", 1, 1, {AsOfFlag()}, "print one relation type", "",
-       RunRelation},
-      {"ontology", "events", "", 0, 0, {AsOfFlag()},
+      {"ontology", "relation", "NAME", 1, 1,
+       {AsOfFlag()},
+       "print one relation type", "", RunRelation},
+      {"ontology", "events", "", 0, 0,
+       {AsOfFlag()},
        "list event types: name, RCC-8 sequence, subject and object concepts", "", RunEvents},
       {"ontology", "add-concept", "NAME", 1, 1,
        {is_a,
@@ -342,19 +352,18 @@ std::vector<CommandSpec> OntologyCommands() {
        {is_a,
         {"--family", "FAMILY",
          "topological, semantic or quantitative (default: inherited from the parents)"},
-        {"--axioms", "A1,A2",
-         "any of transitive, symmetric, reflexive, irreflexive, asymmetric"},
+        {"--axioms", "A1,A2", "any of transitive, symmetric, reflexive, irreflexive, asymmetric"},
         {"--inverse", "NAME", "the converse relation type"},
         doc},
        "add a relation type to the ontology", "", RunAddRelation},
       {"ontology", "add-event", "NAME", 1, 1,
-       {{"--sequence", "R1,R2,...", "the RCC-8 base relations the event passes through, "
-                                    "e.g. DC,EC,PO", true},
+       {{"--sequence", "R1,R2,...", "the RCC-8 base relations it passes through: DC,EC,PO", true},
         {"--subject", "C", "only subjects of concept C (or a subconcept)"},
         {"--object", "C", "only objects of concept C (or a subconcept)"},
         doc},
        "add a spatio-temporal event type to the ontology", "", RunAddEvent},
   };
+  // clang-format on
 }
 
 }  // namespace qstrr::cli

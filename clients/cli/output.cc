@@ -49,8 +49,8 @@ std::string FormatVector(const qstrr::v1::Vector3& v) {
 
 std::string FormatQuaternion(bool has, const qstrr::v1::Quaternion& q) {
   if (!has) return "1,0,0,0";
-  return absl::StrCat(FormatDouble(q.w()), ",", FormatDouble(q.x()), ",", FormatDouble(q.y()),
-                      ",", FormatDouble(q.z()));
+  return absl::StrCat(FormatDouble(q.w()), ",", FormatDouble(q.x()), ",", FormatDouble(q.y()), ",",
+                      FormatDouble(q.z()));
 }
 
 std::string JoinOrDash(const std::vector<std::string>& items) {
@@ -90,8 +90,8 @@ std::string ShapeSummary(const qstrr::v1::Shape& shape) {
       return absl::StrCat("frustum apex ", FormatVector(f.apex().position()), " q ",
                           FormatQuaternion(f.apex().has_orientation(), f.apex().orientation()),
                           " fov ", FormatDouble(f.horizontal_fov()), ",",
-                          FormatDouble(f.vertical_fov()), " range ", FormatDouble(f.near()),
-                          "..", FormatDouble(f.far()));
+                          FormatDouble(f.vertical_fov()), " range ", FormatDouble(f.near()), "..",
+                          FormatDouble(f.far()));
     }
     case Shape::KIND_NOT_SET:
       break;

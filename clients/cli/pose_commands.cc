@@ -6,6 +6,7 @@
 #include <regex>
 #include <thread>
 
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "clients/cli/command.h"
@@ -20,7 +21,9 @@ namespace {
 using qstrr::v1::PoseSample;
 using qstrr::v1::PoseService;
 
-std::unique_ptr<PoseService::Stub> Stub(Context& ctx) { return PoseService::NewStub(ctx.channel()); }
+std::unique_ptr<PoseService::Stub> Stub(Context& ctx) {
+  return PoseService::NewStub(ctx.channel());
+}
 
 std::vector<std::string> SampleRow(const PoseSample& s) {
   return {TimeOrDash(s.has_valid_time(), s.valid_time()), s.frame_id(),
@@ -76,15 +79,16 @@ struct StreamState {
 };
 
 // Names the input line of the sample a server error is about: the failed batch is the oldest
-// one not acknowledged, and the server's message names the sample as samples[K].
+// one not acknowledged, and the server's message names the sample as "samples[K]" or "sample K".
 std::string WhereInInput(const std::string& message, const std::vector<int>& lines,
                          const std::string& name) {
   if (lines.empty()) return "";
-  static const std::regex kSample(R"(samples\[(\d+)\])");
+  static const std::regex kSample(R"(samples\[(\d+)\]|\bsample (\d+)\b)");
   std::smatch m;
   if (std::regex_search(message, m, kSample)) {
-    size_t k = std::stoul(m[1].str());
-    if (k < lines.size()) return absl::StrCat(" (", name, ":", lines[k], ")");
+    size_t k = 0;
+    if (absl::SimpleAtoi(m[1].matched ? m[1].str() : m[2].str(), &k) && k < lines.size())
+      return absl::StrCat(" (", name, ":", lines[k], ")");
   }
   return absl::StrCat(" (the batch of ", name, " lines ", lines.front(), "-", lines.back(), ")");
 }
@@ -107,8 +111,8 @@ int RunStream(Context& ctx, const ParsedArgs& args) {
   grpc::ClientContext call;
   ctx.SetStreamDeadline(&call);
   // Opened with the first full batch, so that a bad first line contacts no server.
-  std::unique_ptr<grpc::ClientReaderWriter<qstrr::v1::AppendPosesRequest,
-                                           qstrr::v1::AppendPosesResponse>>
+  std::unique_ptr<
+      grpc::ClientReaderWriter<qstrr::v1::AppendPosesRequest, qstrr::v1::AppendPosesResponse>>
       stream;
   StreamState state;
   std::thread reader;
@@ -251,6 +255,8 @@ std::vector<CommandSpec> PoseCommands() {
   const FlagSpec correction = {"--correction", "",
                                "allow samples older than the entity's newest (they supersede "
                                "or insert into the past; history is kept)"};
+  // A table, one command per entry.
+  // clang-format off
   return {
       {"pose", "append", "ENTITY", 1, 1,
        {{"--time", "T", "the valid time (the sensor's stamp)", true},
@@ -286,6 +292,7 @@ std::vector<CommandSpec> PoseCommands() {
        "read.",
        RunList},
   };
+  // clang-format on
 }
 
 }  // namespace qstrr::cli

@@ -4,9 +4,8 @@
 #ifndef QSTRR_CLIENTS_CLI_POSE_CSV_H_
 #define QSTRR_CLIENTS_CLI_POSE_CSV_H_
 
-#include "absl/strings/string_view.h"
-
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "absl/time/time.h"
 #include "qstrr/v1/pose.pb.h"
 

@@ -45,8 +45,7 @@ int RunAssert(Context& ctx, const ParsedArgs& args) {
   } else {
     std::cout << "asserted " << resp.id() << ": " << resp.subject_id() << " " << resp.relation()
               << " " << resp.object_id() << " " << FormatInterval(resp.valid()) << " (recorded "
-              << TimeOrDash(resp.record().has_record_time(), resp.record().record_time())
-              << ")\n";
+              << TimeOrDash(resp.record().has_record_time(), resp.record().record_time()) << ")\n";
   }
   return kExitOk;
 }
@@ -96,19 +95,17 @@ int RunList(Context& ctx, const ParsedArgs& args) {
     PrintJson(all, std::cout);
     return kExitOk;
   }
-  std::vector<std::string> header = {"ID", "SUBJECT", "RELATION", "OBJECT", "FROM", "TO",
-                                     "SOURCE"};
+  std::vector<std::string> header = {"ID", "SUBJECT", "RELATION", "OBJECT", "FROM", "TO", "SOURCE"};
   if (req.include_retracted()) header.push_back("RETRACTED");
   Table table(header);
   for (const RelationAssertion& a : all.assertions()) {
-    std::vector<std::string> row = {
-        a.id(),
-        a.subject_id(),
-        a.relation(),
-        a.object_id(),
-        TimeOrDash(a.valid().has_begin(), a.valid().begin()),
-        TimeOrDash(a.valid().has_end(), a.valid().end()),
-        a.source().empty() ? "-" : a.source()};
+    std::vector<std::string> row = {a.id(),
+                                    a.subject_id(),
+                                    a.relation(),
+                                    a.object_id(),
+                                    TimeOrDash(a.valid().has_begin(), a.valid().begin()),
+                                    TimeOrDash(a.valid().has_end(), a.valid().end()),
+                                    a.source().empty() ? "-" : a.source()};
     if (req.include_retracted()) row.push_back(TimeOrDash(a.has_retracted_at(), a.retracted_at()));
     table.Add(std::move(row));
   }
@@ -119,16 +116,18 @@ int RunList(Context& ctx, const ParsedArgs& args) {
 }  // namespace
 
 std::vector<CommandSpec> RelationCommands() {
+  // A table, one command per entry.
+  // clang-format off
   return {
       {"relation", "assert", "SUBJECT RELATION OBJECT", 3, 3,
        {{"--from", "T", "when it begins to hold", true},
         {"--to", "T", "when it ends (exclusive; default: still holds)"},
         {"--id", "ID", "the assertion's id (default: generated)"},
         {"--source", "SOURCE", "who asserts it (a tool, a user)"}},
-       "assert a relation of the ontology between two entities over [--from, --to)", "",
-       RunAssert},
-      {"relation", "retract", "ID", 1, 1, {}, "retract an assertion (history keeps it)", "",
-       RunRetract},
+       "assert a relation of the ontology between two entities over [--from, --to)", "", RunAssert},
+      {"relation", "retract", "ID", 1, 1,
+       {},
+       "retract an assertion (history keeps it)", "", RunRetract},
       {"relation", "list", "", 0, 0,
        {{"--entity", "E", "assertions whose subject or object is E"},
         {"--relation", "R", "only R and its specialisations (P finds TPP)"},
@@ -143,6 +142,7 @@ std::vector<CommandSpec> RelationCommands() {
        "the pages read.",
        RunList},
   };
+  // clang-format on
 }
 
 }  // namespace qstrr::cli

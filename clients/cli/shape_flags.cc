@@ -86,8 +86,9 @@ std::vector<FlagSpec> AttributeFlags() {
   return {
       {"--mass", "KG", "mass in kilograms"},
       {"--center-of-mass", "x,y,z", "center of mass in the local frame, metres"},
-      {"--inertia", "I11,I12,...,I33", "inertia tensor about the center of mass, 9 numbers "
-                                       "row-major, kg m^2"},
+      {"--inertia", "I11,I12,...,I33",
+       "inertia tensor about the center of mass, 9 numbers "
+       "row-major, kg m^2"},
       {"--material", "NAME", "material name"},
       {"--friction", "MU", "friction coefficient of the material"},
       {"--restitution", "E", "coefficient of restitution of the material"},
@@ -211,9 +212,8 @@ absl::StatusOr<qstrr::v1::ExtrudedPolygon> ParseExtrusion(absl::string_view poly
     qstrr::v1::Polygon* polygon = out.add_polygons();
     std::vector<std::string> rings = SplitTrimmed(polys[p], ';');
     for (size_t k = 0; k < rings.size(); ++k) {
-      std::string where =
-          k == 0 ? absl::StrCat("--extrude: polygon ", p + 1, " outer ring")
-                 : absl::StrCat("--extrude: polygon ", p + 1, " hole ", k);
+      std::string where = k == 0 ? absl::StrCat("--extrude: polygon ", p + 1, " outer ring")
+                                 : absl::StrCat("--extrude: polygon ", p + 1, " hole ", k);
       absl::StatusOr<qstrr::v1::Ring> ring = ParseRing(rings[k], where);
       if (!ring.ok()) return ring.status();
       if (k == 0) {
@@ -240,9 +240,8 @@ absl::StatusOr<qstrr::v1::Shape> ParseShapeJson(absl::string_view json, absl::st
   google::protobuf::util::Status status =
       google::protobuf::util::JsonStringToMessage(std::string(json), &shape, options);
   if (!status.ok()) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(name, ": not a qstrr.v1.Shape in protobuf JSON: ",
-                     std::string(status.message())));
+    return absl::InvalidArgumentError(absl::StrCat(
+        name, ": not a qstrr.v1.Shape in protobuf JSON: ", std::string(status.message())));
   }
   return shape;
 }

@@ -6,10 +6,10 @@
 #ifndef QSTRR_CLIENTS_CLI_SHAPE_FLAGS_H_
 #define QSTRR_CLIENTS_CLI_SHAPE_FLAGS_H_
 
-#include "absl/strings/string_view.h"
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "clients/cli/command_line.h"
 #include "qstrr/v1/entity.pb.h"
 #include "qstrr/v1/shape.pb.h"

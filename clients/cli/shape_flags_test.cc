@@ -29,8 +29,7 @@ TEST(ParseExtrusionTest, RefusalsNameWhere) {
   EXPECT_THAT(ParseExtrusion("0 0, 1 0, 1 1; 0 0, 1 0", "0,1").status().message(),
               HasSubstr("polygon 1 hole 1: a ring needs at least 3"));
   EXPECT_THAT(ParseExtrusion("0 0, 1 0, 1 1", "1").status().message(), HasSubstr("--z"));
-  EXPECT_THAT(ParseExtrusion("0 0 0, 1 0, 1 1", "0,1").status().message(),
-              HasSubstr("point 1"));
+  EXPECT_THAT(ParseExtrusion("0 0 0, 1 0, 1 1", "0,1").status().message(), HasSubstr("point 1"));
 }
 
 constexpr char kTetrahedron[] =

@@ -41,8 +41,8 @@ absl::StatusOr<absl::Time> ParseUnixTime(absl::string_view text) {
     whole = rest.substr(0, dot);
     fraction = rest.substr(dot + 1);
     if (!AllDigits(fraction) || fraction.size() > 9) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "cannot parse \"@", text, "\" as a time: the fraction needs 1 to 9 digits"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("cannot parse \"@", text, "\" as a time: the fraction needs 1 to 9 digits"));
     }
   }
   int64_t seconds = 0;
@@ -80,7 +80,7 @@ absl::StatusOr<absl::Time> ParseTime(absl::string_view text, absl::Time now) {
 absl::StatusOr<google::protobuf::Timestamp> ToTimestamp(absl::Time t) {
   int64_t seconds = absl::ToUnixSeconds(t);  // rounds towards the past
   if (t < absl::FromUnixSeconds(kMinTimestampSeconds) ||
-      t > absl::FromUnixSeconds(kMaxTimestampSeconds + 1)) {
+      t >= absl::FromUnixSeconds(kMaxTimestampSeconds + 1)) {
     return absl::InvalidArgumentError(
         absl::StrCat("time ", FormatUtc(t), " is outside the years 1 to 9999"));
   }
@@ -108,8 +108,7 @@ absl::StatusOr<double> ParseDouble(absl::string_view text) {
   double v = 0;
   auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
   if (t.empty() || ec != std::errc() || end != t.data() + t.size() || !std::isfinite(v)) {
-    return absl::InvalidArgumentError(
-        absl::StrCat("\"", text, "\" is not a finite number"));
+    return absl::InvalidArgumentError(absl::StrCat("\"", text, "\" is not a finite number"));
   }
   return v;
 }
@@ -119,8 +118,8 @@ absl::StatusOr<std::vector<double>> ParseDoubleList(absl::string_view text) {
   for (const std::string& item : SplitTrimmed(text, ',')) {
     absl::StatusOr<double> v = ParseDouble(item);
     if (!v.ok()) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "item ", out.size() + 1, " of \"", text, "\": ", v.status().message()));
+      return absl::InvalidArgumentError(
+          absl::StrCat("item ", out.size() + 1, " of \"", text, "\": ", v.status().message()));
     }
     out.push_back(*v);
   }
@@ -165,8 +164,8 @@ absl::StatusOr<Enum> ParseEnum(absl::string_view text, const EnumName<Enum> (&na
     if (lower == e.name) return e.value;
     known.push_back(e.name);
   }
-  return absl::InvalidArgumentError(absl::StrCat("unknown ", what, " \"", text,
-                                                 "\" (one of ", absl::StrJoin(known, ", "), ")"));
+  return absl::InvalidArgumentError(
+      absl::StrCat("unknown ", what, " \"", text, "\" (one of ", absl::StrJoin(known, ", "), ")"));
 }
 
 template <typename Enum, size_t N>

@@ -4,10 +4,10 @@
 #define QSTRR_CLIENTS_CLI_VALUES_H_
 
 #include <string>
-#include "absl/strings/string_view.h"
 #include <vector>
 
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "absl/time/time.h"
 #include "google/protobuf/timestamp.pb.h"
 #include "qstrr/v1/ontology.pb.h"

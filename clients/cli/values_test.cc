@@ -45,8 +45,8 @@ TEST(TimestampTest, RoundTripsBeforeAndAfterTheEpoch) {
     EXPECT_LT(ts->nanos(), 1000000000);
     EXPECT_EQ(FromTimestamp(*ts), t);
   }
-  EXPECT_FALSE(ToTimestamp(absl::FromCivil(absl::CivilSecond(10000, 1, 1), absl::UTCTimeZone()))
-                   .ok());
+  EXPECT_FALSE(
+      ToTimestamp(absl::FromCivil(absl::CivilSecond(10000, 1, 1), absl::UTCTimeZone())).ok());
 }
 
 TEST(ParseDoubleTest, AcceptsFiniteNumbersOnly) {

@@ -141,21 +141,25 @@ class Qstrrd:
 
         deadline = time.monotonic() + timeout
         last = "no answer"
-        with grpc.insecure_channel(self.address) as channel:
-            stub = health_pb2_grpc.HealthStub(channel)
-            while time.monotonic() < deadline:
-                if self.process.poll() is not None:
-                    self.returncode = self.process.returncode
-                    raise StartError(f"qstrrd exited with {self.returncode} before serving:\n"
-                                     f"{self.log_tail()}")
+        # A fresh channel (and subchannel) per attempt: a connection attempt made while qstrrd
+        # was starting can hang for seconds in gRPC's handshake, and a shared one would wait
+        # for it.
+        options = [("grpc.use_local_subchannel_pool", 1)]
+        while time.monotonic() < deadline:
+            if self.process.poll() is not None:
+                self.returncode = self.process.returncode
+                raise StartError(f"qstrrd exited with {self.returncode} before serving:\n"
+                                 f"{self.log_tail()}")
+            with grpc.insecure_channel(self.address, options=options) as channel:
                 try:
-                    r = stub.Check(health_pb2.HealthCheckRequest(), timeout=0.5)
+                    r = health_pb2_grpc.HealthStub(channel).Check(
+                        health_pb2.HealthCheckRequest(), timeout=0.25)
                     if r.status == health_pb2.HealthCheckResponse.SERVING:
                         return
                     last = health_pb2.HealthCheckResponse.ServingStatus.Name(r.status)
                 except grpc.RpcError as e:
                     last = f"{e.code().name}: {e.details()}"
-                time.sleep(0.05)
+            time.sleep(0.02)
         raise StartError(f"qstrrd at {self.address} not SERVING after {timeout}s "
                          f"(last: {last}):\n{self.log_tail()}")
 

@@ -358,7 +358,8 @@ CASES = [
              [([(0, 0), (4, 0), (4, 4)], [[(1, 1), (2, NAN), (2, 2)]])], 0.0, 1.0)), IA,
          "hole"),
     case("CreateEntity.frustum_fov",
-         create(shape=qstrr.frustum(math.pi, 1.0, 0.1, 5.0)), IA, ("fov", "field of view")),
+         create(shape=qstrr.frustum(math.pi, 1.0, 0.1, 5.0)), IA,
+         ("fov", "field of view", "fields of view")),
     case("CreateEntity.frustum_near_far",
          create(shape=qstrr.frustum(1.0, 1.0, 5.0, 5.0)), IA, "near"),
     case("CreateEntity.frustum_zero_quaternion",
@@ -376,7 +377,9 @@ CASES = [
          "vertex", "nan"),
     case("CreateEntity.mesh_both_precisions", mesh_shape(f64=TETRA, f32=TETRA), IA,
          "vertices"),
-    case("CreateEntity.oversized", mesh_shape(f64=[0.5] * 699_999), C.RESOURCE_EXHAUSTED,
+    # Built when run (they are big): past the server's message size limit, past its batch limit.
+    case("CreateEntity.oversized", lambda kb: create(label="x" * (65 << 20))(kb),
+         C.RESOURCE_EXHAUSTED,
          ("larger", "size", "exceed", "max")),
 
     # EntityService.UpdateEntity
@@ -392,7 +395,7 @@ CASES = [
          update(paths=["attributes"], attributes=entity_pb2.PhysicalAttributes(mass=NAN)), IA,
          "mass"),
     case("UpdateEntity.before_creation", update(valid_time=ts(T0 // S - 7200)), FP,
-         ("valid", "before", "creat")),
+         ("valid", "before", "creat", "not exist yet")),
     case("UpdateEntity.bad_valid_time", update(valid_time=bad_ts()), IA, "valid_time"),
     # EntityService.DeleteEntity
     case("DeleteEntity.unknown", lambda kb: kb.delete_entity("nope-1"), NF, "nope-1"),
@@ -400,7 +403,7 @@ CASES = [
     case("DeleteEntity.empty_id", lambda kb: kb.delete_entity(""), IA, "id"),
     case("DeleteEntity.before_creation",
          lambda kb: kb.delete_entity("chair-1", valid_time=T0 - 7200 * S), FP,
-         ("valid", "before", "creat")),
+         ("valid", "before", "creat", "not exist yet")),
     # EntityService.GetEntity / ListEntities / GetEntityHistory
     case("GetEntity.unknown", lambda kb: kb.get_entity("nope-1"), NF, "nope-1"),
     case("GetEntity.deleted", lambda kb: kb.get_entity("gone-1"), NF, "gone-1"),
@@ -449,9 +452,9 @@ CASES = [
          append(sample(t=T0 + 20 * S), sample("nope-1")), NF, "nope-1"),
     case("AppendPoses.good_then_stale_entity",
          append(sample("robot-s", t=T0), sample(t=T0)), FP, ("newer", "newest", "older")),
-    case("AppendPoses.oversized", append(*[sample(t=T0 + (10 + i) * S,
-                                                  frame="f" * 200) for i in range(20_000)]),
-         C.RESOURCE_EXHAUSTED, ("larger", "size", "exceed", "max", "batch")),
+    case("AppendPoses.oversized",
+         lambda kb: append(*[sample(t=T0 + 10 * S + i) for i in range(100_001)])(kb),
+         C.RESOURCE_EXHAUSTED, ("larger", "size", "exceed", "at most")),
     # PoseService.StreamPoses: a refused first batch ends the stream, nothing written
     case("StreamPoses.bad_first_batch", stream([sample(xyz=(NAN, 0, 0))], [sample()]), IA,
          "position"),

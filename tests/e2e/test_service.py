@@ -21,6 +21,14 @@ SERVICES = {"qstrr.v1.OntologyService", "qstrr.v1.EntityService", "qstrr.v1.Pose
             "qstrr.v1.RelationService"}
 
 
+def exit_code_within(server, seconds):
+    """The exit code of a server that should stop by itself, or None if it is still running."""
+    try:
+        return server.wait(seconds)
+    except subprocess.TimeoutExpired:
+        return None
+
+
 def test_health_serving(qstrrd):
     with grpc.insecure_channel(qstrrd.address) as channel:
         r = health_pb2_grpc.HealthStub(channel).Check(health_pb2.HealthCheckRequest(), timeout=5)
@@ -174,9 +182,8 @@ def test_second_qstrrd_on_the_same_db_refuses_to_start(qstrrd, qstrrd_factory):
     second = qstrrd_factory(db_path=qstrrd.db_path, start=False)
     second.port = free_port()
     second.spawn()
-    try:
-        rc = second.wait(15)
-    except subprocess.TimeoutExpired:
+    rc = exit_code_within(second, 15)
+    if rc is None:
         serving = "unknown"
         try:
             with qstrr.Client(second.address, timeout=2) as other:
@@ -206,9 +213,8 @@ def test_second_qstrrd_on_the_same_port_refuses_to_start(qstrrd, qstrrd_factory,
     other = qstrrd_factory(db_path=tmp_path / "other.db", start=False)
     other.port = qstrrd.port
     other.spawn()
-    try:
-        rc = other.wait(15)
-    except subprocess.TimeoutExpired:
+    rc = exit_code_within(other, 15)
+    if rc is None:
         pytest.fail(f"a second qstrrd listens on {qstrrd.address} too (SO_REUSEPORT?): "
                     f"clients would reach either database:\n{other.log_tail()}")
     assert rc != 0
@@ -236,9 +242,8 @@ def test_bad_ontology_file_is_refused_naming_file_and_line(qstrrd_factory, tmp_p
     server = qstrrd_factory(args=["--ontology", str(path)], start=False)
     server.port = free_port()
     server.spawn()
-    try:
-        rc = server.wait(15)
-    except subprocess.TimeoutExpired:
+    rc = exit_code_within(server, 15)
+    if rc is None:
         pytest.fail(f"qstrrd started with a broken ontology:\n{server.log_tail()}")
     assert rc != 0
     log = server.log_text()

@@ -1,0 +1,335 @@
+#include "storage/sqlite_store.h"
+
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <atomic>
+#include <thread>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "storage/schema.h"
+#include "storage/sqlite_connection.h"
+
+namespace qstrr::storage {
+namespace {
+
+using ::testing::HasSubstr;
+using ontology::BoxShape;
+using ontology::Entity;
+using ontology::kTimeMax;
+using ontology::PoseBatch;
+using ontology::PoseSample;
+using ontology::RelationAssertion;
+using ontology::TimeNs;
+
+class SqliteStoreTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("qstrr_store_test_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    path_ = (dir_ / "kb.db").string();
+    Reopen();
+  }
+  void TearDown() override {
+    store_.reset();
+    std::filesystem::remove_all(dir_);
+  }
+  void Reopen() {
+    store_.reset();
+    auto store = SqliteStore::Open(path_);
+    ASSERT_TRUE(store.ok()) << store.status();
+    store_ = *std::move(store);
+  }
+  static Entity MakeEntity(const std::string& id, const std::string& concept_name = "Chair") {
+    Entity e;
+    e.id = id;
+    e.concept_name = concept_name;
+    e.label = "a " + concept_name;
+    e.attributes.mass = 4.5;
+    e.shape = BoxShape{{0, 0, 0}, {1, 1, 1}};
+    return e;
+  }
+  static PoseSample Sample(const std::string& id, TimeNs t, double x) {
+    PoseSample s;
+    s.entity_id = id;
+    s.valid_time = t;
+    s.frame_id = "map";
+    s.pose.position = {x, 0, 0};
+    return s;
+  }
+
+  std::filesystem::path dir_;
+  std::string path_;
+  std::unique_ptr<SqliteStore> store_;
+};
+
+TEST_F(SqliteStoreTest, EntitySurvivesReopen) {
+  ASSERT_TRUE(store_->CreateEntity(MakeEntity("chair-1"), 100).ok());
+  Reopen();
+  auto v = store_->GetEntity("chair-1", kTimeMax, {});
+  ASSERT_TRUE(v.ok()) << v.status();
+  EXPECT_EQ(v->entity, MakeEntity("chair-1"));
+  EXPECT_EQ(v->valid_from, 100);
+  EXPECT_EQ(v->record.version, 1);
+}
+
+TEST_F(SqliteStoreTest, SecondOpenOfSameDatabaseIsRefused) {
+  auto second = SqliteStore::Open(path_);
+  ASSERT_FALSE(second.ok());
+  EXPECT_EQ(second.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(second.status().message(), HasSubstr("in use by another qstrrd"));
+  EXPECT_THAT(second.status().message(), HasSubstr(std::to_string(::getpid())));
+}
+
+TEST_F(SqliteStoreTest, DuplicateIdIsRefusedAlsoAfterDelete) {
+  ASSERT_TRUE(store_->CreateEntity(MakeEntity("a"), kTimeMax).ok());
+  EXPECT_EQ(store_->CreateEntity(MakeEntity("a"), kTimeMax).status().code(),
+            absl::StatusCode::kAlreadyExists);
+  ASSERT_TRUE(store_->DeleteEntity("a", kTimeMax).ok());
+  EXPECT_EQ(store_->CreateEntity(MakeEntity("a"), kTimeMax).status().code(),
+            absl::StatusCode::kAlreadyExists);
+}
+
+TEST_F(SqliteStoreTest, AsOfReadsSeeWhatWasBelievedThen) {
+  auto created = store_->CreateEntity(MakeEntity("c"), 0);
+  ASSERT_TRUE(created.ok());
+  TimeNs first = created->record.record_time;
+  auto updated = store_->UpdateEntity("c", 50, [](Entity& e) {
+    e.label = "renamed";
+    return absl::OkStatus();
+  });
+  ASSERT_TRUE(updated.ok()) << updated.status();
+  EXPECT_EQ(updated->record.version, 2);
+  auto deleted = store_->DeleteEntity("c", 80);
+  ASSERT_TRUE(deleted.ok());
+
+  // Now: deleted from valid time 80, renamed from 50.
+  EXPECT_EQ(store_->GetEntity("c", kTimeMax, {}).status().code(), absl::StatusCode::kNotFound);
+  EXPECT_THAT(store_->GetEntity("c", kTimeMax, {}).status().message(), HasSubstr("deleted"));
+  EXPECT_EQ(store_->GetEntity("c", 60, {})->entity.label, "renamed");
+  EXPECT_EQ(store_->GetEntity("c", 10, {})->entity.label, "a Chair");
+  // As of the first record time, the rename and the delete were unknown.
+  auto then = store_->GetEntity("c", kTimeMax, {first});
+  ASSERT_TRUE(then.ok()) << then.status();
+  EXPECT_EQ(then->entity.label, "a Chair");
+  // Before the entity was recorded at all, it does not exist.
+  EXPECT_EQ(store_->GetEntity("c", kTimeMax, {first - 1}).status().code(),
+            absl::StatusCode::kNotFound);
+  // The history keeps every version, tombstone included.
+  auto history = store_->EntityHistory("c", {});
+  ASSERT_TRUE(history.ok());
+  ASSERT_EQ(history->size(), 3u);
+  EXPECT_TRUE((*history)[2].deleted);
+  EXPECT_EQ(store_->EntityHistory("c", {first})->size(), 1u);
+}
+
+TEST_F(SqliteStoreTest, UpdateBeforeCreationOrAfterDeleteIsRefused) {
+  ASSERT_TRUE(store_->CreateEntity(MakeEntity("u"), 100).ok());
+  auto noop = [](Entity&) { return absl::OkStatus(); };
+  auto early = store_->UpdateEntity("u", 99, noop);
+  EXPECT_EQ(early.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(early.status().message(), HasSubstr("is before entity 'u' was created"));
+  ASSERT_TRUE(store_->DeleteEntity("u", 200).ok());
+  EXPECT_EQ(store_->UpdateEntity("u", 300, noop).status().code(), absl::StatusCode::kNotFound);
+  EXPECT_TRUE(store_->UpdateEntity("u", 150, noop).ok());  // the past is still correctable
+  EXPECT_EQ(store_->UpdateEntity("nobody", kTimeMax, noop).status().code(),
+            absl::StatusCode::kNotFound);
+}
+
+TEST_F(SqliteStoreTest, RefusedUpdateChangesNothing) {
+  ASSERT_TRUE(store_->CreateEntity(MakeEntity("r"), 0).ok());
+  auto refused = store_->UpdateEntity("r", kTimeMax, [](Entity& e) {
+    e.label = "half-written";
+    return absl::InvalidArgumentError("no");
+  });
+  EXPECT_EQ(refused.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(store_->EntityHistory("r", {})->size(), 1u);
+  EXPECT_EQ(store_->GetEntity("r", kTimeMax, {})->entity.label, "a Chair");
+}
+
+TEST_F(SqliteStoreTest, ListEntitiesFiltersAndPages) {
+  for (int i = 0; i < 7; ++i) {
+    ASSERT_TRUE(store_->CreateEntity(MakeEntity("e" + std::to_string(i), i % 2 ? "Table" : "Chair"),
+                                     kTimeMax)
+                    .ok());
+  }
+  ASSERT_TRUE(store_->DeleteEntity("e2", kTimeMax).ok());
+  ontology::EntityQuery q;
+  q.concepts = {"Chair"};
+  q.limit = 2;
+  std::vector<std::string> ids;
+  while (true) {
+    auto page = store_->ListEntities(q);
+    ASSERT_TRUE(page.ok()) << page.status();
+    for (const auto& v : page->entities) ids.push_back(v.entity.id);
+    if (page->next_after_id.empty()) break;
+    q.after_id = page->next_after_id;
+  }
+  EXPECT_EQ(ids, (std::vector<std::string>{"e0", "e4", "e6"}));
+  q = {};
+  q.without_shapes = true;
+  auto all = store_->ListEntities(q);
+  ASSERT_EQ(all->entities.size(), 6u);
+  EXPECT_TRUE(std::holds_alternative<std::monostate>(all->entities[0].entity.shape));
+}
+
+TEST_F(SqliteStoreTest, PosesMustBeNewerUnlessCorrection) {
+  ASSERT_TRUE(store_->CreateEntity(MakeEntity("robot"), 0).ok());
+  ASSERT_TRUE(store_->AppendPoses({{Sample("robot", 10, 1), Sample("robot", 20, 2)}}).ok());
+  auto stale = store_->AppendPoses({{Sample("robot", 20, 9)}});
+  EXPECT_EQ(stale.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(stale.status().message(), HasSubstr("not newer"));
+  // A batch refused halfway leaves none of its samples.
+  auto half = store_->AppendPoses({{Sample("robot", 30, 3), Sample("ghost", 31, 3)}});
+  EXPECT_EQ(half.status().code(), absl::StatusCode::kNotFound);
+  EXPECT_FALSE(store_->GetPoseNeighbours("robot", 30, {})->at_or_before->valid_time == 30);
+
+  auto before = store_->AppendPoses({{Sample("robot", 25, 2.5)}});
+  ASSERT_TRUE(before.ok());
+  auto correction = store_->AppendPoses({{Sample("robot", 10, 100)}, /*correction=*/true});
+  ASSERT_TRUE(correction.ok()) << correction.status();
+  auto now = store_->GetPoseNeighbours("robot", 15, {});
+  EXPECT_EQ(now->at_or_before->pose.position.x, 100);
+  EXPECT_EQ(now->after->valid_time, 20);
+  // As of before the correction, the original sample.
+  auto then = store_->GetPoseNeighbours("robot", 15, {*before});
+  EXPECT_EQ(then->at_or_before->pose.position.x, 1);
+  auto list = store_->ListPoses({"robot", ontology::kTimeMin, kTimeMax, {}, 1000});
+  ASSERT_EQ(list->samples.size(), 3u);
+  EXPECT_EQ(list->samples[0].pose.position.x, 100);
+  auto paged = store_->ListPoses({"robot", ontology::kTimeMin, kTimeMax, {}, 2});
+  ASSERT_EQ(paged->samples.size(), 2u);
+  EXPECT_EQ(paged->next_begin, 25);
+}
+
+TEST_F(SqliteStoreTest, PosesOfDeletedEntityAreRefused) {
+  ASSERT_TRUE(store_->CreateEntity(MakeEntity("gone"), 0).ok());
+  ASSERT_TRUE(store_->DeleteEntity("gone", 100).ok());
+  EXPECT_TRUE(store_->AppendPoses({{Sample("gone", 50, 1)}}).ok());
+  auto late = store_->AppendPoses({{Sample("gone", 150, 1)}});
+  EXPECT_EQ(late.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(late.status().message(), HasSubstr("deleted"));
+}
+
+TEST_F(SqliteStoreTest, ConcurrentWritersAreAllCommitted) {
+  constexpr int kThreads = 8, kBatches = 50;
+  for (int t = 0; t < kThreads; ++t) {
+    ASSERT_TRUE(store_->CreateEntity(MakeEntity("w" + std::to_string(t)), 0).ok());
+  }
+  std::vector<std::thread> threads;
+  std::atomic<int> failures = 0;
+  for (int t = 0; t < kThreads; ++t) {
+    threads.emplace_back([&, t] {
+      for (int b = 0; b < kBatches; ++b) {
+        if (!store_->AppendPoses({{Sample("w" + std::to_string(t), b + 1, b)}}).ok()) ++failures;
+      }
+    });
+  }
+  for (auto& th : threads) th.join();
+  EXPECT_EQ(failures, 0);
+  Reopen();
+  for (int t = 0; t < kThreads; ++t) {
+    auto list = store_->ListPoses({"w" + std::to_string(t), ontology::kTimeMin, kTimeMax, {}, 1000});
+    EXPECT_EQ(list->samples.size(), static_cast<size_t>(kBatches));
+  }
+}
+
+TEST_F(SqliteStoreTest, RelationsAssertRetractAndAsOf) {
+  ASSERT_TRUE(store_->CreateEntity(MakeEntity("room", "Room"), 0).ok());
+  ASSERT_TRUE(store_->CreateEntity(MakeEntity("chair"), 0).ok());
+  RelationAssertion a;
+  a.id = "r1";
+  a.subject_id = "chair";
+  a.relation = "NTPP";
+  a.object_id = "room";
+  a.valid = {10, 20};
+  auto stored = store_->AssertRelation(a);
+  ASSERT_TRUE(stored.ok()) << stored.status();
+  EXPECT_EQ(store_->AssertRelation(a).status().code(), absl::StatusCode::kAlreadyExists);
+  a.id = "r2";
+  a.object_id = "nowhere";
+  EXPECT_EQ(store_->AssertRelation(a).status().code(), absl::StatusCode::kNotFound);
+
+  ontology::RelationQuery q;
+  q.entity_id = "room";
+  q.relations = {"TPP", "NTPP"};
+  EXPECT_EQ(store_->ListRelations(q)->assertions.size(), 1u);
+  q.window = {20, 30};  // half-open: [10, 20) does not meet [20, 30)
+  EXPECT_EQ(store_->ListRelations(q)->assertions.size(), 0u);
+  q.window = {};
+  auto retracted = store_->RetractRelation("r1");
+  ASSERT_TRUE(retracted.ok());
+  EXPECT_EQ(store_->RetractRelation("r1").status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_EQ(store_->ListRelations(q)->assertions.size(), 0u);
+  q.include_retracted = true;
+  auto all = store_->ListRelations(q);
+  ASSERT_EQ(all->assertions.size(), 1u);
+  EXPECT_EQ(all->assertions[0].retracted_at, *retracted);
+  q.include_retracted = false;
+  q.read.as_of = *retracted - 1;
+  EXPECT_EQ(store_->ListRelations(q)->assertions.size(), 1u);
+}
+
+TEST_F(SqliteStoreTest, OntologyChangesAreVersioned) {
+  auto c1 = store_->AppendOntologyChange("concept Kiosk is_a=Furniture");
+  auto c2 = store_->AppendOntologyChange("concept Bollard is_a=PhysicalObject");
+  ASSERT_TRUE(c1.ok() && c2.ok());
+  EXPECT_EQ(c1->version, 1);
+  EXPECT_EQ(c2->version, 2);
+  EXPECT_LT(c1->record_time, c2->record_time);
+  Reopen();
+  EXPECT_EQ(store_->ListOntologyChanges({})->size(), 2u);
+  EXPECT_EQ(store_->ListOntologyChanges({c1->record_time})->size(), 1u);
+}
+
+TEST_F(SqliteStoreTest, RecordTimesKeepIncreasingAcrossReopen) {
+  auto a = store_->CreateEntity(MakeEntity("t1"), kTimeMax);
+  Reopen();
+  auto b = store_->CreateEntity(MakeEntity("t2"), kTimeMax);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_LT(a->record.record_time, b->record.record_time);
+}
+
+// A database written by the first schema version is migrated on open, its data intact.
+TEST_F(SqliteStoreTest, MigratesFromSchemaVersionOne) {
+  store_.reset();
+  std::filesystem::remove_all(dir_);
+  std::filesystem::create_directories(dir_);
+  {
+    auto c = Connection::Open(path_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+    ASSERT_TRUE(c.ok());
+    ASSERT_TRUE(Migrate(**c, 1).ok());
+    EXPECT_EQ(*(*c)->UserVersion(), 1);
+    ASSERT_TRUE((*c)->Exec("INSERT INTO entities(key, id, record_time) VALUES (1, 'old', 5)").ok());
+  }
+  Reopen();
+  auto c = Connection::Open(path_, SQLITE_OPEN_READONLY);
+  EXPECT_EQ(*(*c)->UserVersion(), kSchemaVersion);
+  auto stmt = (*c)->Prepare(
+      "SELECT COUNT(*) FROM sqlite_master WHERE name = 'relation_assertions_by_object'");
+  ASSERT_TRUE((*stmt)->Step().ok());
+  EXPECT_EQ((*stmt)->Int(0), 1);
+  auto id = (*c)->Prepare("SELECT id FROM entities WHERE key = 1");
+  ASSERT_TRUE(*(*id)->Step());
+  EXPECT_EQ((*id)->Text(0), "old");
+}
+
+TEST_F(SqliteStoreTest, RefusesNewerSchema) {
+  store_.reset();
+  {
+    auto c = Connection::Open(path_, SQLITE_OPEN_READWRITE);
+    ASSERT_TRUE((*c)->Exec("PRAGMA user_version = 99").ok());
+  }
+  auto store = SqliteStore::Open(path_);
+  ASSERT_FALSE(store.ok());
+  EXPECT_EQ(store.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(store.status().message(), HasSubstr("newer"));
+}
+
+}  // namespace
+}  // namespace qstrr::storage
