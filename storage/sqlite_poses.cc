@@ -101,21 +101,21 @@ absl::StatusOr<TimeNs> SqliteStore::AppendPoses(const ontology::PoseBatch& batch
         auto state = LoadEntityState(db, sample.entity_id, batch.correction);
         if (!state.ok()) {
           return absl::Status(state.status().code(),
-                              absl::StrCat("sample ", i, ": ", state.status().message()));
+                              absl::StrCat("samples[", i, "]: ", state.status().message()));
         }
         it = entities.emplace(sample.entity_id, *state).first;
       }
       EntityState& state = it->second;
       if (state.deleted_from && sample.valid_time >= *state.deleted_from) {
         return absl::FailedPreconditionError(absl::StrCat(
-            "sample ", i, ": entity '", sample.entity_id, "' was deleted at ",
+            "samples[", i, "]: entity '", sample.entity_id, "' was deleted at ",
             FormatTime(*state.deleted_from), ", before the sample's time ",
             FormatTime(sample.valid_time)));
       }
       if (!batch.correction) {
         if (state.newest && sample.valid_time <= *state.newest) {
           return absl::FailedPreconditionError(absl::StrCat(
-              "sample ", i, ": entity '", sample.entity_id, "' at ",
+              "samples[", i, "]: entity '", sample.entity_id, "' at ",
               FormatTime(sample.valid_time), " is not newer than its newest sample at ",
               FormatTime(*state.newest), " (send it as a correction to change the past)"));
         }

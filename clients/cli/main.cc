@@ -52,7 +52,7 @@ bool WantsHelp(const std::vector<std::string>& args) {
   return false;
 }
 
-// A CommandSpec for the flags before AREA: the global ones only.
+// `flags` followed by the global flags (--help is handled before parsing).
 std::vector<FlagSpec> FlagsWithGlobals(std::vector<FlagSpec> flags) {
   for (FlagSpec& g : GlobalFlags()) {
     if (g.name != "--help") flags.push_back(std::move(g));

@@ -90,6 +90,7 @@ std::string WhereInInput(const std::string& message, const std::vector<int>& lin
     if (absl::SimpleAtoi(m[1].matched ? m[1].str() : m[2].str(), &k) && k < lines.size())
       return absl::StrCat(" (", name, ":", lines[k], ")");
   }
+  if (lines.size() == 1) return absl::StrCat(" (", name, ":", lines.front(), ")");
   return absl::StrCat(" (the batch of ", name, " lines ", lines.front(), "-", lines.back(), ")");
 }
 
@@ -183,7 +184,14 @@ int RunStream(Context& ctx, const ParsedArgs& args) {
               << " in " << state.batches << " batch" << (state.batches == 1 ? "" : "es") << "\n";
   }
   if (!status.ok()) {
-    std::string where = state.in_flight.empty()
+    // Only a refusal of the batch's content is about its lines (not UNAVAILABLE, CANCELLED ...).
+    using grpc::StatusCode;
+    StatusCode code = status.error_code();
+    bool about_input = code == StatusCode::INVALID_ARGUMENT || code == StatusCode::NOT_FOUND ||
+                       code == StatusCode::FAILED_PRECONDITION ||
+                       code == StatusCode::OUT_OF_RANGE || code == StatusCode::ALREADY_EXISTS ||
+                       code == StatusCode::RESOURCE_EXHAUSTED;
+    std::string where = !about_input || state.in_flight.empty()
                             ? ""
                             : WhereInInput(status.error_message(), state.in_flight.front(), name);
     return ctx.RpcError(grpc::Status(status.error_code(), status.error_message() + where));

@@ -555,3 +555,12 @@ def test_stream_keeps_the_batches_before_a_refused_one(kb):
     assert info.value.code == FP
     assert acked == [1, 2]
     assert [s.time.ns for s in kb.poses("robot-s", begin=t)] == [t, t + S]
+
+
+def test_nothing_written_shows_after_a_restart_either(kb, module_qstrrd):
+    """The refusals left nothing on disk that a restart would bring to light."""
+    before = snapshot(kb)
+    assert module_qstrrd.terminate() == 0
+    module_qstrrd.restart()
+    with qstrr.Client(module_qstrrd.address) as fresh:
+        assert snapshot(fresh) == before

@@ -515,7 +515,7 @@ def test_pose_stream_errors_name_the_line(cli, tmp_path):
     unknown = write_csv(tmp_path / "unknown.csv", [f"ghost,{at(10)},map,1,0,0"])
     err = cli.error("pose", "stream", str(unknown))
     assert err.startswith("qstrr: NOT_FOUND: ") or err.startswith("qstrr: INVALID_ARGUMENT: ")
-    assert "ghost" in err
+    assert "ghost" in err and f"({unknown}:2)" in err
     assert "cannot open" in cli.error("pose", "stream", str(tmp_path / "missing.csv"), rc=2)
 
 

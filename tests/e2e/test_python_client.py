@@ -329,6 +329,23 @@ def test_entity_as_of_reads(kb):
            as_of=dt.datetime.now(UTC) + dt.timedelta(seconds=1))
 
 
+def test_entity_retroactive_update_both_times(kb):
+    """Valid time and record time together: a version inserted into the past is seen at that
+    valid time now, and not as of before it was recorded."""
+    kb.create_entity("Chair", id="bt", label="v1", valid_time=T0)
+    r2 = kb.update_entity("bt", label="v2", valid_time=T0 + 10 * S).record_time
+    r3 = kb.update_entity("bt", label="v1.5", valid_time=T0 + 5 * S).record_time
+    assert r3.ns > r2.ns
+    assert kb.get_entity("bt", at=T0 + 7 * S).label == "v1.5"
+    assert kb.get_entity("bt", at=T0 + 7 * S, as_of=r2).label == "v1"
+    assert kb.get_entity("bt", at=T0 + 12 * S).label == "v2"
+    assert kb.get_entity("bt", at=T0 + 2 * S).label == "v1"
+    assert kb.get_entity("bt").label == "v2"  # the latest in valid time
+    assert [e.label for e in kb.list_entities(at=T0 + 7 * S)] == ["v1.5"]
+    assert [e.label for e in kb.list_entities(at=T0 + 7 * S, as_of=r2)] == ["v1"]
+    assert [h.label for h in kb.entity_history("bt")] == ["v1", "v2", "v1.5"]
+
+
 def test_list_entities_pages_and_subconcepts(kb):
     made = {"Chair": 9, "Desk": 6, "Cabinet": 4, "Room": 5, "Camera": 3}
     for concept, n in made.items():
