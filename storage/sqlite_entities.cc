@@ -160,41 +160,49 @@ absl::StatusOr<EntityVersion> SqliteStore::CreateEntity(const Entity& entity, Ti
   return created;
 }
 
+namespace {
+
+// Appends the version that `change` makes of the one holding at `valid_from` (kTimeMax: the
+// record time), within the caller's write transaction.
+absl::StatusOr<EntityVersion> AppendVersion(
+    Connection& db, const std::string& id, TimeNs valid_from, TimeNs record_time,
+    const std::function<absl::Status(EntityVersion&)>& change) {
+  auto key = internal::EntityKey(db, id, kTimeMax);
+  if (!key.ok()) return key.status();
+  TimeNs from = valid_from == kTimeMax ? record_time : valid_from;
+  int64_t version = 0;
+  auto next = CurrentForChange(db, *key, id, from, version);
+  if (!next.ok()) return next.status();
+  if (auto s = change(*next); !s.ok()) return s;
+  next->entity.id = id;
+  next->valid_from = from;
+  next->record = {record_time, version};
+  if (auto s = InsertVersion(db, *key, *next); !s.ok()) return s;
+  return next;
+}
+
+}  // namespace
+
 absl::StatusOr<EntityVersion> SqliteStore::UpdateEntity(
     const std::string& id, TimeNs valid_from, const std::function<absl::Status(Entity&)>& update) {
-  EntityVersion next;
+  absl::StatusOr<EntityVersion> next;
   absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {
-    auto key = internal::EntityKey(db, id, kTimeMax);
-    if (!key.ok()) return key.status();
-    TimeNs from = valid_from == kTimeMax ? record_time : valid_from;
-    int64_t version = 0;
-    auto current = CurrentForChange(db, *key, id, from, version);
-    if (!current.ok()) return current.status();
-    next = *std::move(current);
-    if (auto u = update(next.entity); !u.ok()) return u;
-    next.entity.id = id;
-    next.valid_from = from;
-    next.record = {record_time, version};
-    return InsertVersion(db, *key, next);
+    next = AppendVersion(db, id, valid_from, record_time,
+                         [&](EntityVersion& v) { return update(v.entity); });
+    return next.status();
   });
   if (!s.ok()) return s;
   return next;
 }
 
 absl::StatusOr<EntityVersion> SqliteStore::DeleteEntity(const std::string& id, TimeNs valid_from) {
-  EntityVersion tombstone;
+  absl::StatusOr<EntityVersion> tombstone;
   absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {
-    auto key = internal::EntityKey(db, id, kTimeMax);
-    if (!key.ok()) return key.status();
-    TimeNs from = valid_from == kTimeMax ? record_time : valid_from;
-    int64_t version = 0;
-    auto current = CurrentForChange(db, *key, id, from, version);
-    if (!current.ok()) return current.status();
-    tombstone = *std::move(current);
-    tombstone.deleted = true;
-    tombstone.valid_from = from;
-    tombstone.record = {record_time, version};
-    return InsertVersion(db, *key, tombstone);
+    tombstone = AppendVersion(db, id, valid_from, record_time, [](EntityVersion& v) {
+      v.deleted = true;
+      return absl::OkStatus();
+    });
+    return tombstone.status();
   });
   if (!s.ok()) return s;
   return tombstone;
