@@ -57,9 +57,9 @@ void BM_RawSqliteInsert(benchmark::State& state) {
                        nullptr, nullptr, nullptr),
           db);
     sqlite3_stmt* insert;
-    Check(sqlite3_prepare_v2(db,
-                             "INSERT INTO pose_samples VALUES (?1, ?2, ?3, 1, ?4, ?5, 0, 1, 0, 0, 0)",
-                             -1, &insert, nullptr),
+    Check(sqlite3_prepare_v2(
+              db, "INSERT INTO pose_samples VALUES (?1, ?2, ?3, 1, ?4, ?5, 0, 1, 0, 0, 0)", -1,
+              &insert, nullptr),
           db);
     state.ResumeTiming();
     for (int64_t i = 0; i < kSamplesPerRun;) {
@@ -81,9 +81,8 @@ void BM_RawSqliteInsert(benchmark::State& state) {
     std::filesystem::remove_all(dir);
     state.ResumeTiming();
   }
-  state.counters["samples_per_second"] =
-      benchmark::Counter(static_cast<double>(kSamplesPerRun) * state.iterations(),
-                         benchmark::Counter::kIsRate);
+  state.counters["samples_per_second"] = benchmark::Counter(
+      static_cast<double>(kSamplesPerRun) * state.iterations(), benchmark::Counter::kIsRate);
 }
 
 // qstrrd in process on a loopback port; `streams` clients each stream batches of `batch`
@@ -168,7 +167,12 @@ void BM_StreamPoses(benchmark::State& state) {
       benchmark::Counter::kIsRate);
 }
 
-BENCHMARK(BM_RawSqliteInsert)->Arg(1000)->Arg(5000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(3);
+BENCHMARK(BM_RawSqliteInsert)
+    ->Arg(1000)
+    ->Arg(5000)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(3);
 BENCHMARK(BM_StreamPoses)
     ->Args({1000, 1})
     ->Args({5000, 1})

@@ -12,8 +12,7 @@ namespace qstrr::ontology {
 
 // Vertices are numbered in insertion order (vecS), edges go from a child to a parent.
 struct Hierarchy::Impl {
-  using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::bidirectionalS,
-                                      std::string>;
+  using Graph = boost::adjacency_list<boost::vecS, boost::vecS, boost::bidirectionalS, std::string>;
   using Vertex = Graph::vertex_descriptor;
 
   Graph graph;

@@ -82,13 +82,13 @@ struct FrustumShape {
 };
 
 // monostate: the entity has no shape (yet).
-using Shape = std::variant<std::monostate, MeshShape, BoxShape, OrientedBoxShape,
-                           ConvexHullShape, ExtrudedPolygonShape, FrustumShape>;
+using Shape = std::variant<std::monostate, MeshShape, BoxShape, OrientedBoxShape, ConvexHullShape,
+                           ExtrudedPolygonShape, FrustumShape>;
 
 struct PhysicalAttributes {
-  std::optional<double> mass;            // kg
-  std::optional<Vec3> center_of_mass;    // m, local frame
-  std::vector<double> inertia;           // kg m^2, row-major 3x3, or empty
+  std::optional<double> mass;          // kg
+  std::optional<Vec3> center_of_mass;  // m, local frame
+  std::vector<double> inertia;         // kg m^2, row-major 3x3, or empty
   std::string material;
   std::optional<double> friction;
   std::optional<double> restitution;
@@ -133,7 +133,7 @@ struct RelationAssertion {
   std::string object_id;
   Interval valid;
   std::string source;
-  RecordInfo record;                  // set by the store
+  RecordInfo record;                   // set by the store
   std::optional<TimeNs> retracted_at;  // set by the store
 };
 

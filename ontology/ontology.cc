@@ -18,8 +18,7 @@ absl::Status Error(const SourceLocation& where, absl::string_view what) {
 // duplicates, parents and cycles. `kind` is "concept" or "relation type" for the messages.
 template <typename Def>
 absl::Status BuildHierarchy(const std::vector<Def>& defs, absl::string_view kind,
-                            Hierarchy& hierarchy,
-                            absl::flat_hash_map<std::string, size_t>& index) {
+                            Hierarchy& hierarchy, absl::flat_hash_map<std::string, size_t>& index) {
   for (size_t i = 0; i < defs.size(); ++i) {
     const Def& def = defs[i];
     if (!IsValidName(def.name)) {
@@ -27,9 +26,9 @@ absl::Status BuildHierarchy(const std::vector<Def>& defs, absl::string_view kind
                                               "' (letters, digits and _, starting with a letter)"));
     }
     if (!hierarchy.AddNode(def.name)) {
-      return Error(def.location, absl::StrCat("duplicate ", kind, " '", def.name,
-                                              "', first defined at ",
-                                              defs[index[def.name]].location.ToString()));
+      return Error(def.location,
+                   absl::StrCat("duplicate ", kind, " '", def.name, "', first defined at ",
+                                defs[index[def.name]].location.ToString()));
     }
     index[def.name] = i;
   }
@@ -42,8 +41,8 @@ absl::Status BuildHierarchy(const std::vector<Def>& defs, absl::string_view kind
       }
       for (size_t q = 0; q < p; ++q) {
         if (def.parents[q] == parent) {
-          return Error(def.location, absl::StrCat(kind, " '", def.name, "' lists parent '",
-                                                  parent, "' twice"));
+          return Error(def.location,
+                       absl::StrCat(kind, " '", def.name, "' lists parent '", parent, "' twice"));
         }
       }
       hierarchy.AddEdge(def.name, parent);
@@ -51,8 +50,8 @@ absl::Status BuildHierarchy(const std::vector<Def>& defs, absl::string_view kind
   }
   if (auto cycle = hierarchy.FindCycle()) {
     const Def& first = defs[index[(*cycle)[0]]];
-    return Error(first.location,
-                 absl::StrCat("cycle in the ", kind, " hierarchy: ", absl::StrJoin(*cycle, " -> ")));
+    return Error(first.location, absl::StrCat("cycle in the ", kind,
+                                              " hierarchy: ", absl::StrJoin(*cycle, " -> ")));
   }
   return absl::OkStatus();
 }
@@ -78,14 +77,13 @@ absl::Status Inherit(std::vector<Def>& defs, const Hierarchy& hierarchy,
       } else if (*inherited != *value) {
         return Error(def.location,
                      absl::StrCat(kind, " '", name, "' inherits ", attribute, " ",
-                                  name_of(*inherited), " from '", from, "' and ",
-                                  name_of(*value), " from '", parent, "'; set ", key,
-                                  "= explicitly"));
+                                  name_of(*inherited), " from '", from, "' and ", name_of(*value),
+                                  " from '", parent, "'; set ", key, "= explicitly"));
       }
     }
     if (!inherited) {
-      return Error(def.location, absl::StrCat(kind, " '", name, "' has no parent, so it needs ",
-                                              key, "="));
+      return Error(def.location,
+                   absl::StrCat(kind, " '", name, "' has no parent, so it needs ", key, "="));
     }
     def.*field = inherited;
   }
@@ -157,20 +155,20 @@ absl::Status Ontology::Resolve() {
     // Checked here as well as above: when the symmetric side comes first in the list, nothing
     // else would catch its being given another converse.
     if (other.symmetric && other.name != r.name) {
-      return Error(r.location, absl::StrCat("relation type '", r.name,
-                                            "' is declared the inverse of '", other.name,
-                                            "', but '", other.name,
-                                            "' is symmetric, so it is its own inverse"));
+      return Error(
+          r.location,
+          absl::StrCat("relation type '", r.name, "' is declared the inverse of '", other.name,
+                       "', but '", other.name, "' is symmetric, so it is its own inverse"));
     }
     if (other.family != r.family) {
       return Error(r.location, absl::StrCat("relation type '", r.name, "' and its inverse '",
                                             other.name, "' are of different families"));
     }
     if (!other.inverse_of.empty() && other.inverse_of != r.name) {
-      return Error(r.location,
-                   absl::StrCat("relation type '", r.name, "' is declared the inverse of '",
-                                other.name, "', but '", other.name, "' is the inverse of '",
-                                other.inverse_of, "'"));
+      return Error(
+          r.location,
+          absl::StrCat("relation type '", r.name, "' is declared the inverse of '", other.name,
+                       "', but '", other.name, "' is the inverse of '", other.inverse_of, "'"));
     }
     other.inverse_of = r.name;
   }

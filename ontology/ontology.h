@@ -8,12 +8,12 @@
 #define QSTRR_ONTOLOGY_ONTOLOGY_H_
 
 #include <string>
-#include "absl/strings/string_view.h"
 #include <vector>
 
 #include "absl/container/flat_hash_map.h"
 #include "absl/status/status.h"
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "ontology/hierarchy.h"
 #include "ontology/types.h"
 

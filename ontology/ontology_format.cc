@@ -138,11 +138,16 @@ absl::Status ParseDefinition(const std::vector<Token>& tokens, const SourceLocat
         r.family = *family;
       } else if (t.key == "axioms") {
         for (const std::string& axiom : SplitList(t.value)) {
-          if (axiom == "transitive") r.transitive = true;
-          else if (axiom == "symmetric") r.symmetric = true;
-          else if (axiom == "reflexive") r.reflexive = true;
-          else if (axiom == "irreflexive") r.irreflexive = true;
-          else if (axiom == "asymmetric") r.asymmetric = true;
+          if (axiom == "transitive")
+            r.transitive = true;
+          else if (axiom == "symmetric")
+            r.symmetric = true;
+          else if (axiom == "reflexive")
+            r.reflexive = true;
+          else if (axiom == "irreflexive")
+            r.irreflexive = true;
+          else if (axiom == "asymmetric")
+            r.asymmetric = true;
           else {
             return absl::InvalidArgumentError(absl::StrCat(
                 "unknown axiom '", axiom,
@@ -243,8 +248,7 @@ std::string FormatRelationType(const RelationType& r) {
 }
 
 std::string FormatEventType(const EventType& e) {
-  std::string line =
-      absl::StrCat("event ", e.name, " sequence=", absl::StrJoin(e.sequence, ","));
+  std::string line = absl::StrCat("event ", e.name, " sequence=", absl::StrJoin(e.sequence, ","));
   if (!e.subject_concept.empty()) absl::StrAppend(&line, " subject=", e.subject_concept);
   if (!e.object_concept.empty()) absl::StrAppend(&line, " object=", e.object_concept);
   if (!e.doc.empty()) absl::StrAppend(&line, " doc=", Quote(e.doc));

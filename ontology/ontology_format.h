@@ -9,9 +9,9 @@
 #define QSTRR_ONTOLOGY_ONTOLOGY_FORMAT_H_
 
 #include <string>
-#include "absl/strings/string_view.h"
 
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "ontology/ontology.h"
 #include "ontology/types.h"
 

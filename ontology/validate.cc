@@ -32,8 +32,8 @@ absl::Status CheckFinite(const Vec3& v, absl::string_view what) {
 absl::Status CheckTuples(const std::vector<double>& values, int dim, absl::string_view what,
                          absl::string_view item) {
   if (values.size() % dim != 0) {
-    return Invalid(absl::StrFormat("%s has %d numbers, not a multiple of %d", what,
-                                   values.size(), dim));
+    return Invalid(
+        absl::StrFormat("%s has %d numbers, not a multiple of %d", what, values.size(), dim));
   }
   static constexpr const char* kAxes[] = {"x", "y", "z"};
   for (size_t i = 0; i < values.size(); ++i) {
@@ -48,8 +48,8 @@ absl::Status CheckTuples(const std::vector<double>& values, int dim, absl::strin
 absl::Status CheckRing(const Ring& ring, absl::string_view what) {
   if (auto s = CheckTuples(ring.xy, 2, what, "point"); !s.ok()) return s;
   if (ring.xy.size() < 6) {
-    return Invalid(absl::StrCat(what, " has ", ring.xy.size() / 2,
-                                " points; a ring needs at least 3"));
+    return Invalid(
+        absl::StrCat(what, " has ", ring.xy.size() / 2, " points; a ring needs at least 3"));
   }
   return absl::OkStatus();
 }
@@ -60,8 +60,8 @@ struct ShapeChecker {
   absl::Status operator()(const MeshShape& m) const {
     if (auto s = CheckTuples(m.vertices, 3, "mesh vertices", "vertex"); !s.ok()) return s;
     if (m.indices.size() % 3 != 0) {
-      return Invalid(absl::StrFormat("mesh indices: %d indices, not a multiple of 3",
-                                     m.indices.size()));
+      return Invalid(
+          absl::StrFormat("mesh indices: %d indices, not a multiple of 3", m.indices.size()));
     }
     if (m.indices.empty()) return Invalid("mesh has no triangles");
     const size_t n = m.vertices.size() / 3;
@@ -130,9 +130,9 @@ struct ShapeChecker {
     if (auto s = ValidatePose(apex); !s.ok()) {
       return Invalid(absl::StrCat("frustum apex: ", s.message()));
     }
-    for (auto [v, name] : {std::pair{f.horizontal_fov, "horizontal_fov"},
-                           std::pair{f.vertical_fov, "vertical_fov"}, std::pair{f.near, "near"},
-                           std::pair{f.far, "far"}}) {
+    for (auto [v, name] :
+         {std::pair{f.horizontal_fov, "horizontal_fov"}, std::pair{f.vertical_fov, "vertical_fov"},
+          std::pair{f.near, "near"}, std::pair{f.far, "far"}}) {
       if (auto s = CheckFinite(v, absl::StrCat("frustum ", name)); !s.ok()) return s;
     }
     if (!(f.horizontal_fov > 0 && f.horizontal_fov < M_PI && f.vertical_fov > 0 &&
@@ -152,15 +152,16 @@ struct ShapeChecker {
 
 absl::Status ValidateId(absl::string_view id) {
   if (id.empty()) return Invalid("id is empty");
-  if (id.size() > 128) return Invalid(absl::StrCat("id is ", id.size(), " characters; at most 128"));
+  if (id.size() > 128)
+    return Invalid(absl::StrCat("id is ", id.size(), " characters; at most 128"));
   for (size_t i = 0; i < id.size(); ++i) {
     char c = id[i];
     bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
               c == '_' || c == '.' || c == ':' || c == '-';
     if (!ok) {
-      return Invalid(absl::StrFormat(
-          "id '%s' has '%c' at position %d (allowed: letters, digits, _ . : -)",
-          absl::CHexEscape(id), c, i));
+      return Invalid(
+          absl::StrFormat("id '%s' has '%c' at position %d (allowed: letters, digits, _ . : -)",
+                          absl::CHexEscape(id), c, i));
     }
   }
   return absl::OkStatus();
@@ -181,8 +182,8 @@ absl::Status ValidateFrameId(absl::string_view frame_id) {
 absl::Status ValidatePose(Pose& pose) {
   if (auto s = CheckFinite(pose.position, "position"); !s.ok()) return s;
   Quat& q = pose.orientation;
-  for (auto [v, name] : {std::pair{q.w, "w"}, std::pair{q.x, "x"}, std::pair{q.y, "y"},
-                         std::pair{q.z, "z"}}) {
+  for (auto [v, name] :
+       {std::pair{q.w, "w"}, std::pair{q.x, "x"}, std::pair{q.y, "y"}, std::pair{q.z, "z"}}) {
     if (auto s = CheckFinite(v, absl::StrCat("orientation.", name)); !s.ok()) return s;
   }
   double norm = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
@@ -215,8 +216,8 @@ absl::Status ValidateAttributes(const PhysicalAttributes& a) {
       for (int c = r + 1; c < 3; ++c) {
         double x = a.inertia[r * 3 + c], y = a.inertia[c * 3 + r];
         if (std::abs(x - y) > 1e-9 * std::max({1.0, std::abs(x), std::abs(y)})) {
-          return Invalid(absl::StrFormat("inertia is not symmetric: [%d][%d]=%g but [%d][%d]=%g",
-                                         r, c, x, c, r, y));
+          return Invalid(absl::StrFormat("inertia is not symmetric: [%d][%d]=%g but [%d][%d]=%g", r,
+                                         c, x, c, r, y));
         }
       }
     }

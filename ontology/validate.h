@@ -5,9 +5,8 @@
 #ifndef QSTRR_ONTOLOGY_VALIDATE_H_
 #define QSTRR_ONTOLOGY_VALIDATE_H_
 
-#include "absl/strings/string_view.h"
-
 #include "absl/status/status.h"
+#include "absl/strings/string_view.h"
 #include "ontology/instance.h"
 
 namespace qstrr::ontology {

@@ -265,8 +265,10 @@ TEST(ValidateShapeTest, RejectsBadShapes) {
        "frustum apex: orientation is not a unit quaternion (norm 2)"},
       {MakeFrustum(Pose(), kNaN, 1, 0.1, 10), "frustum horizontal_fov is NaN"},
       {MakeFrustum(Pose(), 1, 1, 0.1, kInf), "frustum far is infinite"},
-      {MakeFrustum(Pose(), 0, 1, 0.1, 10), "frustum: horizontal_fov 0 and vertical_fov 1 must be in (0, pi) radians"},
-      {MakeFrustum(Pose(), 1, M_PI, 0.1, 10), "frustum: horizontal_fov 1 and vertical_fov 3.14159 must be in (0, pi) radians"},
+      {MakeFrustum(Pose(), 0, 1, 0.1, 10),
+       "frustum: horizontal_fov 0 and vertical_fov 1 must be in (0, pi) radians"},
+      {MakeFrustum(Pose(), 1, M_PI, 0.1, 10),
+       "frustum: horizontal_fov 1 and vertical_fov 3.14159 must be in (0, pi) radians"},
       {MakeFrustum(Pose(), 1, 1, -0.1, 10), "frustum: needs 0 <= near < far"},
       {MakeFrustum(Pose(), 1, 1, 10, 10), "frustum: needs 0 <= near < far"},
   };

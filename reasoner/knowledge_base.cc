@@ -51,9 +51,9 @@ absl::StatusOr<Ontology> Replay(const ontology::Definitions& base,
   for (const OntologyChange& change : changes) {
     std::string where = absl::StrCat("stored ontology change ", change.version);
     if (auto s = ApplyDefinition(*ontology, change.definition, where); !s.ok()) {
-      return absl::FailedPreconditionError(absl::StrCat(
-          "the ontology extension recorded as version ", change.version, " (", change.definition,
-          ") no longer fits the ontology file: ", s.message()));
+      return absl::FailedPreconditionError(
+          absl::StrCat("the ontology extension recorded as version ", change.version, " (",
+                       change.definition, ") no longer fits the ontology file: ", s.message()));
     }
     ontology->set_version(change.version);
   }
@@ -62,8 +62,7 @@ absl::StatusOr<Ontology> Replay(const ontology::Definitions& base,
 
 std::string GenerateId(absl::string_view prefix) {
   thread_local std::mt19937_64 random{std::random_device{}()};
-  return absl::StrFormat("%s-%012x", absl::AsciiStrToLower(prefix),
-                         random() & 0xffffffffffffULL);
+  return absl::StrFormat("%s-%012x", absl::AsciiStrToLower(prefix), random() & 0xffffffffffffULL);
 }
 
 absl::Status CheckEntityContent(const Ontology& ontology, const ontology::Entity& e,
@@ -71,8 +70,8 @@ absl::Status CheckEntityContent(const Ontology& ontology, const ontology::Entity
   if (fields.concept_name) {
     if (e.concept_name.empty()) return absl::InvalidArgumentError("entity.concept_name is empty");
     if (ontology.FindConcept(e.concept_name) == nullptr) {
-      return absl::InvalidArgumentError(absl::StrCat("entity.concept_name: unknown concept '",
-                                                     e.concept_name, "'"));
+      return absl::InvalidArgumentError(
+          absl::StrCat("entity.concept_name: unknown concept '", e.concept_name, "'"));
     }
   }
   if (fields.label && e.label.size() > 1024) {
@@ -188,8 +187,7 @@ absl::StatusOr<EntityVersion> KnowledgeBase::CreateEntity(ontology::Entity entit
 }
 
 absl::StatusOr<EntityVersion> KnowledgeBase::UpdateEntity(ontology::Entity entity,
-                                                          EntityFields fields,
-                                                          TimeNs valid_from) {
+                                                          EntityFields fields, TimeNs valid_from) {
   if (auto s = ontology::ValidateId(entity.id); !s.ok()) return Prefixed("entity.id: ", s);
   {
     absl::ReaderMutexLock lock(&mutex_);
@@ -242,8 +240,11 @@ absl::StatusOr<TimeNs> KnowledgeBase::AppendPoses(ontology::PoseBatch batch) {
   absl::flat_hash_map<absl::string_view, TimeNs> last;
   for (size_t i = 0; i < batch.samples.size(); ++i) {
     ontology::PoseSample& s = batch.samples[i];
-    auto where = [&](absl::string_view field) { return absl::StrCat("samples[", i, "].", field, ": "); };
-    if (auto st = ontology::ValidateId(s.entity_id); !st.ok()) return Prefixed(where("entity_id"), st);
+    auto where = [&](absl::string_view field) {
+      return absl::StrCat("samples[", i, "].", field, ": ");
+    };
+    if (auto st = ontology::ValidateId(s.entity_id); !st.ok())
+      return Prefixed(where("entity_id"), st);
     if (auto st = ontology::ValidateFrameId(s.frame_id); !st.ok()) {
       return Prefixed(where("frame_id"), st);
     }
@@ -269,8 +270,7 @@ absl::StatusOr<PoseAt> KnowledgeBase::GetPose(const std::string& entity_id, Time
   if (!around.ok()) return around.status();
   if (!around->at_or_before) {
     if (!around->after) {
-      return absl::OutOfRangeError(
-          absl::StrCat("entity '", entity_id, "' has no pose samples"));
+      return absl::OutOfRangeError(absl::StrCat("entity '", entity_id, "' has no pose samples"));
     }
     return absl::OutOfRangeError(absl::StrCat("entity '", entity_id, "' has no pose at ",
                                               FormatTime(t), ": its first sample is at ",
@@ -281,16 +281,18 @@ absl::StatusOr<PoseAt> KnowledgeBase::GetPose(const std::string& entity_id, Time
   const ontology::PoseSample& b = *around->after;
   if (a.frame_id != b.frame_id) {
     return absl::FailedPreconditionError(absl::StrCat(
-        "entity '", entity_id, "': the samples around ", FormatTime(t), " are in different frames ('",
-        a.frame_id, "' at ", FormatTime(a.valid_time), ", '", b.frame_id, "' at ",
-        FormatTime(b.valid_time), "); there is no motion to interpolate"));
+        "entity '", entity_id, "': the samples around ", FormatTime(t),
+        " are in different frames ('", a.frame_id, "' at ", FormatTime(a.valid_time), ", '",
+        b.frame_id, "' at ", FormatTime(b.valid_time), "); there is no motion to interpolate"));
   }
-  const double fraction = static_cast<double>(static_cast<long double>(t - a.valid_time) /
-                                              static_cast<long double>(b.valid_time - a.valid_time));
+  const double fraction =
+      static_cast<double>(static_cast<long double>(t - a.valid_time) /
+                          static_cast<long double>(b.valid_time - a.valid_time));
   PoseAt out{a, true};
   out.sample.valid_time = t;
   out.sample.record_time = std::max(a.record_time, b.record_time);
-  out.sample.pose = FromGeometry(geometry::Interpolate(ToGeometry(a.pose), ToGeometry(b.pose), fraction));
+  out.sample.pose =
+      FromGeometry(geometry::Interpolate(ToGeometry(a.pose), ToGeometry(b.pose), fraction));
   return out;
 }
 
@@ -307,9 +309,9 @@ absl::StatusOr<ontology::RelationAssertion> KnowledgeBase::AssertRelation(
   if (auto s = ontology::ValidateId(a.subject_id); !s.ok()) return Prefixed("subject_id: ", s);
   if (auto s = ontology::ValidateId(a.object_id); !s.ok()) return Prefixed("object_id: ", s);
   if (a.valid.end && *a.valid.end <= a.valid.begin) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "valid: end ", FormatTime(*a.valid.end), " is not after begin ",
-        FormatTime(a.valid.begin), " (intervals are half-open and not empty)"));
+    return absl::InvalidArgumentError(
+        absl::StrCat("valid: end ", FormatTime(*a.valid.end), " is not after begin ",
+                     FormatTime(a.valid.begin), " (intervals are half-open and not empty)"));
   }
   if (a.source.size() > 1024) return absl::InvalidArgumentError("source is longer than 1024 bytes");
   {
@@ -337,8 +339,7 @@ absl::StatusOr<TimeNs> KnowledgeBase::RetractRelation(const std::string& id) {
   return store_->RetractRelation(id);
 }
 
-absl::StatusOr<ontology::RelationPage> KnowledgeBase::ListRelations(
-    ontology::RelationQuery query) {
+absl::StatusOr<ontology::RelationPage> KnowledgeBase::ListRelations(ontology::RelationQuery query) {
   if (!query.entity_id.empty()) {
     if (auto s = ontology::ValidateId(query.entity_id); !s.ok()) return Prefixed("entity_id: ", s);
   }

@@ -67,8 +67,7 @@ class KnowledgeBase {
   absl::StatusOr<ontology::EntityVersion> CreateEntity(ontology::Entity entity,
                                                        ontology::TimeNs valid_from);
   // Replaces `fields` of the entity `entity.id` with those of `entity`.
-  absl::StatusOr<ontology::EntityVersion> UpdateEntity(ontology::Entity entity,
-                                                       EntityFields fields,
+  absl::StatusOr<ontology::EntityVersion> UpdateEntity(ontology::Entity entity, EntityFields fields,
                                                        ontology::TimeNs valid_from);
   absl::StatusOr<ontology::EntityVersion> DeleteEntity(const std::string& id,
                                                        ontology::TimeNs valid_from);
@@ -107,8 +106,7 @@ class KnowledgeBase {
 
   // Applies `add` to a copy of the current ontology, records `definition`, then installs it.
   absl::StatusOr<ontology::OntologyChange> Extend(
-      const std::string& definition,
-      const std::function<absl::Status(ontology::Ontology&)>& add);
+      const std::string& definition, const std::function<absl::Status(ontology::Ontology&)>& add);
 
   const ontology::Definitions base_;
   ontology::Store* const store_;

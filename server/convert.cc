@@ -76,9 +76,9 @@ absl::StatusOr<TimeNs> FromProto(const google::protobuf::Timestamp& t, absl::str
         absl::StrCat(field, ": nanos ", t.nanos(), " is outside [0, 999999999]"));
   }
   if (t.seconds() < -kMaxSeconds || t.seconds() > kMaxSeconds) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        field, ": seconds ", t.seconds(),
-        " is outside the range qstrr keeps (int64 nanoseconds: years 1678 to 2261)"));
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, ": seconds ", t.seconds(),
+                     " is outside the range qstrr keeps (int64 nanoseconds: years 1678 to 2261)"));
   }
   return t.seconds() * 1000000000 + t.nanos();
 }
@@ -110,7 +110,8 @@ absl::StatusOr<Interval> FromProto(const v1::Interval& interval, bool has_interv
                                    bool begin_required, absl::string_view field) {
   Interval out;
   if (!has_interval || !interval.has_begin()) {
-    if (begin_required) return absl::InvalidArgumentError(absl::StrCat(field, ".begin is required"));
+    if (begin_required)
+      return absl::InvalidArgumentError(absl::StrCat(field, ".begin is required"));
   } else {
     auto begin = FromProto(interval.begin(), absl::StrCat(field, ".begin"));
     if (!begin.ok()) return begin.status();
@@ -154,15 +155,16 @@ void ToProto(const Pose& pose, v1::Pose* out) {
 absl::StatusOr<Shape> FromProto(const v1::Shape& shape, absl::string_view field) {
   switch (shape.kind_case()) {
     case v1::Shape::KIND_NOT_SET:
-      return absl::InvalidArgumentError(absl::StrCat(
-          field, " has no kind (set one of mesh, box, oriented_box, convex_hull, "
-                 "extruded_polygon, frustum)"));
+      return absl::InvalidArgumentError(
+          absl::StrCat(field,
+                       " has no kind (set one of mesh, box, oriented_box, convex_hull, "
+                       "extruded_polygon, frustum)"));
     case v1::Shape::kMesh: {
       const auto& m = shape.mesh();
       MeshShape out;
       if (m.vertices_f32_size() > 0 && m.vertices_f64_size() > 0) {
-        return absl::InvalidArgumentError(absl::StrCat(
-            field, ".mesh: set vertices_f32 or vertices_f64, not both"));
+        return absl::InvalidArgumentError(
+            absl::StrCat(field, ".mesh: set vertices_f32 or vertices_f64, not both"));
       }
       out.single_precision = m.vertices_f32_size() > 0;
       if (out.single_precision) {
@@ -179,8 +181,8 @@ absl::StatusOr<Shape> FromProto(const v1::Shape& shape, absl::string_view field)
       return OrientedBoxShape{FromProto(shape.oriented_box().center()),
                               FromProto(shape.oriented_box().half_extents())};
     case v1::Shape::kConvexHull:
-      return ConvexHullShape{{shape.convex_hull().points().begin(),
-                              shape.convex_hull().points().end()}};
+      return ConvexHullShape{
+          {shape.convex_hull().points().begin(), shape.convex_hull().points().end()}};
     case v1::Shape::kExtrudedPolygon: {
       const auto& e = shape.extruded_polygon();
       ExtrudedPolygonShape out;
@@ -246,7 +248,8 @@ void ToProto(const EntityVersion& v, std::optional<QualitativeType> type, v1::En
   if (!std::holds_alternative<std::monostate>(v.entity.shape)) {
     ToProto(v.entity.shape, out->mutable_shape());
   }
-  if (type) out->set_qualitative_type(static_cast<v1::QualitativeType>(static_cast<int>(*type) + 1));
+  if (type)
+    out->set_qualitative_type(static_cast<v1::QualitativeType>(static_cast<int>(*type) + 1));
   *out->mutable_valid_from() = ToProto(v.valid_from);
   *out->mutable_record()->mutable_record_time() = ToProto(v.record.record_time);
   out->mutable_record()->set_version(v.record.version);

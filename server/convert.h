@@ -43,8 +43,8 @@ void ToProto(const ontology::PhysicalAttributes& attributes, v1::PhysicalAttribu
 
 absl::StatusOr<ontology::Entity> FromProto(const v1::Entity& entity);
 // `type` is the qualitative type of the entity's concept.
-void ToProto(const ontology::EntityVersion& version,
-             std::optional<ontology::QualitativeType> type, v1::Entity* out);
+void ToProto(const ontology::EntityVersion& version, std::optional<ontology::QualitativeType> type,
+             v1::Entity* out);
 
 absl::StatusOr<ontology::PoseSample> FromProto(const v1::PoseSample& sample,
                                                absl::string_view field);

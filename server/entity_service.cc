@@ -51,9 +51,9 @@ grpc::Status EntityService::UpdateEntity(grpc::ServerContext*, const v1::UpdateE
     } else if (path == "shape") {
       fields.shape = true;
     } else {
-      return ToGrpcStatus(absl::InvalidArgumentError(absl::StrCat(
-          "update_mask: unknown path '", path,
-          "' (one of: concept_name, label, attributes, shape)")));
+      return ToGrpcStatus(absl::InvalidArgumentError(
+          absl::StrCat("update_mask: unknown path '", path,
+                       "' (one of: concept_name, label, attributes, shape)")));
     }
   }
   auto entity = FromProto(r->entity());

@@ -138,8 +138,8 @@ grpc::Status OntologyService::ExtendOntology(grpc::ServerContext*,
       change = kb_->AddEventType(FromProto(r->event_type()));
       break;
     case v1::ExtendOntologyRequest::ADDITION_NOT_SET:
-      change = absl::InvalidArgumentError(
-          "addition: set one of concept_def, relation_type, event_type");
+      change =
+          absl::InvalidArgumentError("addition: set one of concept_def, relation_type, event_type");
       break;
   }
   if (!change.ok()) return ToGrpcStatus(change.status());

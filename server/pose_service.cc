@@ -42,8 +42,8 @@ grpc::Status PoseService::StreamPoses(
   while (stream->Read(&request)) {
     ack.Clear();
     if (absl::Status s = Append(request, &ack); !s.ok()) {
-      return ToGrpcStatus(absl::Status(
-          s.code(), absl::StrCat("batch ", request.batch_id(), ": ", s.message())));
+      return ToGrpcStatus(
+          absl::Status(s.code(), absl::StrCat("batch ", request.batch_id(), ": ", s.message())));
     }
     if (!stream->Write(ack)) {
       // The client went away; what was committed stays, it just was not acknowledged.

@@ -25,8 +25,7 @@ grpc::Status RelationService::RetractRelation(grpc::ServerContext*,
   return grpc::Status::OK;
 }
 
-grpc::Status RelationService::ListRelations(grpc::ServerContext*,
-                                            const v1::ListRelationsRequest* r,
+grpc::Status RelationService::ListRelations(grpc::ServerContext*, const v1::ListRelationsRequest* r,
                                             v1::ListRelationsResponse* out) {
   ontology::RelationQuery query;
   query.entity_id = r->entity_id();

@@ -41,8 +41,8 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerOptions& optio
     std::error_code error;
     std::filesystem::create_directories(db.parent_path(), error);
     if (error) {
-      return absl::FailedPreconditionError(absl::StrCat(
-          "cannot create the folder of --db '", options.db_path, "': ", error.message()));
+      return absl::FailedPreconditionError(absl::StrCat("cannot create the folder of --db '",
+                                                        options.db_path, "': ", error.message()));
     }
   }
   auto state = std::make_unique<State>();
@@ -92,8 +92,8 @@ int64_t Server::ontology_version() const {
 
 void Server::Shutdown(absl::Duration grace) {
   state_->grpc_server->GetHealthCheckService()->SetServingStatus(false);
-  state_->grpc_server->Shutdown(
-      std::chrono::system_clock::now() + absl::ToChronoMilliseconds(grace));
+  state_->grpc_server->Shutdown(std::chrono::system_clock::now() +
+                                absl::ToChronoMilliseconds(grace));
 }
 
 void Server::Wait() {

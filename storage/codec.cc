@@ -181,8 +181,8 @@ bool ReadShape(Reader& r, uint8_t tag, Shape& shape) {
     }
     case 6: {
       FrustumShape f;
-      if (!r.Get(f.apex) || !r.Get(f.horizontal_fov) || !r.Get(f.vertical_fov) ||
-          !r.Get(f.near) || !r.Get(f.far)) {
+      if (!r.Get(f.apex) || !r.Get(f.horizontal_fov) || !r.Get(f.vertical_fov) || !r.Get(f.near) ||
+          !r.Get(f.far)) {
         return false;
       }
       shape = f;

@@ -4,9 +4,9 @@
 #define QSTRR_STORAGE_CODEC_H_
 
 #include <string>
-#include "absl/strings/string_view.h"
 
 #include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
 #include "ontology/instance.h"
 
 namespace qstrr::storage {

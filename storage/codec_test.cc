@@ -19,8 +19,8 @@ TEST(CodecTest, EveryShapeKindRoundTrips) {
       BoxShape{{-1, -2, -3}, {4, 5, 6}},
       OrientedBoxShape{pose, {1, 2, 3}},
       ConvexHullShape{{0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1}},
-      ExtrudedPolygonShape{{{{{0, 0, 4, 0, 4, 4}}, {{{1, 1, 2, 1, 1, 2}}}}, {{{5, 5, 6, 5, 6, 6}}, {}}},
-                           0.5, 3},
+      ExtrudedPolygonShape{
+          {{{{0, 0, 4, 0, 4, 4}}, {{{1, 1, 2, 1, 1, 2}}}}, {{{5, 5, 6, 5, 6, 6}}, {}}}, 0.5, 3},
       FrustumShape{pose, 1.2, 0.8, 0.1, 12},
   };
   for (const Shape& shape : shapes) {

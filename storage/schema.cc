@@ -82,9 +82,9 @@ absl::Status Migrate(Connection& connection, int target) {
   auto version = connection.UserVersion();
   if (!version.ok()) return version.status();
   if (*version > kSchemaVersion) {
-    return absl::FailedPreconditionError(
-        absl::StrCat("database schema version ", *version, " is newer than this qstrrd (",
-                     kSchemaVersion, "); use a newer qstrrd"));
+    return absl::FailedPreconditionError(absl::StrCat("database schema version ", *version,
+                                                      " is newer than this qstrrd (",
+                                                      kSchemaVersion, "); use a newer qstrrd"));
   }
   for (int v = *version; v < target; ++v) {
     if (auto s = connection.Exec("BEGIN IMMEDIATE"); !s.ok()) return s;
@@ -93,8 +93,8 @@ absl::Status Migrate(Connection& connection, int target) {
     if (s.ok()) s = connection.Exec("COMMIT");
     if (!s.ok()) {
       (void)connection.Exec("ROLLBACK");
-      return absl::Status(s.code(), absl::StrCat("migrating the schema from version ", v,
-                                                 " to ", v + 1, ": ", s.message()));
+      return absl::Status(s.code(), absl::StrCat("migrating the schema from version ", v, " to ",
+                                                 v + 1, ": ", s.message()));
     }
   }
   return absl::OkStatus();

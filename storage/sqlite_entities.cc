@@ -121,15 +121,15 @@ absl::StatusOr<EntityVersion> CurrentForChange(Connection& db, int64_t key, cons
   next_version = (*stmt)->Int(0) + 1;
   TimeNs created = (*stmt)->Int(1);
   if (valid_from < created) {
-    return absl::FailedPreconditionError(absl::StrCat(
-        "valid_time ", FormatTime(valid_from), " is before entity '", id,
-        "' was created (it exists from ", FormatTime(created), ")"));
+    return absl::FailedPreconditionError(
+        absl::StrCat("valid_time ", FormatTime(valid_from), " is before entity '", id,
+                     "' was created (it exists from ", FormatTime(created), ")"));
   }
   auto current = VersionAt(db, key, id, valid_from, kTimeMax);
   if (!current.ok()) return current.status();
   if ((*current)->deleted) {
-    return absl::NotFoundError(absl::StrCat("entity '", id, "' was deleted at ",
-                                            FormatTime((*current)->valid_from)));
+    return absl::NotFoundError(
+        absl::StrCat("entity '", id, "' was deleted at ", FormatTime((*current)->valid_from)));
   }
   return **std::move(current);
 }
@@ -221,8 +221,8 @@ absl::StatusOr<EntityVersion> SqliteStore::GetEntity(const std::string& id, Time
           absl::StrCat("entity '", id, "' did not exist yet at ", FormatTime(valid_time)));
     }
     if ((*v)->deleted) {
-      return absl::NotFoundError(absl::StrCat("entity '", id, "' was deleted at ",
-                                              FormatTime((*v)->valid_from)));
+      return absl::NotFoundError(
+          absl::StrCat("entity '", id, "' was deleted at ", FormatTime((*v)->valid_from)));
     }
     out = **std::move(v);
     return absl::OkStatus();

@@ -2,10 +2,10 @@
 // correction of the past is a new row with a later record time, and a read as of record time r
 // takes, for each valid time, the latest row recorded by r.
 #include <optional>
-#include "absl/strings/string_view.h"
 
 #include "absl/container/flat_hash_map.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/string_view.h"
 #include "storage/sqlite_connection.h"
 #include "storage/sqlite_internal.h"
 #include "storage/sqlite_store.h"
@@ -107,10 +107,10 @@ absl::StatusOr<TimeNs> SqliteStore::AppendPoses(const ontology::PoseBatch& batch
       }
       EntityState& state = it->second;
       if (state.deleted_from && sample.valid_time >= *state.deleted_from) {
-        return absl::FailedPreconditionError(absl::StrCat(
-            "samples[", i, "]: entity '", sample.entity_id, "' was deleted at ",
-            FormatTime(*state.deleted_from), ", before the sample's time ",
-            FormatTime(sample.valid_time)));
+        return absl::FailedPreconditionError(
+            absl::StrCat("samples[", i, "]: entity '", sample.entity_id, "' was deleted at ",
+                         FormatTime(*state.deleted_from), ", before the sample's time ",
+                         FormatTime(sample.valid_time)));
       }
       if (!batch.correction) {
         if (state.newest && sample.valid_time <= *state.newest) {
@@ -151,16 +151,19 @@ absl::StatusOr<ontology::PoseNeighbours> SqliteStore::GetPoseNeighbours(
     if (!key.ok()) return key.status();
     // The valid time of each neighbour first (an index seek), then its latest record.
     static const std::string before = absl::StrCat(
-        "SELECT ", kSampleColumns, " FROM pose_samples p JOIN frames f ON f.key = p.frame_key "
+        "SELECT ", kSampleColumns,
+        " FROM pose_samples p JOIN frames f ON f.key = p.frame_key "
         "WHERE p.entity_key = ?1 AND p.record_time <= ?3 AND p.valid_time = ("
         "  SELECT MAX(valid_time) FROM pose_samples WHERE entity_key = ?1 AND valid_time <= ?2 "
         "  AND record_time <= ?3) ORDER BY p.record_time DESC LIMIT 1");
     static const std::string after = absl::StrCat(
-        "SELECT ", kSampleColumns, " FROM pose_samples p JOIN frames f ON f.key = p.frame_key "
+        "SELECT ", kSampleColumns,
+        " FROM pose_samples p JOIN frames f ON f.key = p.frame_key "
         "WHERE p.entity_key = ?1 AND p.record_time <= ?3 AND p.valid_time = ("
         "  SELECT MIN(valid_time) FROM pose_samples WHERE entity_key = ?1 AND valid_time > ?2 "
         "  AND record_time <= ?3) ORDER BY p.record_time DESC LIMIT 1");
-    for (auto [sql, slot] : {std::pair{&before, &out.at_or_before}, std::pair{&after, &out.after}}) {
+    for (auto [sql, slot] :
+         {std::pair{&before, &out.at_or_before}, std::pair{&after, &out.after}}) {
       auto stmt = db.Prepare(sql->c_str());
       if (!stmt.ok()) return stmt.status();
       (*stmt)->Bind(1, *key).Bind(2, t).Bind(3, read.as_of);
@@ -179,10 +182,11 @@ absl::StatusOr<ontology::PosePage> SqliteStore::ListPoses(const ontology::PoseQu
   absl::Status s = Read([&](Connection& db) -> absl::Status {
     auto key = internal::EntityKey(db, q.entity_id, q.read.as_of);
     if (!key.ok()) return key.status();
-    static const std::string sql = absl::StrCat(
-        "SELECT ", kSampleColumns, " FROM pose_samples p JOIN frames f ON f.key = p.frame_key "
-        "WHERE p.entity_key = ?1 AND p.valid_time >= ?2 AND p.valid_time < ?3 "
-        "AND p.record_time <= ?4 ORDER BY p.valid_time, p.record_time DESC");
+    static const std::string sql =
+        absl::StrCat("SELECT ", kSampleColumns,
+                     " FROM pose_samples p JOIN frames f ON f.key = p.frame_key "
+                     "WHERE p.entity_key = ?1 AND p.valid_time >= ?2 AND p.valid_time < ?3 "
+                     "AND p.record_time <= ?4 ORDER BY p.valid_time, p.record_time DESC");
     auto stmt = db.Prepare(sql.c_str());
     if (!stmt.ok()) return stmt.status();
     (*stmt)->Bind(1, *key).Bind(2, q.begin).Bind(3, q.end).Bind(4, q.read.as_of);

@@ -22,24 +22,23 @@ absl::StatusOr<RelationAssertion> SqliteStore::AssertRelation(const RelationAsse
     auto row = (*find)->Step();
     if (!row.ok()) return row.status();
     if (*row) {
-      return absl::AlreadyExistsError(absl::StrCat("relation assertion '", a.id,
-                                                   "' already exists"));
+      return absl::AlreadyExistsError(
+          absl::StrCat("relation assertion '", a.id, "' already exists"));
     }
     int64_t keys[2];
     const std::string* ids[2] = {&a.subject_id, &a.object_id};
     for (int i = 0; i < 2; ++i) {
       auto key = internal::EntityKey(db, *ids[i], kTimeMax);
       if (!key.ok()) {
-        return absl::NotFoundError(absl::StrCat(i == 0 ? "subject: " : "object: ",
-                                                key.status().message()));
+        return absl::NotFoundError(
+            absl::StrCat(i == 0 ? "subject: " : "object: ", key.status().message()));
       }
       auto deleted = internal::DeletedFrom(db, *key, kTimeMax);
       if (!deleted.ok()) return deleted.status();
       if (*deleted && **deleted <= a.valid.begin) {
         return absl::FailedPreconditionError(absl::StrCat(
             i == 0 ? "subject" : "object", " '", *ids[i], "' was deleted at ",
-            FormatTime(**deleted), ", before the relation begins at ",
-            FormatTime(a.valid.begin)));
+            FormatTime(**deleted), ", before the relation begins at ", FormatTime(a.valid.begin)));
       }
       keys[i] = *key;
     }
@@ -82,8 +81,8 @@ absl::StatusOr<TimeNs> SqliteStore::RetractRelation(const std::string& id) {
           "relation assertion '", id, "' was already retracted at ", FormatTime((*find)->Int(1))));
     }
     int64_t key = (*find)->Int(0);
-    auto insert = db.Prepare(
-        "INSERT INTO relation_retractions(assertion_key, record_time) VALUES (?1, ?2)");
+    auto insert =
+        db.Prepare("INSERT INTO relation_retractions(assertion_key, record_time) VALUES (?1, ?2)");
     if (!insert.ok()) return insert.status();
     retracted = record_time;
     return (*insert)->Bind(1, key).Bind(2, record_time).Run();

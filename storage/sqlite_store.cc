@@ -10,10 +10,10 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
-#include "absl/strings/string_view.h"
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/string_view.h"
 #include "absl/synchronization/notification.h"
 #include "storage/schema.h"
 #include "storage/sqlite_connection.h"
@@ -35,17 +35,17 @@ absl::StatusOr<int> LockDatabase(const std::string& path) {
   std::string lock_path = path + ".lock";
   int fd = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd < 0) {
-    return absl::FailedPreconditionError(absl::StrCat("cannot open lock file '", lock_path,
-                                                      "': ", std::strerror(errno)));
+    return absl::FailedPreconditionError(
+        absl::StrCat("cannot open lock file '", lock_path, "': ", std::strerror(errno)));
   }
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
     char buffer[32] = {};
     ssize_t n = ::pread(fd, buffer, sizeof(buffer) - 1, 0);
     ::close(fd);
     std::string holder = n > 0 ? absl::StrCat(" (pid ", absl::string_view(buffer, n), ")") : "";
-    return absl::FailedPreconditionError(
-        absl::StrCat("database '", path, "' is in use by another qstrrd", holder,
-                     "; stop it first or use another --db"));
+    return absl::FailedPreconditionError(absl::StrCat("database '", path,
+                                                      "' is in use by another qstrrd", holder,
+                                                      "; stop it first or use another --db"));
   }
   std::string pid = absl::StrCat(::getpid());
   if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) < 0) {
@@ -80,8 +80,7 @@ absl::StatusOr<std::unique_ptr<SqliteStore>> SqliteStore::Open(const std::string
     UnlockDatabase(*lock_fd);
     return s;
   };
-  auto writer =
-      Connection::Open(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+  auto writer = Connection::Open(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
   if (!writer.ok()) return fail(writer.status());
   if (auto s = ConfigureWriter(**writer); !s.ok()) return fail(s);
   if (auto s = Migrate(**writer); !s.ok()) return fail(s);
@@ -246,8 +245,7 @@ absl::StatusOr<std::vector<ontology::OntologyChange>> SqliteStore::ListOntologyC
   return changes;
 }
 
-absl::StatusOr<ontology::OntologyChange> SqliteStore::AppendOntologyChange(
-    std::string definition) {
+absl::StatusOr<ontology::OntologyChange> SqliteStore::AppendOntologyChange(std::string definition) {
   ontology::OntologyChange change;
   change.definition = std::move(definition);
   absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {

@@ -3,8 +3,8 @@
 #include <sqlite3.h>
 #include <unistd.h>
 
-#include <filesystem>
 #include <atomic>
+#include <filesystem>
 #include <thread>
 
 #include "gmock/gmock.h"
@@ -15,7 +15,6 @@
 namespace qstrr::storage {
 namespace {
 
-using ::testing::HasSubstr;
 using ontology::BoxShape;
 using ontology::Entity;
 using ontology::kTimeMax;
@@ -23,6 +22,7 @@ using ontology::PoseBatch;
 using ontology::PoseSample;
 using ontology::RelationAssertion;
 using ontology::TimeNs;
+using ::testing::HasSubstr;
 
 class SqliteStoreTest : public ::testing::Test {
  protected:
@@ -154,9 +154,10 @@ TEST_F(SqliteStoreTest, RefusedUpdateChangesNothing) {
 
 TEST_F(SqliteStoreTest, ListEntitiesFiltersAndPages) {
   for (int i = 0; i < 7; ++i) {
-    ASSERT_TRUE(store_->CreateEntity(MakeEntity("e" + std::to_string(i), i % 2 ? "Table" : "Chair"),
-                                     kTimeMax)
-                    .ok());
+    ASSERT_TRUE(
+        store_
+            ->CreateEntity(MakeEntity("e" + std::to_string(i), i % 2 ? "Table" : "Chair"), kTimeMax)
+            .ok());
   }
   ASSERT_TRUE(store_->DeleteEntity("e2", kTimeMax).ok());
   ontology::EntityQuery q;
@@ -234,7 +235,8 @@ TEST_F(SqliteStoreTest, ConcurrentWritersAreAllCommitted) {
   EXPECT_EQ(failures, 0);
   Reopen();
   for (int t = 0; t < kThreads; ++t) {
-    auto list = store_->ListPoses({"w" + std::to_string(t), ontology::kTimeMin, kTimeMax, {}, 1000});
+    auto list =
+        store_->ListPoses({"w" + std::to_string(t), ontology::kTimeMin, kTimeMax, {}, 1000});
     EXPECT_EQ(list->samples.size(), static_cast<size_t>(kBatches));
   }
 }

@@ -15,8 +15,8 @@
 namespace qstrr {
 namespace {
 
-using ::testing::HasSubstr;
 using ontology::kTimeMax;
+using ::testing::HasSubstr;
 
 class KnowledgeBaseTest : public ::testing::Test {
  protected:
