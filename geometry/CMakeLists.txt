@@ -1,7 +1,31 @@
-# geometry/: shapes, poses and motion, RCC-8 from geometry, the spatial index. The only module
-# that includes CGAL (in a few .cc files; none yet).
-add_library(qstrr_geometry STATIC pose.cc)
-target_include_directories(qstrr_geometry PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(qstrr_geometry PUBLIC Eigen3::Eigen)
+# geometry/: shapes, mesh I/O and validation, poses and motion, RCC-8 from geometry, semantic-net
+# relations, mass properties, the spatial index. The only module that includes CGAL.
+#
+# Two targets so that most of the module compiles in seconds: qstrr_geometry_core has no CGAL;
+# qstrr_geometry adds the few CGAL translation units (each 25-80 s and up to 2.5 GB to compile).
+add_library(qstrr_geometry_core STATIC mesh.cc pose.cc rcc8.cc)
+target_include_directories(qstrr_geometry_core PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(qstrr_geometry_core
+  PUBLIC Eigen3::Eigen absl::status absl::statusor absl::strings
+  PRIVATE absl::str_format)
 
-qstrr_add_test(NAME geometry_pose_test SOURCES pose_test.cc LIBS qstrr_geometry)
+# Parts kept in their own lists while they are written side by side.
+include(${CMAKE_CURRENT_SOURCE_DIR}/mesh_io.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/spatial.cmake OPTIONAL)
+
+find_package(CGAL REQUIRED)
+add_library(qstrr_geometry STATIC
+  mesh_cgal.cc
+  relate.cc
+  relate_corefine.cc
+  relate_exact.cc
+  shapes.cc
+  solid.cc)
+target_include_directories(qstrr_geometry PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(qstrr_geometry
+  PUBLIC qstrr_geometry_core
+  PRIVATE CGAL::CGAL absl::flat_hash_map absl::str_format)
+
+qstrr_add_test(NAME geometry_pose_test SOURCES pose_test.cc LIBS qstrr_geometry_core)
+qstrr_add_test(NAME geometry_shapes_test SOURCES shapes_test.cc LIBS qstrr_geometry)
+qstrr_add_test(NAME geometry_relate_test SOURCES relate_test.cc LIBS qstrr_geometry)

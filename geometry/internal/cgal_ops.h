@@ -1,0 +1,54 @@
+// The CGAL-backed steps of shape construction, behind plain types so that no CGAL header leaks
+// out of the few translation units that include it (mesh_cgal.cc).
+#ifndef QSTRR_GEOMETRY_INTERNAL_CGAL_OPS_H_
+#define QSTRR_GEOMETRY_INTERNAL_CGAL_OPS_H_
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "Eigen/Core"
+#include "absl/status/statusor.h"
+#include "geometry/mesh.h"
+#include "geometry/solid.h"
+
+namespace qstrr::geometry::internal {
+
+// The first pair of faces (by index) that intersect other than along the edge or vertex they
+// share, or nullopt. \pre the mesh is closed and 2-manifold.
+std::optional<std::pair<std::uint32_t, std::uint32_t>> FindSelfIntersection(
+    const TriangleMesh& mesh);
+
+// Flips the components whose orientation does not bound the volume (a component nested inside an
+// odd number of others must face inwards). Returns whether anything was flipped.
+// \pre closed, 2-manifold, consistently oriented, not self-intersecting.
+bool OrientToBoundVolume(TriangleMesh* mesh);
+
+// The convex hull of points that do not all lie in one plane, as an outward triangle mesh.
+TriangleMesh ConvexHullMesh(const std::vector<Eigen::Vector3d>& points);
+
+// Whether all points lie in one plane (exactly, for the coordinates as given).
+bool AllCoplanar(const std::vector<Eigen::Vector3d>& points);
+
+// The first face whose three vertices are collinear (exactly), or nullopt.
+std::optional<std::uint32_t> FindCollinearFace(const TriangleMesh& mesh);
+
+// Checks that every ring has 3 or more points and is simple (no repeated point, no two edges
+// meeting other than adjacent ones at their shared end), that no two rings share a point, that
+// each hole lies inside its outer ring, and that no polygon lies in another's interior. The
+// message names polygon, ring (0 is the outer one) and point or edge indices.
+absl::Status ValidateFootprint(const std::vector<Polygon2>& polygons);
+
+// Whether the ring turns counter-clockwise (positive area; exact sign).
+bool IsCounterClockwise(const Ring2& ring);
+
+// Triangles (indices into the concatenation of all rings in order: polygon 0 outer, its holes,
+// polygon 1 outer, ...) covering the interiors of the polygons, counter-clockwise.
+// \pre the rings are simple, pairwise disjoint, holes inside their outer ring.
+std::vector<std::array<std::uint32_t, 3>> TriangulatePolygons(const std::vector<Polygon2>& polygons);
+
+}  // namespace qstrr::geometry::internal
+
+#endif  // QSTRR_GEOMETRY_INTERNAL_CGAL_OPS_H_

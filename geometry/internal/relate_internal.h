@@ -1,0 +1,44 @@
+// The paths of Relate (geometry/relate.h), each in its own translation unit: relate_exact.cc
+// (CGAL, exact predicates), relate_corefine.cc (CGAL, exact constructions), relate_convex.cc and
+// relate_tolerance.cc. All take meshes already in one common frame.
+#ifndef QSTRR_GEOMETRY_INTERNAL_RELATE_INTERNAL_H_
+#define QSTRR_GEOMETRY_INTERNAL_RELATE_INTERNAL_H_
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "geometry/mesh.h"
+#include "geometry/rcc8.h"
+#include "geometry/relate.h"
+
+namespace qstrr::geometry::internal {
+
+// A solid's surface in the common frame, with one vertex per connected component.
+struct Surface {
+  const TriangleMesh* mesh;
+  const std::vector<std::uint32_t>* component_vertices;
+  Aabb bounds;
+};
+
+// The exact general path: crossing triangles, inside tests, or the corefinement.
+absl::StatusOr<Rcc8> RelateGeneral(const Surface& a, const Surface& b, RelatePath* path);
+
+// The exact relation of two surfaces that touch but do not cross properly, by one corefinement
+// with exact constructions and the classification of its patches.
+absl::StatusOr<Rcc8> RelateByCorefinement(const TriangleMesh& a, const TriangleMesh& b);
+
+// Two convex solids: nullopt when floating point with its error bound cannot decide.
+std::optional<Rcc8> RelateConvex(const TriangleMesh& a, const TriangleMesh& b);
+
+// The product rule of ../shared/conformance/README.md: the relation of A x I to B x J from the
+// relation of A to B and that of the interval I to J (I, J given as RCC-8 in one dimension).
+Rcc8 ProductRelation(Rcc8 first, Rcc8 second);
+
+// The one-dimensional RCC-8 relation of [a0, a1] to [b0, b1] (a0 < a1, b0 < b1), exact.
+Rcc8 IntervalRelation(double a0, double a1, double b0, double b1, double tolerance = 0);
+
+}  // namespace qstrr::geometry::internal
+
+#endif  // QSTRR_GEOMETRY_INTERNAL_RELATE_INTERNAL_H_

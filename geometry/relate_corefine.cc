@@ -1,0 +1,121 @@
+// CGAL translation unit: the exact relation of two surfaces that touch, by one corefinement with
+// exact constructions (Epeck) and the classification of its patches. The costly path: used only
+// when the surfaces meet without crossing properly.
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <exception>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "geometry/internal/relate_internal.h"
+
+namespace qstrr::geometry::internal {
+namespace {
+
+using K = CGAL::Exact_predicates_exact_constructions_kernel;
+using Point = K::Point_3;
+using Mesh = CGAL::Surface_mesh<Point>;
+namespace PMP = CGAL::Polygon_mesh_processing;
+
+Mesh ToSurfaceMesh(const TriangleMesh& m) {
+  Mesh out;
+  for (const auto& v : m.vertices) out.add_vertex(Point(v.x(), v.y(), v.z()));
+  for (const auto& t : m.triangles) {
+    out.add_face(Mesh::Vertex_index(t[0]), Mesh::Vertex_index(t[1]), Mesh::Vertex_index(t[2]));
+  }
+  return out;
+}
+
+struct PatchClasses {
+  bool inside = false;            // some patch lies in the other solid's interior
+  bool outside = false;           // some patch lies outside it
+  bool on_same_side = false;      // some patch lies on the other's surface, both solids behind it
+  bool on_opposite_side = false;  // ... with the solids on opposite sides
+};
+
+K::Vector_3 Normal(const Mesh& m, Mesh::Face_index f) {
+  auto h = m.halfedge(f);
+  const Point& a = m.point(m.source(h));
+  const Point& b = m.point(m.target(h));
+  const Point& c = m.point(m.target(m.next(h)));
+  return CGAL::cross_product(b - a, c - a);
+}
+
+// Classifies every patch of `m` (faces between intersection edges) against the solid bounded by
+// `other`, by the centroid of one face per patch: after corefinement a patch meets the other
+// surface only along its border, or lies in it.
+PatchClasses Classify(Mesh& m, Mesh::Property_map<Mesh::Edge_index, bool> constrained,
+                      const Mesh& other) {
+  auto patch = m.add_property_map<Mesh::Face_index, std::size_t>("f:patch", 0).first;
+  const std::size_t n =
+      PMP::connected_components(m, patch, PMP::parameters::edge_is_constrained_map(constrained));
+  std::vector<Mesh::Face_index> representative(n, Mesh::null_face());
+  for (Mesh::Face_index f : m.faces()) {
+    if (representative[patch[f]] == Mesh::null_face()) representative[patch[f]] = f;
+  }
+  CGAL::Side_of_triangle_mesh<Mesh, K> side(other);
+  PatchClasses classes;
+  for (Mesh::Face_index f : representative) {
+    auto h = m.halfedge(f);
+    const Point c =
+        CGAL::centroid(m.point(m.source(h)), m.point(m.target(h)), m.point(m.target(m.next(h))));
+    switch (side(c)) {
+      case CGAL::ON_BOUNDED_SIDE:
+        classes.inside = true;
+        break;
+      case CGAL::ON_UNBOUNDED_SIDE:
+        classes.outside = true;
+        break;
+      case CGAL::ON_BOUNDARY: {
+        // Coplanar with a face of `other` that holds the centroid: compare the normals.
+        const K::Vector_3 n = Normal(m, f);
+        for (Mesh::Face_index g : other.faces()) {
+          auto k = other.halfedge(g);
+          const K::Triangle_3 t(other.point(other.source(k)), other.point(other.target(k)),
+                                other.point(other.target(other.next(k))));
+          if (!t.has_on(c)) continue;
+          if (CGAL::scalar_product(n, Normal(other, g)) > 0) {
+            classes.on_same_side = true;
+          } else {
+            classes.on_opposite_side = true;
+          }
+          break;
+        }
+        break;
+      }
+    }
+  }
+  return classes;
+}
+
+}  // namespace
+
+absl::StatusOr<Rcc8> RelateByCorefinement(const TriangleMesh& a, const TriangleMesh& b) {
+  try {
+    Mesh ma = ToSurfaceMesh(a);
+    Mesh mb = ToSurfaceMesh(b);
+    auto ca = ma.add_property_map<Mesh::Edge_index, bool>("e:constrained", false).first;
+    auto cb = mb.add_property_map<Mesh::Edge_index, bool>("e:constrained", false).first;
+    PMP::corefine(ma, mb, PMP::parameters::edge_is_constrained_map(ca),
+                  PMP::parameters::edge_is_constrained_map(cb));
+    const PatchClasses pa = Classify(ma, ca, mb);
+    const PatchClasses pb = Classify(mb, cb, ma);
+    const bool overlap = pa.inside || pb.inside || pa.on_same_side || pb.on_same_side;
+    if (!overlap) return Rcc8::kEC;
+    const bool a_in_b = !pa.outside && !pa.on_opposite_side && !pb.inside;
+    const bool b_in_a = !pb.outside && !pb.on_opposite_side && !pa.inside;
+    if (a_in_b && b_in_a) return Rcc8::kEQ;
+    if (a_in_b) return Rcc8::kTPP;
+    if (b_in_a) return Rcc8::kTPPi;
+    return Rcc8::kPO;
+  } catch (const std::exception& e) {
+    return absl::InternalError(absl::StrCat("relate: corefinement failed: ", e.what()));
+  }
+}
+
+}  // namespace qstrr::geometry::internal

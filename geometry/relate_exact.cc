@@ -1,0 +1,163 @@
+// CGAL translation unit: the exact general path of Relate with exact predicates (Epick).
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/box_intersection_d.h>
+
+#include <exception>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "geometry/internal/relate_internal.h"
+
+namespace qstrr::geometry::internal {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Point = K::Point_3;
+using Mesh = CGAL::Surface_mesh<Point>;
+using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, std::uint32_t>;
+
+std::vector<Point> Points(const TriangleMesh& m) {
+  std::vector<Point> out;
+  out.reserve(m.vertices.size());
+  for (const auto& v : m.vertices) out.emplace_back(v.x(), v.y(), v.z());
+  return out;
+}
+
+// The boxes of the triangles that meet `region` (closed).
+std::vector<Box> TriangleBoxes(const TriangleMesh& m, const Aabb& region) {
+  std::vector<Box> boxes;
+  for (std::uint32_t f = 0; f < m.triangles.size(); ++f) {
+    Aabb b;
+    for (std::uint32_t v : m.triangles[f]) b.Extend(m.vertices[v]);
+    if (!b.Intersects(region)) continue;
+    double lo[3] = {b.min.x(), b.min.y(), b.min.z()};
+    double hi[3] = {b.max.x(), b.max.y(), b.max.z()};
+    boxes.emplace_back(lo, hi, f);
+  }
+  return boxes;
+}
+
+// Whether segment pq crosses triangle abc at a point interior to both (p and q strictly on
+// either side of the plane, the crossing strictly inside the triangle).
+bool CrossesProperly(const Point& p, const Point& q, const Point& a, const Point& b,
+                     const Point& c) {
+  const CGAL::Orientation op = CGAL::orientation(a, b, c, p);
+  if (op == CGAL::COPLANAR) return false;
+  const CGAL::Orientation oq = CGAL::orientation(a, b, c, q);
+  if (oq == CGAL::COPLANAR || oq == op) return false;
+  const CGAL::Orientation s1 = CGAL::orientation(p, q, a, b);
+  if (s1 == CGAL::COPLANAR) return false;
+  return CGAL::orientation(p, q, b, c) == s1 && CGAL::orientation(p, q, c, a) == s1;
+}
+
+struct Triangle {
+  const Point* v[3];
+};
+
+// Where the surfaces of A and B cross two triangles' interiors near an edge of one, the solids
+// overlap and neither holds the other: a proper crossing decides PO.
+bool EdgesCross(const Triangle& s, const Triangle& t) {
+  for (int k = 0; k < 3; ++k) {
+    if (CrossesProperly(*s.v[k], *s.v[(k + 1) % 3], *t.v[0], *t.v[1], *t.v[2])) return true;
+  }
+  return false;
+}
+
+enum class Contact { kNone, kTouch, kCross };
+
+Contact SurfaceContact(const TriangleMesh& a, const std::vector<Point>& pa, const TriangleMesh& b,
+                       const std::vector<Point>& pb, const Aabb& common) {
+  std::vector<Box> boxes_a = TriangleBoxes(a, common);
+  std::vector<Box> boxes_b = TriangleBoxes(b, common);
+  if (boxes_a.empty() || boxes_b.empty()) return Contact::kNone;
+  Contact contact = Contact::kNone;
+  auto tri = [](const TriangleMesh& m, const std::vector<Point>& p, std::uint32_t f) {
+    const auto& t = m.triangles[f];
+    return Triangle{{&p[t[0]], &p[t[1]], &p[t[2]]}};
+  };
+  CGAL::box_intersection_d(boxes_a.begin(), boxes_a.end(), boxes_b.begin(), boxes_b.end(),
+                           [&](const Box& x, const Box& y) {
+                             if (contact == Contact::kCross) return;
+                             const Triangle s = tri(a, pa, x.info());
+                             const Triangle t = tri(b, pb, y.info());
+                             if (EdgesCross(s, t) || EdgesCross(t, s)) {
+                               contact = Contact::kCross;
+                               return;
+                             }
+                             if (contact == Contact::kNone &&
+                                 CGAL::do_intersect(K::Triangle_3(*s.v[0], *s.v[1], *s.v[2]),
+                                                    K::Triangle_3(*t.v[0], *t.v[1], *t.v[2]))) {
+                               contact = Contact::kTouch;
+                             }
+                           });
+  return contact;
+}
+
+Mesh ToSurfaceMesh(const TriangleMesh& m, const std::vector<Point>& p) {
+  Mesh out;
+  for (const Point& q : p) out.add_vertex(q);
+  for (const auto& t : m.triangles) {
+    out.add_face(Mesh::Vertex_index(t[0]), Mesh::Vertex_index(t[1]), Mesh::Vertex_index(t[2]));
+  }
+  return out;
+}
+
+struct Sides {
+  bool all_inside = true;
+  bool all_outside = true;
+};
+
+// Where each component of `s` lies relative to the solid bounded by `other` (which its surface
+// does not meet).
+Sides ComponentSides(const Surface& s, const std::vector<Point>& ps, const Surface& other,
+                     const std::vector<Point>& pother) {
+  Sides sides;
+  std::optional<Mesh> mesh;
+  std::optional<CGAL::Side_of_triangle_mesh<Mesh, K>> inside;
+  for (std::uint32_t v : *s.component_vertices) {
+    const Point& p = ps[v];
+    bool in = false;
+    if (other.bounds.Intersects(Aabb{s.mesh->vertices[v], s.mesh->vertices[v]})) {
+      if (!inside) {
+        mesh.emplace(ToSurfaceMesh(*other.mesh, pother));
+        inside.emplace(*mesh);
+      }
+      in = (*inside)(p) == CGAL::ON_BOUNDED_SIDE;
+    }
+    (in ? sides.all_outside : sides.all_inside) = false;
+  }
+  return sides;
+}
+
+}  // namespace
+
+absl::StatusOr<Rcc8> RelateGeneral(const Surface& a, const Surface& b, RelatePath* path) {
+  try {
+    const std::vector<Point> pa = Points(*a.mesh);
+    const std::vector<Point> pb = Points(*b.mesh);
+    Aabb common{a.bounds.min.cwiseMax(b.bounds.min), a.bounds.max.cwiseMin(b.bounds.max)};
+    const Contact contact = SurfaceContact(*a.mesh, pa, *b.mesh, pb, common);
+    if (contact == Contact::kCross) {
+      *path = RelatePath::kCrossing;
+      return Rcc8::kPO;
+    }
+    if (contact == Contact::kNone) {
+      *path = RelatePath::kInsideTest;
+      const Sides sa = ComponentSides(a, pa, b, pb);
+      const Sides sb = ComponentSides(b, pb, a, pa);
+      if (sa.all_outside && sb.all_outside) return Rcc8::kDC;
+      if (sa.all_inside && sb.all_outside) return Rcc8::kNTPP;
+      if (sb.all_inside && sa.all_outside) return Rcc8::kNTPPi;
+      return Rcc8::kPO;
+    }
+  } catch (const std::exception& e) {
+    return absl::InternalError(absl::StrCat("relate: CGAL failed: ", e.what()));
+  }
+  *path = RelatePath::kCorefinement;
+  return RelateByCorefinement(*a.mesh, *b.mesh);
+}
+
+}  // namespace qstrr::geometry::internal

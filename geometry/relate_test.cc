@@ -1,0 +1,190 @@
+#include "geometry/relate.h"
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "geometry/shapes.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+
+namespace qstrr::geometry {
+
+void PrintTo(Rcc8 r, std::ostream* os) { *os << Rcc8Name(r); }
+void PrintTo(RelatePath p, std::ostream* os) { *os << RelatePathName(p); }
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+double Up(double x) { return std::nextafter(x, kInf); }
+double Down(double x) { return std::nextafter(x, -kInf); }
+
+Solid Box(Eigen::Vector3d lo, Eigen::Vector3d hi) { return *MakeBox(lo, hi); }
+
+// The same box as a general mesh, each face split into four triangles around its centre, so
+// that it shares no triangulation with Box().
+Solid FineBox(Eigen::Vector3d lo, Eigen::Vector3d hi) {
+  TriangleMesh coarse = Box(lo, hi).mesh();
+  TriangleMesh m;
+  m.vertices = coarse.vertices;
+  for (std::size_t q = 0; q < coarse.triangles.size(); q += 2) {
+    const auto& t = coarse.triangles[q];
+    const std::uint32_t d = coarse.triangles[q + 1][2];
+    const std::uint32_t ring[4] = {t[0], t[1], t[2], d};
+    const Eigen::Vector3d c = (m.vertices[t[0]] + m.vertices[t[2]]) / 2;
+    const std::uint32_t ci = static_cast<std::uint32_t>(m.vertices.size());
+    m.vertices.push_back(c);
+    for (int k = 0; k < 4; ++k) m.triangles.push_back({ring[k], ring[(k + 1) % 4], ci});
+  }
+  auto s = SolidFromMesh(std::move(m));
+  EXPECT_TRUE(s.ok()) << s.status();
+  return *std::move(s);
+}
+
+Rcc8 R(const Solid& a, const Solid& b, bool general_only = false, RelatePath* path = nullptr) {
+  RelateOptions o;
+  o.general_only = general_only;
+  auto r = Relate(a, b, o, path);
+  EXPECT_TRUE(r.ok()) << r.status();
+  return r.ok() ? *r : Rcc8::kDC;
+}
+
+struct BoxCase {
+  const char* name;
+  Eigen::Vector3d b_lo, b_hi;  // A is [0, 2]^3
+  Rcc8 expected;               // of B to A
+};
+
+class BoxPairs : public ::testing::TestWithParam<BoxCase> {};
+
+TEST_P(BoxPairs, EveryPathAgrees) {
+  const BoxCase& c = GetParam();
+  const Eigen::Vector3d lo(0, 0, 0), hi(2, 2, 2);
+  const Solid a = Box(lo, hi), b = Box(c.b_lo, c.b_hi);
+  EXPECT_EQ(R(b, a), c.expected) << "aligned boxes";
+  EXPECT_EQ(R(a, b), Converse(c.expected)) << "aligned boxes, converse";
+  EXPECT_EQ(R(b, a, true), c.expected) << "general path";
+  EXPECT_EQ(R(a, b, true), Converse(c.expected)) << "general path, converse";
+  const Solid fa = FineBox(lo, hi), fb = FineBox(c.b_lo, c.b_hi);
+  EXPECT_EQ(R(b, fa), c.expected) << "box against fine mesh";
+  EXPECT_EQ(R(fb, a), c.expected) << "fine mesh against box";
+  EXPECT_EQ(R(fa, fb), Converse(c.expected)) << "fine meshes, converse";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Relate, BoxPairs,
+    ::testing::Values(
+        BoxCase{"apart", {3, 0, 0}, {4, 2, 2}, Rcc8::kDC},
+        BoxCase{"apart_by_one_step", {Up(2), 0, 0}, {3, 2, 2}, Rcc8::kDC},
+        BoxCase{"face_contact", {2, 0, 0}, {3, 2, 2}, Rcc8::kEC},
+        BoxCase{"partial_face_contact", {2, 0.5, 0.5}, {3, 1, 1}, Rcc8::kEC},
+        BoxCase{"edge_contact", {2, 2, 0}, {3, 3, 2}, Rcc8::kEC},
+        BoxCase{"vertex_contact", {2, 2, 2}, {3, 3, 3}, Rcc8::kEC},
+        BoxCase{"overlap_by_one_step", {Down(2), 0, 0}, {3, 2, 2}, Rcc8::kPO},
+        BoxCase{"overlap", {1, 1, 1}, {3, 3, 3}, Rcc8::kPO},
+        BoxCase{"cross", {-1, 0.5, 0.5}, {3, 1.5, 1.5}, Rcc8::kPO},
+        BoxCase{"equal", {0, 0, 0}, {2, 2, 2}, Rcc8::kEQ},
+        BoxCase{"nested_in_corner", {0, 0, 0}, {1, 1, 1}, Rcc8::kTPP},
+        BoxCase{"nested_on_face", {0.5, 0.5, 0}, {1.5, 1.5, 1}, Rcc8::kTPP},
+        BoxCase{"nested_one_step_off_face", {0.5, 0.5, Up(0)}, {1.5, 1.5, 1}, Rcc8::kNTPP},
+        BoxCase{"nested_one_step_through_face", {0.5, 0.5, Down(0)}, {1.5, 1.5, 1}, Rcc8::kPO},
+        BoxCase{"nested", {0.5, 0.5, 0.5}, {1.5, 1.5, 1.5}, Rcc8::kNTPP},
+        BoxCase{"slab_spanning", {0, 0, 0.5}, {2, 2, 1.5}, Rcc8::kTPP},
+        BoxCase{"contains_on_face", {-1, -1, 0}, {3, 3, 3}, Rcc8::kTPPi},
+        BoxCase{"contains", {-1, -1, -1}, {3, 3, 3}, Rcc8::kNTPPi},
+        BoxCase{"contains_one_step_larger",
+                {Down(0), Down(0), Down(0)},
+                {Up(2), Up(2), Up(2)},
+                Rcc8::kNTPPi}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+TEST(Relate, TakesTheFastPaths) {
+  RelatePath path;
+  R(Box({0, 0, 0}, {1, 1, 1}), Box({2, 0, 0}, {3, 1, 1}), false, &path);
+  EXPECT_EQ(path, RelatePath::kBoundingBoxes);
+  R(Box({0, 0, 0}, {1, 1, 1}), Box({1, 0, 0}, {3, 1, 1}), false, &path);
+  EXPECT_EQ(path, RelatePath::kAlignedBoxes);
+  R(FineBox({0, 0, 0}, {2, 2, 2}), FineBox({1, 1.3, 0.7}, {3, 3.1, 2.9}), false, &path);
+  EXPECT_EQ(path, RelatePath::kCrossing);
+  R(FineBox({0, 0, 0}, {2, 2, 2}), FineBox({0.5, 0.5, 0.5}, {1, 1, 1}), false, &path);
+  EXPECT_EQ(path, RelatePath::kInsideTest);
+  R(FineBox({0, 0, 0}, {2, 2, 2}), FineBox({2, 0, 0}, {3, 1, 1}), false, &path);
+  EXPECT_EQ(path, RelatePath::kCorefinement);
+}
+
+Polygon2 Square(double x0, double y0, double x1, double y1) {
+  return Polygon2{{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, {}};
+}
+
+TEST(Relate, PrismWithHole) {
+  Polygon2 frame = Square(0, 0, 6, 6);
+  frame.holes.push_back({{2, 2}, {4, 2}, {4, 4}, {2, 4}});
+  const Solid ring = *MakeExtrudedPolygon({frame}, 0, 3);
+  // In the hole: apart, touching the hole's walls, filling it.
+  EXPECT_EQ(R(ring, Box({2.5, 2.5, 0}, {3.5, 3.5, 3})), Rcc8::kDC);
+  EXPECT_EQ(R(ring, Box({2, 2.5, 0}, {3.5, 3.5, 3})), Rcc8::kEC);
+  EXPECT_EQ(R(ring, Box({2, 2, 0}, {4, 4, 3})), Rcc8::kEC);
+  EXPECT_EQ(R(ring, Box({2, 2, 1}, {4, 4, 2})), Rcc8::kEC);
+  // Covering the hole and more: the box holds the ring's hole and parts of the frame.
+  EXPECT_EQ(R(ring, Box({1, 1, 0}, {5, 5, 3})), Rcc8::kPO);
+  // The ring and its hole filled make the square: equal only with the filled square.
+  EXPECT_EQ(R(ring, Box({0, 0, 0}, {6, 6, 3})), Rcc8::kTPP);
+  EXPECT_EQ(R(ring, *MakeExtrudedPolygon({frame}, 0, 3)), Rcc8::kEQ);
+  // A small box inside the frame's material, touching the outer wall.
+  EXPECT_EQ(R(Box({0, 0.5, 0.5}, {1, 1, 1}), ring), Rcc8::kTPP);
+  EXPECT_EQ(R(Box({0.5, 0.5, 0.5}, {1, 1, 1}), ring), Rcc8::kNTPP);
+}
+
+TEST(Relate, BoxInAHollowBoxCavity) {
+  TriangleMesh hollow = Box({0, 0, 0}, {6, 6, 6}).mesh();
+  TriangleMesh inner = Box({1, 1, 1}, {5, 5, 5}).mesh();
+  const std::uint32_t n = static_cast<std::uint32_t>(hollow.vertices.size());
+  hollow.vertices.insert(hollow.vertices.end(), inner.vertices.begin(), inner.vertices.end());
+  for (auto t : inner.triangles) hollow.triangles.push_back({t[0] + n, t[2] + n, t[1] + n});
+  const Solid shell = *SolidFromMesh(hollow);
+  EXPECT_EQ(R(shell, Box({2, 2, 2}, {3, 3, 3})), Rcc8::kDC);
+  EXPECT_EQ(R(shell, Box({1, 2, 2}, {3, 3, 3})), Rcc8::kEC);
+  EXPECT_EQ(R(shell, Box({1, 1, 1}, {5, 5, 5})), Rcc8::kEC);
+  EXPECT_EQ(R(shell, Box({0.5, 2, 2}, {3, 3, 3})), Rcc8::kPO);
+  EXPECT_EQ(R(shell, Box({-1, -1, -1}, {7, 7, 7})), Rcc8::kNTPP);
+  EXPECT_EQ(R(shell, Box({0, 0, 0}, {6, 6, 6})), Rcc8::kTPP);
+  EXPECT_EQ(R(shell, Box({0.2, 0.2, 0.2}, {0.8, 0.8, 0.8})), Rcc8::kNTPPi);
+  EXPECT_EQ(R(shell, Box({0, 0.2, 0.2}, {0.8, 0.8, 0.8})), Rcc8::kTPPi);
+}
+
+TEST(Relate, TouchingWithoutSharedVertices) {
+  // A tetrahedron standing on the top face of a box, its base inside the face: EC, although no
+  // vertex of one is a vertex of the other.
+  TriangleMesh t;
+  t.vertices = {{0.5, 0.5, 2}, {1.5, 0.5, 2}, {0.5, 1.5, 2}, {0.7, 0.7, 3}};
+  t.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  const Solid tet = *SolidFromMesh(t);
+  const Solid box = Box({0, 0, 0}, {2, 2, 2});
+  EXPECT_EQ(R(tet, box), Rcc8::kEC);
+  // Its apex down into the face instead: vertex contact.
+  TriangleMesh u = t;
+  for (auto& v : u.vertices) v.z() = 5 - v.z();  // base at 3, apex at 2
+  for (auto& f : u.triangles) std::swap(f[1], f[2]);
+  EXPECT_EQ(R(*SolidFromMesh(u), box), Rcc8::kEC);
+  // An edge of it lying in the face.
+  TriangleMesh w;
+  w.vertices = {{0.5, 0.5, 2}, {1.5, 0.5, 2}, {1, 1, 3}, {1, 0, 3}};
+  w.triangles = {{0, 1, 2}, {0, 3, 1}, {0, 2, 3}, {1, 3, 2}};
+  auto ws = SolidFromMesh(w);
+  ASSERT_TRUE(ws.ok()) << ws.status();
+  EXPECT_EQ(R(*ws, box), Rcc8::kEC);
+  // Pushed one step down: PO.
+  TriangleMesh d = t;
+  for (int i = 0; i < 3; ++i) d.vertices[i].z() = Down(2);
+  EXPECT_EQ(R(*SolidFromMesh(d), box), Rcc8::kPO);
+}
+
+TEST(Relate, RejectsBadTolerance) {
+  const Solid a = Box({0, 0, 0}, {1, 1, 1});
+  RelateOptions o;
+  o.tolerance = -1;
+  EXPECT_EQ(Relate(a, a, o).status().code(), absl::StatusCode::kInvalidArgument);
+}
+
+}  // namespace
+}  // namespace qstrr::geometry

@@ -1,0 +1,236 @@
+#include "geometry/shapes.h"
+
+#include <cmath>
+
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+
+namespace qstrr::geometry {
+namespace {
+
+using ::testing::HasSubstr;
+
+TriangleMesh Tetrahedron() {
+  TriangleMesh m;
+  m.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  m.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
+  return m;
+}
+
+TriangleMesh Translated(TriangleMesh m, const Eigen::Vector3d& d) {
+  for (auto& v : m.vertices) v += d;
+  return m;
+}
+
+TriangleMesh Merged(const TriangleMesh& a, const TriangleMesh& b) {
+  TriangleMesh m = a;
+  const std::uint32_t n = static_cast<std::uint32_t>(a.vertices.size());
+  m.vertices.insert(m.vertices.end(), b.vertices.begin(), b.vertices.end());
+  for (auto t : b.triangles) m.triangles.push_back({t[0] + n, t[1] + n, t[2] + n});
+  return m;
+}
+
+TriangleMesh Flipped(TriangleMesh m) {
+  for (auto& t : m.triangles) std::swap(t[1], t[2]);
+  return m;
+}
+
+void ExpectInvalid(const absl::StatusOr<Solid>& s, absl::string_view what) {
+  ASSERT_FALSE(s.ok());
+  EXPECT_EQ(s.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(s.status().message()), HasSubstr(std::string(what)));
+}
+
+TEST(SolidFromMesh, AcceptsAClosedOrientedMesh) {
+  MeshRepairs repairs;
+  auto s = SolidFromMesh(Tetrahedron(), &repairs);
+  ASSERT_TRUE(s.ok()) << s.status();
+  EXPECT_FALSE(repairs.reoriented);
+  EXPECT_EQ(s->kind(), Solid::Kind::kMesh);
+  EXPECT_EQ(s->component_vertices().size(), 1u);
+}
+
+TEST(SolidFromMesh, ReorientsAnInsideOutMesh) {
+  MeshRepairs repairs;
+  auto s = SolidFromMesh(Flipped(Tetrahedron()), &repairs);
+  ASSERT_TRUE(s.ok()) << s.status();
+  EXPECT_TRUE(repairs.reoriented);
+  EXPECT_EQ(s->mesh().triangles, Tetrahedron().triangles);
+}
+
+TEST(SolidFromMesh, KeepsAnInnerShellFacingInwards) {
+  // A hollow box: the cavity's shell faces into the cavity.
+  auto outer = MakeBox({0, 0, 0}, {4, 4, 4});
+  auto inner = MakeBox({1, 1, 1}, {3, 3, 3});
+  ASSERT_TRUE(outer.ok() && inner.ok());
+  MeshRepairs repairs;
+  auto s = SolidFromMesh(Merged(outer->mesh(), Flipped(inner->mesh())), &repairs);
+  ASSERT_TRUE(s.ok()) << s.status();
+  EXPECT_FALSE(repairs.reoriented);
+  EXPECT_EQ(s->component_vertices().size(), 2u);
+  // Both shells given outward: the inner one is flipped.
+  auto t = SolidFromMesh(Merged(outer->mesh(), inner->mesh()), &repairs);
+  ASSERT_TRUE(t.ok()) << t.status();
+  EXPECT_TRUE(repairs.reoriented);
+}
+
+TEST(SolidFromMesh, RefusesNonFiniteCoordinates) {
+  TriangleMesh m = Tetrahedron();
+  m.vertices[2].y() = std::nan("");
+  ExpectInvalid(SolidFromMesh(m), "not finite: vertex 2");
+}
+
+TEST(SolidFromMesh, RefusesIndexOutOfRange) {
+  TriangleMesh m = Tetrahedron();
+  m.triangles[3][1] = 7;
+  ExpectInvalid(SolidFromMesh(m), "index out of range: face 3 vertex 1 is 7 (4 vertices)");
+}
+
+TEST(SolidFromMesh, RefusesRepeatedVertexInAFace) {
+  TriangleMesh m = Tetrahedron();
+  m.triangles[1] = {0, 1, 1};
+  ExpectInvalid(SolidFromMesh(m), "degenerate face: face 1 repeats a vertex");
+}
+
+TEST(SolidFromMesh, RefusesCollinearFace) {
+  TriangleMesh m = Tetrahedron();
+  m.vertices[3] = {2, 0, 0};  // on the line of vertices 0 and 1
+  ExpectInvalid(SolidFromMesh(m), "degenerate face: face 1 has collinear vertices");
+}
+
+TEST(SolidFromMesh, RefusesUnusedVertex) {
+  TriangleMesh m = Tetrahedron();
+  m.vertices.push_back({5, 5, 5});
+  ExpectInvalid(SolidFromMesh(m), "unused vertex: vertex 4");
+}
+
+TEST(SolidFromMesh, RefusesOpenMesh) {
+  TriangleMesh m = Tetrahedron();
+  m.triangles.pop_back();
+  ExpectInvalid(SolidFromMesh(m), "not closed: edge");
+}
+
+TEST(SolidFromMesh, RefusesEdgeWithThreeFaces) {
+  // Two tetrahedra glued on face (0, 1, 2) plus that face again: edge (0, 1) has three faces.
+  TriangleMesh m = Tetrahedron();
+  m.vertices.push_back({0, 0, -1});
+  m.triangles = {{0, 1, 3}, {0, 3, 2}, {1, 2, 3}, {0, 2, 1}, {0, 4, 1}, {1, 4, 2}, {0, 2, 4}};
+  ExpectInvalid(SolidFromMesh(m), "not 2-manifold: edge");
+}
+
+TEST(SolidFromMesh, RefusesPinchVertex) {
+  // Two tetrahedra sharing only vertex 0.
+  TriangleMesh a = Tetrahedron();
+  TriangleMesh b = Translated(Flipped(Tetrahedron()), {0, 0, 0});
+  for (auto& v : b.vertices) v = -v;
+  TriangleMesh m = a;
+  m.vertices.push_back(b.vertices[1]);
+  m.vertices.push_back(b.vertices[2]);
+  m.vertices.push_back(b.vertices[3]);
+  for (auto t : b.triangles) {
+    std::array<std::uint32_t, 3> u;
+    for (int k = 0; k < 3; ++k) u[k] = t[k] == 0 ? 0 : t[k] + 3;
+    m.triangles.push_back(u);
+  }
+  ExpectInvalid(SolidFromMesh(m), "not 2-manifold: vertex 0");
+}
+
+TEST(SolidFromMesh, RefusesInconsistentOrientation) {
+  TriangleMesh m = Tetrahedron();
+  std::swap(m.triangles[2][1], m.triangles[2][2]);
+  ExpectInvalid(SolidFromMesh(m), "not consistently oriented: faces");
+}
+
+TEST(SolidFromMesh, RefusesIntersectingComponents) {
+  TriangleMesh m = Merged(Tetrahedron(), Translated(Tetrahedron(), {0.2, 0.2, 0.2}));
+  ExpectInvalid(SolidFromMesh(m), "self-intersecting: faces");
+}
+
+TEST(SolidFromMesh, RefusesTouchingComponents) {
+  auto a = MakeBox({0, 0, 0}, {1, 1, 1});
+  auto b = MakeBox({1, 0, 0}, {2, 1, 1});
+  ExpectInvalid(SolidFromMesh(Merged(a->mesh(), b->mesh())), "self-intersecting");
+}
+
+TEST(MakeBox, RefusesEmptyBox) {
+  ExpectInvalid(MakeBox({0, 0, 0}, {1, 0, 1}), "empty box: min.y = 0 is not below max.y = 0");
+}
+
+TEST(MakeBox, IsAValidClosedMesh) {
+  auto b = MakeBox({0, 0, 0}, {1, 2, 3});
+  ASSERT_TRUE(b.ok());
+  MeshRepairs repairs;
+  auto s = SolidFromMesh(b->mesh(), &repairs);
+  ASSERT_TRUE(s.ok()) << s.status();
+  EXPECT_FALSE(repairs.reoriented);
+}
+
+TEST(MakeConvexHull, RefusesDegenerateInput) {
+  ExpectInvalid(MakeConvexHull({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}), "degenerate hull: 3 points");
+  ExpectInvalid(MakeConvexHull({{0, 0, 0}, {1, 0, 0}, {2, 0, 0}, {3, 0, 0}, {4, 0, 0}}),
+                "all 5 points lie in one plane");
+  ExpectInvalid(MakeConvexHull({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}}), "one plane");
+}
+
+TEST(MakeConvexHull, HullOfACubeAndInnerPoints) {
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < 8; ++i) pts.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
+  pts.emplace_back(0.5, 0.5, 0.5);
+  auto h = MakeConvexHull(pts);
+  ASSERT_TRUE(h.ok()) << h.status();
+  EXPECT_EQ(h->mesh().vertices.size(), 8u);
+  EXPECT_EQ(h->mesh().triangles.size(), 12u);
+  EXPECT_TRUE(SolidFromMesh(h->mesh()).ok());
+}
+
+TEST(MakeExtrudedPolygon, SquareWithHole) {
+  Polygon2 p;
+  p.outer = {{0, 0}, {0, 4}, {4, 4}, {4, 0}};  // clockwise: normalized
+  p.holes = {{{1, 1}, {3, 1}, {3, 3}, {1, 3}}};
+  auto s = MakeExtrudedPolygon({p}, 0, 2);
+  ASSERT_TRUE(s.ok()) << s.status();
+  EXPECT_EQ(s->kind(), Solid::Kind::kPrism);
+  MeshRepairs repairs;
+  auto v = SolidFromMesh(s->mesh(), &repairs);
+  ASSERT_TRUE(v.ok()) << v.status();
+  EXPECT_FALSE(repairs.reoriented);
+  EXPECT_EQ(v->component_vertices().size(), 1u);
+}
+
+TEST(MakeExtrudedPolygon, RefusesBadFootprints) {
+  Polygon2 bowtie;
+  bowtie.outer = {{0, 0}, {2, 2}, {2, 0}, {0, 2}};
+  ExpectInvalid(MakeExtrudedPolygon({bowtie}, 0, 1), "outer ring is not simple: edges 0 and 2");
+  Polygon2 outside;
+  outside.outer = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  outside.holes = {{{2, 2}, {3, 2}, {3, 3}}};
+  ExpectInvalid(MakeExtrudedPolygon({outside}, 0, 1), "hole 0 is not inside its outer ring");
+  Polygon2 two_points;
+  two_points.outer = {{0, 0}, {1, 0}};
+  ExpectInvalid(MakeExtrudedPolygon({two_points}, 0, 1), "has 2 points");
+  Polygon2 a;
+  a.outer = {{0, 0}, {2, 0}, {2, 2}, {0, 2}};
+  Polygon2 b;
+  b.outer = {{1, 1}, {3, 1}, {3, 3}, {1, 3}};
+  ExpectInvalid(MakeExtrudedPolygon({a, b}, 0, 1), "intersect (rings may not touch)");
+  ExpectInvalid(MakeExtrudedPolygon({a}, 1, 1), "empty extrusion");
+}
+
+TEST(MakeFrustum, IsConvexAndClosed) {
+  Pose apex;
+  apex.translation = {1, 2, 3};
+  apex.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitZ()));
+  auto f = MakeFrustum(apex, 1.0, 0.7, 0.5, 10);
+  ASSERT_TRUE(f.ok()) << f.status();
+  EXPECT_TRUE(f->convex());
+  EXPECT_EQ(f->mesh().vertices.size(), 8u);
+  EXPECT_TRUE(SolidFromMesh(f->mesh()).ok());
+  auto pyramid = MakeFrustum(apex, 1.0, 0.7, 0, 10);
+  ASSERT_TRUE(pyramid.ok());
+  EXPECT_EQ(pyramid->mesh().vertices.size(), 5u);
+  ExpectInvalid(MakeFrustum(apex, 4, 0.7, 0.5, 10), "field of view out of range");
+  ExpectInvalid(MakeFrustum(apex, 1, 0.7, 5, 1), "distances out of range");
+}
+
+}  // namespace
+}  // namespace qstrr::geometry
