@@ -3,7 +3,7 @@
 #
 # Two targets so that most of the module compiles in seconds: qstrr_geometry_core has no CGAL;
 # qstrr_geometry adds the few CGAL translation units (each 25-80 s and up to 2.5 GB to compile).
-add_library(qstrr_geometry_core STATIC mesh.cc pose.cc rcc8.cc)
+add_library(qstrr_geometry_core STATIC mesh.cc pose.cc rcc8.cc triangle_distance.cc)
 target_include_directories(qstrr_geometry_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qstrr_geometry_core
   PUBLIC Eigen3::Eigen absl::status absl::statusor absl::strings
@@ -12,6 +12,7 @@ target_link_libraries(qstrr_geometry_core
 # Parts kept in their own lists while they are written side by side.
 include(${CMAKE_CURRENT_SOURCE_DIR}/mesh_io.cmake OPTIONAL)
 include(${CMAKE_CURRENT_SOURCE_DIR}/spatial.cmake OPTIONAL)
+include(${CMAKE_CURRENT_SOURCE_DIR}/wkt.cmake OPTIONAL)
 
 find_package(CGAL REQUIRED)
 add_library(qstrr_geometry STATIC
@@ -19,6 +20,7 @@ add_library(qstrr_geometry STATIC
   relate.cc
   relate_corefine.cc
   relate_exact.cc
+  relate_tolerance.cc
   shapes.cc
   solid.cc)
 target_include_directories(qstrr_geometry PUBLIC ${PROJECT_SOURCE_DIR})

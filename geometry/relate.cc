@@ -115,7 +115,8 @@ absl::StatusOr<Rcc8> Relate(const Solid& a, const Pose& pose_a, const Solid& b, 
     }
   }
   if (tol > 0) {
-    return absl::UnimplementedError("tolerance > 0 for these shapes: not yet");
+    *path = RelatePath::kTolerance;
+    return internal::RelateWithTolerance(sa, sb, tol);
   }
   return internal::RelateGeneral(sa, sb, path);
 }

@@ -188,3 +188,98 @@ TEST(Relate, RejectsBadTolerance) {
 
 }  // namespace
 }  // namespace qstrr::geometry
+
+namespace qstrr::geometry {
+namespace {
+
+Rcc8 RT(const Solid& a, const Pose& pa, const Solid& b, const Pose& pb, double eps,
+        bool general_only = true) {
+  RelateOptions o;
+  o.tolerance = eps;
+  o.general_only = general_only;
+  auto r = Relate(a, pa, b, pb, o);
+  EXPECT_TRUE(r.ok()) << r.status();
+  return r.ok() ? *r : Rcc8::kDC;
+}
+
+Pose RandomPose(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  Eigen::Quaterniond q(u(rng), u(rng), u(rng), u(rng));
+  q.normalize();
+  return Pose{Eigen::Vector3d(100 * u(rng), 100 * u(rng), 10 * u(rng)), q};
+}
+
+class TolerantBoxPairs : public ::testing::TestWithParam<BoxCase> {};
+
+// The exact relations of the box table hold with a small tolerance, also after one rigid motion
+// of both boxes (which rounds their coordinates: the exact relation of the moved pair may differ).
+TEST_P(TolerantBoxPairs, SmallToleranceGivesTheExactRelation) {
+  const BoxCase& c = GetParam();
+  if (std::string(c.name).find("one_step") != std::string::npos) {
+    GTEST_SKIP() << "one-ulp cases are below any tolerance";
+  }
+  const Solid a = Box({0, 0, 0}, {2, 2, 2}), b = Box(c.b_lo, c.b_hi);
+  const Pose id = Pose::Identity();
+  EXPECT_EQ(RT(b, id, a, id, 1e-9), c.expected);
+  EXPECT_EQ(RT(b, id, a, id, 1e-9, false), c.expected) << "aligned boxes";
+  std::mt19937_64 rng(std::hash<std::string>{}(c.name));
+  for (int i = 0; i < 5; ++i) {
+    const Pose m = RandomPose(rng);
+    EXPECT_EQ(RT(b, m, a, m, 1e-9), c.expected) << "moved " << i;
+    EXPECT_EQ(RT(a, m, b, m, 1e-9), Converse(c.expected)) << "moved " << i << ", converse";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Relate, TolerantBoxPairs,
+    ::testing::Values(
+        BoxCase{"apart", {3, 0, 0}, {4, 2, 2}, Rcc8::kDC},
+        BoxCase{"face_contact", {2, 0, 0}, {3, 2, 2}, Rcc8::kEC},
+        BoxCase{"partial_face_contact", {2, 0.5, 0.5}, {3, 1, 1}, Rcc8::kEC},
+        BoxCase{"edge_contact", {2, 2, 0}, {3, 3, 2}, Rcc8::kEC},
+        BoxCase{"vertex_contact", {2, 2, 2}, {3, 3, 3}, Rcc8::kEC},
+        BoxCase{"overlap", {1, 1, 1}, {3, 3, 3}, Rcc8::kPO},
+        BoxCase{"cross", {-1, 0.5, 0.5}, {3, 1.5, 1.5}, Rcc8::kPO},
+        BoxCase{"equal", {0, 0, 0}, {2, 2, 2}, Rcc8::kEQ},
+        BoxCase{"nested_in_corner", {0, 0, 0}, {1, 1, 1}, Rcc8::kTPP},
+        BoxCase{"nested_on_face", {0.5, 0.5, 0}, {1.5, 1.5, 1}, Rcc8::kTPP},
+        BoxCase{"nested", {0.5, 0.5, 0.5}, {1.5, 1.5, 1.5}, Rcc8::kNTPP},
+        BoxCase{"slab_spanning", {0, 0, 0.5}, {2, 2, 1.5}, Rcc8::kTPP},
+        BoxCase{"contains_on_face", {-1, -1, 0}, {3, 3, 3}, Rcc8::kTPPi},
+        BoxCase{"contains", {-1, -1, -1}, {3, 3, 3}, Rcc8::kNTPPi}),
+    [](const auto& info) { return std::string(info.param.name); });
+
+// Both sides of eps: gaps, overlaps and margins a bit under eps count as contact, a bit over
+// do not. The general tolerance path and the aligned-box path agree.
+TEST(RelateTolerance, BothSidesOfEps) {
+  const double eps = 1e-3;
+  const Solid a = Box({0, 0, 0}, {1, 1, 1});
+  const Pose id = Pose::Identity();
+  struct Case {
+    Eigen::Vector3d lo, hi;
+    Rcc8 expected;  // of B to A
+  } cases[] = {
+      {{1 + 0.5 * eps, 0, 0}, {2, 1, 1}, Rcc8::kEC},   // gap under eps
+      {{1 + 2 * eps, 0, 0}, {2, 1, 1}, Rcc8::kDC},     // gap over eps
+      {{1 - 0.5 * eps, 0, 0}, {2, 1, 1}, Rcc8::kEC},   // overlap under eps
+      {{1 - 2 * eps, 0.2, 0.2}, {2, 0.8, 0.8}, Rcc8::kPO},  // overlap over eps
+      {{0.5 * eps, 0.2, 0.2}, {0.5, 0.8, 0.8}, Rcc8::kTPP},  // margin under eps
+      {{2 * eps, 0.2, 0.2}, {0.5, 0.8, 0.8}, Rcc8::kNTPP},   // margin over eps
+      {{-0.5 * eps, 0.2, 0.2}, {0.5, 0.8, 0.8}, Rcc8::kTPP}, // sticks out under eps
+      {{-2 * eps, 0.2, 0.2}, {0.5, 0.8, 0.8}, Rcc8::kPO},    // sticks out over eps
+      {{0, 0, 0}, {1 + 0.5 * eps, 1, 1}, Rcc8::kEQ},          // bigger by under eps
+      {{0, 0, 0}, {1 + 2 * eps, 1, 1}, Rcc8::kTPPi},          // bigger by over eps
+  };
+  for (const Case& c : cases) {
+    const Solid b = Box(c.lo, c.hi);
+    EXPECT_EQ(RT(b, id, a, id, eps), c.expected) << c.lo.transpose() << " " << c.hi.transpose();
+    EXPECT_EQ(RT(a, id, b, id, eps), Converse(c.expected)) << "converse";
+    EXPECT_EQ(RT(b, id, a, id, eps, false), c.expected) << "aligned boxes";
+    std::mt19937_64 rng(7);
+    const Pose m = RandomPose(rng);
+    EXPECT_EQ(RT(b, m, a, m, eps), c.expected) << "moved";
+  }
+}
+
+}  // namespace
+}  // namespace qstrr::geometry

@@ -9,6 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "geometry/pose.h"
+#include "reasoner/shape_solid.h"
 #include "ontology/ontology_format.h"
 #include "ontology/validate.h"
 
@@ -178,6 +179,7 @@ absl::StatusOr<EntityVersion> KnowledgeBase::CreateEntity(ontology::Entity entit
     absl::ReaderMutexLock lock(&mutex_);
     if (auto s = CheckEntityContent(current_, entity, EntityFields::All()); !s.ok()) return s;
   }
+  if (auto s = ValidateAndRepairShape(&entity.shape); !s.ok()) return Prefixed("entity.shape.", s);
   if (entity.id.empty()) {
     entity.id = GenerateId(entity.concept_name);
   } else if (auto s = ontology::ValidateId(entity.id); !s.ok()) {
@@ -192,6 +194,9 @@ absl::StatusOr<EntityVersion> KnowledgeBase::UpdateEntity(ontology::Entity entit
   {
     absl::ReaderMutexLock lock(&mutex_);
     if (auto s = CheckEntityContent(current_, entity, fields); !s.ok()) return s;
+  }
+  if (fields.shape) {
+    if (auto s = ValidateAndRepairShape(&entity.shape); !s.ok()) return Prefixed("entity.shape.", s);
   }
   return store_->UpdateEntity(entity.id, valid_from, [&](ontology::Entity& e) {
     if (fields.concept_name) e.concept_name = entity.concept_name;

@@ -29,6 +29,10 @@ absl::StatusOr<Rcc8> RelateGeneral(const Surface& a, const Surface& b, RelatePat
 // with exact constructions and the classification of its patches.
 absl::StatusOr<Rcc8> RelateByCorefinement(const TriangleMesh& a, const TriangleMesh& b);
 
+// With tolerance eps > 0 (docs/rcc8.md): crossings deeper than eps, distances between the
+// surfaces, and samples of each surface classified within eps against the other solid.
+absl::StatusOr<Rcc8> RelateWithTolerance(const Surface& a, const Surface& b, double eps);
+
 // Two convex solids: nullopt when floating point with its error bound cannot decide.
 std::optional<Rcc8> RelateConvex(const TriangleMesh& a, const TriangleMesh& b);
 

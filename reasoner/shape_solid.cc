@@ -1,0 +1,94 @@
+#include "reasoner/shape_solid.h"
+
+#include <variant>
+
+#include "absl/strings/str_cat.h"
+
+namespace qstrr::reasoner {
+namespace {
+
+Eigen::Vector3d ToEigen(const ontology::Vec3& v) { return {v.x, v.y, v.z}; }
+
+geometry::Pose ToPose(const ontology::Pose& p) {
+  return geometry::Pose{ToEigen(p.position),
+                        Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y,
+                                           p.orientation.z)
+                            .normalized()};
+}
+
+geometry::Ring2 ToRing(const ontology::Ring& r) {
+  geometry::Ring2 out;
+  for (std::size_t i = 0; i + 1 < r.xy.size(); i += 2) out.emplace_back(r.xy[i], r.xy[i + 1]);
+  return out;
+}
+
+absl::Status Prefixed(absl::string_view field, const absl::Status& s) {
+  return absl::Status(s.code(), absl::StrCat(field, ": ", s.message()));
+}
+
+template <typename T>
+absl::StatusOr<std::optional<geometry::Solid>> Wrap(absl::string_view field,
+                                                     absl::StatusOr<T> solid) {
+  if (!solid.ok()) return Prefixed(field, solid.status());
+  return std::optional<geometry::Solid>(*std::move(solid));
+}
+
+}  // namespace
+
+absl::StatusOr<std::optional<geometry::Solid>> ToSolid(const ontology::Shape& shape,
+                                                       geometry::MeshRepairs* repairs) {
+  if (std::holds_alternative<std::monostate>(shape)) return std::optional<geometry::Solid>();
+  if (const auto* m = std::get_if<ontology::MeshShape>(&shape)) {
+    geometry::TriangleMesh mesh;
+    for (std::size_t i = 0; i + 2 < m->vertices.size(); i += 3) {
+      mesh.vertices.emplace_back(m->vertices[i], m->vertices[i + 1], m->vertices[i + 2]);
+    }
+    for (std::size_t i = 0; i + 2 < m->indices.size(); i += 3) {
+      mesh.triangles.push_back({m->indices[i], m->indices[i + 1], m->indices[i + 2]});
+    }
+    return Wrap("mesh", geometry::SolidFromMesh(std::move(mesh), repairs));
+  }
+  if (const auto* b = std::get_if<ontology::BoxShape>(&shape)) {
+    return Wrap("box", geometry::MakeBox(ToEigen(b->min), ToEigen(b->max)));
+  }
+  if (const auto* b = std::get_if<ontology::OrientedBoxShape>(&shape)) {
+    return Wrap("oriented_box",
+                geometry::MakeOrientedBox(ToPose(b->center), ToEigen(b->half_extents)));
+  }
+  if (const auto* h = std::get_if<ontology::ConvexHullShape>(&shape)) {
+    std::vector<Eigen::Vector3d> points;
+    for (std::size_t i = 0; i + 2 < h->points.size(); i += 3) {
+      points.emplace_back(h->points[i], h->points[i + 1], h->points[i + 2]);
+    }
+    return Wrap("convex_hull", geometry::MakeConvexHull(points));
+  }
+  if (const auto* e = std::get_if<ontology::ExtrudedPolygonShape>(&shape)) {
+    std::vector<geometry::Polygon2> polygons;
+    for (const auto& p : e->polygons) {
+      geometry::Polygon2 poly{ToRing(p.outer), {}};
+      for (const auto& h : p.holes) poly.holes.push_back(ToRing(h));
+      polygons.push_back(std::move(poly));
+    }
+    return Wrap("extruded_polygon",
+                geometry::MakeExtrudedPolygon(std::move(polygons), e->z_min, e->z_max));
+  }
+  const auto& f = std::get<ontology::FrustumShape>(shape);
+  return Wrap("frustum", geometry::MakeFrustum(ToPose(f.apex), f.horizontal_fov, f.vertical_fov,
+                                               f.near, f.far));
+}
+
+absl::Status ValidateAndRepairShape(ontology::Shape* shape) {
+  geometry::MeshRepairs repairs;
+  absl::StatusOr<std::optional<geometry::Solid>> solid = ToSolid(*shape, &repairs);
+  if (!solid.ok()) return solid.status();
+  if (repairs.reoriented) {
+    auto& mesh = std::get<ontology::MeshShape>(*shape);
+    const auto& triangles = (*solid)->mesh().triangles;
+    for (std::size_t t = 0; t < triangles.size(); ++t) {
+      for (int k = 0; k < 3; ++k) mesh.indices[3 * t + k] = triangles[t][k];
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace qstrr::reasoner

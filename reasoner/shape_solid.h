@@ -1,0 +1,29 @@
+// The bridge from the instance base's shapes (ontology/instance.h) to geometry's validated solids
+// (geometry/solid.h): the reasoner is where both modules meet.
+#ifndef QSTRR_REASONER_SHAPE_SOLID_H_
+#define QSTRR_REASONER_SHAPE_SOLID_H_
+
+#include <optional>
+
+#include "absl/status/status.h"
+#include "absl/status/statusor.h"
+#include "geometry/shapes.h"
+#include "geometry/solid.h"
+#include "ontology/instance.h"
+
+namespace qstrr::reasoner {
+
+// The solid of `shape` (nullopt for an entity without a shape). INVALID_ARGUMENT when the shape
+// fails geometric validation; the message starts with the shape kind's field name ("mesh: not
+// closed: edge (1, 2) of face 3 ...", "extruded_polygon: invalid footprint: ...").
+// \pre ontology::ValidateShape(shape) passed (sizes and finiteness).
+absl::StatusOr<std::optional<geometry::Solid>> ToSolid(const ontology::Shape& shape,
+                                                       geometry::MeshRepairs* repairs = nullptr);
+
+// Validates `shape` geometrically and stores what validation repaired: an inside-out mesh gets
+// its triangles reoriented, so that the store keeps the validated shape.
+absl::Status ValidateAndRepairShape(ontology::Shape* shape);
+
+}  // namespace qstrr::reasoner
+
+#endif  // QSTRR_REASONER_SHAPE_SOLID_H_
