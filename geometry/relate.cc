@@ -33,6 +33,40 @@ internal::Surface Place(const Solid& s, const Pose& pose, std::optional<Triangle
   return {&m, &s.component_vertices(), BoundingBox(m)};
 }
 
+// The convex features of `s` in the common frame: borrowed for the identity, else rotated and
+// translated into `storage`.
+const ConvexFeatures* PlaceFeatures(const Solid& s, const Pose& pose,
+                                    std::optional<ConvexFeatures>* storage) {
+  const ConvexFeatures& local = *s.convex_features();
+  if (IsIdentityRotation(pose.rotation) && pose.translation.isZero(0)) return &local;
+  storage->emplace();
+  ConvexFeatures& f = **storage;
+  const Eigen::Matrix3d r = pose.rotation.normalized().toRotationMatrix();
+  for (std::size_t i = 0; i < local.normals.size(); ++i) {
+    f.normals.push_back(r * local.normals[i]);
+    f.offsets.push_back(local.offsets[i] + f.normals.back().dot(pose.translation));
+  }
+  for (const auto& e : local.edge_directions) f.edge_directions.push_back(r * e);
+  return &f;
+}
+
+// A prism's footprint moved by the pose's translation, added to each vertex as Place does.
+std::vector<Polygon2> Translated(const Solid& s, const Pose& pose) {
+  std::vector<Polygon2> out = s.prism()->footprint;
+  const Eigen::Vector2d t = pose.translation.head<2>();
+  if (t.isZero(0)) return out;
+  for (Polygon2& p : out) {
+    for (auto& q : p.outer) q += t;
+    for (auto& h : p.holes) {
+      for (auto& q : h) q += t;
+    }
+  }
+  return out;
+}
+
+// Above this many vertex-plane tests the general path is cheaper than the convex one.
+constexpr std::size_t kMaxConvexWork = 50000;
+
 // Whether the closed boxes are apart on some axis (exact: comparisons of the coordinates).
 bool BoxesApart(const Aabb& a, const Aabb& b) {
   return (a.max.array() < b.min.array()).any() || (b.max.array() < a.min.array()).any();
@@ -113,6 +147,35 @@ absl::StatusOr<Rcc8> Relate(const Solid& a, const Pose& pose_a, const Solid& b, 
       for (int k = 1; k < 3; ++k) r = internal::ProductRelation(r, axis(k));
       return r;
     }
+    const bool prisms = a.kind() == Solid::Kind::kPrism && b.kind() == Solid::Kind::kPrism &&
+                        IsIdentityRotation(pose_a.rotation) && IsIdentityRotation(pose_b.rotation);
+    if (prisms && tol == 0) {
+      // The product of the footprints' 2D relation and the heights' 1D relation (exact: the
+      // translations are applied to the footprints as to the meshes' vertices).
+      const Rcc8 heights = internal::IntervalRelation(sa.bounds.min.z(), sa.bounds.max.z(),
+                                                      sb.bounds.min.z(), sb.bounds.max.z());
+      bool touch = false;
+      const std::optional<Rcc8> plan =
+          internal::RelateFootprints(Translated(a, pose_a), Translated(b, pose_b), &touch);
+      if (plan || heights == Rcc8::kEC) {
+        *path = RelatePath::kPrisms;
+        return internal::ProductRelation(plan ? *plan : Rcc8::kEC, heights);
+      }
+    }
+    const std::size_t work =
+        a.convex() && b.convex()
+            ? a.mesh().vertices.size() * b.convex_features()->normals.size() +
+                  b.mesh().vertices.size() * a.convex_features()->normals.size()
+            : 0;
+    if (tol == 0 && work > 0 && work <= kMaxConvexWork) {
+      std::optional<ConvexFeatures> fa_storage, fb_storage;
+      const internal::ConvexView va{&sa.mesh->vertices, PlaceFeatures(a, pose_a, &fa_storage)};
+      const internal::ConvexView vb{&sb.mesh->vertices, PlaceFeatures(b, pose_b, &fb_storage)};
+      if (std::optional<Rcc8> r = internal::RelateConvex(va, vb)) {
+        *path = RelatePath::kConvex;
+        return *r;
+      }
+    }
   }
   if (tol > 0) {
     *path = RelatePath::kTolerance;
@@ -132,6 +195,8 @@ absl::string_view RelatePathName(RelatePath path) {
       return "bounding boxes";
     case RelatePath::kAlignedBoxes:
       return "aligned boxes";
+    case RelatePath::kPrisms:
+      return "prisms";
     case RelatePath::kConvex:
       return "convex";
     case RelatePath::kCrossing:

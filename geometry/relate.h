@@ -24,6 +24,7 @@ namespace qstrr::geometry {
 enum class RelatePath {
   kBoundingBoxes,   // boxes apart
   kAlignedBoxes,    // two axis-aligned boxes
+  kPrisms,          // two prisms: 2D relation of the footprints times 1D of the heights
   kConvex,          // separating axes with error bounds
   kCrossing,        // two triangles cross properly: PO
   kInsideTest,      // the surfaces do not meet: inside tests of one vertex per component

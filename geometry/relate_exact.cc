@@ -1,5 +1,6 @@
 // CGAL translation unit: the exact general path of Relate with exact predicates (Epick).
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_2_algorithms.h>
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/box_intersection_d.h>
@@ -132,7 +133,112 @@ Sides ComponentSides(const Surface& s, const std::vector<Point>& ps, const Surfa
   return sides;
 }
 
+using Point2 = K::Point_2;
+using Box2 = CGAL::Box_intersection_d::Box_with_info_d<double, 2, std::uint32_t>;
+
+struct Segment2 {
+  Point2 p, q;
+};
+
+// Whether segments pq and rs cross at a point interior to both.
+bool CrossProperly(const Segment2& s, const Segment2& t) {
+  const CGAL::Orientation a = CGAL::orientation(s.p, s.q, t.p);
+  const CGAL::Orientation b = CGAL::orientation(s.p, s.q, t.q);
+  if (a == CGAL::COLLINEAR || b == CGAL::COLLINEAR || a == b) return false;
+  const CGAL::Orientation c = CGAL::orientation(t.p, t.q, s.p);
+  const CGAL::Orientation d = CGAL::orientation(t.p, t.q, s.q);
+  return c != CGAL::COLLINEAR && d != CGAL::COLLINEAR && c != d;
+}
+
+struct Rings {
+  std::vector<std::vector<Point2>> rings;  // outer rings and holes
+  std::vector<std::size_t> polygon_of;     // polygon index of each ring
+  std::vector<bool> is_hole;
+  std::vector<Segment2> segments;
+};
+
+Rings ToRings(const std::vector<Polygon2>& polys) {
+  Rings r;
+  auto add = [&](const Ring2& ring, std::size_t p, bool hole) {
+    std::vector<Point2> pts;
+    for (const auto& q : ring) pts.emplace_back(q.x(), q.y());
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      r.segments.push_back({pts[i], pts[(i + 1) % pts.size()]});
+    }
+    r.rings.push_back(std::move(pts));
+    r.polygon_of.push_back(p);
+    r.is_hole.push_back(hole);
+  };
+  for (std::size_t p = 0; p < polys.size(); ++p) {
+    add(polys[p].outer, p, false);
+    for (const auto& h : polys[p].holes) add(h, p, true);
+  }
+  return r;
+}
+
+// Strictly inside the region (the point is on no ring of it).
+bool InsideRegion(const Point2& p, const Rings& region) {
+  for (std::size_t i = 0; i < region.rings.size(); ++i) {
+    if (region.is_hole[i]) continue;
+    const auto& outer = region.rings[i];
+    if (CGAL::bounded_side_2(outer.begin(), outer.end(), p, K()) != CGAL::ON_BOUNDED_SIDE) continue;
+    bool in_hole = false;
+    for (std::size_t j = 0; j < region.rings.size() && !in_hole; ++j) {
+      if (!region.is_hole[j] || region.polygon_of[j] != region.polygon_of[i]) continue;
+      in_hole = CGAL::bounded_side_2(region.rings[j].begin(), region.rings[j].end(), p, K()) !=
+                CGAL::ON_UNBOUNDED_SIDE;
+    }
+    if (!in_hole) return true;
+  }
+  return false;
+}
+
+std::vector<Box2> SegmentBoxes(const std::vector<Segment2>& segments) {
+  std::vector<Box2> boxes;
+  boxes.reserve(segments.size());
+  for (std::uint32_t i = 0; i < segments.size(); ++i) {
+    const Point2& p = segments[i].p;
+    const Point2& q = segments[i].q;
+    double lo[2] = {std::min(p.x(), q.x()), std::min(p.y(), q.y())};
+    double hi[2] = {std::max(p.x(), q.x()), std::max(p.y(), q.y())};
+    boxes.emplace_back(lo, hi, i);
+  }
+  return boxes;
+}
+
 }  // namespace
+
+std::optional<Rcc8> RelateFootprints(const std::vector<Polygon2>& a, const std::vector<Polygon2>& b,
+                                     bool* touch) {
+  const Rings ra = ToRings(a), rb = ToRings(b);
+  std::vector<Box2> ba = SegmentBoxes(ra.segments), bb = SegmentBoxes(rb.segments);
+  bool cross = false;
+  *touch = false;
+  CGAL::box_intersection_d(ba.begin(), ba.end(), bb.begin(), bb.end(),
+                           [&](const Box2& x, const Box2& y) {
+                             if (cross) return;
+                             const Segment2& s = ra.segments[x.info()];
+                             const Segment2& t = rb.segments[y.info()];
+                             if (CrossProperly(s, t)) {
+                               cross = true;
+                             } else if (!*touch && CGAL::do_intersect(K::Segment_2(s.p, s.q),
+                                                                      K::Segment_2(t.p, t.q))) {
+                               *touch = true;
+                             }
+                           });
+  if (cross) return Rcc8::kPO;
+  if (*touch) return std::nullopt;
+  auto sides = [](const Rings& r, const Rings& other) {
+    Sides s;
+    for (const auto& ring : r.rings) (InsideRegion(ring[0], other) ? s.all_outside : s.all_inside) = false;
+    return s;
+  };
+  const Sides sa = sides(ra, rb), sb = sides(rb, ra);
+  if (sa.all_outside && sb.all_outside) return Rcc8::kDC;
+  if (sa.all_inside && sb.all_outside) return Rcc8::kNTPP;
+  if (sb.all_inside && sa.all_outside) return Rcc8::kNTPPi;
+  return Rcc8::kPO;
+}
 
 absl::StatusOr<Rcc8> RelateGeneral(const Surface& a, const Surface& b, RelatePath* path) {
   try {

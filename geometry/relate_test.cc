@@ -283,3 +283,100 @@ TEST(RelateTolerance, BothSidesOfEps) {
 
 }  // namespace
 }  // namespace qstrr::geometry
+
+namespace qstrr::geometry {
+namespace {
+
+// The convex path against the exact general path on random oriented boxes, frusta and hulls,
+// in random poses: whenever the convex path decides, it agrees.
+TEST(RelateConvex, AgreesWithTheGeneralPath) {
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> u(-1, 1);
+  auto random_solid = [&](int kind) -> Solid {
+    Pose p = RandomPose(rng);
+    p.translation *= 0.02;
+    switch (kind) {
+      case 0: return *MakeOrientedBox(p, Eigen::Vector3d(1 + u(rng), 1 + u(rng), 1 + u(rng)));
+      case 1: return *MakeFrustum(p, 1.0 + 0.5 * u(rng), 0.8 + 0.3 * u(rng), 0.3, 3);
+      default: {
+        std::vector<Eigen::Vector3d> pts;
+        for (int i = 0; i < 30; ++i) pts.push_back(p.translation + Eigen::Vector3d(u(rng), u(rng), u(rng)));
+        return *MakeConvexHull(pts);
+      }
+    }
+  };
+  int decided = 0;
+  for (int i = 0; i < 300; ++i) {
+    const Solid a = random_solid(i % 3), b = random_solid((i / 3) % 3);
+    RelatePath path;
+    RelateOptions fast, general;
+    general.general_only = true;
+    const Rcc8 r = *Relate(a, b, fast, &path);
+    EXPECT_EQ(r, *Relate(a, b, general)) << i;
+    decided += path == RelatePath::kConvex;
+  }
+  EXPECT_GT(decided, 150);
+}
+
+TEST(RelateConvex, LeavesContactToTheExactPath) {
+  const Solid a = *MakeBox({0, 0, 0}, {1, 1, 1});
+  Pose p;
+  p.translation = {1.5, 0.5, 0.5};
+  p.rotation = Eigen::Quaterniond(Eigen::AngleAxisd(M_PI / 4, Eigen::Vector3d::UnitZ()));
+  // An oriented box whose corner edge... half extent 0.5*sqrt(2) along its diagonal reaches x=1
+  // only approximately: whatever is decided must match the general path.
+  const Solid b = *MakeOrientedBox(p, {0.5, 0.5, 0.5});
+  RelateOptions general;
+  general.general_only = true;
+  EXPECT_EQ(*Relate(a, b), *Relate(a, b, general));
+  // A box-frustum pair in exact contact: the frustum's apex on the box's face.
+  Pose apex;
+  apex.translation = {1, 0.5, 0.5};
+  const Solid f = *MakeFrustum(apex, 1, 1, 0, 2);
+  RelatePath path;
+  EXPECT_EQ(*Relate(a, f, {}, &path), Rcc8::kEC);
+  EXPECT_NE(path, RelatePath::kConvex);
+}
+
+}  // namespace
+}  // namespace qstrr::geometry
+
+namespace qstrr::geometry {
+namespace {
+
+// Prisms: the product path agrees with the general one over footprints that cross, nest, touch
+// and are apart, and heights that meet, overlap and nest.
+TEST(RelatePrisms, AgreesWithTheGeneralPath) {
+  Polygon2 frame = Square(0, 0, 6, 6);
+  frame.holes.push_back({{2, 2}, {4, 2}, {4, 4}, {2, 4}});
+  const std::vector<Polygon2> plans[] = {
+      {frame},
+      {Square(2, 2, 4, 4)},
+      {Square(1, 1, 5, 5)},
+      {Square(6, 0, 8, 6)},
+      {Square(0.5, 0.5, 1.5, 1.5), Square(2.5, 2.5, 3.5, 3.5)},
+      {Polygon2{{{-1, 3}, {7, 3}, {3, 7}}, {}}},
+      {Square(7, 7, 9, 9)},
+  };
+  const double heights[][2] = {{0, 3}, {3, 5}, {1, 2}, {0, 1}, {-1, 4}, {2, 6}};
+  int fast = 0;
+  for (const auto& pa : plans) {
+    for (const auto& pb : plans) {
+      for (const auto& ha : heights) {
+        for (const auto& hb : heights) {
+          const Solid a = *MakeExtrudedPolygon(pa, ha[0], ha[1]);
+          const Solid b = *MakeExtrudedPolygon(pb, hb[0], hb[1]);
+          RelatePath path;
+          const Rcc8 r = R(a, b, false, &path);
+          ASSERT_EQ(r, R(a, b, true)) << &pa - plans << " " << &pb - plans << " " << ha[0] << " "
+                                      << hb[0];
+          fast += path == RelatePath::kPrisms;
+        }
+      }
+    }
+  }
+  EXPECT_GT(fast, 500);
+}
+
+}  // namespace
+}  // namespace qstrr::geometry

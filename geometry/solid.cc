@@ -1,6 +1,10 @@
 #include "geometry/solid.h"
 
+#include <algorithm>
+#include <limits>
 #include <numeric>
+
+#include "Eigen/Geometry"
 
 namespace qstrr::geometry {
 namespace {
@@ -29,12 +33,55 @@ std::vector<std::uint32_t> OneVertexPerComponent(const TriangleMesh& mesh) {
   return roots;
 }
 
+// Faces are groups of triangles with the same normal (to 1e-12: a convex hull's coplanar
+// triangles), crease edges those between different groups.
+ConvexFeatures FindConvexFeatures(const TriangleMesh& mesh) {
+  ConvexFeatures f;
+  std::vector<std::size_t> group(mesh.triangles.size());
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const auto& tri = mesh.triangles[t];
+    const Eigen::Vector3d& a = mesh.vertices[tri[0]];
+    const Eigen::Vector3d n =
+        (mesh.vertices[tri[1]] - a).cross(mesh.vertices[tri[2]] - a).normalized();
+    std::size_t g = 0;
+    while (g < f.normals.size() && (f.normals[g] - n).norm() > 1e-12) ++g;
+    if (g == f.normals.size()) f.normals.push_back(n);
+    group[t] = g;
+  }
+  f.offsets.assign(f.normals.size(), -std::numeric_limits<double>::infinity());
+  for (std::size_t g = 0; g < f.normals.size(); ++g) {
+    for (const auto& v : mesh.vertices) f.offsets[g] = std::max(f.offsets[g], f.normals[g].dot(v));
+  }
+  // Directed edge (a, b) -> its triangle's group; a crease where (b, a) is in another group.
+  std::vector<std::pair<std::uint64_t, std::size_t>> edges;
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const std::uint64_t a = mesh.triangles[t][k], b = mesh.triangles[t][(k + 1) % 3];
+      edges.emplace_back((a << 32) | b, group[t]);
+    }
+  }
+  std::sort(edges.begin(), edges.end());
+  for (const auto& [key, g] : edges) {
+    const std::uint64_t a = key >> 32, b = key & 0xffffffffu;
+    if (a > b) continue;
+    auto it = std::lower_bound(edges.begin(), edges.end(),
+                               std::make_pair((b << 32) | a, std::size_t{0}));
+    if (it == edges.end() || it->first != ((b << 32) | a) || it->second == g) continue;
+    const Eigen::Vector3d d = (mesh.vertices[b] - mesh.vertices[a]).normalized();
+    bool known = false;
+    for (const auto& e : f.edge_directions) known = known || e.cross(d).norm() <= 1e-12;
+    if (!known) f.edge_directions.push_back(d);
+  }
+  return f;
+}
+
 }  // namespace
 
 Solid::Solid(Kind kind, TriangleMesh mesh, std::optional<Prism> prism)
     : kind_(kind), mesh_(std::move(mesh)), prism_(std::move(prism)) {
   bounds_ = BoundingBox(mesh_);
   component_vertices_ = OneVertexPerComponent(mesh_);
+  if (convex()) convex_features_ = FindConvexFeatures(mesh_);
 }
 
 }  // namespace qstrr::geometry

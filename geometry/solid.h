@@ -34,6 +34,15 @@ struct Prism {
   double z_max = 0;
 };
 
+// The faces and crease-edge directions of a convex solid in its local frame, for the separating
+// axis tests of Relate. Each face's plane is n . x = offset with n a unit outward normal and the
+// offset the largest n . v over the vertices, so that the solid lies in every halfspace.
+struct ConvexFeatures {
+  std::vector<Eigen::Vector3d> normals;
+  std::vector<double> offsets;
+  std::vector<Eigen::Vector3d> edge_directions;  // unit; one per direction
+};
+
 class Solid {
  public:
   enum class Kind { kMesh, kBox, kConvex, kPrism };
@@ -50,6 +59,8 @@ class Solid {
   // One vertex index per connected component of the surface (for inside tests when the
   // boundaries of two solids do not meet).
   const std::vector<std::uint32_t>& component_vertices() const { return component_vertices_; }
+  // Set for boxes and convex solids.
+  const std::optional<ConvexFeatures>& convex_features() const { return convex_features_; }
 
  private:
   Kind kind_;
@@ -57,6 +68,7 @@ class Solid {
   Aabb bounds_;
   std::optional<Prism> prism_;
   std::vector<std::uint32_t> component_vertices_;
+  std::optional<ConvexFeatures> convex_features_;
 };
 
 }  // namespace qstrr::geometry

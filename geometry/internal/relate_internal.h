@@ -12,6 +12,7 @@
 #include "geometry/mesh.h"
 #include "geometry/rcc8.h"
 #include "geometry/relate.h"
+#include "geometry/solid.h"
 
 namespace qstrr::geometry::internal {
 
@@ -33,8 +34,22 @@ absl::StatusOr<Rcc8> RelateByCorefinement(const TriangleMesh& a, const TriangleM
 // surfaces, and samples of each surface classified within eps against the other solid.
 absl::StatusOr<Rcc8> RelateWithTolerance(const Surface& a, const Surface& b, double eps);
 
-// Two convex solids: nullopt when floating point with its error bound cannot decide.
-std::optional<Rcc8> RelateConvex(const TriangleMesh& a, const TriangleMesh& b);
+// The exact 2D relation of two footprints (polygons with holes in one frame) when their
+// boundaries cross properly (PO) or do not meet (inside tests per ring); nullopt when they touch,
+// with `touch` set (their relation is then one of EC, PO, EQ, TPP, TPPi: not DC).
+std::optional<Rcc8> RelateFootprints(const std::vector<Polygon2>& a, const std::vector<Polygon2>& b,
+                                     bool* touch);
+
+// A convex solid in the common frame.
+struct ConvexView {
+  const std::vector<Eigen::Vector3d>* vertices;
+  const ConvexFeatures* features;
+};
+
+// Two convex solids, exact predicates replaced by floating point with a margin far above its
+// rounding error: decides DC, PO, NTPP and NTPPi when the configuration is clear by more than the
+// margin, and returns nullopt otherwise (contact, or too close to call), for the exact path.
+std::optional<Rcc8> RelateConvex(const ConvexView& a, const ConvexView& b);
 
 // The product rule of ../shared/conformance/README.md: the relation of A x I to B x J from the
 // relation of A to B and that of the interval I to J (I, J given as RCC-8 in one dimension).
