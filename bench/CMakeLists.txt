@@ -2,3 +2,6 @@
 # compared with, measured in the same run.
 add_executable(pose_ingest_bench pose_ingest_bench.cc)
 target_link_libraries(pose_ingest_bench PRIVATE qstrr_server SQLite::SQLite3 benchmark::benchmark)
+
+add_executable(relate_bench relate_bench.cc)
+target_link_libraries(relate_bench PRIVATE qstrr_geometry benchmark::benchmark)

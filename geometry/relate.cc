@@ -126,27 +126,39 @@ absl::StatusOr<Rcc8> Relate(const Solid& a, const Pose& pose_a, const Solid& b, 
           "pose: translation must be finite, rotation a unit quaternion");
     }
   }
+  const double tol = options.tolerance;
+  // The bounding-box and aligned-box tests need only the posed bounds, which a translation
+  // moves exactly as it moves the vertices (rounding is monotonic): no mesh is copied for them.
+  auto boxes = [&](const Aabb& ba, const Aabb& bb) -> std::optional<Rcc8> {
+    if (BoxesApart(ba.Inflated(tol / 2), bb.Inflated(tol / 2))) {
+      *path = RelatePath::kBoundingBoxes;
+      return Rcc8::kDC;
+    }
+    if (options.general_only || a.kind() != Solid::Kind::kBox || b.kind() != Solid::Kind::kBox ||
+        !IsIdentityRotation(pose_a.rotation) || !IsIdentityRotation(pose_b.rotation)) {
+      return std::nullopt;
+    }
+    *path = RelatePath::kAlignedBoxes;
+    auto axis = [&](int k) {
+      return internal::IntervalRelation(ba.min[k], ba.max[k], bb.min[k], bb.max[k], tol);
+    };
+    Rcc8 r = axis(0);
+    for (int k = 1; k < 3; ++k) r = internal::ProductRelation(r, axis(k));
+    return r;
+  };
+  const bool translated = IsIdentityRotation(pose_a.rotation) && IsIdentityRotation(pose_b.rotation);
+  if (translated) {
+    const Aabb ba{a.bounds().min + pose_a.translation, a.bounds().max + pose_a.translation};
+    const Aabb bb{b.bounds().min + pose_b.translation, b.bounds().max + pose_b.translation};
+    if (std::optional<Rcc8> r = boxes(ba, bb)) return *r;
+  }
   std::optional<TriangleMesh> storage_a, storage_b;
   const internal::Surface sa = Place(a, pose_a, &storage_a);
   const internal::Surface sb = Place(b, pose_b, &storage_b);
-  const double tol = options.tolerance;
-  if (BoxesApart(sa.bounds.Inflated(tol / 2), sb.bounds.Inflated(tol / 2))) {
-    *path = RelatePath::kBoundingBoxes;
-    return Rcc8::kDC;
+  if (!translated) {
+    if (std::optional<Rcc8> r = boxes(sa.bounds, sb.bounds)) return *r;
   }
   if (!options.general_only) {
-    const bool aligned_a = a.kind() == Solid::Kind::kBox && IsIdentityRotation(pose_a.rotation);
-    const bool aligned_b = b.kind() == Solid::Kind::kBox && IsIdentityRotation(pose_b.rotation);
-    if (aligned_a && aligned_b) {
-      *path = RelatePath::kAlignedBoxes;
-      auto axis = [&](int k) {
-        return internal::IntervalRelation(sa.bounds.min[k], sa.bounds.max[k], sb.bounds.min[k],
-                                          sb.bounds.max[k], tol);
-      };
-      Rcc8 r = axis(0);
-      for (int k = 1; k < 3; ++k) r = internal::ProductRelation(r, axis(k));
-      return r;
-    }
     const bool prisms = a.kind() == Solid::Kind::kPrism && b.kind() == Solid::Kind::kPrism &&
                         IsIdentityRotation(pose_a.rotation) && IsIdentityRotation(pose_b.rotation);
     if (prisms && tol == 0) {

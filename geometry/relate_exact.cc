@@ -1,6 +1,7 @@
 // CGAL translation unit: the exact general path of Relate with exact predicates (Epick).
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_2_algorithms.h>
+#include <CGAL/Polygon_mesh_processing/intersection.h>
 #include <CGAL/Side_of_triangle_mesh.h>
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/box_intersection_d.h>
@@ -238,6 +239,25 @@ std::optional<Rcc8> RelateFootprints(const std::vector<Polygon2>& a, const std::
   if (sa.all_inside && sb.all_outside) return Rcc8::kNTPP;
   if (sb.all_inside && sa.all_outside) return Rcc8::kNTPPi;
   return Rcc8::kPO;
+}
+
+absl::StatusOr<Rcc8> RelateBaseline(const Surface& a, const Surface& b) {
+  try {
+    const std::vector<Point> pa = Points(*a.mesh);
+    const std::vector<Point> pb = Points(*b.mesh);
+    const Mesh ma = ToSurfaceMesh(*a.mesh, pa), mb = ToSurfaceMesh(*b.mesh, pb);
+    if (CGAL::Polygon_mesh_processing::do_intersect(ma, mb)) {
+      return RelateByCorefinement(*a.mesh, *b.mesh);
+    }
+    const Sides sa = ComponentSides(a, pa, b, pb);
+    const Sides sb = ComponentSides(b, pb, a, pa);
+    if (sa.all_outside && sb.all_outside) return Rcc8::kDC;
+    if (sa.all_inside && sb.all_outside) return Rcc8::kNTPP;
+    if (sb.all_inside && sa.all_outside) return Rcc8::kNTPPi;
+    return Rcc8::kPO;
+  } catch (const std::exception& e) {
+    return absl::InternalError(absl::StrCat("relate: CGAL failed: ", e.what()));
+  }
 }
 
 absl::StatusOr<Rcc8> RelateGeneral(const Surface& a, const Surface& b, RelatePath* path) {

@@ -26,6 +26,11 @@ struct Surface {
 // The exact general path: crossing triangles, inside tests, or the corefinement.
 absl::StatusOr<Rcc8> RelateGeneral(const Surface& a, const Surface& b, RelatePath* path);
 
+// The benchmark's baseline: the plain pipeline without fast paths, CGAL's surface intersection
+// test and, when the surfaces meet, one corefinement (RelateByCorefinement); inside tests
+// otherwise.
+absl::StatusOr<Rcc8> RelateBaseline(const Surface& a, const Surface& b);
+
 // The exact relation of two surfaces that touch but do not cross properly, by one corefinement
 // with exact constructions and the classification of its patches.
 absl::StatusOr<Rcc8> RelateByCorefinement(const TriangleMesh& a, const TriangleMesh& b);
