@@ -43,8 +43,9 @@ TEST(ParseWktPolygons, ClosingPointMustRepeatTheFirstExactly) {
 }
 
 TEST(ParseWktPolygons, Holes) {
-  const auto p = Parse("POLYGON ((0 0, 10 0, 10 10, 0 10, 0 0), (2 2, 2 4, 4 4, 2 2), "
-                       "(6 6, 6 8, 8 8, 6 6))");
+  const auto p = Parse(
+      "POLYGON ((0 0, 10 0, 10 10, 0 10, 0 0), (2 2, 2 4, 4 4, 2 2), "
+      "(6 6, 6 8, 8 8, 6 6))");
   ASSERT_THAT(p, SizeIs(1));
   EXPECT_THAT(p[0].outer, SizeIs(4));
   ASSERT_THAT(p[0].holes, SizeIs(2));

@@ -1,4 +1,7 @@
-# qstrr: the command-line client (docs/cli.md). It talks to qstrrd only through the generated API.
+# qstrr: the command-line client (docs/cli.md). It talks to qstrrd only through the generated API,
+# except for `qstrr relate` and `qstrr shape check` (geometry_commands.cc), which link the geometry
+# library: the issue requires the RCC-8 relation of two mesh files to be scriptable without a
+# server, so the client computes it (and mesh validation and mass properties) itself.
 
 # Client stubs of grpc.health.v1 for `qstrr health`: libgrpc++ ships the service side only.
 find_path(QSTRR_GRPC_PROTO_DIR grpc/health/v1/health.proto
@@ -28,6 +31,7 @@ add_library(qstrr_cli STATIC
   command_line.cc
   command_line.h
   entity_commands.cc
+  geometry_commands.cc
   health_command.cc
   help.cc
   help.h
@@ -47,7 +51,7 @@ target_include_directories(qstrr_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qstrr_cli
   PUBLIC qstrr_proto gRPC::grpc++ protobuf::libprotobuf absl::status absl::statusor
          absl::strings absl::time
-  PRIVATE qstrr_cli_health_proto absl::str_format Threads::Threads)
+  PRIVATE qstrr_cli_health_proto qstrr_geometry absl::str_format Threads::Threads)
 
 add_executable(qstrr main.cc)
 target_link_libraries(qstrr PRIVATE qstrr_cli absl::strings)

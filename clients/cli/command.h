@@ -131,6 +131,8 @@ std::vector<CommandSpec> OntologyCommands();
 std::vector<CommandSpec> EntityCommands();
 std::vector<CommandSpec> PoseCommands();
 std::vector<CommandSpec> RelationCommands();
+// relate, shape check: computed in the client from mesh files, no server (geometry_commands.cc).
+std::vector<CommandSpec> GeometryCommands();
 
 // The flags every command accepts, before or after the verb.
 std::vector<FlagSpec> GlobalFlags();

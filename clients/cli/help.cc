@@ -16,7 +16,9 @@ constexpr char kNotes[] =
     "--json prints each response as protobuf JSON on one line; a list prints one response\n"
     "holding all the pages read.\n"
     "Exit status: 0 success, 1 the server refused or failed a request (\"qstrr: CODE: message\"\n"
-    "on stderr), 2 a usage error (nothing was sent).\n";
+    "on stderr), 2 a usage error (nothing was sent). relate and shape check read mesh files and\n"
+    "compute here, without a server; they exit 1 when a file cannot be read or is not a valid "
+    "solid.\n";
 
 constexpr size_t kWidth = 100;
 
@@ -74,8 +76,8 @@ std::string CommandName(const CommandSpec& c) {
 
 std::vector<CommandSpec> AllCommands() {
   std::vector<CommandSpec> all;
-  for (auto area :
-       {HealthCommands, OntologyCommands, EntityCommands, PoseCommands, RelationCommands}) {
+  for (auto area : {HealthCommands, OntologyCommands, EntityCommands, PoseCommands,
+                    RelationCommands, GeometryCommands}) {
     for (CommandSpec& c : area()) all.push_back(std::move(c));
   }
   return all;
