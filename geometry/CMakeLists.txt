@@ -21,6 +21,7 @@ add_library(qstrr_geometry STATIC
   relate_convex.cc
   relate_corefine.cc
   relate_exact.cc
+  relate_footprint.cc
   relate_tolerance.cc
   shapes.cc
   solid.cc)

@@ -3,6 +3,7 @@
 #include <CGAL/Constrained_Delaunay_triangulation_2.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_2_algorithms.h>
+#include <CGAL/Polygon_mesh_processing/orient_polygon_soup.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Side_of_triangle_mesh.h>
@@ -11,7 +12,9 @@
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <CGAL/convex_hull_3.h>
 
+#include <algorithm>
 #include <deque>
+#include <map>
 #include <iterator>
 
 #include "absl/status/status.h"
@@ -193,31 +196,90 @@ void MarkNesting(Cdt& cdt) {
 
 }  // namespace
 
-std::vector<std::array<std::uint32_t, 3>> TriangulatePolygons(
-    const std::vector<Polygon2>& polygons) {
-  Cdt cdt;
-  std::uint32_t next = 0;
-  auto insert_ring = [&](const Ring2& ring) {
-    std::vector<Cdt::Vertex_handle> vs;
+TriangleMesh ExtrudeFootprint(const std::vector<Polygon2>& polygons, double z_min, double z_max) {
+  // One vertex per distinct location (rings may touch at points), the caps from a constrained
+  // triangulation of all rings, the walls per ring edge split where other rings' points lie on
+  // it (so that walls and caps share their edges).
+  std::vector<K::Point_2> points;
+  std::map<std::pair<double, double>, std::uint32_t> index_of;
+  std::vector<std::vector<std::uint32_t>> rings;
+  auto add_ring = [&](const Ring2& ring) {
+    std::vector<std::uint32_t> ids;
     for (const auto& p : ring) {
-      Cdt::Vertex_handle v = cdt.insert(K::Point_2(p.x(), p.y()));
-      v->info() = next++;
-      vs.push_back(v);
+      auto [it, added] = index_of.emplace(std::make_pair(p.x(), p.y()),
+                                          static_cast<std::uint32_t>(points.size()));
+      if (added) points.emplace_back(p.x(), p.y());
+      ids.push_back(it->second);
     }
-    for (std::size_t i = 0; i < vs.size(); ++i)
-      cdt.insert_constraint(vs[i], vs[(i + 1) % vs.size()]);
+    rings.push_back(std::move(ids));
   };
   for (const auto& poly : polygons) {
-    insert_ring(poly.outer);
-    for (const auto& hole : poly.holes) insert_ring(hole);
+    add_ring(poly.outer);
+    for (const auto& hole : poly.holes) add_ring(hole);
+  }
+  Cdt cdt;
+  std::vector<Cdt::Vertex_handle> handles(points.size());
+  for (std::uint32_t i = 0; i < points.size(); ++i) {
+    handles[i] = cdt.insert(points[i]);
+    handles[i]->info() = i;
+  }
+  for (const auto& ring : rings) {
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      cdt.insert_constraint(handles[ring[i]], handles[ring[(i + 1) % ring.size()]]);
+    }
   }
   MarkNesting(cdt);
-  std::vector<std::array<std::uint32_t, 3>> out;
+  const std::uint32_t n = static_cast<std::uint32_t>(points.size());
+  TriangleMesh m;
+  for (const auto& p : points) m.vertices.emplace_back(p.x(), p.y(), z_min);
+  for (const auto& p : points) m.vertices.emplace_back(p.x(), p.y(), z_max);
   for (auto f : cdt.finite_face_handles()) {
     if (!f->info().inside()) continue;
-    out.push_back({f->vertex(0)->info(), f->vertex(1)->info(), f->vertex(2)->info()});
+    const std::uint32_t a = f->vertex(0)->info(), b = f->vertex(1)->info(),
+                        c = f->vertex(2)->info();
+    m.triangles.push_back({a + n, b + n, c + n});  // top, facing up
+    m.triangles.push_back({a, c, b});              // bottom, facing down
   }
-  return out;
+  for (const auto& ring : rings) {
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      const std::uint32_t a = ring[i], b = ring[(i + 1) % ring.size()];
+      const K::Segment_2 edge(points[a], points[b]);
+      // Points of other rings on this edge, in order from a to b.
+      std::vector<std::uint32_t> chain{a};
+      std::vector<std::uint32_t> on;
+      for (std::uint32_t v = 0; v < n; ++v) {
+        if (v != a && v != b && edge.has_on(points[v])) on.push_back(v);
+      }
+      std::sort(on.begin(), on.end(), [&](std::uint32_t x, std::uint32_t y) {
+        return CGAL::collinear_are_strictly_ordered_along_line(points[a], points[x], points[y]);
+      });
+      chain.insert(chain.end(), on.begin(), on.end());
+      chain.push_back(b);
+      for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
+        const std::uint32_t u = chain[k], w = chain[k + 1];
+        m.triangles.push_back({u, w, w + n});
+        m.triangles.push_back({u, w + n, u + n});
+      }
+    }
+  }
+  return m;
+}
+
+bool ResolvePinches(TriangleMesh* mesh) {
+  std::vector<Point> points;
+  for (const auto& v : mesh->vertices) points.push_back(ToCgal(v));
+  std::vector<std::vector<std::size_t>> polygons;
+  for (const auto& t : mesh->triangles) polygons.push_back({t[0], t[1], t[2]});
+  const std::size_t before = points.size();
+  PMP::orient_polygon_soup(points, polygons);
+  if (points.size() == before) return false;
+  mesh->vertices.clear();
+  for (const Point& p : points) mesh->vertices.emplace_back(p.x(), p.y(), p.z());
+  mesh->triangles.clear();
+  for (const auto& p : polygons) {
+    mesh->triangles.push_back({std::uint32_t(p[0]), std::uint32_t(p[1]), std::uint32_t(p[2])});
+  }
+  return true;
 }
 
 std::optional<std::uint32_t> FindCollinearFace(const TriangleMesh& mesh) {
@@ -333,9 +395,32 @@ absl::Status ValidateFootprint(const std::vector<Polygon2>& polygons) {
                                                        " is not simple: edges ", e.index, " and ",
                                                        f.index, " intersect"));
       }
-      return absl::InvalidArgumentError(absl::StrCat(RingName(rings[e.ring]), " edge ", e.index,
-                                                     " and ", RingName(rings[f.ring]), " edge ",
-                                                     f.index, " intersect (rings may not touch)"));
+      // Different rings may touch at points (a hole touching its shell, polygons meeting at a
+      // corner), not cross or run along each other.
+      if (CGAL::collinear(e.s.source(), e.s.target(), f.s.source()) &&
+          CGAL::collinear(e.s.source(), e.s.target(), f.s.target())) {
+        auto inside = [](const Segment2& s, const Point2& p) {
+          return s.has_on(p) && p != s.source() && p != s.target();
+        };
+        if (inside(e.s, f.s.source()) || inside(e.s, f.s.target()) ||
+            inside(f.s, e.s.source()) || inside(f.s, e.s.target()) ||
+            (e.s.source() == f.s.target() && e.s.target() == f.s.source()) || e.s == f.s) {
+          return absl::InvalidArgumentError(absl::StrCat(
+              RingName(rings[e.ring]), " edge ", e.index, " and ", RingName(rings[f.ring]),
+              " edge ", f.index, " overlap (rings may touch at points only)"));
+        }
+        continue;
+      }
+      const CGAL::Orientation o1 = CGAL::orientation(e.s.source(), e.s.target(), f.s.source());
+      const CGAL::Orientation o2 = CGAL::orientation(e.s.source(), e.s.target(), f.s.target());
+      const CGAL::Orientation o3 = CGAL::orientation(f.s.source(), f.s.target(), e.s.source());
+      const CGAL::Orientation o4 = CGAL::orientation(f.s.source(), f.s.target(), e.s.target());
+      if (o1 != CGAL::COLLINEAR && o2 != CGAL::COLLINEAR && o1 != o2 && o3 != CGAL::COLLINEAR &&
+          o4 != CGAL::COLLINEAR && o3 != o4) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            RingName(rings[e.ring]), " edge ", e.index, " and ", RingName(rings[f.ring]), " edge ",
+            f.index, " cross (rings may touch at points only)"));
+      }
     }
   }
   for (const RingRef& r : rings) {
@@ -343,31 +428,42 @@ absl::Status ValidateFootprint(const std::vector<Polygon2>& polygons) {
       return absl::InvalidArgumentError(absl::StrCat(RingName(r), " has zero area"));
     }
   }
-  // Nesting: holes inside their outer ring, no polygon inside another's region.
+  // Nesting, judged at every vertex not on the other ring (rings may touch at points): holes
+  // inside their outer ring and outside each other, no polygon inside another's region.
   std::vector<std::vector<const RingRef*>> by_polygon(polygons.size());
   for (const RingRef& r : rings) by_polygon[r.polygon].push_back(&r);
+  auto side_of = [](const RingRef& ring, const Point2& p) {
+    return CGAL::bounded_side_2(ring.points.begin(), ring.points.end(), p, K());
+  };
   for (const RingRef& r : rings) {
     if (r.ring == 0) continue;
-    if (CGAL::bounded_side_2(by_polygon[r.polygon][0]->points.begin(),
-                             by_polygon[r.polygon][0]->points.end(), r.points[0],
-                             K()) != CGAL::ON_BOUNDED_SIDE) {
-      return absl::InvalidArgumentError(absl::StrCat(RingName(r), " is not inside its outer ring"));
+    const RingRef& outer = *by_polygon[r.polygon][0];
+    for (std::size_t i = 0; i < r.points.size(); ++i) {
+      if (side_of(outer, r.points[i]) == CGAL::ON_UNBOUNDED_SIDE) {
+        return absl::InvalidArgumentError(absl::StrCat(RingName(r), " point ", i,
+                                                       " is not inside its outer ring"));
+      }
     }
     for (const RingRef& other : rings) {
       if (&other == &r || other.polygon != r.polygon || other.ring == 0) continue;
-      if (CGAL::bounded_side_2(other.points.begin(), other.points.end(), r.points[0], K()) ==
-          CGAL::ON_BOUNDED_SIDE) {
-        return absl::InvalidArgumentError(
-            absl::StrCat(RingName(r), " lies inside ", RingName(other)));
+      for (std::size_t i = 0; i < r.points.size(); ++i) {
+        if (side_of(other, r.points[i]) == CGAL::ON_BOUNDED_SIDE) {
+          return absl::InvalidArgumentError(
+              absl::StrCat(RingName(r), " point ", i, " lies inside ", RingName(other)));
+        }
       }
     }
   }
   for (std::size_t p = 0; p < polygons.size(); ++p) {
     for (std::size_t q = 0; q < polygons.size(); ++q) {
       if (p == q) continue;
-      if (InsidePolygon(by_polygon[p][0]->points[0], by_polygon[q])) {
-        return absl::InvalidArgumentError(
-            absl::StrCat("polygon ", p, " lies inside polygon ", q, " (polygons may not overlap)"));
+      const auto& pts = by_polygon[p][0]->points;
+      for (std::size_t i = 0; i < pts.size(); ++i) {
+        if (InsidePolygon(pts[i], by_polygon[q])) {
+          return absl::InvalidArgumentError(absl::StrCat("polygon ", p, " point ", i,
+                                                         " lies inside polygon ", q,
+                                                         " (polygons may not overlap)"));
+        }
       }
     }
   }

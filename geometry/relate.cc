@@ -146,7 +146,8 @@ absl::StatusOr<Rcc8> Relate(const Solid& a, const Pose& pose_a, const Solid& b, 
     for (int k = 1; k < 3; ++k) r = internal::ProductRelation(r, axis(k));
     return r;
   };
-  const bool translated = IsIdentityRotation(pose_a.rotation) && IsIdentityRotation(pose_b.rotation);
+  const bool translated =
+      IsIdentityRotation(pose_a.rotation) && IsIdentityRotation(pose_b.rotation);
   if (translated) {
     const Aabb ba{a.bounds().min + pose_a.translation, a.bounds().max + pose_a.translation};
     const Aabb bb{b.bounds().min + pose_b.translation, b.bounds().max + pose_b.translation};
@@ -158,22 +159,29 @@ absl::StatusOr<Rcc8> Relate(const Solid& a, const Pose& pose_a, const Solid& b, 
   if (!translated) {
     if (std::optional<Rcc8> r = boxes(sa.bounds, sb.bounds)) return *r;
   }
-  if (!options.general_only) {
-    const bool prisms = a.kind() == Solid::Kind::kPrism && b.kind() == Solid::Kind::kPrism &&
-                        IsIdentityRotation(pose_a.rotation) && IsIdentityRotation(pose_b.rotation);
-    if (prisms && tol == 0) {
-      // The product of the footprints' 2D relation and the heights' 1D relation (exact: the
-      // translations are applied to the footprints as to the meshes' vertices).
-      const Rcc8 heights = internal::IntervalRelation(sa.bounds.min.z(), sa.bounds.max.z(),
-                                                      sb.bounds.min.z(), sb.bounds.max.z());
-      bool touch = false;
-      const std::optional<Rcc8> plan =
-          internal::RelateFootprints(Translated(a, pose_a), Translated(b, pose_b), &touch);
-      if (plan || heights == Rcc8::kEC) {
-        *path = RelatePath::kPrisms;
-        return internal::ProductRelation(plan ? *plan : Rcc8::kEC, heights);
-      }
+  const bool prisms = a.kind() == Solid::Kind::kPrism && b.kind() == Solid::Kind::kPrism &&
+                      IsIdentityRotation(pose_a.rotation) && IsIdentityRotation(pose_b.rotation);
+  const bool pinched = a.pinched() || b.pinched();
+  // Pinched prisms (rings touching at points) touch themselves, which the corefinement does not
+  // allow: for them the prism path is the exact method, not a shortcut.
+  if (prisms && tol == 0 && (!options.general_only || pinched)) {
+    // The product of the footprints' 2D relation and the heights' 1D relation (exact: the
+    // translations are applied to the footprints as to the meshes' vertices).
+    const Rcc8 heights = internal::IntervalRelation(sa.bounds.min.z(), sa.bounds.max.z(),
+                                                    sb.bounds.min.z(), sb.bounds.max.z());
+    bool touch = false;
+    const std::vector<Polygon2> fa = Translated(a, pose_a), fb = Translated(b, pose_b);
+    std::optional<Rcc8> plan = internal::RelateFootprints(fa, fb, &touch);
+    *path = RelatePath::kPrisms;
+    if (!plan && heights == Rcc8::kEC) return Rcc8::kEC;  // footprints touch: not DC
+    if (!plan) {
+      absl::StatusOr<Rcc8> touching = internal::RelateTouchingFootprints(fa, fb);
+      if (!touching.ok()) return touching.status();
+      plan = *touching;
     }
+    return internal::ProductRelation(*plan, heights);
+  }
+  if (!options.general_only) {
     const std::size_t work =
         a.convex() && b.convex()
             ? a.mesh().vertices.size() * b.convex_features()->normals.size() +
@@ -192,6 +200,11 @@ absl::StatusOr<Rcc8> Relate(const Solid& a, const Pose& pose_a, const Solid& b, 
   if (tol > 0) {
     *path = RelatePath::kTolerance;
     return internal::RelateWithTolerance(sa, sb, tol);
+  }
+  if (pinched) {
+    return absl::UnimplementedError(
+        "relate: the exact relation of an extruded polygon whose rings touch at points to a shape "
+        "other than an unrotated prism is not supported; give a tolerance > 0");
   }
   return internal::RelateGeneral(sa, sb, path);
 }

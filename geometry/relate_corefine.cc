@@ -1,6 +1,9 @@
 // CGAL translation unit: the exact relation of two surfaces that touch, by one corefinement with
 // exact constructions (Epeck) and the classification of its patches. The costly path: used only
 // when the surfaces meet without crossing properly.
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
@@ -21,6 +24,8 @@ using K = CGAL::Exact_predicates_exact_constructions_kernel;
 using Point = K::Point_3;
 using Mesh = CGAL::Surface_mesh<Point>;
 namespace PMP = CGAL::Polygon_mesh_processing;
+using Primitive = CGAL::AABB_face_graph_triangle_primitive<Mesh>;
+using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
 
 Mesh ToSurfaceMesh(const TriangleMesh& m) {
   Mesh out;
@@ -58,7 +63,8 @@ PatchClasses Classify(Mesh& m, Mesh::Property_map<Mesh::Edge_index, bool> constr
   for (Mesh::Face_index f : m.faces()) {
     if (representative[patch[f]] == Mesh::null_face()) representative[patch[f]] = f;
   }
-  CGAL::Side_of_triangle_mesh<Mesh, K> side(other);
+  const Tree tree(faces(other).first, faces(other).second, other);
+  CGAL::Side_of_triangle_mesh<Mesh, K, CGAL::Default, Tree> side(tree);
   PatchClasses classes;
   for (Mesh::Face_index f : representative) {
     auto h = m.halfedge(f);
@@ -73,17 +79,14 @@ PatchClasses Classify(Mesh& m, Mesh::Property_map<Mesh::Edge_index, bool> constr
         break;
       case CGAL::ON_BOUNDARY: {
         // Coplanar with a face of `other` that holds the centroid: compare the normals.
+        std::vector<Tree::Primitive_id> holders;
+        tree.all_intersected_primitives(c, std::back_inserter(holders));
         const K::Vector_3 n = Normal(m, f);
-        for (Mesh::Face_index g : other.faces()) {
-          auto k = other.halfedge(g);
-          const K::Triangle_3 t(other.point(other.source(k)), other.point(other.target(k)),
-                                other.point(other.target(other.next(k))));
-          if (!t.has_on(c)) continue;
-          if (CGAL::scalar_product(n, Normal(other, g)) > 0) {
-            classes.on_same_side = true;
-          } else {
-            classes.on_opposite_side = true;
-          }
+        for (Mesh::Face_index g : holders) {
+          const K::Vector_3 ng = Normal(other, g);
+          if (CGAL::cross_product(n, ng) != CGAL::NULL_VECTOR) continue;  // not coplanar
+          (CGAL::scalar_product(n, ng) > 0 ? classes.on_same_side : classes.on_opposite_side) =
+              true;
           break;
         }
         break;

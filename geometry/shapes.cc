@@ -246,36 +246,11 @@ absl::StatusOr<Solid> MakeExtrudedPolygon(std::vector<Polygon2> polygons, double
       if (internal::IsCounterClockwise(h)) std::reverse(h.begin(), h.end());
     }
   }
-  std::vector<std::array<std::uint32_t, 3>> caps = internal::TriangulatePolygons(polygons);
-  TriangleMesh m;
-  std::vector<const Ring2*> rings;
-  for (const Polygon2& p : polygons) {
-    rings.push_back(&p.outer);
-    for (const Ring2& h : p.holes) rings.push_back(&h);
-  }
-  for (const Ring2* r : rings) {
-    for (const auto& q : *r) m.vertices.emplace_back(q.x(), q.y(), z_min);
-  }
-  const std::uint32_t n = static_cast<std::uint32_t>(m.vertices.size());
-  for (std::uint32_t i = 0; i < n; ++i) {
-    m.vertices.emplace_back(m.vertices[i].x(), m.vertices[i].y(), z_max);
-  }
-  for (const auto& t : caps) {
-    m.triangles.push_back({t[0] + n, t[1] + n, t[2] + n});  // top, facing up
-    m.triangles.push_back({t[0], t[2], t[1]});              // bottom, facing down
-  }
-  std::uint32_t base = 0;
-  for (const Ring2* r : rings) {
-    const std::uint32_t k = static_cast<std::uint32_t>(r->size());
-    for (std::uint32_t i = 0; i < k; ++i) {
-      const std::uint32_t a = base + i, b = base + (i + 1) % k;
-      m.triangles.push_back({a, b, b + n});
-      m.triangles.push_back({a, b + n, a + n});
-    }
-    base += k;
-  }
+  TriangleMesh m = internal::ExtrudeFootprint(polygons, z_min, z_max);
+  const bool pinched = internal::ResolvePinches(&m);
+  if (pinched) internal::OrientToBoundVolume(&m);
   Prism prism{std::move(polygons), z_min, z_max};
-  return Solid(Solid::Kind::kPrism, std::move(m), std::move(prism));
+  return Solid(Solid::Kind::kPrism, std::move(m), std::move(prism), pinched);
 }
 
 absl::StatusOr<Solid> MakeFrustum(const Pose& apex, double hfov, double vfov, double near,

@@ -183,6 +183,10 @@ TEST(MakeConvexHull, HullOfACubeAndInnerPoints) {
   EXPECT_TRUE(SolidFromMesh(h->mesh()).ok());
 }
 
+Polygon2 Square(double x0, double y0, double x1, double y1) {
+  return Polygon2{{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, {}};
+}
+
 TEST(MakeExtrudedPolygon, SquareWithHole) {
   Polygon2 p;
   p.outer = {{0, 0}, {0, 4}, {4, 4}, {4, 0}};  // clockwise: normalized
@@ -204,7 +208,7 @@ TEST(MakeExtrudedPolygon, RefusesBadFootprints) {
   Polygon2 outside;
   outside.outer = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
   outside.holes = {{{2, 2}, {3, 2}, {3, 3}}};
-  ExpectInvalid(MakeExtrudedPolygon({outside}, 0, 1), "hole 0 is not inside its outer ring");
+  ExpectInvalid(MakeExtrudedPolygon({outside}, 0, 1), "hole 0 point 0 is not inside its outer ring");
   Polygon2 two_points;
   two_points.outer = {{0, 0}, {1, 0}};
   ExpectInvalid(MakeExtrudedPolygon({two_points}, 0, 1), "has 2 points");
@@ -212,8 +216,30 @@ TEST(MakeExtrudedPolygon, RefusesBadFootprints) {
   a.outer = {{0, 0}, {2, 0}, {2, 2}, {0, 2}};
   Polygon2 b;
   b.outer = {{1, 1}, {3, 1}, {3, 3}, {1, 3}};
-  ExpectInvalid(MakeExtrudedPolygon({a, b}, 0, 1), "intersect (rings may not touch)");
+  ExpectInvalid(MakeExtrudedPolygon({a, b}, 0, 1), "cross (rings may touch at points only)");
+  Polygon2 c;
+  c.outer = {{2, 0}, {3, 0}, {3, 2}, {2, 2}};  // shares an edge with a
+  ExpectInvalid(MakeExtrudedPolygon({a, c}, 0, 1), "overlap (rings may touch at points only)");
   ExpectInvalid(MakeExtrudedPolygon({a}, 1, 1), "empty extrusion");
+}
+
+TEST(MakeExtrudedPolygon, RingsTouchingAtPoints) {
+  // Two squares meeting at a corner, and a hole touching its shell at a vertex and at a point in
+  // the middle of an edge: regular regions whose prisms are pinched along vertical edges.
+  Polygon2 a = Square(0, 0, 2, 2), b = Square(2, 2, 4, 4);
+  auto corner = MakeExtrudedPolygon({a, b}, 0, 1);
+  ASSERT_TRUE(corner.ok()) << corner.status();
+  Polygon2 h = Square(0, 0, 4, 4);
+  h.holes.push_back({{0, 0}, {1, 2}, {2, 1}});
+  h.holes.push_back({{3, 1}, {4, 2}, {3, 3}});
+  auto touching = MakeExtrudedPolygon({h}, 0, 1);
+  ASSERT_TRUE(touching.ok()) << touching.status();
+  // Combinatorially closed and 2-manifold after the pinches are split.
+  for (const Solid* s : {&*corner, &*touching}) {
+    auto v = SolidFromMesh(s->mesh());
+    ASSERT_FALSE(v.ok());
+    EXPECT_THAT(std::string(v.status().message()), HasSubstr("self-intersecting"));
+  }
 }
 
 TEST(MakeFrustum, IsConvexAndClosed) {

@@ -77,8 +77,8 @@ ConvexFeatures FindConvexFeatures(const TriangleMesh& mesh) {
 
 }  // namespace
 
-Solid::Solid(Kind kind, TriangleMesh mesh, std::optional<Prism> prism)
-    : kind_(kind), mesh_(std::move(mesh)), prism_(std::move(prism)) {
+Solid::Solid(Kind kind, TriangleMesh mesh, std::optional<Prism> prism, bool pinched)
+    : kind_(kind), mesh_(std::move(mesh)), prism_(std::move(prism)), pinched_(pinched) {
   bounds_ = BoundingBox(mesh_);
   component_vertices_ = OneVertexPerComponent(mesh_);
   if (convex()) convex_features_ = FindConvexFeatures(mesh_);

@@ -47,7 +47,10 @@ class Solid {
  public:
   enum class Kind { kMesh, kBox, kConvex, kPrism };
 
-  Solid(Kind kind, TriangleMesh mesh, std::optional<Prism> prism = std::nullopt);
+  // `pinched`: the mesh touches itself along edges or at vertices where a prism's rings touch
+  // (its vertices there are duplicated so that it is 2-manifold combinatorially).
+  Solid(Kind kind, TriangleMesh mesh, std::optional<Prism> prism = std::nullopt,
+        bool pinched = false);
 
   Kind kind() const { return kind_; }
   const TriangleMesh& mesh() const { return mesh_; }
@@ -59,6 +62,7 @@ class Solid {
   // One vertex index per connected component of the surface (for inside tests when the
   // boundaries of two solids do not meet).
   const std::vector<std::uint32_t>& component_vertices() const { return component_vertices_; }
+  bool pinched() const { return pinched_; }
   // Set for boxes and convex solids.
   const std::optional<ConvexFeatures>& convex_features() const { return convex_features_; }
 
@@ -69,6 +73,7 @@ class Solid {
   std::optional<Prism> prism_;
   std::vector<std::uint32_t> component_vertices_;
   std::optional<ConvexFeatures> convex_features_;
+  bool pinched_ = false;
 };
 
 }  // namespace qstrr::geometry

@@ -270,6 +270,44 @@ TEST_P(CsvPairs, PrismsOverEveryIntervalRelation) {
   }
 }
 
+// The same pairs moved by random rigid motions (one for both shapes, applied through the poses),
+// related with a small tolerance: the exact relation of the unmoved pair.
+TEST_P(CsvPairs, RigidMotionsWithAToleranceKeepTheRelation) {
+  const CsvPair& p = GetParam();
+  const std::string name = absl::StrCat("id ", p.id, " (", p.description, ")");
+  absl::StatusOr<std::vector<Polygon2>> fa = ParseWktPolygons(p.a_wkt);
+  absl::StatusOr<std::vector<Polygon2>> fb = ParseWktPolygons(p.b_wkt);
+  ASSERT_TRUE(fa.ok() && fb.ok()) << name;
+  // A rotation rounds coordinates relative to their size: at 1e15 (pair 124) by about 0.1 m,
+  // which no tolerance in metres below that can absorb. Such pairs are left to the exact tests.
+  double extent = 0;
+  for (const auto* f : {&*fa, &*fb}) {
+    for (const Polygon2& poly : *f) {
+      for (const auto& q : poly.outer) extent = std::max(extent, q.cwiseAbs().maxCoeff());
+    }
+  }
+  if (extent > 1e6) GTEST_SKIP() << name << ": coordinates up to " << extent;
+  std::mt19937_64 rng(std::hash<std::string>{}(p.id));
+  std::uniform_real_distribution<double> u(-1, 1);
+  for (const HeightCase& h : {kHeights[0], kHeights[3], kHeights[6]}) {
+    absl::StatusOr<Solid> a = MakeExtrudedPolygon(*fa, 0, 4);
+    absl::StatusOr<Solid> b = MakeExtrudedPolygon(*fb, h.b0, h.b1);
+    ASSERT_TRUE(a.ok() && b.ok()) << name;
+    const Rcc8 expected = ProductRelation(p.rcc8, IntervalRelation(0, 4, h.b0, h.b1));
+    Pose m;
+    m.rotation = Eigen::Quaterniond(u(rng), u(rng), u(rng), u(rng)).normalized();
+    m.translation = Eigen::Vector3d(100 * u(rng), 100 * u(rng), 10 * u(rng));
+    RelateOptions o;
+    o.tolerance = 1e-6;
+    const absl::StatusOr<Rcc8> got = Relate(*a, m, *b, m, o);
+    ASSERT_TRUE(got.ok()) << name << ": " << got.status();
+    EXPECT_EQ(*got, expected) << name << ", B x [" << h.b0 << ", " << h.b1 << "], moved";
+    const absl::StatusOr<Rcc8> back = Relate(*b, m, *a, m, o);
+    ASSERT_TRUE(back.ok()) << name << ": " << back.status();
+    EXPECT_EQ(*back, Converse(expected)) << name << ", converse, moved";
+  }
+}
+
 std::string CsvName(const ::testing::TestParamInfo<CsvPair>& info) {
   return absl::StrCat("id_", info.param.id);
 }

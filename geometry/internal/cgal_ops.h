@@ -44,10 +44,17 @@ absl::Status ValidateFootprint(const std::vector<Polygon2>& polygons);
 // Whether the ring turns counter-clockwise (positive area; exact sign).
 bool IsCounterClockwise(const Ring2& ring);
 
-// Triangles (indices into the concatenation of all rings in order: polygon 0 outer, its holes,
-// polygon 1 outer, ...) covering the interiors of the polygons, counter-clockwise.
-// \pre the rings are simple, pairwise disjoint, holes inside their outer ring.
-std::vector<std::array<std::uint32_t, 3>> TriangulatePolygons(const std::vector<Polygon2>& polygons);
+// The closed mesh of the polygons extruded from z_min to z_max: one vertex per distinct location
+// (rings that touch share it), caps by constrained Delaunay triangulation, walls split where
+// another ring's point lies on an edge. Where rings touch, the mesh is pinched (not 2-manifold)
+// until ResolvePinches. \pre ValidateFootprint passed; outer rings counter-clockwise, holes
+// clockwise.
+TriangleMesh ExtrudeFootprint(const std::vector<Polygon2>& polygons, double z_min, double z_max);
+
+// Duplicates the vertices of non-manifold edges and vertices (CGAL's orient_polygon_soup) so
+// that the mesh is 2-manifold combinatorially (it still touches itself there geometrically).
+// Returns whether anything was duplicated.
+bool ResolvePinches(TriangleMesh* mesh);
 
 }  // namespace qstrr::geometry::internal
 

@@ -45,6 +45,11 @@ absl::StatusOr<Rcc8> RelateWithTolerance(const Surface& a, const Surface& b, dou
 std::optional<Rcc8> RelateFootprints(const std::vector<Polygon2>& a, const std::vector<Polygon2>& b,
                                      bool* touch);
 
+// The exact 2D relation of footprints whose boundaries touch (RelateFootprints returned nullopt):
+// one of EC, PO, EQ, TPP, TPPi, by regularized booleans with exact constructions.
+absl::StatusOr<Rcc8> RelateTouchingFootprints(const std::vector<Polygon2>& a,
+                                              const std::vector<Polygon2>& b);
+
 // A convex solid in the common frame.
 struct ConvexView {
   const std::vector<Eigen::Vector3d>* vertices;
