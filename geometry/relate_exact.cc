@@ -112,6 +112,15 @@ struct Sides {
   bool all_outside = true;
 };
 
+// The relation of two regions whose boundaries do not meet, from where the components of each
+// boundary lie relative to the other region (a boundary component is wholly inside or outside).
+Rcc8 FromSides(const Sides& a, const Sides& b) {
+  if (a.all_outside && b.all_outside) return Rcc8::kDC;
+  if (a.all_inside && b.all_outside) return Rcc8::kNTPP;
+  if (b.all_inside && a.all_outside) return Rcc8::kNTPPi;
+  return Rcc8::kPO;
+}
+
 // Where each component of `s` lies relative to the solid bounded by `other` (which its surface
 // does not meet).
 Sides ComponentSides(const Surface& s, const std::vector<Point>& ps, const Surface& other,
@@ -234,11 +243,7 @@ std::optional<Rcc8> RelateFootprints(const std::vector<Polygon2>& a, const std::
     for (const auto& ring : r.rings) (InsideRegion(ring[0], other) ? s.all_outside : s.all_inside) = false;
     return s;
   };
-  const Sides sa = sides(ra, rb), sb = sides(rb, ra);
-  if (sa.all_outside && sb.all_outside) return Rcc8::kDC;
-  if (sa.all_inside && sb.all_outside) return Rcc8::kNTPP;
-  if (sb.all_inside && sa.all_outside) return Rcc8::kNTPPi;
-  return Rcc8::kPO;
+  return FromSides(sides(ra, rb), sides(rb, ra));
 }
 
 absl::StatusOr<Rcc8> RelateBaseline(const Surface& a, const Surface& b) {
@@ -249,12 +254,7 @@ absl::StatusOr<Rcc8> RelateBaseline(const Surface& a, const Surface& b) {
     if (CGAL::Polygon_mesh_processing::do_intersect(ma, mb)) {
       return RelateByCorefinement(*a.mesh, *b.mesh);
     }
-    const Sides sa = ComponentSides(a, pa, b, pb);
-    const Sides sb = ComponentSides(b, pb, a, pa);
-    if (sa.all_outside && sb.all_outside) return Rcc8::kDC;
-    if (sa.all_inside && sb.all_outside) return Rcc8::kNTPP;
-    if (sb.all_inside && sa.all_outside) return Rcc8::kNTPPi;
-    return Rcc8::kPO;
+    return FromSides(ComponentSides(a, pa, b, pb), ComponentSides(b, pb, a, pa));
   } catch (const std::exception& e) {
     return absl::InternalError(absl::StrCat("relate: CGAL failed: ", e.what()));
   }
@@ -272,12 +272,7 @@ absl::StatusOr<Rcc8> RelateGeneral(const Surface& a, const Surface& b, RelatePat
     }
     if (contact == Contact::kNone) {
       *path = RelatePath::kInsideTest;
-      const Sides sa = ComponentSides(a, pa, b, pb);
-      const Sides sb = ComponentSides(b, pb, a, pa);
-      if (sa.all_outside && sb.all_outside) return Rcc8::kDC;
-      if (sa.all_inside && sb.all_outside) return Rcc8::kNTPP;
-      if (sb.all_inside && sa.all_outside) return Rcc8::kNTPPi;
-      return Rcc8::kPO;
+      return FromSides(ComponentSides(a, pa, b, pb), ComponentSides(b, pb, a, pa));
     }
   } catch (const std::exception& e) {
     return absl::InternalError(absl::StrCat("relate: CGAL failed: ", e.what()));

@@ -179,7 +179,9 @@ absl::StatusOr<EntityVersion> KnowledgeBase::CreateEntity(ontology::Entity entit
     absl::ReaderMutexLock lock(&mutex_);
     if (auto s = CheckEntityContent(current_, entity, EntityFields::All()); !s.ok()) return s;
   }
-  if (auto s = ValidateAndRepairShape(&entity.shape); !s.ok()) return Prefixed("entity.shape.", s);
+  if (auto s = ValidateAndRepairShape(&entity.shape, &entity.attributes); !s.ok()) {
+    return Prefixed("entity.shape.", s);
+  }
   if (entity.id.empty()) {
     entity.id = GenerateId(entity.concept_name);
   } else if (auto s = ontology::ValidateId(entity.id); !s.ok()) {
@@ -196,7 +198,12 @@ absl::StatusOr<EntityVersion> KnowledgeBase::UpdateEntity(ontology::Entity entit
     if (auto s = CheckEntityContent(current_, entity, fields); !s.ok()) return s;
   }
   if (fields.shape) {
-    if (auto s = ValidateAndRepairShape(&entity.shape); !s.ok()) return Prefixed("entity.shape.", s);
+    // Mass properties are filled only when the attributes are written together with the shape.
+    if (auto s = ValidateAndRepairShape(&entity.shape,
+                                        fields.attributes ? &entity.attributes : nullptr);
+        !s.ok()) {
+      return Prefixed("entity.shape.", s);
+    }
   }
   return store_->UpdateEntity(entity.id, valid_from, [&](ontology::Entity& e) {
     if (fields.concept_name) e.concept_name = entity.concept_name;

@@ -3,6 +3,7 @@
 #include <variant>
 
 #include "absl/strings/str_cat.h"
+#include "geometry/mass_properties.h"
 
 namespace qstrr::reasoner {
 namespace {
@@ -77,7 +78,25 @@ absl::StatusOr<std::optional<geometry::Solid>> ToSolid(const ontology::Shape& sh
                                                f.near, f.far));
 }
 
-absl::Status ValidateAndRepairShape(ontology::Shape* shape) {
+void FillMassProperties(const geometry::Solid& solid, ontology::PhysicalAttributes* attributes) {
+  if (!attributes->mass || *attributes->mass <= 0) return;
+  if (attributes->center_of_mass && !attributes->inertia.empty()) return;
+  const geometry::MassProperties unit = geometry::ComputeMassProperties(solid.mesh(), 1.0);
+  if (!(unit.volume > 0)) return;
+  const double density = *attributes->mass / unit.volume;
+  if (!attributes->center_of_mass) {
+    const Eigen::Vector3d& c = unit.center_of_mass;
+    attributes->center_of_mass = ontology::Vec3{c.x(), c.y(), c.z()};
+  }
+  if (attributes->inertia.empty()) {
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) attributes->inertia.push_back(density * unit.inertia(r, c));
+    }
+  }
+}
+
+absl::Status ValidateAndRepairShape(ontology::Shape* shape,
+                                    ontology::PhysicalAttributes* attributes) {
   geometry::MeshRepairs repairs;
   absl::StatusOr<std::optional<geometry::Solid>> solid = ToSolid(*shape, &repairs);
   if (!solid.ok()) return solid.status();
@@ -88,6 +107,7 @@ absl::Status ValidateAndRepairShape(ontology::Shape* shape) {
       for (int k = 0; k < 3; ++k) mesh.indices[3 * t + k] = triangles[t][k];
     }
   }
+  if (attributes != nullptr && solid->has_value()) FillMassProperties(**solid, attributes);
   return absl::OkStatus();
 }
 

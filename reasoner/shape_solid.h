@@ -22,7 +22,15 @@ absl::StatusOr<std::optional<geometry::Solid>> ToSolid(const ontology::Shape& sh
 
 // Validates `shape` geometrically and stores what validation repaired: an inside-out mesh gets
 // its triangles reoriented, so that the store keeps the validated shape.
-absl::Status ValidateAndRepairShape(ontology::Shape* shape);
+// With `attributes` given, also FillMassProperties.
+absl::Status ValidateAndRepairShape(ontology::Shape* shape,
+                                    ontology::PhysicalAttributes* attributes = nullptr);
+
+// Fills what is missing of the entity's mass properties from its shape when its mass is known:
+// with density = mass / volume, the centre of mass (if unset) and the inertia tensor about it (if
+// empty), in the entity's frame. Nothing changes without a shape or a mass.
+// \pre `solid` is the entity's shape (ToSolid).
+void FillMassProperties(const geometry::Solid& solid, ontology::PhysicalAttributes* attributes);
 
 }  // namespace qstrr::reasoner
 

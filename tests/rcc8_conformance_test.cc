@@ -278,7 +278,7 @@ TEST_P(CsvPairs, RigidMotionsWithAToleranceKeepTheRelation) {
   absl::StatusOr<std::vector<Polygon2>> fa = ParseWktPolygons(p.a_wkt);
   absl::StatusOr<std::vector<Polygon2>> fb = ParseWktPolygons(p.b_wkt);
   ASSERT_TRUE(fa.ok() && fb.ok()) << name;
-  // A rotation rounds coordinates relative to their size: at 1e15 (pair 124) by about 0.1 m,
+  // A rotation rounds coordinates relative to their size: at 1e15 (pairs 123, 124) by 0.1 m,
   // which no tolerance in metres below that can absorb. Such pairs are left to the exact tests.
   double extent = 0;
   for (const auto* f : {&*fa, &*fb}) {
@@ -286,7 +286,7 @@ TEST_P(CsvPairs, RigidMotionsWithAToleranceKeepTheRelation) {
       for (const auto& q : poly.outer) extent = std::max(extent, q.cwiseAbs().maxCoeff());
     }
   }
-  if (extent > 1e6) GTEST_SKIP() << name << ": coordinates up to " << extent;
+  if (extent > 1e8) GTEST_SKIP() << name << ": coordinates up to " << extent;
   std::mt19937_64 rng(std::hash<std::string>{}(p.id));
   std::uniform_real_distribution<double> u(-1, 1);
   for (const HeightCase& h : {kHeights[0], kHeights[3], kHeights[6]}) {
