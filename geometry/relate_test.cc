@@ -4,6 +4,7 @@
 #include <limits>
 #include <random>
 
+#include "geometry/internal/relate_internal.h"
 #include "geometry/shapes.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -376,6 +377,70 @@ TEST(RelatePrisms, AgreesWithTheGeneralPath) {
     }
   }
   EXPECT_GT(fast, 500);
+}
+
+}  // namespace
+}  // namespace qstrr::geometry
+
+namespace qstrr::geometry {
+namespace {
+
+// Convex hulls of random points on a small integer grid touch, share faces, edges and vertices
+// and nest often. Every path must agree with the plain pipeline (CGAL's intersection test, then
+// the corefinement whenever the surfaces meet), which shares none of the shortcuts.
+TEST(RelateProperties, IntegerHullsAgreeWithThePlainPipeline) {
+  std::mt19937_64 rng(11);
+  // Points in a random integer sub-box of [0, 6]^3, so that small hulls nest in large ones.
+  auto points = [&](int lo_min, int hi_max) {
+    std::vector<Eigen::Vector3d> pts;
+    int lo[3], hi[3];
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::uniform_int_distribution<int>(lo_min, hi_max - 2)(rng);
+      hi[k] = std::uniform_int_distribution<int>(lo[k] + 1, hi_max)(rng);
+    }
+    auto c = [&](int k) { return std::uniform_int_distribution<int>(lo[k], hi[k])(rng); };
+    for (int i = 0; i < 8; ++i) pts.emplace_back(c(0), c(1), c(2));
+    return pts;
+  };
+  auto hull_of = [](const std::vector<Eigen::Vector3d>& pts) { return MakeConvexHull(pts); };
+  // Three kinds of pairs: independent (apart, touching, overlapping); B the hull of some of A's
+  // points (inside A, sharing its boundary); A a box of the grid around B (B inside, on the
+  // box's faces or not).
+  auto pair = [&](int kind) -> std::pair<Solid, Solid> {
+    for (;;) {
+      std::vector<Eigen::Vector3d> pa = points(0, 6), pb;
+      if (kind == 0) {
+        pb = points(0, 6);
+      } else if (kind == 1) {
+        for (const auto& p : pa) {
+          if (rng() % 3 != 0) pb.push_back(p);
+        }
+      } else {
+        pb = points(0, 6);
+        pa.clear();
+        for (int i = 0; i < 8; ++i) pa.emplace_back(i & 1 ? 6 : 0, i & 2 ? 6 : 0, i & 4 ? 6 : 0);
+      }
+      absl::StatusOr<Solid> a = hull_of(pa), b = hull_of(pb);
+      if (a.ok() && b.ok()) return {*std::move(a), *std::move(b)};
+    }
+  };
+  std::map<Rcc8, int> seen;
+  for (int i = 0; i < 600; ++i) {
+    const auto [a, b] = pair(i % 3);
+    const internal::Surface sa{&a.mesh(), &a.component_vertices(), a.bounds()};
+    const internal::Surface sb{&b.mesh(), &b.component_vertices(), b.bounds()};
+    const absl::StatusOr<Rcc8> plain = internal::RelateBaseline(sa, sb);
+    ASSERT_TRUE(plain.ok()) << plain.status();
+    EXPECT_EQ(R(a, b), *plain) << i;
+    EXPECT_EQ(R(a, b, true), *plain) << i << " general";
+    EXPECT_EQ(R(b, a), Converse(*plain)) << i << " converse";
+    // As general meshes, so that neither the convex nor the aligned-box path applies.
+    EXPECT_EQ(R(*SolidFromMesh(a.mesh()), *SolidFromMesh(b.mesh())), *plain) << i << " meshes";
+    ++seen[*plain];
+  }
+  for (Rcc8 r : {Rcc8::kDC, Rcc8::kEC, Rcc8::kPO, Rcc8::kEQ, Rcc8::kTPPi, Rcc8::kNTPPi}) {
+    EXPECT_GT(seen[r], 3) << Rcc8Name(r);
+  }
 }
 
 }  // namespace
