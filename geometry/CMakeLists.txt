@@ -17,6 +17,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/wkt.cmake OPTIONAL)
 find_package(CGAL REQUIRED)
 add_library(qstrr_geometry STATIC
   mesh_cgal.cc
+  pinched_prism.cc
   relate.cc
   relate_convex.cc
   relate_corefine.cc

@@ -332,6 +332,36 @@ bool InsidePolygon(const Point2& p, const std::vector<const RingRef*>& rings) {
 
 }  // namespace
 
+bool AllCollinear2(const std::vector<Eigen::Vector2d>& points) {
+  for (std::size_t i = 2; i < points.size(); ++i) {
+    if (!CGAL::collinear(ToCgal2(points[0]), ToCgal2(points[1]), ToCgal2(points[i]))) return false;
+  }
+  return true;
+}
+
+std::optional<std::size_t> SmallestRingHolding(const std::vector<Polygon2>& polygons,
+                                               const Ring2& ring) {
+  std::optional<std::size_t> best;
+  double best_area = 0;
+  for (std::size_t p = 0; p < polygons.size(); ++p) {
+    const std::vector<Point2> outer = ToCgal2(polygons[p].outer);
+    bool holds = false;
+    for (const auto& q : ring) {
+      const CGAL::Bounded_side side = CGAL::bounded_side_2(outer.begin(), outer.end(), ToCgal2(q), K());
+      if (side == CGAL::ON_BOUNDARY) continue;
+      holds = side == CGAL::ON_BOUNDED_SIDE;
+      break;
+    }
+    if (!holds) continue;
+    const double area = std::abs(CGAL::to_double(CGAL::polygon_area_2(outer.begin(), outer.end(), K())));
+    if (!best || area < best_area) {
+      best = p;
+      best_area = area;
+    }
+  }
+  return best;
+}
+
 bool IsCounterClockwise(const Ring2& ring) {
   std::vector<Point2> pts = ToCgal2(ring);
   return CGAL::orientation_2(pts.begin(), pts.end(), K()) == CGAL::COUNTERCLOCKWISE;

@@ -7,7 +7,9 @@
 #include "absl/container/flat_hash_map.h"
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/match.h"
 #include "geometry/internal/cgal_ops.h"
+#include "geometry/internal/pinched_prism.h"
 
 namespace qstrr::geometry {
 namespace {
@@ -149,13 +151,30 @@ TriangleMesh BoxMesh(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
 }  // namespace
 
 absl::StatusOr<Solid> SolidFromMesh(TriangleMesh mesh, MeshRepairs* repairs) {
-  if (absl::Status s = CheckTopology(mesh); !s.ok()) return s;
+  // A prism whose footprint rings touch at points is pinched (not 2-manifold, or touching
+  // itself) but bounds a regular region: it is rebuilt from its footprint instead of refused.
+  auto pinched_prism = [&](absl::Status refusal) -> absl::StatusOr<Solid> {
+    if (std::optional<Solid> prism = internal::PinchedPrismFromMesh(mesh)) {
+      if (repairs != nullptr) repairs->rebuilt_as_prism = true;
+      return *std::move(prism);
+    }
+    return refusal;
+  };
+  if (absl::Status s = CheckTopology(mesh); !s.ok()) {
+    const bool pinch = absl::StartsWith(s.message(), "not 2-manifold");
+    return pinch ? pinched_prism(s) : s;
+  }
   if (auto pair = internal::FindSelfIntersection(mesh)) {
-    return Invalid("self-intersecting",
-                   absl::StrCat("faces ", pair->first, " and ", pair->second, " intersect"));
+    return pinched_prism(Invalid(
+        "self-intersecting",
+        absl::StrCat("faces ", pair->first, " and ", pair->second, " intersect")));
   }
   const bool flipped = internal::OrientToBoundVolume(&mesh);
   if (repairs != nullptr) repairs->reoriented = flipped;
+  // A mesh that is a prism keeps its footprint for the prism path of Relate.
+  if (std::optional<Prism> prism = internal::RecognizePrism(mesh)) {
+    return Solid(Solid::Kind::kPrism, std::move(mesh), std::move(prism));
+  }
   return Solid(Solid::Kind::kMesh, std::move(mesh));
 }
 

@@ -17,6 +17,9 @@ namespace qstrr::geometry {
 // What validation did besides accepting the mesh.
 struct MeshRepairs {
   bool reoriented = false;  // the mesh was inside out (or had inside-out components) and was flipped
+  // The mesh was a prism whose footprint rings touch at points (not 2-manifold or touching
+  // itself there): it was rebuilt from its footprint as an extruded polygon.
+  bool rebuilt_as_prism = false;
 };
 
 // A closed triangle mesh, validated in this order: finite coordinates; indices in range; no
@@ -24,7 +27,9 @@ struct MeshRepairs {
 // 2-manifold (no edge with more than two faces, no vertex whose faces form several fans);
 // consistently oriented (each edge traversed once in each direction); no self-intersection (of
 // one component or between components, touching included); then reoriented to bound its volume
-// with outward normals. `repairs` (optional) tells what was changed.
+// with outward normals. `repairs` (optional) tells what was changed. A prism whose footprint rings
+// touch at points fails the 2-manifold or self-intersection check but is accepted, rebuilt as the
+// extruded polygon of its footprint (see docs/rcc8.md).
 absl::StatusOr<Solid> SolidFromMesh(TriangleMesh mesh, MeshRepairs* repairs = nullptr);
 
 // The axis-aligned box [min, max] (min < max on every axis).

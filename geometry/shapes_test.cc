@@ -1,6 +1,8 @@
 #include "geometry/shapes.h"
 
 #include <cmath>
+#include <map>
+#include <tuple>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -234,12 +236,41 @@ TEST(MakeExtrudedPolygon, RingsTouchingAtPoints) {
   h.holes.push_back({{3, 1}, {4, 2}, {3, 3}});
   auto touching = MakeExtrudedPolygon({h}, 0, 1);
   ASSERT_TRUE(touching.ok()) << touching.status();
-  // Combinatorially closed and 2-manifold after the pinches are split.
+  // As mesh files hold them: with the pinch's vertices duplicated (the mesh touches itself) or
+  // shared (edges of four faces). Either is recognized as a prism and rebuilt from its footprint.
   for (const Solid* s : {&*corner, &*touching}) {
-    auto v = SolidFromMesh(s->mesh());
-    ASSERT_FALSE(v.ok());
-    EXPECT_THAT(std::string(v.status().message()), HasSubstr("self-intersecting"));
+    TriangleMesh merged;
+    std::map<std::tuple<double, double, double>, std::uint32_t> index;
+    std::vector<std::uint32_t> remap;
+    for (const auto& v : s->mesh().vertices) {
+      auto [it, added] = index.emplace(std::make_tuple(v.x(), v.y(), v.z()),
+                                       static_cast<std::uint32_t>(merged.vertices.size()));
+      if (added) merged.vertices.push_back(v);
+      remap.push_back(it->second);
+    }
+    for (const auto& t : s->mesh().triangles) {
+      merged.triangles.push_back({remap[t[0]], remap[t[1]], remap[t[2]]});
+    }
+    for (const TriangleMesh* m : {&s->mesh(), static_cast<const TriangleMesh*>(&merged)}) {
+      MeshRepairs repairs;
+      auto v = SolidFromMesh(*m, &repairs);
+      ASSERT_TRUE(v.ok()) << v.status();
+      EXPECT_TRUE(repairs.rebuilt_as_prism);
+      EXPECT_EQ(v->kind(), Solid::Kind::kPrism);
+      EXPECT_TRUE(v->pinched());
+    }
   }
+}
+
+TEST(SolidFromMesh, PinchedMeshesThatAreNotPrismsAreStillRefused) {
+  // Two tetrahedra sharing an edge: not 2-manifold, not a prism.
+  TriangleMesh m;
+  m.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 1}, {0, -1, 1}, {0, 1, -1}, {0, -1, -1}};
+  m.triangles = {{0, 1, 2}, {1, 0, 3}, {0, 2, 3}, {1, 3, 2},
+                 {0, 4, 1}, {1, 5, 0}, {0, 5, 4}, {1, 4, 5}};
+  auto v = SolidFromMesh(m);
+  ASSERT_FALSE(v.ok());
+  EXPECT_THAT(std::string(v.status().message()), HasSubstr("not"));
 }
 
 TEST(MakeFrustum, IsConvexAndClosed) {

@@ -15,6 +15,7 @@
 #include <fstream>
 #include <iostream>
 #include <map>
+#include <tuple>
 #include <optional>
 #include <random>
 #include <set>
@@ -267,6 +268,43 @@ TEST_P(CsvPairs, PrismsOverEveryIntervalRelation) {
     CheckPair(*a, *b, expected,
               absl::StrCat(name, ", 2D ", Rcc8Name(p.rcc8), ", A x [0, 4], B x [", h.b0, ", ", h.b1,
                            "] (1D ", Rcc8Name(h.of_a_to_b), ")"));
+  }
+}
+
+// The prisms as mesh files hold them (vertices shared where rings touch), through SolidFromMesh:
+// meshes are related by the general path, pinched ones are recognized as prisms.
+TEST_P(CsvPairs, AsMeshesKeepTheRelation) {
+  const CsvPair& p = GetParam();
+  const std::string name = absl::StrCat("id ", p.id, " (", p.description, ")");
+  absl::StatusOr<std::vector<Polygon2>> fa = ParseWktPolygons(p.a_wkt);
+  absl::StatusOr<std::vector<Polygon2>> fb = ParseWktPolygons(p.b_wkt);
+  ASSERT_TRUE(fa.ok() && fb.ok()) << name;
+  auto as_mesh = [&](const Solid& s) {
+    TriangleMesh merged;
+    std::map<std::tuple<double, double, double>, std::uint32_t> index;
+    std::vector<std::uint32_t> remap;
+    for (const auto& v : s.mesh().vertices) {
+      auto [it, added] = index.emplace(std::make_tuple(v.x(), v.y(), v.z()),
+                                       static_cast<std::uint32_t>(merged.vertices.size()));
+      if (added) merged.vertices.push_back(v);
+      remap.push_back(it->second);
+    }
+    for (const auto& t : s.mesh().triangles) {
+      merged.triangles.push_back({remap[t[0]], remap[t[1]], remap[t[2]]});
+    }
+    return SolidFromMesh(merged);
+  };
+  for (const HeightCase& h : {kHeights[0], kHeights[2], kHeights[4], kHeights[7]}) {
+    absl::StatusOr<Solid> a = MakeExtrudedPolygon(*fa, 0, 4);
+    absl::StatusOr<Solid> b = MakeExtrudedPolygon(*fb, h.b0, h.b1);
+    ASSERT_TRUE(a.ok() && b.ok()) << name;
+    absl::StatusOr<Solid> ma = as_mesh(*a), mb = as_mesh(*b);
+    ASSERT_TRUE(ma.ok()) << name << ": A as a mesh: " << ma.status();
+    ASSERT_TRUE(mb.ok()) << name << ": B as a mesh: " << mb.status();
+    const Rcc8 expected = ProductRelation(p.rcc8, IntervalRelation(0, 4, h.b0, h.b1));
+    const absl::StatusOr<Rcc8> got = Relate(*ma, *mb);
+    ASSERT_TRUE(got.ok()) << name << ": " << got.status();
+    EXPECT_EQ(*got, expected) << name << ", B x [" << h.b0 << ", " << h.b1 << "], as meshes";
   }
 }
 

@@ -261,6 +261,7 @@ int RunShapeCheck(Context& ctx, const ParsedArgs& args) {
       o.AddString("where", where);
     } else {
       o.AddBool("reoriented", repairs.reoriented);
+      o.AddBool("rebuiltAsPrism", repairs.rebuilt_as_prism);
     }
     o.AddNumber("vertices", static_cast<double>(checked.vertices.size()));
     o.AddNumber("triangles", static_cast<double>(checked.triangles.size()));
@@ -291,6 +292,9 @@ int RunShapeCheck(Context& ctx, const ParsedArgs& args) {
       if (!where.empty()) t.Add({"where", where});
     } else {
       t.Add({"reoriented", repairs.reoriented ? "yes (it was inside out)" : "no"});
+      if (repairs.rebuilt_as_prism) {
+        t.Add({"rebuilt", "as a prism (its footprint rings touch at points)"});
+      }
     }
     t.Add({"vertices", absl::StrCat(checked.vertices.size())});
     t.Add({"triangles", absl::StrCat(checked.triangles.size())});

@@ -41,6 +41,14 @@ std::optional<std::uint32_t> FindCollinearFace(const TriangleMesh& mesh);
 // message names polygon, ring (0 is the outer one) and point or edge indices.
 absl::Status ValidateFootprint(const std::vector<Polygon2>& polygons);
 
+// Whether the points lie on one line (exactly).
+bool AllCollinear2(const std::vector<Eigen::Vector2d>& points);
+
+// The polygon of smallest outer ring that holds a point of `ring` strictly inside its outer ring,
+// or nullopt.
+std::optional<std::size_t> SmallestRingHolding(const std::vector<Polygon2>& polygons,
+                                               const Ring2& ring);
+
 // Whether the ring turns counter-clockwise (positive area; exact sign).
 bool IsCounterClockwise(const Ring2& ring);
 
