@@ -82,30 +82,47 @@ bool OrientToBoundVolume(TriangleMesh* mesh) {
     }
     component_faces[component_of_root[r]].push_back(f);
   }
+  // Each component as its own mesh, with only its own vertices (a vertex of another component
+  // would mislead is_outward_oriented's search for the top vertex), and its bounding box: a
+  // component can lie inside another only if its box lies in the other's.
   const std::size_t nc = component_faces.size();
   std::vector<Mesh> parts(nc);
+  std::vector<Aabb> boxes(nc);
+  std::vector<std::optional<CGAL::Side_of_triangle_mesh<Mesh, K>>> inside(nc);
   for (std::size_t c = 0; c < nc; ++c) {
-    TriangleMesh part;
-    part.vertices = mesh->vertices;  // unused vertices are harmless for the tests below
-    for (std::uint32_t f : component_faces[c]) part.triangles.push_back(mesh->triangles[f]);
-    parts[c] = ToSurfaceMesh(part);
-    parts[c].collect_garbage();
+    std::vector<std::int64_t> local(nv, -1);
+    for (std::uint32_t f : component_faces[c]) {
+      std::array<Mesh::Vertex_index, 3> t;
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t v = mesh->triangles[f][k];
+        if (local[v] < 0) {
+          local[v] = parts[c].add_vertex(ToCgal(mesh->vertices[v]));
+          boxes[c].Extend(mesh->vertices[v]);
+        }
+        t[k] = Mesh::Vertex_index(static_cast<std::uint32_t>(local[v]));
+      }
+      parts[c].add_face(t[0], t[1], t[2]);
+    }
   }
+  auto box_inside = [](const Aabb& a, const Aabb& b) {
+    return (a.min.array() >= b.min.array()).all() && (a.max.array() <= b.max.array()).all();
+  };
   bool flipped = false;
   for (std::size_t c = 0; c < nc; ++c) {
     // Nesting depth: how many other components enclose this one (one vertex decides, as the
     // components do not intersect).
     int depth = 0;
     const Point p = ToCgal(mesh->vertices[mesh->triangles[component_faces[c][0]][0]]);
-    for (std::size_t d = 0; d < nc && nc > 1; ++d) {
-      if (d == c) continue;
-      CGAL::Side_of_triangle_mesh<Mesh, K> inside(parts[d]);
-      if (inside(p) == CGAL::ON_BOUNDED_SIDE) ++depth;
+    for (std::size_t d = 0; d < nc; ++d) {
+      if (d == c || !box_inside(boxes[c], boxes[d])) continue;
+      if (!inside[d]) inside[d].emplace(parts[d]);
+      if ((*inside[d])(p) == CGAL::ON_BOUNDED_SIDE) ++depth;
     }
     const bool outward = PMP::is_outward_oriented(parts[c]);
     if (outward == (depth % 2 == 1)) {
-      for (std::uint32_t f : component_faces[c])
+      for (std::uint32_t f : component_faces[c]) {
         std::swap(mesh->triangles[f][1], mesh->triangles[f][2]);
+      }
       flipped = true;
     }
   }
@@ -497,7 +514,7 @@ absl::Status ValidateFootprint(const std::vector<Polygon2>& polygons) {
       }
     }
   }
-  return absl::OkStatus();
+  return CheckFootprintRegions(polygons);
 }
 
 }  // namespace qstrr::geometry::internal

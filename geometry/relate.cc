@@ -1,6 +1,7 @@
 #include "geometry/relate.h"
 
 #include <cmath>
+#include <limits>
 #include <optional>
 
 #include "absl/status/status.h"
@@ -33,18 +34,23 @@ internal::Surface Place(const Solid& s, const Pose& pose, std::optional<Triangle
   return {&m, &s.component_vertices(), BoundingBox(m)};
 }
 
-// The convex features of `s` in the common frame: borrowed for the identity, else rotated and
-// translated into `storage`.
+// The convex features of `s` in the common frame: borrowed for the identity, else rotated into
+// `storage`, with the offsets taken again from the placed vertices (so that they carry no error
+// of the transform).
 const ConvexFeatures* PlaceFeatures(const Solid& s, const Pose& pose,
+                                    const std::vector<Eigen::Vector3d>& placed,
                                     std::optional<ConvexFeatures>* storage) {
   const ConvexFeatures& local = *s.convex_features();
   if (IsIdentityRotation(pose.rotation) && pose.translation.isZero(0)) return &local;
   storage->emplace();
   ConvexFeatures& f = **storage;
+  f.conditioning = local.conditioning;
   const Eigen::Matrix3d r = pose.rotation.normalized().toRotationMatrix();
-  for (std::size_t i = 0; i < local.normals.size(); ++i) {
-    f.normals.push_back(r * local.normals[i]);
-    f.offsets.push_back(local.offsets[i] + f.normals.back().dot(pose.translation));
+  for (const auto& n : local.normals) {
+    f.normals.push_back(r * n);
+    double offset = -std::numeric_limits<double>::infinity();
+    for (const auto& v : placed) offset = std::max(offset, f.normals.back().dot(v));
+    f.offsets.push_back(offset);
   }
   for (const auto& e : local.edge_directions) f.edge_directions.push_back(r * e);
   return &f;
@@ -79,11 +85,13 @@ namespace internal {
 Rcc8 IntervalRelation(double a0, double a1, double b0, double b1, double tol) {
   auto eq = [tol](double x, double y) { return std::abs(x - y) <= tol; };
   if (a1 < b0 - tol || b1 < a0 - tol) return Rcc8::kDC;
-  if (eq(a1, b0) || eq(b1, a0)) return Rcc8::kEC;
+  // Equality and containment before meeting: with a tolerance, an interval shorter than it may
+  // both meet another's end and lie inside it (then it lies inside).
   const bool same0 = eq(a0, b0), same1 = eq(a1, b1);
   if (same0 && same1) return Rcc8::kEQ;
   if (a0 >= b0 - tol && a1 <= b1 + tol) return (same0 || same1) ? Rcc8::kTPP : Rcc8::kNTPP;
   if (b0 >= a0 - tol && b1 <= a1 + tol) return (same0 || same1) ? Rcc8::kTPPi : Rcc8::kNTPPi;
+  if (eq(a1, b0) || eq(b1, a0)) return Rcc8::kEC;
   return Rcc8::kPO;
 }
 
@@ -183,14 +191,16 @@ absl::StatusOr<Rcc8> Relate(const Solid& a, const Pose& pose_a, const Solid& b, 
   }
   if (!options.general_only) {
     const std::size_t work =
-        a.convex() && b.convex()
+        a.convex_features() && b.convex_features()
             ? a.mesh().vertices.size() * b.convex_features()->normals.size() +
                   b.mesh().vertices.size() * a.convex_features()->normals.size()
             : 0;
     if (tol == 0 && work > 0 && work <= kMaxConvexWork) {
       std::optional<ConvexFeatures> fa_storage, fb_storage;
-      const internal::ConvexView va{&sa.mesh->vertices, PlaceFeatures(a, pose_a, &fa_storage)};
-      const internal::ConvexView vb{&sb.mesh->vertices, PlaceFeatures(b, pose_b, &fb_storage)};
+      const internal::ConvexView va{&sa.mesh->vertices,
+                                    PlaceFeatures(a, pose_a, sa.mesh->vertices, &fa_storage)};
+      const internal::ConvexView vb{&sb.mesh->vertices,
+                                    PlaceFeatures(b, pose_b, sb.mesh->vertices, &fb_storage)};
       if (std::optional<Rcc8> r = internal::RelateConvex(va, vb)) {
         *path = RelatePath::kConvex;
         return *r;

@@ -52,22 +52,25 @@ void Project(const std::vector<Vector3d>& vertices, const Vector3d& axis, double
 enum class Separation { kApart, kOverlapping, kUnknown };
 
 // Separating axes: face normals of both and cross products of their edge directions, all unit.
-Separation SeparatingAxes(const ConvexView& a, const ConvexView& b, double delta) {
+// `delta` bounds the error of a projection on an exact axis; `tilt` (per unit of 1 / sin) that of
+// an axis computed as a cross product of nearly parallel edges. Any axis proves "apart"; only
+// the candidate axes with their errors bounded prove "overlapping".
+Separation SeparatingAxes(const ConvexView& a, const ConvexView& b, double delta, double tilt) {
   bool all_overlap = true;
-  auto test = [&](const Vector3d& axis) {
+  auto test = [&](const Vector3d& axis, double margin) {
     double a0, a1, b0, b1;
     Project(*a.vertices, axis, &a0, &a1);
     Project(*b.vertices, axis, &b0, &b1);
     const double gap = std::max(b0 - a1, a0 - b1);
     if (gap > delta) return true;
-    if (gap >= -delta) all_overlap = false;
+    if (gap >= -margin) all_overlap = false;
     return false;
   };
   for (const Vector3d& n : a.features->normals) {
-    if (test(n)) return Separation::kApart;
+    if (test(n, delta)) return Separation::kApart;
   }
   for (const Vector3d& n : b.features->normals) {
-    if (test(n)) return Separation::kApart;
+    if (test(n, delta)) return Separation::kApart;
   }
   for (const Vector3d& e : a.features->edge_directions) {
     for (const Vector3d& f : b.features->edge_directions) {
@@ -79,7 +82,7 @@ Separation SeparatingAxes(const ConvexView& a, const ConvexView& b, double delta
         all_overlap = false;
         continue;
       }
-      if (test(c / len)) return Separation::kApart;
+      if (test(c / len, delta + tilt / len)) return Separation::kApart;
     }
   }
   return all_overlap ? Separation::kOverlapping : Separation::kUnknown;
@@ -94,14 +97,22 @@ double Scale(const std::vector<Vector3d>& v) {
 }  // namespace
 
 std::optional<Rcc8> RelateConvex(const ConvexView& a, const ConvexView& b) {
-  const double delta = 1e-11 * (1 + std::max(Scale(*a.vertices), Scale(*b.vertices)));
+  // The margin covers the rounding of the dot products and offsets (a few ulps of the largest
+  // coordinate) and the direction error of the face normals (epsilon / conditioning, over
+  // distances up to the coordinates' size); sliver faces make it too wide to be useful.
+  const double conditioning = std::min(a.features->conditioning, b.features->conditioning);
+  if (conditioning < 1e-9) return std::nullopt;
+  const double scale = 1 + std::max(Scale(*a.vertices), Scale(*b.vertices));
+  const double eps = std::numeric_limits<double>::epsilon();
+  const double delta = 1e-11 * scale + 64 * eps * scale / conditioning;
+  const double tilt = 64 * eps * scale;
   const VertexClasses ca = Classify(*a.vertices, *b.features, delta);
   if (ca.all_inside) return Rcc8::kNTPP;
   const VertexClasses cb = Classify(*b.vertices, *a.features, delta);
   if (cb.all_inside) return Rcc8::kNTPPi;
   bool overlap = ca.any_inside || cb.any_inside;
   if (!overlap) {
-    switch (SeparatingAxes(a, b, delta)) {
+    switch (SeparatingAxes(a, b, delta, tilt)) {
       case Separation::kApart: return Rcc8::kDC;
       case Separation::kOverlapping: overlap = true; break;
       case Separation::kUnknown: return std::nullopt;

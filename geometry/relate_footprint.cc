@@ -39,6 +39,48 @@ PolygonSet ToSet(const std::vector<Polygon2>& polygons) {
 
 }  // namespace
 
+absl::Status CheckFootprintRegions(const std::vector<Polygon2>& polygons) {
+  try {
+    std::vector<PolygonSet> pieces;
+    for (std::size_t p = 0; p < polygons.size(); ++p) {
+      const PolygonSet outer(ToPolygon(polygons[p].outer));
+      std::vector<PolygonSet> holes;
+      for (std::size_t h = 0; h < polygons[p].holes.size(); ++h) {
+        PolygonSet hole(ToPolygon(polygons[p].holes[h]));
+        PolygonSet outside = hole;
+        outside.difference(outer);
+        if (!outside.is_empty()) {
+          return absl::InvalidArgumentError(
+              absl::StrCat("polygon ", p, " hole ", h, " is not inside its outer ring"));
+        }
+        for (std::size_t k = 0; k < holes.size(); ++k) {
+          PolygonSet both = hole;
+          both.intersection(holes[k]);
+          if (!both.is_empty()) {
+            return absl::InvalidArgumentError(
+                absl::StrCat("polygon ", p, " holes ", k, " and ", h, " overlap"));
+          }
+        }
+        holes.push_back(std::move(hole));
+      }
+      PolygonSet piece = outer;
+      for (const PolygonSet& hole : holes) piece.difference(hole);
+      for (std::size_t q = 0; q < pieces.size(); ++q) {
+        PolygonSet both = piece;
+        both.intersection(pieces[q]);
+        if (!both.is_empty()) {
+          return absl::InvalidArgumentError(
+              absl::StrCat("polygons ", q, " and ", p, " overlap (polygons may touch at points only)"));
+        }
+      }
+      pieces.push_back(std::move(piece));
+    }
+    return absl::OkStatus();
+  } catch (const std::exception& e) {
+    return absl::InvalidArgumentError(absl::StrCat("footprint: polygon booleans failed: ", e.what()));
+  }
+}
+
 absl::StatusOr<Rcc8> RelateTouchingFootprints(const std::vector<Polygon2>& a,
                                               const std::vector<Polygon2>& b) {
   try {

@@ -445,3 +445,59 @@ TEST(RelateProperties, IntegerHullsAgreeWithThePlainPipeline) {
 
 }  // namespace
 }  // namespace qstrr::geometry
+
+namespace qstrr::geometry {
+namespace {
+
+// Review findings: the convex path decided PO where the exact answer is EC or DC, because its
+// margin ignored the rounding of a large translation and the direction error of cross-product
+// axes. Whatever path decides must agree with the general one.
+TEST(RelateConvex, MarginCoversLargeTranslationsAndIllConditionedAxes) {
+  RelateOptions general;
+  general.general_only = true;
+  for (int k = 0; k < 50; ++k) {
+    const double o = 1e6 + 37.25 * k;
+    const Solid a = *MakeConvexHull({{o, o, o}, {o + 1, o, o}, {o, o + 1, o}, {o, o, o + 1}});
+    const Solid b = *MakeConvexHull(
+        {{0.25, 0.25, 0.5}, {1, 1, 1}, {2, 1, 1}, {1, 2, 1}, {1, 1, 2}});
+    const Pose pa{Eigen::Vector3d(-o, -o, -o), Eigen::Quaterniond::Identity()};
+    const Pose id = Pose::Identity();
+    EXPECT_EQ(*Relate(a, pa, b, id), *Relate(a, pa, b, id, general)) << o;
+  }
+  const Eigen::Quaterniond q(0.41839245322635066, -0.34163105697385471, -0.020576599168689303,
+                             0.84131598080674408);
+  const Solid a = *MakeConvexHull({{-1, 0, 0}, {3, 0, 0}, {1, -1, -1}, {1.2, 1, -1.1}});
+  const Solid b = *MakeConvexHull(
+      {{0, -2e-6, 1e-11}, {2, 2e-6, 1e-11}, {0.5, -1, 1}, {1.5, 1.2, 1.3}});
+  const Pose m{Eigen::Vector3d::Zero(), q.normalized()};
+  EXPECT_EQ(*Relate(a, m, b, m), *Relate(a, m, b, m, general));
+}
+
+}  // namespace
+}  // namespace qstrr::geometry
+
+namespace qstrr::geometry {
+namespace {
+
+// Review findings on the tolerance path: parts that coincide (a shared component) overlap, and
+// an interval shorter than eps lies inside rather than meets.
+TEST(RelateTolerance, CoincidingPartsOverlapAndThinBoxesNest) {
+  auto two_boxes = [](const Eigen::Vector3d& far_lo) {
+    TriangleMesh m = MakeBox({0, 0, 0}, {1, 1, 1})->mesh();
+    const TriangleMesh far = MakeBox(far_lo, far_lo + Eigen::Vector3d(1, 1, 1))->mesh();
+    const std::uint32_t n = static_cast<std::uint32_t>(m.vertices.size());
+    m.vertices.insert(m.vertices.end(), far.vertices.begin(), far.vertices.end());
+    for (auto t : far.triangles) m.triangles.push_back({t[0] + n, t[1] + n, t[2] + n});
+    return *SolidFromMesh(m);
+  };
+  const Solid a = two_boxes({3, 0, 0}), b = two_boxes({0, 3, 0});
+  const Pose id = Pose::Identity();
+  EXPECT_EQ(R(a, b), Rcc8::kPO);
+  for (double eps : {1e-9, 1e-6, 1e-3}) EXPECT_EQ(RT(a, id, b, id, eps), Rcc8::kPO) << eps;
+  const Solid thin = *MakeBox({0, 0, 0}, {1, 1, 0.001}), cube = *MakeBox({0, 0, 0}, {1, 1, 1});
+  EXPECT_EQ(RT(thin, id, cube, id, 0.01, false), Rcc8::kTPP) << "aligned boxes";
+  EXPECT_EQ(RT(thin, id, cube, id, 0.01, true), Rcc8::kTPP) << "general";
+}
+
+}  // namespace
+}  // namespace qstrr::geometry

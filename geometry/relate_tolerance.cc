@@ -75,8 +75,9 @@ class Side {
 };
 
 struct SampleClasses {
-  bool in = false;   // a sample deeper than eps inside the other solid
-  bool out = false;  // a sample farther than eps outside it
+  bool in = false;         // a sample deeper than eps inside the other solid
+  bool out = false;        // a sample farther than eps outside it
+  bool on_alike = false;   // a sample on the other's surface with both solids deeper than eps behind
 };
 
 // Samples of every triangle of `s` near `other`: its vertices, edge midpoints, centroid and the
@@ -86,16 +87,28 @@ SampleClasses ClassifySamples(const Side& s, const Side& other, double eps) {
   SampleClasses c;
   const TriangleMesh& m = *s.surface().mesh;
   const Aabb near = other.surface().bounds.Inflated(eps);
-  auto classify = [&](const Eigen::Vector3d& p) {
+  // `normal`: the unit normal of the sample's triangle, or null for a vertex.
+  auto classify = [&](const Eigen::Vector3d& p, const Eigen::Vector3d* normal) {
     if (!near.Intersects(Aabb{p, p})) {
       c.out = true;
       return;
     }
-    if (other.Distance(p) <= eps) return;
+    if (other.Distance(p) <= eps) {
+      // Where the surfaces coincide within eps, the interiors overlap if a point 2 eps behind
+      // the sample lies deeper than eps inside both solids (a shared face of equal parts), not
+      // if only a sliver narrower than eps is common (faces touching within eps).
+      if (normal != nullptr && !c.on_alike) {
+        const Eigen::Vector3d probe = p - 2 * eps * *normal;
+        // The probe proves a common ball of radius eps inside both solids.
+        c.on_alike = s.Inside(probe) && s.Distance(probe) > eps && other.Inside(probe) &&
+                     other.Distance(probe) > eps;
+      }
+      return;
+    }
     (other.Inside(p) ? c.in : c.out) = true;
   };
   for (const auto& v : m.vertices) {
-    classify(v);
+    classify(v, nullptr);
     if (c.in && c.out) return c;
   }
   for (const auto& t : m.triangles) {
@@ -103,13 +116,14 @@ SampleClasses ClassifySamples(const Side& s, const Side& other, double eps) {
     const Eigen::Vector3d& b = m.vertices[t[1]];
     const Eigen::Vector3d& d = m.vertices[t[2]];
     const Eigen::Vector3d ab = (a + b) / 2, bd = (b + d) / 2, da = (d + a) / 2;
+    const Eigen::Vector3d normal = (b - a).cross(d - a).normalized();
     for (const Eigen::Vector3d& p : {ab, bd, da, Eigen::Vector3d((a + b + d) / 3),
                                      Eigen::Vector3d((a + ab + da) / 3),
                                      Eigen::Vector3d((b + bd + ab) / 3),
                                      Eigen::Vector3d((d + da + bd) / 3)}) {
-      classify(p);
+      classify(p, &normal);
     }
-    if (c.in && c.out) return c;
+    if (c.in && c.out && c.on_alike) return c;
   }
   return c;
 }
@@ -160,7 +174,7 @@ absl::StatusOr<Rcc8> RelateWithTolerance(const Surface& a, const Surface& b, dou
     if (a_in_b && b_in_a) return Rcc8::kEQ;
     if (a_in_b) return Rcc8::kTPP;
     if (b_in_a) return Rcc8::kTPPi;
-    if (!ca.in && !cb.in) return Rcc8::kEC;
+    if (!ca.in && !cb.in && !ca.on_alike && !cb.on_alike) return Rcc8::kEC;
     return Rcc8::kPO;
   } catch (const std::exception& e) {
     return absl::InternalError(absl::StrCat("relate: CGAL failed: ", e.what()));

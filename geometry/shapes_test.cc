@@ -4,6 +4,7 @@
 #include <map>
 #include <tuple>
 
+#include "geometry/mass_properties.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
@@ -74,6 +75,29 @@ TEST(SolidFromMesh, KeepsAnInnerShellFacingInwards) {
   auto t = SolidFromMesh(Merged(outer->mesh(), inner->mesh()), &repairs);
   ASSERT_TRUE(t.ok()) << t.status();
   EXPECT_TRUE(repairs.reoriented);
+}
+
+// The orientation of each component is judged on its own vertices, whatever the numbering
+// (review: vertex 0 on top of another component used to decide).
+TEST(SolidFromMesh, OrientsEachComponentWhateverTheNumbering) {
+  TriangleMesh outer = MakeBox({0, 0, 0}, {4, 4, 4})->mesh();
+  // Renumber so that vertex 0 is the outer shell's top corner (4, 4, 4).
+  TriangleMesh renumbered;
+  for (int i = 7; i >= 0; --i) renumbered.vertices.push_back(outer.vertices[i]);
+  for (auto t : outer.triangles) renumbered.triangles.push_back({7 - t[0], 7 - t[1], 7 - t[2]});
+  const TriangleMesh cavity = Flipped(MakeBox({1, 1, 1}, {3, 3, 3})->mesh());
+  MeshRepairs repairs;
+  auto hollow = SolidFromMesh(Merged(renumbered, cavity), &repairs);
+  ASSERT_TRUE(hollow.ok()) << hollow.status();
+  EXPECT_FALSE(repairs.reoriented);
+  // A component given inside out after one listed first and higher up.
+  const TriangleMesh high = MakeBox({0, 0, 10}, {1, 1, 11})->mesh();
+  const TriangleMesh low = Flipped(MakeBox({0, 0, 0}, {1, 1, 1})->mesh());
+  auto two = SolidFromMesh(Merged(high, low), &repairs);
+  ASSERT_TRUE(two.ok()) << two.status();
+  EXPECT_TRUE(repairs.reoriented);
+  EXPECT_DOUBLE_EQ(ComputeMassProperties(two->mesh(), 1).volume, 2);
+  EXPECT_DOUBLE_EQ(ComputeMassProperties(hollow->mesh(), 1).volume, 64 - 8);
 }
 
 TEST(SolidFromMesh, RefusesNonFiniteCoordinates) {
@@ -260,6 +284,23 @@ TEST(MakeExtrudedPolygon, RingsTouchingAtPoints) {
       EXPECT_TRUE(v->pinched());
     }
   }
+}
+
+// Rings that touch only at vertices, yet cross or nest wrongly (review findings).
+TEST(MakeExtrudedPolygon, RefusesRingsCrossingAtVertices) {
+  Polygon2 square{{{0, 0}, {2, 0}, {2, 2}, {0, 2}}, {}};
+  Polygon2 diamond{{{1, -1}, {3, 1}, {1, 3}, {-1, 1}}, {}};
+  ExpectInvalid(MakeExtrudedPolygon({square, diamond}, 0, 1), "polygons 0 and 1 overlap");
+  Polygon2 u{{{0, 0}, {3, 0}, {3, 3}, {2, 3}, {2, 1}, {1, 1}, {1, 3}, {0, 3}}, {}};
+  u.holes.push_back({{1, 2}, {2, 2}, {1.5, 1}});
+  ExpectInvalid(MakeExtrudedPolygon({u}, 0, 1), "hole 0 is not inside its outer ring");
+  Polygon2 notch{{{0, 0}, {4, 0}, {4, 4}, {3, 4}, {3, 2}, {2, 1}, {1, 2}, {1, 4}, {0, 4}}, {}};
+  notch.holes.push_back({{0.5, 2}, {0.5, 0.5}, {3.5, 0.5}, {3.5, 2}});
+  ExpectInvalid(MakeExtrudedPolygon({notch}, 0, 1), "hole 0 is not inside its outer ring");
+  Polygon2 nested{{{0, 0}, {6, 0}, {6, 6}, {0, 6}}, {}};
+  nested.holes.push_back({{1, 1}, {5, 1}, {5, 5}, {1, 5}});
+  nested.holes.push_back({{3, 1}, {5, 3}, {3, 5}, {1, 3}});
+  ExpectInvalid(MakeExtrudedPolygon({nested}, 0, 1), "holes 0 and 1 overlap");
 }
 
 TEST(SolidFromMesh, PinchedMeshesThatAreNotPrismsAreStillRefused) {

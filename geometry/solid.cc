@@ -3,8 +3,10 @@
 #include <algorithm>
 #include <limits>
 #include <numeric>
+#include <tuple>
 
 #include "Eigen/Geometry"
+#include "absl/container/flat_hash_map.h"
 
 namespace qstrr::geometry {
 namespace {
@@ -35,18 +37,38 @@ std::vector<std::uint32_t> OneVertexPerComponent(const TriangleMesh& mesh) {
 
 // Faces are groups of triangles with the same normal (to 1e-12: a convex hull's coplanar
 // triangles), crease edges those between different groups.
-ConvexFeatures FindConvexFeatures(const TriangleMesh& mesh) {
+std::optional<ConvexFeatures> FindConvexFeatures(const TriangleMesh& mesh) {
   ConvexFeatures f;
   std::vector<std::size_t> group(mesh.triangles.size());
+  std::vector<double> best_area;  // per group: the area of the triangle its normal comes from
+  absl::flat_hash_map<std::tuple<std::int64_t, std::int64_t, std::int64_t>, std::size_t> by_key;
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
     const auto& tri = mesh.triangles[t];
     const Eigen::Vector3d& a = mesh.vertices[tri[0]];
-    const Eigen::Vector3d n =
-        (mesh.vertices[tri[1]] - a).cross(mesh.vertices[tri[2]] - a).normalized();
-    std::size_t g = 0;
-    while (g < f.normals.size() && (f.normals[g] - n).norm() > 1e-12) ++g;
-    if (g == f.normals.size()) f.normals.push_back(n);
-    group[t] = g;
+    const Eigen::Vector3d e1 = mesh.vertices[tri[1]] - a, e2 = mesh.vertices[tri[2]] - a;
+    const Eigen::Vector3d cross = e1.cross(e2);
+    const double area = cross.norm() / 2;
+    const Eigen::Vector3d n = cross / (2 * area);
+    // Conditioning of the normal: its direction error is about epsilon / (area / longest^2).
+    const double longest2 = std::max({e1.squaredNorm(), e2.squaredNorm(), (e2 - e1).squaredNorm()});
+    const double conditioning = area / longest2;
+    auto key = std::make_tuple(std::llround(n.x() * 1e9), std::llround(n.y() * 1e9),
+                               std::llround(n.z() * 1e9));
+    auto [it, added] = by_key.emplace(key, f.normals.size());
+    if (added) {
+      f.normals.push_back(n);
+      best_area.push_back(area);
+      f.conditioning = std::min(f.conditioning, conditioning);
+    } else if (area > best_area[it->second]) {
+      // The largest triangle of a face gives its best-conditioned normal.
+      f.normals[it->second] = n;
+      best_area[it->second] = area;
+    }
+    group[t] = it->second;
+  }
+  // The work below is vertices x faces; huge hulls go to the general path instead.
+  if (static_cast<double>(mesh.vertices.size()) * static_cast<double>(f.normals.size()) > 4e6) {
+    return std::nullopt;
   }
   f.offsets.assign(f.normals.size(), -std::numeric_limits<double>::infinity());
   for (std::size_t g = 0; g < f.normals.size(); ++g) {

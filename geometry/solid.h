@@ -41,6 +41,9 @@ struct ConvexFeatures {
   std::vector<Eigen::Vector3d> normals;
   std::vector<double> offsets;
   std::vector<Eigen::Vector3d> edge_directions;  // unit; one per direction
+  // The worst face normal's conditioning: area / longest edge^2 of the triangle it comes from
+  // (its direction is good to about epsilon / conditioning).
+  double conditioning = 1;
 };
 
 class Solid {
@@ -63,7 +66,8 @@ class Solid {
   // boundaries of two solids do not meet).
   const std::vector<std::uint32_t>& component_vertices() const { return component_vertices_; }
   bool pinched() const { return pinched_; }
-  // Set for boxes and convex solids.
+  // Set for boxes and convex solids (but huge convex hulls, for which the general path is
+  // cheaper).
   const std::optional<ConvexFeatures>& convex_features() const { return convex_features_; }
 
  private:

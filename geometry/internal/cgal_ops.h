@@ -49,6 +49,11 @@ bool AllCollinear2(const std::vector<Eigen::Vector2d>& points);
 std::optional<std::size_t> SmallestRingHolding(const std::vector<Polygon2>& polygons,
                                                const Ring2& ring);
 
+// The region checks of ValidateFootprint, exact (regularized booleans with exact constructions,
+// relate_footprint.cc): each hole inside its outer ring, holes and polygons with disjoint
+// interiors. Catches rings that cross at a shared vertex, which the edge tests let pass.
+absl::Status CheckFootprintRegions(const std::vector<Polygon2>& polygons);
+
 // Whether the ring turns counter-clockwise (positive area; exact sign).
 bool IsCounterClockwise(const Ring2& ring);
 
