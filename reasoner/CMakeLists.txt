@@ -1,11 +1,14 @@
 # reasoner/: the engine that applies requests to the semantic model (and, with their issues, the
 # RCC-8 algebra, the temporal monitor and coverage).
-add_library(qstrr_reasoner STATIC knowledge_base.cc rcc8_algebra.cc shape_solid.cc)
+add_library(qstrr_reasoner STATIC constraint_network.cc knowledge_base.cc rcc8_algebra.cc
+  shape_solid.cc)
 target_include_directories(qstrr_reasoner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qstrr_reasoner
   PUBLIC qstrr_ontology qstrr_geometry absl::synchronization
   PRIVATE Boost::headers absl::strings absl::str_format absl::flat_hash_map)
 
+qstrr_add_test(NAME reasoner_constraint_network_test SOURCES constraint_network_test.cc
+  LIBS qstrr_reasoner)
 qstrr_add_test(NAME reasoner_rcc8_algebra_test SOURCES rcc8_algebra_test.cc
   LIBS qstrr_reasoner qstrr_geometry)
 if(QSTRR_BUILD_TESTS)

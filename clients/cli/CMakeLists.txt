@@ -42,6 +42,7 @@ add_library(qstrr_cli STATIC
   pose_commands.cc
   pose_csv.cc
   pose_csv.h
+  reason_commands.cc
   relation_commands.cc
   shape_flags.cc
   shape_flags.h
@@ -51,7 +52,7 @@ target_include_directories(qstrr_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qstrr_cli
   PUBLIC qstrr_proto gRPC::grpc++ protobuf::libprotobuf absl::status absl::statusor
          absl::strings absl::time
-  PRIVATE qstrr_cli_health_proto qstrr_geometry absl::str_format Threads::Threads)
+  PRIVATE qstrr_cli_health_proto qstrr_geometry qstrr_reasoner absl::str_format Threads::Threads)
 
 add_executable(qstrr main.cc)
 target_link_libraries(qstrr PRIVATE qstrr_cli absl::strings)

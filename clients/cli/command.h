@@ -133,6 +133,7 @@ std::vector<CommandSpec> PoseCommands();
 std::vector<CommandSpec> RelationCommands();
 // relate, shape check: computed in the client from mesh files, no server (geometry_commands.cc).
 std::vector<CommandSpec> GeometryCommands();
+std::vector<CommandSpec> ReasonCommands();
 
 // The flags every command accepts, before or after the verb.
 std::vector<FlagSpec> GlobalFlags();
