@@ -5,3 +5,6 @@ target_link_libraries(pose_ingest_bench PRIVATE qstrr_server SQLite::SQLite3 ben
 
 add_executable(relate_bench relate_bench.cc)
 target_link_libraries(relate_bench PRIVATE qstrr_geometry benchmark::benchmark)
+
+add_executable(closure_bench closure_bench.cc)
+target_link_libraries(closure_bench PRIVATE qstrr_reasoner qstrr_geometry benchmark::benchmark)

@@ -52,7 +52,12 @@ void ConstraintNetwork::Set(int i, int j, Rcc8Set s) {
   m_[Index(j, i)] = Converse(s).bits();
 }
 
-std::optional<Clash> AlgebraicClosure(ConstraintNetwork* network) {
+namespace {
+
+// Closure revising first the pairs of `seeds` (all non-universal pairs when empty): after one
+// pair of a closed network changed, only what follows from it needs revising.
+std::optional<Clash> Close(ConstraintNetwork* network,
+                           const std::vector<std::pair<int, int>>& seeds) {
   ConstraintNetwork& net = *network;
   const int n = net.size();
   // Pairs (i < j) to revise, most constraining first; `queued` avoids duplicates.
@@ -68,11 +73,14 @@ std::optional<Clash> AlgebraicClosure(ConstraintNetwork* network) {
     queued[static_cast<std::size_t>(i) * n + j] = true;
     queue.push({net.Get(i, j).size(), {i, j}});
   };
-  for (int i = 0; i < n; ++i) {
-    for (int j = i + 1; j < n; ++j) {
-      if (!net.Get(i, j).universal()) push(i, j);
+  if (seeds.empty()) {
+    for (int i = 0; i < n; ++i) {
+      for (int j = i + 1; j < n; ++j) {
+        if (!net.Get(i, j).universal()) push(i, j);
+      }
     }
   }
+  for (const auto& [i, j] : seeds) push(i, j);
   while (!queue.empty()) {
     const auto [i, j] = queue.top().second;
     queue.pop();
@@ -100,6 +108,10 @@ std::optional<Clash> AlgebraicClosure(ConstraintNetwork* network) {
   return std::nullopt;
 }
 
+}  // namespace
+
+std::optional<Clash> AlgebraicClosure(ConstraintNetwork* network) { return Close(network, {}); }
+
 namespace {
 
 bool SolveClosed(ConstraintNetwork* network) {
@@ -121,7 +133,7 @@ bool SolveClosed(ConstraintNetwork* network) {
   for (Rcc8 r : choices.relations()) {
     ConstraintNetwork trial = net;
     trial.Set(bi, bj, r);
-    if (AlgebraicClosure(&trial)) continue;
+    if (Close(&trial, {{bi, bj}})) continue;
     if (SolveClosed(&trial)) {
       net = std::move(trial);
       return true;
