@@ -88,16 +88,18 @@ std::optional<Clash> Close(ConstraintNetwork* network,
     const Rcc8Set ij = net.Get(i, j);
     for (int k = 0; k < n; ++k) {
       if (k == i || k == j) continue;
-      // i-j-k: refine i-to-k; k-i-j: refine k-to-j.
+      // i-j-k: refine i-to-k; k-i-j: refine k-to-j. Rows i and j only (k-to-i and k-to-j are
+      // the converses of i-to-k and j-to-k), so that the scan stays in two rows of memory.
       const Rcc8Set ik = net.Get(i, k);
-      const Rcc8Set new_ik = ik & Compose(ij, net.Get(j, k));
+      const Rcc8Set jk = net.Get(j, k);
+      const Rcc8Set new_ik = ik & Compose(ij, jk);
       if (new_ik != ik) {
-        if (new_ik.empty()) return Clash{i, j, k, ij, net.Get(j, k), ik};
+        if (new_ik.empty()) return Clash{i, j, k, ij, jk, ik};
         net.Set(i, k, new_ik);
         push(i, k);
       }
-      const Rcc8Set kj = net.Get(k, j);
-      const Rcc8Set new_kj = kj & Compose(net.Get(k, i), ij);
+      const Rcc8Set kj = Converse(jk);
+      const Rcc8Set new_kj = kj & Compose(Converse(net.Get(i, k)), ij);
       if (new_kj != kj) {
         if (new_kj.empty()) return Clash{k, i, j, net.Get(k, i), ij, kj};
         net.Set(k, j, new_kj);

@@ -140,9 +140,18 @@ std::vector<Rcc8> Rcc8Set::relations() const {
 }
 
 Rcc8Set Converse(Rcc8Set s) {
-  std::uint8_t out = 0;
-  for (Rcc8 r : s.relations()) out |= Rcc8Set::Bit(geometry::Converse(r));
-  return Rcc8Set(out);
+  static const std::array<std::uint8_t, 256>* table = [] {
+    auto* t = new std::array<std::uint8_t, 256>;
+    for (int bits = 0; bits < 256; ++bits) {
+      std::uint8_t out = 0;
+      for (Rcc8 r : Rcc8Set(static_cast<std::uint8_t>(bits)).relations()) {
+        out |= Rcc8Set::Bit(geometry::Converse(r));
+      }
+      (*t)[bits] = out;
+    }
+    return t;
+  }();
+  return Rcc8Set((*table)[s.bits()]);
 }
 
 Rcc8Set Compose(Rcc8Set r, Rcc8Set s) { return Cache().sets[r.bits()][s.bits()]; }
