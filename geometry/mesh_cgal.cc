@@ -10,12 +10,13 @@
 #include <CGAL/Surface_mesh.h>
 #include <CGAL/Triangulation_face_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/box_intersection_d.h>
 #include <CGAL/convex_hull_3.h>
 
 #include <algorithm>
 #include <deque>
-#include <map>
 #include <iterator>
+#include <map>
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
@@ -223,8 +224,8 @@ TriangleMesh ExtrudeFootprint(const std::vector<Polygon2>& polygons, double z_mi
   auto add_ring = [&](const Ring2& ring) {
     std::vector<std::uint32_t> ids;
     for (const auto& p : ring) {
-      auto [it, added] = index_of.emplace(std::make_pair(p.x(), p.y()),
-                                          static_cast<std::uint32_t>(points.size()));
+      auto [it, added] =
+          index_of.emplace(std::make_pair(p.x(), p.y()), static_cast<std::uint32_t>(points.size()));
       if (added) points.emplace_back(p.x(), p.y());
       ids.push_back(it->second);
     }
@@ -257,26 +258,48 @@ TriangleMesh ExtrudeFootprint(const std::vector<Polygon2>& polygons, double z_mi
     m.triangles.push_back({a + n, b + n, c + n});  // top, facing up
     m.triangles.push_back({a, c, b});              // bottom, facing down
   }
+  // Points lying on ring edges (where rings touch), found by box intersection of the points with
+  // the edges: edge (ring r, index i) -> the points strictly inside it.
+  using Box2 = CGAL::Box_intersection_d::Box_with_info_d<double, 2, std::size_t>;
+  std::vector<Box2> point_boxes, edge_boxes;
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> edge_ends;
+  for (std::uint32_t v = 0; v < n; ++v) {
+    double p[2] = {points[v].x(), points[v].y()};
+    point_boxes.emplace_back(p, p, v);
+  }
   for (const auto& ring : rings) {
     for (std::size_t i = 0; i < ring.size(); ++i) {
       const std::uint32_t a = ring[i], b = ring[(i + 1) % ring.size()];
-      const K::Segment_2 edge(points[a], points[b]);
-      // Points of other rings on this edge, in order from a to b.
-      std::vector<std::uint32_t> chain{a};
-      std::vector<std::uint32_t> on;
-      for (std::uint32_t v = 0; v < n; ++v) {
-        if (v != a && v != b && edge.has_on(points[v])) on.push_back(v);
-      }
-      std::sort(on.begin(), on.end(), [&](std::uint32_t x, std::uint32_t y) {
-        return CGAL::collinear_are_strictly_ordered_along_line(points[a], points[x], points[y]);
+      double lo[2] = {std::min(points[a].x(), points[b].x()),
+                      std::min(points[a].y(), points[b].y())};
+      double hi[2] = {std::max(points[a].x(), points[b].x()),
+                      std::max(points[a].y(), points[b].y())};
+      edge_boxes.emplace_back(lo, hi, edge_ends.size());
+      edge_ends.emplace_back(a, b);
+    }
+  }
+  std::vector<std::vector<std::uint32_t>> on(edge_ends.size());
+  CGAL::box_intersection_d(
+      point_boxes.begin(), point_boxes.end(), edge_boxes.begin(), edge_boxes.end(),
+      [&](const Box2& p, const Box2& e) {
+        const auto [a, b] = edge_ends[e.info()];
+        const std::uint32_t v = static_cast<std::uint32_t>(p.info());
+        if (v != a && v != b && K::Segment_2(points[a], points[b]).has_on(points[v])) {
+          on[e.info()].push_back(v);
+        }
       });
-      chain.insert(chain.end(), on.begin(), on.end());
-      chain.push_back(b);
-      for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
-        const std::uint32_t u = chain[k], w = chain[k + 1];
-        m.triangles.push_back({u, w, w + n});
-        m.triangles.push_back({u, w + n, u + n});
-      }
+  for (std::size_t e = 0; e < edge_ends.size(); ++e) {
+    const auto [a, b] = edge_ends[e];
+    std::sort(on[e].begin(), on[e].end(), [&](std::uint32_t x, std::uint32_t y) {
+      return CGAL::collinear_are_strictly_ordered_along_line(points[a], points[x], points[y]);
+    });
+    std::vector<std::uint32_t> chain{a};
+    chain.insert(chain.end(), on[e].begin(), on[e].end());
+    chain.push_back(b);
+    for (std::size_t k = 0; k + 1 < chain.size(); ++k) {
+      const std::uint32_t u = chain[k], w = chain[k + 1];
+      m.triangles.push_back({u, w, w + n});
+      m.triangles.push_back({u, w + n, u + n});
     }
   }
   return m;
@@ -364,13 +387,15 @@ std::optional<std::size_t> SmallestRingHolding(const std::vector<Polygon2>& poly
     const std::vector<Point2> outer = ToCgal2(polygons[p].outer);
     bool holds = false;
     for (const auto& q : ring) {
-      const CGAL::Bounded_side side = CGAL::bounded_side_2(outer.begin(), outer.end(), ToCgal2(q), K());
+      const CGAL::Bounded_side side =
+          CGAL::bounded_side_2(outer.begin(), outer.end(), ToCgal2(q), K());
       if (side == CGAL::ON_BOUNDARY) continue;
       holds = side == CGAL::ON_BOUNDED_SIDE;
       break;
     }
     if (!holds) continue;
-    const double area = std::abs(CGAL::to_double(CGAL::polygon_area_2(outer.begin(), outer.end(), K())));
+    const double area =
+        std::abs(CGAL::to_double(CGAL::polygon_area_2(outer.begin(), outer.end(), K())));
     if (!best || area < best_area) {
       best = p;
       best_area = area;
@@ -417,57 +442,73 @@ absl::Status ValidateFootprint(const std::vector<Polygon2>& polygons) {
       edges.push_back({r, i, Segment2(a, b)});
     }
   }
+  // Candidate pairs by their boxes (n log n), judged in index order so that the message names
+  // the first offending pair whatever order the boxes come in.
+  using Box2 = CGAL::Box_intersection_d::Box_with_info_d<double, 2, std::size_t>;
+  std::vector<Box2> boxes;
+  boxes.reserve(edges.size());
   for (std::size_t i = 0; i < edges.size(); ++i) {
-    for (std::size_t j = i + 1; j < edges.size(); ++j) {
-      const Edge& e = edges[i];
-      const Edge& f = edges[j];
-      if (!CGAL::do_intersect(e.s, f.s)) continue;
-      if (e.ring == f.ring) {
-        const std::size_t n = rings[e.ring].points.size();
-        const bool next = (e.index + 1) % n == f.index;
-        const bool prev = (f.index + 1) % n == e.index;
-        if (next || prev) {
-          // Adjacent edges share one end; they may not fold back onto each other.
-          const Segment2& first = next ? e.s : f.s;
-          const Segment2& second = next ? f.s : e.s;
-          if (!CGAL::collinear(first.source(), first.target(), second.target()) ||
-              CGAL::collinear_are_ordered_along_line(first.source(), first.target(),
-                                                     second.target())) {
-            continue;
-          }
-          return absl::InvalidArgumentError(absl::StrCat(RingName(rings[e.ring]), ": edges ",
-                                                         e.index, " and ", f.index, " overlap"));
+    const Segment2& seg = edges[i].s;
+    double lo[2] = {std::min(seg.source().x(), seg.target().x()),
+                    std::min(seg.source().y(), seg.target().y())};
+    double hi[2] = {std::max(seg.source().x(), seg.target().x()),
+                    std::max(seg.source().y(), seg.target().y())};
+    boxes.emplace_back(lo, hi, i);
+  }
+  std::vector<std::pair<std::size_t, std::size_t>> candidates;
+  CGAL::box_self_intersection_d(boxes.begin(), boxes.end(), [&](const Box2& x, const Box2& y) {
+    candidates.emplace_back(std::min(x.info(), y.info()), std::max(x.info(), y.info()));
+  });
+  std::sort(candidates.begin(), candidates.end());
+  for (const auto& [i, j] : candidates) {
+    const Edge& e = edges[i];
+    const Edge& f = edges[j];
+    if (!CGAL::do_intersect(e.s, f.s)) continue;
+    if (e.ring == f.ring) {
+      const std::size_t n = rings[e.ring].points.size();
+      const bool next = (e.index + 1) % n == f.index;
+      const bool prev = (f.index + 1) % n == e.index;
+      if (next || prev) {
+        // Adjacent edges share one end; they may not fold back onto each other.
+        const Segment2& first = next ? e.s : f.s;
+        const Segment2& second = next ? f.s : e.s;
+        if (!CGAL::collinear(first.source(), first.target(), second.target()) ||
+            CGAL::collinear_are_ordered_along_line(first.source(), first.target(),
+                                                   second.target())) {
+          continue;
         }
-        return absl::InvalidArgumentError(absl::StrCat(RingName(rings[e.ring]),
-                                                       " is not simple: edges ", e.index, " and ",
-                                                       f.index, " intersect"));
+        return absl::InvalidArgumentError(absl::StrCat(RingName(rings[e.ring]), ": edges ", e.index,
+                                                       " and ", f.index, " overlap"));
       }
-      // Different rings may touch at points (a hole touching its shell, polygons meeting at a
-      // corner), not cross or run along each other.
-      if (CGAL::collinear(e.s.source(), e.s.target(), f.s.source()) &&
-          CGAL::collinear(e.s.source(), e.s.target(), f.s.target())) {
-        auto inside = [](const Segment2& s, const Point2& p) {
-          return s.has_on(p) && p != s.source() && p != s.target();
-        };
-        if (inside(e.s, f.s.source()) || inside(e.s, f.s.target()) ||
-            inside(f.s, e.s.source()) || inside(f.s, e.s.target()) ||
-            (e.s.source() == f.s.target() && e.s.target() == f.s.source()) || e.s == f.s) {
-          return absl::InvalidArgumentError(absl::StrCat(
-              RingName(rings[e.ring]), " edge ", e.index, " and ", RingName(rings[f.ring]),
-              " edge ", f.index, " overlap (rings may touch at points only)"));
-        }
-        continue;
-      }
-      const CGAL::Orientation o1 = CGAL::orientation(e.s.source(), e.s.target(), f.s.source());
-      const CGAL::Orientation o2 = CGAL::orientation(e.s.source(), e.s.target(), f.s.target());
-      const CGAL::Orientation o3 = CGAL::orientation(f.s.source(), f.s.target(), e.s.source());
-      const CGAL::Orientation o4 = CGAL::orientation(f.s.source(), f.s.target(), e.s.target());
-      if (o1 != CGAL::COLLINEAR && o2 != CGAL::COLLINEAR && o1 != o2 && o3 != CGAL::COLLINEAR &&
-          o4 != CGAL::COLLINEAR && o3 != o4) {
+      return absl::InvalidArgumentError(absl::StrCat(RingName(rings[e.ring]),
+                                                     " is not simple: edges ", e.index, " and ",
+                                                     f.index, " intersect"));
+    }
+    // Different rings may touch at points (a hole touching its shell, polygons meeting at a
+    // corner), not cross or run along each other.
+    if (CGAL::collinear(e.s.source(), e.s.target(), f.s.source()) &&
+        CGAL::collinear(e.s.source(), e.s.target(), f.s.target())) {
+      auto inside = [](const Segment2& s, const Point2& p) {
+        return s.has_on(p) && p != s.source() && p != s.target();
+      };
+      if (inside(e.s, f.s.source()) || inside(e.s, f.s.target()) || inside(f.s, e.s.source()) ||
+          inside(f.s, e.s.target()) ||
+          (e.s.source() == f.s.target() && e.s.target() == f.s.source()) || e.s == f.s) {
         return absl::InvalidArgumentError(absl::StrCat(
             RingName(rings[e.ring]), " edge ", e.index, " and ", RingName(rings[f.ring]), " edge ",
-            f.index, " cross (rings may touch at points only)"));
+            f.index, " overlap (rings may touch at points only)"));
       }
+      continue;
+    }
+    const CGAL::Orientation o1 = CGAL::orientation(e.s.source(), e.s.target(), f.s.source());
+    const CGAL::Orientation o2 = CGAL::orientation(e.s.source(), e.s.target(), f.s.target());
+    const CGAL::Orientation o3 = CGAL::orientation(f.s.source(), f.s.target(), e.s.source());
+    const CGAL::Orientation o4 = CGAL::orientation(f.s.source(), f.s.target(), e.s.target());
+    if (o1 != CGAL::COLLINEAR && o2 != CGAL::COLLINEAR && o1 != o2 && o3 != CGAL::COLLINEAR &&
+        o4 != CGAL::COLLINEAR && o3 != o4) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(RingName(rings[e.ring]), " edge ", e.index, " and ", RingName(rings[f.ring]),
+                       " edge ", f.index, " cross (rings may touch at points only)"));
     }
   }
   for (const RingRef& r : rings) {
@@ -487,8 +528,8 @@ absl::Status ValidateFootprint(const std::vector<Polygon2>& polygons) {
     const RingRef& outer = *by_polygon[r.polygon][0];
     for (std::size_t i = 0; i < r.points.size(); ++i) {
       if (side_of(outer, r.points[i]) == CGAL::ON_UNBOUNDED_SIDE) {
-        return absl::InvalidArgumentError(absl::StrCat(RingName(r), " point ", i,
-                                                       " is not inside its outer ring"));
+        return absl::InvalidArgumentError(
+            absl::StrCat(RingName(r), " point ", i, " is not inside its outer ring"));
       }
     }
     for (const RingRef& other : rings) {

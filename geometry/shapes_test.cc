@@ -234,7 +234,8 @@ TEST(MakeExtrudedPolygon, RefusesBadFootprints) {
   Polygon2 outside;
   outside.outer = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
   outside.holes = {{{2, 2}, {3, 2}, {3, 3}}};
-  ExpectInvalid(MakeExtrudedPolygon({outside}, 0, 1), "hole 0 point 0 is not inside its outer ring");
+  ExpectInvalid(MakeExtrudedPolygon({outside}, 0, 1),
+                "hole 0 point 0 is not inside its outer ring");
   Polygon2 two_points;
   two_points.outer = {{0, 0}, {1, 0}};
   ExpectInvalid(MakeExtrudedPolygon({two_points}, 0, 1), "has 2 points");
@@ -328,6 +329,26 @@ TEST(MakeFrustum, IsConvexAndClosed) {
   EXPECT_EQ(pyramid->mesh().vertices.size(), 5u);
   ExpectInvalid(MakeFrustum(apex, 4, 0.7, 0.5, 10), "field of view out of range");
   ExpectInvalid(MakeFrustum(apex, 1, 0.7, 5, 1), "distances out of range");
+}
+
+}  // namespace
+}  // namespace qstrr::geometry
+
+namespace qstrr::geometry {
+namespace {
+
+// A floor plan of 10,000 vertices: validation and extrusion are n log n (box intersection),
+// not quadratic (a review found 2.7 s for this; it takes a fraction of a second now).
+TEST(MakeExtrudedPolygon, LargeFootprint) {
+  Polygon2 star;
+  const int n = 10000;
+  for (int i = 0; i < n; ++i) {
+    const double a = 2 * M_PI * i / n, r = i % 2 == 0 ? 100 : 90;
+    star.outer.emplace_back(r * std::cos(a), r * std::sin(a));
+  }
+  auto s = MakeExtrudedPolygon({star}, 0, 3);
+  ASSERT_TRUE(s.ok()) << s.status();
+  EXPECT_EQ(s->mesh().vertices.size(), 2u * n);
 }
 
 }  // namespace
