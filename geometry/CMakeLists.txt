@@ -28,7 +28,8 @@ add_library(qstrr_geometry STATIC
   solid.cc)
 target_include_directories(qstrr_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 # GCC 12 warns inside CGAL's self-intersection code (a false positive in its headers).
-set_source_files_properties(mesh_cgal.cc PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+set_source_files_properties(mesh_cgal.cc relate_corefine.cc PROPERTIES COMPILE_OPTIONS
+                            -Wno-maybe-uninitialized)
 target_link_libraries(qstrr_geometry
   PUBLIC qstrr_geometry_core
   PRIVATE CGAL::CGAL absl::flat_hash_map absl::str_format)

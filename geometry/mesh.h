@@ -44,6 +44,10 @@ struct Aabb {
 // The bounding box of the mesh's vertices.
 Aabb BoundingBox(const TriangleMesh& mesh);
 
+// The triangles of each connected component (triangles joined by shared vertices), components in
+// the order of their first triangle. \pre indices in range.
+std::vector<std::vector<std::uint32_t>> FacesByComponent(const TriangleMesh& mesh);
+
 }  // namespace qstrr::geometry
 
 #endif  // QSTRR_GEOMETRY_MESH_H_

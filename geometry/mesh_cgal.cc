@@ -20,6 +20,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "geometry/internal/cgal_mesh.h"
 #include "geometry/internal/cgal_ops.h"
 
 namespace qstrr::geometry::internal {
@@ -32,22 +33,11 @@ namespace PMP = CGAL::Polygon_mesh_processing;
 
 Point ToCgal(const Eigen::Vector3d& v) { return Point(v.x(), v.y(), v.z()); }
 
-// Faces are added in order, so face i of `mesh` is Mesh::Face_index(i).
-Mesh ToSurfaceMesh(const TriangleMesh& mesh) {
-  Mesh m;
-  m.reserve(mesh.vertices.size(), mesh.triangles.size() * 3 / 2, mesh.triangles.size());
-  for (const auto& v : mesh.vertices) m.add_vertex(ToCgal(v));
-  for (const auto& t : mesh.triangles) {
-    m.add_face(Mesh::Vertex_index(t[0]), Mesh::Vertex_index(t[1]), Mesh::Vertex_index(t[2]));
-  }
-  return m;
-}
-
 }  // namespace
 
 std::optional<std::pair<std::uint32_t, std::uint32_t>> FindSelfIntersection(
     const TriangleMesh& mesh) {
-  Mesh m = ToSurfaceMesh(mesh);
+  Mesh m = ToSurfaceMesh<Point>(mesh);
   if (!PMP::does_self_intersect(m)) return std::nullopt;
   std::vector<std::pair<Mesh::Face_index, Mesh::Face_index>> pairs;
   PMP::self_intersections(faces(m), m, std::back_inserter(pairs));
@@ -61,28 +51,8 @@ std::optional<std::pair<std::uint32_t, std::uint32_t>> FindSelfIntersection(
 }
 
 bool OrientToBoundVolume(TriangleMesh* mesh) {
-  // Components by union-find over the triangles' vertices.
   const std::size_t nv = mesh->vertices.size();
-  std::vector<std::uint32_t> parent(nv);
-  for (std::uint32_t i = 0; i < nv; ++i) parent[i] = i;
-  auto find = [&](std::uint32_t v) {
-    while (parent[v] != v) v = parent[v] = parent[parent[v]];
-    return v;
-  };
-  for (const auto& t : mesh->triangles) {
-    parent[find(t[1])] = find(t[0]);
-    parent[find(t[2])] = find(t[0]);
-  }
-  std::vector<int> component_of_root(nv, -1);
-  std::vector<std::vector<std::uint32_t>> component_faces;
-  for (std::uint32_t f = 0; f < mesh->triangles.size(); ++f) {
-    std::uint32_t r = find(mesh->triangles[f][0]);
-    if (component_of_root[r] < 0) {
-      component_of_root[r] = static_cast<int>(component_faces.size());
-      component_faces.emplace_back();
-    }
-    component_faces[component_of_root[r]].push_back(f);
-  }
+  const std::vector<std::vector<std::uint32_t>> component_faces = FacesByComponent(*mesh);
   // Each component as its own mesh, with only its own vertices (a vertex of another component
   // would mislead is_outward_oriented's search for the top vertex), and its bounding box: a
   // component can lie inside another only if its box lies in the other's.

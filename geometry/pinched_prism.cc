@@ -111,7 +111,8 @@ std::optional<Prism> RecognizePrism(const TriangleMesh& mesh) {
   for (const auto& cycle : cycles) {
     Ring2 ring;
     for (const Xy& p : cycle) ring.push_back(ToVector(p));
-    for (std::size_t i = 0; i < ring.size(); ++i) perimeter += (ring[(i + 1) % ring.size()] - ring[i]).norm();
+    for (std::size_t i = 0; i < ring.size(); ++i)
+      perimeter += (ring[(i + 1) % ring.size()] - ring[i]).norm();
     if (ring.size() < 3) return std::nullopt;
     if (IsCounterClockwise(ring)) {
       polygons.push_back(Polygon2{std::move(ring), {}});
@@ -126,9 +127,9 @@ std::optional<Prism> RecognizePrism(const TriangleMesh& mesh) {
   }
   // The walls must stand on the whole boundary: their area is the perimeter times the height.
   const double expected_wall = perimeter * (z1 - z0);
-  if (std::abs(wall_area - expected_wall) > 1e-9 * std::max(1.0, expected_wall)) return std::nullopt;
+  if (std::abs(wall_area - expected_wall) > 1e-9 * std::max(1.0, expected_wall))
+    return std::nullopt;
   if (std::abs(top_area - bottom_area) > 1e-9 * std::max(1.0, top_area)) return std::nullopt;
-  if (!ValidateFootprint(polygons).ok()) return std::nullopt;
   return Prism{std::move(polygons), z0, z1};
 }
 

@@ -70,6 +70,24 @@ std::vector<Polygon2> Translated(const Solid& s, const Pose& pose) {
   return out;
 }
 
+// Two prisms placed by translations: the product of the footprints' 2D relation and the heights'
+// 1D relation, exact (the translations are applied to the footprints as to the meshes' vertices,
+// and `ba`, `bb` are the placed bounds).
+absl::StatusOr<Rcc8> RelatePrisms(const Solid& a, const Pose& pose_a, const Aabb& ba,
+                                  const Solid& b, const Pose& pose_b, const Aabb& bb) {
+  const Rcc8 heights = internal::IntervalRelation(ba.min.z(), ba.max.z(), bb.min.z(), bb.max.z());
+  bool touch = false;
+  const std::vector<Polygon2> fa = Translated(a, pose_a), fb = Translated(b, pose_b);
+  std::optional<Rcc8> plan = internal::RelateFootprints(fa, fb, &touch);
+  if (!plan && heights == Rcc8::kEC) return Rcc8::kEC;  // footprints touch: not DC
+  if (!plan) {
+    absl::StatusOr<Rcc8> touching = internal::RelateTouchingFootprints(fa, fb);
+    if (!touching.ok()) return touching.status();
+    plan = *touching;
+  }
+  return internal::ProductRelation(*plan, heights);
+}
+
 // Above this many vertex-plane tests the general path is cheaper than the convex one.
 constexpr std::size_t kMaxConvexWork = 50000;
 
@@ -156,38 +174,24 @@ absl::StatusOr<Rcc8> Relate(const Solid& a, const Pose& pose_a, const Solid& b, 
   };
   const bool translated =
       IsIdentityRotation(pose_a.rotation) && IsIdentityRotation(pose_b.rotation);
+  const bool pinched = a.pinched() || b.pinched();
   if (translated) {
     const Aabb ba{a.bounds().min + pose_a.translation, a.bounds().max + pose_a.translation};
     const Aabb bb{b.bounds().min + pose_b.translation, b.bounds().max + pose_b.translation};
     if (std::optional<Rcc8> r = boxes(ba, bb)) return *r;
+    // Pinched prisms (rings touching at points) touch themselves, which the corefinement does
+    // not allow: for them the prism path is the exact method, not a shortcut.
+    const bool prisms = a.kind() == Solid::Kind::kPrism && b.kind() == Solid::Kind::kPrism;
+    if (prisms && tol == 0 && (!options.general_only || pinched)) {
+      *path = RelatePath::kPrisms;
+      return RelatePrisms(a, pose_a, ba, b, pose_b, bb);
+    }
   }
   std::optional<TriangleMesh> storage_a, storage_b;
   const internal::Surface sa = Place(a, pose_a, &storage_a);
   const internal::Surface sb = Place(b, pose_b, &storage_b);
   if (!translated) {
     if (std::optional<Rcc8> r = boxes(sa.bounds, sb.bounds)) return *r;
-  }
-  const bool prisms = a.kind() == Solid::Kind::kPrism && b.kind() == Solid::Kind::kPrism &&
-                      IsIdentityRotation(pose_a.rotation) && IsIdentityRotation(pose_b.rotation);
-  const bool pinched = a.pinched() || b.pinched();
-  // Pinched prisms (rings touching at points) touch themselves, which the corefinement does not
-  // allow: for them the prism path is the exact method, not a shortcut.
-  if (prisms && tol == 0 && (!options.general_only || pinched)) {
-    // The product of the footprints' 2D relation and the heights' 1D relation (exact: the
-    // translations are applied to the footprints as to the meshes' vertices).
-    const Rcc8 heights = internal::IntervalRelation(sa.bounds.min.z(), sa.bounds.max.z(),
-                                                    sb.bounds.min.z(), sb.bounds.max.z());
-    bool touch = false;
-    const std::vector<Polygon2> fa = Translated(a, pose_a), fb = Translated(b, pose_b);
-    std::optional<Rcc8> plan = internal::RelateFootprints(fa, fb, &touch);
-    *path = RelatePath::kPrisms;
-    if (!plan && heights == Rcc8::kEC) return Rcc8::kEC;  // footprints touch: not DC
-    if (!plan) {
-      absl::StatusOr<Rcc8> touching = internal::RelateTouchingFootprints(fa, fb);
-      if (!touching.ok()) return touching.status();
-      plan = *touching;
-    }
-    return internal::ProductRelation(*plan, heights);
   }
   if (!options.general_only) {
     const std::size_t work =

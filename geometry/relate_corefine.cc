@@ -15,6 +15,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "geometry/internal/cgal_mesh.h"
 #include "geometry/internal/relate_internal.h"
 
 namespace qstrr::geometry::internal {
@@ -26,15 +27,6 @@ using Mesh = CGAL::Surface_mesh<Point>;
 namespace PMP = CGAL::Polygon_mesh_processing;
 using Primitive = CGAL::AABB_face_graph_triangle_primitive<Mesh>;
 using Tree = CGAL::AABB_tree<CGAL::AABB_traits<K, Primitive>>;
-
-Mesh ToSurfaceMesh(const TriangleMesh& m) {
-  Mesh out;
-  for (const auto& v : m.vertices) out.add_vertex(Point(v.x(), v.y(), v.z()));
-  for (const auto& t : m.triangles) {
-    out.add_face(Mesh::Vertex_index(t[0]), Mesh::Vertex_index(t[1]), Mesh::Vertex_index(t[2]));
-  }
-  return out;
-}
 
 struct PatchClasses {
   bool inside = false;            // some patch lies in the other solid's interior
@@ -100,8 +92,8 @@ PatchClasses Classify(Mesh& m, Mesh::Property_map<Mesh::Edge_index, bool> constr
 
 absl::StatusOr<Rcc8> RelateByCorefinement(const TriangleMesh& a, const TriangleMesh& b) {
   try {
-    Mesh ma = ToSurfaceMesh(a);
-    Mesh mb = ToSurfaceMesh(b);
+    Mesh ma = ToSurfaceMesh<Point>(a);
+    Mesh mb = ToSurfaceMesh<Point>(b);
     auto ca = ma.add_property_map<Mesh::Edge_index, bool>("e:constrained", false).first;
     auto cb = mb.add_property_map<Mesh::Edge_index, bool>("e:constrained", false).first;
     PMP::corefine(ma, mb, PMP::parameters::edge_is_constrained_map(ca),

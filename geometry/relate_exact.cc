@@ -11,6 +11,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "geometry/internal/cgal_mesh.h"
 #include "geometry/internal/relate_internal.h"
 
 namespace qstrr::geometry::internal {
@@ -98,15 +99,6 @@ Contact SurfaceContact(const TriangleMesh& a, const std::vector<Point>& pa, cons
   return contact;
 }
 
-Mesh ToSurfaceMesh(const TriangleMesh& m, const std::vector<Point>& p) {
-  Mesh out;
-  for (const Point& q : p) out.add_vertex(q);
-  for (const auto& t : m.triangles) {
-    out.add_face(Mesh::Vertex_index(t[0]), Mesh::Vertex_index(t[1]), Mesh::Vertex_index(t[2]));
-  }
-  return out;
-}
-
 struct Sides {
   bool all_inside = true;
   bool all_outside = true;
@@ -123,8 +115,7 @@ Rcc8 FromSides(const Sides& a, const Sides& b) {
 
 // Where each component of `s` lies relative to the solid bounded by `other` (which its surface
 // does not meet).
-Sides ComponentSides(const Surface& s, const std::vector<Point>& ps, const Surface& other,
-                     const std::vector<Point>& pother) {
+Sides ComponentSides(const Surface& s, const std::vector<Point>& ps, const Surface& other) {
   Sides sides;
   std::optional<Mesh> mesh;
   std::optional<CGAL::Side_of_triangle_mesh<Mesh, K>> inside;
@@ -133,7 +124,7 @@ Sides ComponentSides(const Surface& s, const std::vector<Point>& ps, const Surfa
     bool in = false;
     if (other.bounds.Intersects(Aabb{s.mesh->vertices[v], s.mesh->vertices[v]})) {
       if (!inside) {
-        mesh.emplace(ToSurfaceMesh(*other.mesh, pother));
+        mesh.emplace(ToSurfaceMesh<Point>(*other.mesh));
         inside.emplace(*mesh);
       }
       in = (*inside)(p) == CGAL::ON_BOUNDED_SIDE;
@@ -224,23 +215,23 @@ std::optional<Rcc8> RelateFootprints(const std::vector<Polygon2>& a, const std::
   std::vector<Box2> ba = SegmentBoxes(ra.segments), bb = SegmentBoxes(rb.segments);
   bool cross = false;
   *touch = false;
-  CGAL::box_intersection_d(ba.begin(), ba.end(), bb.begin(), bb.end(),
-                           [&](const Box2& x, const Box2& y) {
-                             if (cross) return;
-                             const Segment2& s = ra.segments[x.info()];
-                             const Segment2& t = rb.segments[y.info()];
-                             if (CrossProperly(s, t)) {
-                               cross = true;
-                             } else if (!*touch && CGAL::do_intersect(K::Segment_2(s.p, s.q),
-                                                                      K::Segment_2(t.p, t.q))) {
-                               *touch = true;
-                             }
-                           });
+  CGAL::box_intersection_d(
+      ba.begin(), ba.end(), bb.begin(), bb.end(), [&](const Box2& x, const Box2& y) {
+        if (cross) return;
+        const Segment2& s = ra.segments[x.info()];
+        const Segment2& t = rb.segments[y.info()];
+        if (CrossProperly(s, t)) {
+          cross = true;
+        } else if (!*touch && CGAL::do_intersect(K::Segment_2(s.p, s.q), K::Segment_2(t.p, t.q))) {
+          *touch = true;
+        }
+      });
   if (cross) return Rcc8::kPO;
   if (*touch) return std::nullopt;
   auto sides = [](const Rings& r, const Rings& other) {
     Sides s;
-    for (const auto& ring : r.rings) (InsideRegion(ring[0], other) ? s.all_outside : s.all_inside) = false;
+    for (const auto& ring : r.rings)
+      (InsideRegion(ring[0], other) ? s.all_outside : s.all_inside) = false;
     return s;
   };
   return FromSides(sides(ra, rb), sides(rb, ra));
@@ -250,11 +241,11 @@ absl::StatusOr<Rcc8> RelateBaseline(const Surface& a, const Surface& b) {
   try {
     const std::vector<Point> pa = Points(*a.mesh);
     const std::vector<Point> pb = Points(*b.mesh);
-    const Mesh ma = ToSurfaceMesh(*a.mesh, pa), mb = ToSurfaceMesh(*b.mesh, pb);
+    const Mesh ma = ToSurfaceMesh<Point>(*a.mesh), mb = ToSurfaceMesh<Point>(*b.mesh);
     if (CGAL::Polygon_mesh_processing::do_intersect(ma, mb)) {
       return RelateByCorefinement(*a.mesh, *b.mesh);
     }
-    return FromSides(ComponentSides(a, pa, b, pb), ComponentSides(b, pb, a, pa));
+    return FromSides(ComponentSides(a, pa, b), ComponentSides(b, pb, a));
   } catch (const std::exception& e) {
     return absl::InternalError(absl::StrCat("relate: CGAL failed: ", e.what()));
   }
@@ -272,7 +263,7 @@ absl::StatusOr<Rcc8> RelateGeneral(const Surface& a, const Surface& b, RelatePat
     }
     if (contact == Contact::kNone) {
       *path = RelatePath::kInsideTest;
-      return FromSides(ComponentSides(a, pa, b, pb), ComponentSides(b, pb, a, pa));
+      return FromSides(ComponentSides(a, pa, b), ComponentSides(b, pb, a));
     }
   } catch (const std::exception& e) {
     return absl::InternalError(absl::StrCat("relate: CGAL failed: ", e.what()));

@@ -14,6 +14,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "geometry/internal/cgal_mesh.h"
 #include "geometry/internal/relate_internal.h"
 #include "geometry/internal/triangle_distance.h"
 
@@ -49,11 +50,7 @@ std::vector<Box> InflatedBoxes(const TriangleMesh& m, const Aabb& region, double
 // One side of the pair, with what the tolerant classification needs of it.
 class Side {
  public:
-  explicit Side(const Surface& s) : surface_(s) {
-    for (const auto& v : s.mesh->vertices) mesh_.add_vertex(Point(v.x(), v.y(), v.z()));
-    for (const auto& t : s.mesh->triangles) {
-      mesh_.add_face(Mesh::Vertex_index(t[0]), Mesh::Vertex_index(t[1]), Mesh::Vertex_index(t[2]));
-    }
+  explicit Side(const Surface& s) : surface_(s), mesh_(ToSurfaceMesh<Point>(*s.mesh)) {
     tree_.emplace(faces(mesh_).first, faces(mesh_).second, mesh_);
     tree_->accelerate_distance_queries();
     inside_.emplace(*tree_);
@@ -75,9 +72,9 @@ class Side {
 };
 
 struct SampleClasses {
-  bool in = false;         // a sample deeper than eps inside the other solid
-  bool out = false;        // a sample farther than eps outside it
-  bool on_alike = false;   // a sample on the other's surface with both solids deeper than eps behind
+  bool in = false;        // a sample deeper than eps inside the other solid
+  bool out = false;       // a sample farther than eps outside it
+  bool on_alike = false;  // a sample on the other's surface with both solids deeper than eps behind
 };
 
 // Samples of every triangle of `s` near `other`: its vertices, edge midpoints, centroid and the
@@ -117,10 +114,9 @@ SampleClasses ClassifySamples(const Side& s, const Side& other, double eps) {
     const Eigen::Vector3d& d = m.vertices[t[2]];
     const Eigen::Vector3d ab = (a + b) / 2, bd = (b + d) / 2, da = (d + a) / 2;
     const Eigen::Vector3d normal = (b - a).cross(d - a).normalized();
-    for (const Eigen::Vector3d& p : {ab, bd, da, Eigen::Vector3d((a + b + d) / 3),
-                                     Eigen::Vector3d((a + ab + da) / 3),
-                                     Eigen::Vector3d((b + bd + ab) / 3),
-                                     Eigen::Vector3d((d + da + bd) / 3)}) {
+    for (const Eigen::Vector3d& p :
+         {ab, bd, da, Eigen::Vector3d((a + b + d) / 3), Eigen::Vector3d((a + ab + da) / 3),
+          Eigen::Vector3d((b + bd + ab) / 3), Eigen::Vector3d((d + da + bd) / 3)}) {
       classify(p, &normal);
     }
     if (c.in && c.out && c.on_alike) return c;

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <limits>
-#include <numeric>
 #include <tuple>
 
 #include "Eigen/Geometry"
@@ -10,30 +9,6 @@
 
 namespace qstrr::geometry {
 namespace {
-
-// Union-find over vertices joined by the triangles' edges.
-std::vector<std::uint32_t> OneVertexPerComponent(const TriangleMesh& mesh) {
-  std::vector<std::uint32_t> parent(mesh.vertices.size());
-  std::iota(parent.begin(), parent.end(), 0u);
-  auto find = [&](std::uint32_t v) {
-    while (parent[v] != v) v = parent[v] = parent[parent[v]];
-    return v;
-  };
-  for (const auto& t : mesh.triangles) {
-    parent[find(t[1])] = find(t[0]);
-    parent[find(t[2])] = find(t[0]);
-  }
-  std::vector<std::uint32_t> roots;
-  std::vector<bool> seen(mesh.vertices.size(), false);
-  for (const auto& t : mesh.triangles) {
-    std::uint32_t r = find(t[0]);
-    if (!seen[r]) {
-      seen[r] = true;
-      roots.push_back(t[0]);
-    }
-  }
-  return roots;
-}
 
 // Faces are groups of triangles with the same normal (to 1e-12: a convex hull's coplanar
 // triangles), crease edges those between different groups.
@@ -86,8 +61,8 @@ std::optional<ConvexFeatures> FindConvexFeatures(const TriangleMesh& mesh) {
   for (const auto& [key, g] : edges) {
     const std::uint64_t a = key >> 32, b = key & 0xffffffffu;
     if (a > b) continue;
-    auto it = std::lower_bound(edges.begin(), edges.end(),
-                               std::make_pair((b << 32) | a, std::size_t{0}));
+    auto it =
+        std::lower_bound(edges.begin(), edges.end(), std::make_pair((b << 32) | a, std::size_t{0}));
     if (it == edges.end() || it->first != ((b << 32) | a) || it->second == g) continue;
     const Eigen::Vector3d d = (mesh.vertices[b] - mesh.vertices[a]).normalized();
     bool known = false;
@@ -102,7 +77,9 @@ std::optional<ConvexFeatures> FindConvexFeatures(const TriangleMesh& mesh) {
 Solid::Solid(Kind kind, TriangleMesh mesh, std::optional<Prism> prism, bool pinched)
     : kind_(kind), mesh_(std::move(mesh)), prism_(std::move(prism)), pinched_(pinched) {
   bounds_ = BoundingBox(mesh_);
-  component_vertices_ = OneVertexPerComponent(mesh_);
+  for (const auto& faces : FacesByComponent(mesh_)) {
+    component_vertices_.push_back(mesh_.triangles[faces[0]][0]);
+  }
   if (convex()) convex_features_ = FindConvexFeatures(mesh_);
 }
 

@@ -10,7 +10,9 @@
 namespace qstrr::geometry::internal {
 
 // When `mesh` is a prism (as below), its footprint (outer rings counter-clockwise, holes
-// clockwise) and heights. \pre outward oriented where the mesh is 2-manifold.
+// clockwise) and heights. The footprint is not validated here: it is valid when the mesh passed
+// SolidFromMesh's checks, and MakeExtrudedPolygon validates it when the mesh is rebuilt.
+// \pre outward oriented where the mesh is 2-manifold.
 std::optional<Prism> RecognizePrism(const TriangleMesh& mesh);
 
 // When `mesh` is a prism (every vertex at one of two heights; caps at those heights facing up and
