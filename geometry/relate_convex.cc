@@ -113,9 +113,13 @@ std::optional<Rcc8> RelateConvex(const ConvexView& a, const ConvexView& b) {
   bool overlap = ca.any_inside || cb.any_inside;
   if (!overlap) {
     switch (SeparatingAxes(a, b, delta, tilt)) {
-      case Separation::kApart: return Rcc8::kDC;
-      case Separation::kOverlapping: overlap = true; break;
-      case Separation::kUnknown: return std::nullopt;
+      case Separation::kApart:
+        return Rcc8::kDC;
+      case Separation::kOverlapping:
+        overlap = true;
+        break;
+      case Separation::kUnknown:
+        return std::nullopt;
     }
   }
   if (overlap && ca.any_outside && cb.any_outside) return Rcc8::kPO;

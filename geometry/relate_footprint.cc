@@ -69,15 +69,16 @@ absl::Status CheckFootprintRegions(const std::vector<Polygon2>& polygons) {
         PolygonSet both = piece;
         both.intersection(pieces[q]);
         if (!both.is_empty()) {
-          return absl::InvalidArgumentError(
-              absl::StrCat("polygons ", q, " and ", p, " overlap (polygons may touch at points only)"));
+          return absl::InvalidArgumentError(absl::StrCat(
+              "polygons ", q, " and ", p, " overlap (polygons may touch at points only)"));
         }
       }
       pieces.push_back(std::move(piece));
     }
     return absl::OkStatus();
   } catch (const std::exception& e) {
-    return absl::InvalidArgumentError(absl::StrCat("footprint: polygon booleans failed: ", e.what()));
+    return absl::InvalidArgumentError(
+        absl::StrCat("footprint: polygon booleans failed: ", e.what()));
   }
 }
 

@@ -233,21 +233,20 @@ TEST_P(TolerantBoxPairs, SmallToleranceGivesTheExactRelation) {
 
 INSTANTIATE_TEST_SUITE_P(
     Relate, TolerantBoxPairs,
-    ::testing::Values(
-        BoxCase{"apart", {3, 0, 0}, {4, 2, 2}, Rcc8::kDC},
-        BoxCase{"face_contact", {2, 0, 0}, {3, 2, 2}, Rcc8::kEC},
-        BoxCase{"partial_face_contact", {2, 0.5, 0.5}, {3, 1, 1}, Rcc8::kEC},
-        BoxCase{"edge_contact", {2, 2, 0}, {3, 3, 2}, Rcc8::kEC},
-        BoxCase{"vertex_contact", {2, 2, 2}, {3, 3, 3}, Rcc8::kEC},
-        BoxCase{"overlap", {1, 1, 1}, {3, 3, 3}, Rcc8::kPO},
-        BoxCase{"cross", {-1, 0.5, 0.5}, {3, 1.5, 1.5}, Rcc8::kPO},
-        BoxCase{"equal", {0, 0, 0}, {2, 2, 2}, Rcc8::kEQ},
-        BoxCase{"nested_in_corner", {0, 0, 0}, {1, 1, 1}, Rcc8::kTPP},
-        BoxCase{"nested_on_face", {0.5, 0.5, 0}, {1.5, 1.5, 1}, Rcc8::kTPP},
-        BoxCase{"nested", {0.5, 0.5, 0.5}, {1.5, 1.5, 1.5}, Rcc8::kNTPP},
-        BoxCase{"slab_spanning", {0, 0, 0.5}, {2, 2, 1.5}, Rcc8::kTPP},
-        BoxCase{"contains_on_face", {-1, -1, 0}, {3, 3, 3}, Rcc8::kTPPi},
-        BoxCase{"contains", {-1, -1, -1}, {3, 3, 3}, Rcc8::kNTPPi}),
+    ::testing::Values(BoxCase{"apart", {3, 0, 0}, {4, 2, 2}, Rcc8::kDC},
+                      BoxCase{"face_contact", {2, 0, 0}, {3, 2, 2}, Rcc8::kEC},
+                      BoxCase{"partial_face_contact", {2, 0.5, 0.5}, {3, 1, 1}, Rcc8::kEC},
+                      BoxCase{"edge_contact", {2, 2, 0}, {3, 3, 2}, Rcc8::kEC},
+                      BoxCase{"vertex_contact", {2, 2, 2}, {3, 3, 3}, Rcc8::kEC},
+                      BoxCase{"overlap", {1, 1, 1}, {3, 3, 3}, Rcc8::kPO},
+                      BoxCase{"cross", {-1, 0.5, 0.5}, {3, 1.5, 1.5}, Rcc8::kPO},
+                      BoxCase{"equal", {0, 0, 0}, {2, 2, 2}, Rcc8::kEQ},
+                      BoxCase{"nested_in_corner", {0, 0, 0}, {1, 1, 1}, Rcc8::kTPP},
+                      BoxCase{"nested_on_face", {0.5, 0.5, 0}, {1.5, 1.5, 1}, Rcc8::kTPP},
+                      BoxCase{"nested", {0.5, 0.5, 0.5}, {1.5, 1.5, 1.5}, Rcc8::kNTPP},
+                      BoxCase{"slab_spanning", {0, 0, 0.5}, {2, 2, 1.5}, Rcc8::kTPP},
+                      BoxCase{"contains_on_face", {-1, -1, 0}, {3, 3, 3}, Rcc8::kTPPi},
+                      BoxCase{"contains", {-1, -1, -1}, {3, 3, 3}, Rcc8::kNTPPi}),
     [](const auto& info) { return std::string(info.param.name); });
 
 // Both sides of eps: gaps, overlaps and margins a bit under eps count as contact, a bit over
@@ -260,14 +259,14 @@ TEST(RelateTolerance, BothSidesOfEps) {
     Eigen::Vector3d lo, hi;
     Rcc8 expected;  // of B to A
   } cases[] = {
-      {{1 + 0.5 * eps, 0, 0}, {2, 1, 1}, Rcc8::kEC},   // gap under eps
-      {{1 + 2 * eps, 0, 0}, {2, 1, 1}, Rcc8::kDC},     // gap over eps
-      {{1 - 0.5 * eps, 0, 0}, {2, 1, 1}, Rcc8::kEC},   // overlap under eps
-      {{1 - 2 * eps, 0.2, 0.2}, {2, 0.8, 0.8}, Rcc8::kPO},  // overlap over eps
-      {{0.5 * eps, 0.2, 0.2}, {0.5, 0.8, 0.8}, Rcc8::kTPP},  // margin under eps
-      {{2 * eps, 0.2, 0.2}, {0.5, 0.8, 0.8}, Rcc8::kNTPP},   // margin over eps
-      {{-0.5 * eps, 0.2, 0.2}, {0.5, 0.8, 0.8}, Rcc8::kTPP}, // sticks out under eps
-      {{-2 * eps, 0.2, 0.2}, {0.5, 0.8, 0.8}, Rcc8::kPO},    // sticks out over eps
+      {{1 + 0.5 * eps, 0, 0}, {2, 1, 1}, Rcc8::kEC},          // gap under eps
+      {{1 + 2 * eps, 0, 0}, {2, 1, 1}, Rcc8::kDC},            // gap over eps
+      {{1 - 0.5 * eps, 0, 0}, {2, 1, 1}, Rcc8::kEC},          // overlap under eps
+      {{1 - 2 * eps, 0.2, 0.2}, {2, 0.8, 0.8}, Rcc8::kPO},    // overlap over eps
+      {{0.5 * eps, 0.2, 0.2}, {0.5, 0.8, 0.8}, Rcc8::kTPP},   // margin under eps
+      {{2 * eps, 0.2, 0.2}, {0.5, 0.8, 0.8}, Rcc8::kNTPP},    // margin over eps
+      {{-0.5 * eps, 0.2, 0.2}, {0.5, 0.8, 0.8}, Rcc8::kTPP},  // sticks out under eps
+      {{-2 * eps, 0.2, 0.2}, {0.5, 0.8, 0.8}, Rcc8::kPO},     // sticks out over eps
       {{0, 0, 0}, {1 + 0.5 * eps, 1, 1}, Rcc8::kEQ},          // bigger by under eps
       {{0, 0, 0}, {1 + 2 * eps, 1, 1}, Rcc8::kTPPi},          // bigger by over eps
   };
@@ -297,11 +296,14 @@ TEST(RelateConvex, AgreesWithTheGeneralPath) {
     Pose p = RandomPose(rng);
     p.translation *= 0.02;
     switch (kind) {
-      case 0: return *MakeOrientedBox(p, Eigen::Vector3d(1 + u(rng), 1 + u(rng), 1 + u(rng)));
-      case 1: return *MakeFrustum(p, 1.0 + 0.5 * u(rng), 0.8 + 0.3 * u(rng), 0.3, 3);
+      case 0:
+        return *MakeOrientedBox(p, Eigen::Vector3d(1 + u(rng), 1 + u(rng), 1 + u(rng)));
+      case 1:
+        return *MakeFrustum(p, 1.0 + 0.5 * u(rng), 0.8 + 0.3 * u(rng), 0.3, 3);
       default: {
         std::vector<Eigen::Vector3d> pts;
-        for (int i = 0; i < 30; ++i) pts.push_back(p.translation + Eigen::Vector3d(u(rng), u(rng), u(rng)));
+        for (int i = 0; i < 30; ++i)
+          pts.push_back(p.translation + Eigen::Vector3d(u(rng), u(rng), u(rng)));
         return *MakeConvexHull(pts);
       }
     }
@@ -369,8 +371,8 @@ TEST(RelatePrisms, AgreesWithTheGeneralPath) {
           const Solid b = *MakeExtrudedPolygon(pb, hb[0], hb[1]);
           RelatePath path;
           const Rcc8 r = R(a, b, false, &path);
-          ASSERT_EQ(r, R(a, b, true)) << &pa - plans << " " << &pb - plans << " " << ha[0] << " "
-                                      << hb[0];
+          ASSERT_EQ(r, R(a, b, true))
+              << &pa - plans << " " << &pb - plans << " " << ha[0] << " " << hb[0];
           fast += path == RelatePath::kPrisms;
         }
       }
@@ -458,8 +460,8 @@ TEST(RelateConvex, MarginCoversLargeTranslationsAndIllConditionedAxes) {
   for (int k = 0; k < 50; ++k) {
     const double o = 1e6 + 37.25 * k;
     const Solid a = *MakeConvexHull({{o, o, o}, {o + 1, o, o}, {o, o + 1, o}, {o, o, o + 1}});
-    const Solid b = *MakeConvexHull(
-        {{0.25, 0.25, 0.5}, {1, 1, 1}, {2, 1, 1}, {1, 2, 1}, {1, 1, 2}});
+    const Solid b =
+        *MakeConvexHull({{0.25, 0.25, 0.5}, {1, 1, 1}, {2, 1, 1}, {1, 2, 1}, {1, 1, 2}});
     const Pose pa{Eigen::Vector3d(-o, -o, -o), Eigen::Quaterniond::Identity()};
     const Pose id = Pose::Identity();
     EXPECT_EQ(*Relate(a, pa, b, id), *Relate(a, pa, b, id, general)) << o;
@@ -467,8 +469,8 @@ TEST(RelateConvex, MarginCoversLargeTranslationsAndIllConditionedAxes) {
   const Eigen::Quaterniond q(0.41839245322635066, -0.34163105697385471, -0.020576599168689303,
                              0.84131598080674408);
   const Solid a = *MakeConvexHull({{-1, 0, 0}, {3, 0, 0}, {1, -1, -1}, {1.2, 1, -1.1}});
-  const Solid b = *MakeConvexHull(
-      {{0, -2e-6, 1e-11}, {2, 2e-6, 1e-11}, {0.5, -1, 1}, {1.5, 1.2, 1.3}});
+  const Solid b =
+      *MakeConvexHull({{0, -2e-6, 1e-11}, {2, 2e-6, 1e-11}, {0.5, -1, 1}, {1.5, 1.2, 1.3}});
   const Pose m{Eigen::Vector3d::Zero(), q.normalized()};
   EXPECT_EQ(*Relate(a, m, b, m), *Relate(a, m, b, m, general));
 }

@@ -6,8 +6,8 @@
 
 #include "absl/container/flat_hash_map.h"
 #include "absl/status/status.h"
-#include "absl/strings/str_cat.h"
 #include "absl/strings/match.h"
+#include "absl/strings/str_cat.h"
 #include "geometry/internal/cgal_ops.h"
 #include "geometry/internal/pinched_prism.h"
 
@@ -165,9 +165,8 @@ absl::StatusOr<Solid> SolidFromMesh(TriangleMesh mesh, MeshRepairs* repairs) {
     return pinch ? pinched_prism(s) : s;
   }
   if (auto pair = internal::FindSelfIntersection(mesh)) {
-    return pinched_prism(Invalid(
-        "self-intersecting",
-        absl::StrCat("faces ", pair->first, " and ", pair->second, " intersect")));
+    return pinched_prism(Invalid("self-intersecting", absl::StrCat("faces ", pair->first, " and ",
+                                                                   pair->second, " intersect")));
   }
   const bool flipped = internal::OrientToBoundVolume(&mesh);
   if (repairs != nullptr) repairs->reoriented = flipped;

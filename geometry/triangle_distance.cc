@@ -35,8 +35,8 @@ bool SegmentHitsTriangle(const Vector3d& p, const Vector3d& q, const Tri& t) {
 
 // The part of triangle t on the plane (n, d): a segment [lo, hi] along `dir` through `origin`,
 // or false when t does not reach the plane.
-bool PlaneChord(const Tri& t, const Vector3d& n, double d, const Vector3d& dir,
-                Vector3d* lo, Vector3d* hi) {
+bool PlaneChord(const Tri& t, const Vector3d& n, double d, const Vector3d& dir, Vector3d* lo,
+                Vector3d* hi) {
   const Vector3d v[3] = {t.a, t.b, t.c};
   double s[3];
   for (int i = 0; i < 3; ++i) s[i] = n.dot(v[i]) - d;
@@ -121,8 +121,8 @@ double TriangleDistanceSquared(const Tri& s, const Tri& t) {
     best = std::min(best, PointTriangleDistanceSquared(sv[i], t));
     best = std::min(best, PointTriangleDistanceSquared(tv[i], s));
     for (int j = 0; j < 3; ++j) {
-      best = std::min(best, SegmentSegmentDistanceSquared(sv[i], sv[(i + 1) % 3], tv[j],
-                                                          tv[(j + 1) % 3]));
+      best = std::min(
+          best, SegmentSegmentDistanceSquared(sv[i], sv[(i + 1) % 3], tv[j], tv[(j + 1) % 3]));
     }
   }
   return best;
