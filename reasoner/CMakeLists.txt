@@ -1,6 +1,7 @@
 # reasoner/: the engine that applies requests to the semantic model (and, with their issues, the
 # RCC-8 algebra, the temporal monitor and coverage).
-add_library(qstrr_reasoner STATIC constraint_network.cc knowledge_base.cc rcc8_algebra.cc
+add_library(qstrr_reasoner STATIC axioms.cc constraint_network.cc knowledge_base.cc rcc8_algebra.cc
+  scene.cc spatial_reasoner.cc
   shape_solid.cc)
 target_include_directories(qstrr_reasoner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qstrr_reasoner
@@ -13,5 +14,10 @@ qstrr_add_test(NAME reasoner_rcc8_algebra_test SOURCES rcc8_algebra_test.cc
   LIBS qstrr_reasoner qstrr_geometry)
 if(QSTRR_BUILD_TESTS)
   target_compile_definitions(reasoner_rcc8_algebra_test
+    PRIVATE QSTRR_DEFAULT_ONTOLOGY="${QSTRR_DEFAULT_ONTOLOGY}")
+endif()
+qstrr_add_test(NAME reasoner_axioms_test SOURCES axioms_test.cc LIBS qstrr_reasoner)
+if(QSTRR_BUILD_TESTS)
+  target_compile_definitions(reasoner_axioms_test
     PRIVATE QSTRR_DEFAULT_ONTOLOGY="${QSTRR_DEFAULT_ONTOLOGY}")
 endif()

@@ -9,9 +9,9 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "geometry/pose.h"
-#include "reasoner/shape_solid.h"
 #include "ontology/ontology_format.h"
 #include "ontology/validate.h"
+#include "reasoner/shape_solid.h"
 
 namespace qstrr::reasoner {
 
@@ -87,17 +87,6 @@ absl::Status CheckEntityContent(const Ontology& ontology, const ontology::Entity
     if (auto s = ontology::ValidateShape(e.shape); !s.ok()) return Prefixed("entity.shape: ", s);
   }
   return absl::OkStatus();
-}
-
-geometry::Pose ToGeometry(const ontology::Pose& p) {
-  return geometry::Pose{
-      Eigen::Vector3d(p.position.x, p.position.y, p.position.z),
-      Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y, p.orientation.z)};
-}
-
-ontology::Pose FromGeometry(const geometry::Pose& p) {
-  return ontology::Pose{{p.translation.x(), p.translation.y(), p.translation.z()},
-                        {p.rotation.w(), p.rotation.x(), p.rotation.y(), p.rotation.z()}};
 }
 
 }  // namespace
@@ -199,8 +188,8 @@ absl::StatusOr<EntityVersion> KnowledgeBase::UpdateEntity(ontology::Entity entit
   }
   if (fields.shape) {
     // Mass properties are filled only when the attributes are written together with the shape.
-    if (auto s = ValidateAndRepairShape(&entity.shape,
-                                        fields.attributes ? &entity.attributes : nullptr);
+    if (auto s =
+            ValidateAndRepairShape(&entity.shape, fields.attributes ? &entity.attributes : nullptr);
         !s.ok()) {
       return Prefixed("entity.shape.", s);
     }
@@ -303,8 +292,8 @@ absl::StatusOr<PoseAt> KnowledgeBase::GetPose(const std::string& entity_id, Time
   PoseAt out{a, true};
   out.sample.valid_time = t;
   out.sample.record_time = std::max(a.record_time, b.record_time);
-  out.sample.pose =
-      FromGeometry(geometry::Interpolate(ToGeometry(a.pose), ToGeometry(b.pose), fraction));
+  out.sample.pose = FromGeometryPose(
+      geometry::Interpolate(ToGeometryPose(a.pose), ToGeometryPose(b.pose), fraction));
   return out;
 }
 

@@ -10,13 +10,6 @@ namespace {
 
 Eigen::Vector3d ToEigen(const ontology::Vec3& v) { return {v.x, v.y, v.z}; }
 
-geometry::Pose ToPose(const ontology::Pose& p) {
-  return geometry::Pose{ToEigen(p.position),
-                        Eigen::Quaterniond(p.orientation.w, p.orientation.x, p.orientation.y,
-                                           p.orientation.z)
-                            .normalized()};
-}
-
 geometry::Ring2 ToRing(const ontology::Ring& r) {
   geometry::Ring2 out;
   for (std::size_t i = 0; i + 1 < r.xy.size(); i += 2) out.emplace_back(r.xy[i], r.xy[i + 1]);
@@ -29,12 +22,23 @@ absl::Status Prefixed(absl::string_view field, const absl::Status& s) {
 
 template <typename T>
 absl::StatusOr<std::optional<geometry::Solid>> Wrap(absl::string_view field,
-                                                     absl::StatusOr<T> solid) {
+                                                    absl::StatusOr<T> solid) {
   if (!solid.ok()) return Prefixed(field, solid.status());
   return std::optional<geometry::Solid>(*std::move(solid));
 }
 
 }  // namespace
+
+geometry::Pose ToGeometryPose(const ontology::Pose& p) {
+  return geometry::Pose{ToEigen(p.position), Eigen::Quaterniond(p.orientation.w, p.orientation.x,
+                                                                p.orientation.y, p.orientation.z)
+                                                 .normalized()};
+}
+
+ontology::Pose FromGeometryPose(const geometry::Pose& p) {
+  return ontology::Pose{{p.translation.x(), p.translation.y(), p.translation.z()},
+                        {p.rotation.w(), p.rotation.x(), p.rotation.y(), p.rotation.z()}};
+}
 
 absl::StatusOr<std::optional<geometry::Solid>> ToSolid(const ontology::Shape& shape,
                                                        geometry::MeshRepairs* repairs) {
@@ -54,7 +58,7 @@ absl::StatusOr<std::optional<geometry::Solid>> ToSolid(const ontology::Shape& sh
   }
   if (const auto* b = std::get_if<ontology::OrientedBoxShape>(&shape)) {
     return Wrap("oriented_box",
-                geometry::MakeOrientedBox(ToPose(b->center), ToEigen(b->half_extents)));
+                geometry::MakeOrientedBox(ToGeometryPose(b->center), ToEigen(b->half_extents)));
   }
   if (const auto* h = std::get_if<ontology::ConvexHullShape>(&shape)) {
     std::vector<Eigen::Vector3d> points;
@@ -74,8 +78,8 @@ absl::StatusOr<std::optional<geometry::Solid>> ToSolid(const ontology::Shape& sh
                 geometry::MakeExtrudedPolygon(std::move(polygons), e->z_min, e->z_max));
   }
   const auto& f = std::get<ontology::FrustumShape>(shape);
-  return Wrap("frustum", geometry::MakeFrustum(ToPose(f.apex), f.horizontal_fov, f.vertical_fov,
-                                               f.near, f.far));
+  return Wrap("frustum", geometry::MakeFrustum(ToGeometryPose(f.apex), f.horizontal_fov,
+                                               f.vertical_fov, f.near, f.far));
 }
 
 void FillMassProperties(const geometry::Solid& solid, ontology::PhysicalAttributes* attributes) {

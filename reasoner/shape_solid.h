@@ -13,6 +13,11 @@
 
 namespace qstrr::reasoner {
 
+// The instance base's pose as geometry's (the quaternion normalized: stored ones are unit within
+// the API's tolerance).
+geometry::Pose ToGeometryPose(const ontology::Pose& p);
+ontology::Pose FromGeometryPose(const geometry::Pose& p);
+
 // The solid of `shape` (nullopt for an entity without a shape). INVALID_ARGUMENT when the shape
 // fails geometric validation; the message starts with the shape kind's field name ("mesh: not
 // closed: edge (1, 2) of face 3 ...", "extruded_polygon: invalid footprint: ...").

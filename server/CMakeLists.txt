@@ -10,6 +10,7 @@ add_library(qstrr_server STATIC
   entity_service.cc
   ontology_service.cc
   pose_service.cc
+  reasoning_service.cc
   relation_service.cc
   server.cc
   status.cc

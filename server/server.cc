@@ -9,9 +9,11 @@
 #include "grpcpp/health_check_service_interface.h"
 #include "ontology/ontology_format.h"
 #include "reasoner/knowledge_base.h"
+#include "reasoner/spatial_reasoner.h"
 #include "server/entity_service.h"
 #include "server/ontology_service.h"
 #include "server/pose_service.h"
+#include "server/reasoning_service.h"
 #include "server/relation_service.h"
 #include "storage/sqlite_store.h"
 
@@ -25,6 +27,8 @@ struct Server::State {
   std::unique_ptr<EntityService> entity_service;
   std::unique_ptr<PoseService> pose_service;
   std::unique_ptr<RelationService> relation_service;
+  std::unique_ptr<reasoner::SpatialReasoner> reasoner;
+  std::unique_ptr<ReasoningService> reasoning_service;
   std::unique_ptr<grpc::Server> grpc_server;
   int port = 0;
 };
@@ -57,6 +61,8 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerOptions& optio
   state->entity_service = std::make_unique<EntityService>(state->kb.get());
   state->pose_service = std::make_unique<PoseService>(state->kb.get());
   state->relation_service = std::make_unique<RelationService>(state->kb.get());
+  state->reasoner = std::make_unique<reasoner::SpatialReasoner>(state->kb.get());
+  state->reasoning_service = std::make_unique<ReasoningService>(state->reasoner.get());
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -70,6 +76,7 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerOptions& optio
   builder.RegisterService(state->entity_service.get());
   builder.RegisterService(state->pose_service.get());
   builder.RegisterService(state->relation_service.get());
+  builder.RegisterService(state->reasoning_service.get());
   state->grpc_server = builder.BuildAndStart();
   if (state->grpc_server == nullptr || state->port == 0) {
     return absl::UnavailableError(

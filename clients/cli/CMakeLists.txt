@@ -43,6 +43,7 @@ add_library(qstrr_cli STATIC
   pose_csv.cc
   pose_csv.h
   reason_commands.cc
+  reasoning_commands.cc
   relation_commands.cc
   shape_flags.cc
   shape_flags.h

@@ -134,6 +134,8 @@ std::vector<CommandSpec> RelationCommands();
 // relate, shape check: computed in the client from mesh files, no server (geometry_commands.cc).
 std::vector<CommandSpec> GeometryCommands();
 std::vector<CommandSpec> ReasonCommands();
+// reason check, infer, inferred, related: the ReasoningService (reasoning_commands.cc).
+std::vector<CommandSpec> ReasoningCommands();
 
 // The flags every command accepts, before or after the verb.
 std::vector<FlagSpec> GlobalFlags();

@@ -109,6 +109,7 @@ std::vector<CommandSpec> ReasonCommands() {
           .args = "FILE",
           .min_positional = 1,
           .max_positional = 1,
+          .flags = {},
           .summary = "algebraic closure of an RCC-8 constraint network (no server)",
           .details = absl::StrCat(
               kFormat,
@@ -125,6 +126,7 @@ std::vector<CommandSpec> ReasonCommands() {
           .args = "FILE",
           .min_positional = 1,
           .max_positional = 1,
+          .flags = {},
           .summary = "a consistent atomic scenario of an RCC-8 network, or \"inconsistent\"",
           .details = absl::StrCat(
               kFormat,
