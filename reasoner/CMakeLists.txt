@@ -2,7 +2,7 @@
 # RCC-8 algebra, the temporal monitor and coverage).
 add_library(qstrr_reasoner STATIC axioms.cc constraint_network.cc knowledge_base.cc rcc8_algebra.cc
   scene.cc spatial_reasoner.cc
-  shape_solid.cc)
+  network_closure.cc rcc8_horn.cc shape_solid.cc)
 target_include_directories(qstrr_reasoner PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qstrr_reasoner
   PUBLIC qstrr_ontology qstrr_geometry absl::synchronization

@@ -1,12 +1,16 @@
 #include "reasoner/constraint_network.h"
 
-#include <queue>
+#include <algorithm>
+#include <cassert>
+#include <span>
 #include <utility>
 
 #include "absl/status/status.h"
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "reasoner/network_closure.h"
+#include "reasoner/rcc8_horn.h"
 
 namespace qstrr::reasoner {
 
@@ -52,96 +56,133 @@ void ConstraintNetwork::Set(int i, int j, Rcc8Set s) {
   m_[Index(j, i)] = Converse(s).bits();
 }
 
+std::optional<Clash> AlgebraicClosure(ConstraintNetwork* network) {
+  internal::ClosureWorkspace workspace;
+  return workspace.CloseAll(network);
+}
+
 namespace {
 
-// Closure revising first the pairs of `seeds` (all non-universal pairs when empty): after one
-// pair of a closed network changed, only what follows from it needs revising.
-std::optional<Clash> Close(ConstraintNetwork* network,
-                           const std::vector<std::pair<int, int>>& seeds) {
-  ConstraintNetwork& net = *network;
-  const int n = net.size();
-  // Pairs (i < j) to revise, most constraining first; `queued` avoids duplicates.
-  using Entry = std::pair<int, std::pair<int, int>>;  // (size, (i, j))
-  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> queue;
-  for (int i = 0; i < n; ++i) {
-    if (net.Get(i, i).empty()) return Clash{i, i, i, Rcc8::kEQ, Rcc8::kEQ, Rcc8Set()};
+using internal::ClosureWorkspace;
+using internal::TrailEntry;
+
+// What a search splits a label into: members of Ĥ8 (until every label is one), or base relations
+// (until every label is atomic).
+enum class Split { kH8, kBase };
+
+// The index-th choice for a label, empty past the last.
+Rcc8Set Choice(Split split, Rcc8Set label, int index) {
+  if (split == Split::kH8) {
+    const std::span<const Rcc8Set> cover = H8Cover(label);
+    return index < static_cast<int>(cover.size()) ? cover[index] : Rcc8Set();
   }
-  std::vector<bool> queued(static_cast<std::size_t>(n) * n, false);
-  auto push = [&](int i, int j) {
-    if (i > j) std::swap(i, j);
-    if (i == j || queued[static_cast<std::size_t>(i) * n + j]) return;
-    queued[static_cast<std::size_t>(i) * n + j] = true;
-    queue.push({net.Get(i, j).size(), {i, j}});
-  };
-  if (seeds.empty()) {
-    for (int i = 0; i < n; ++i) {
-      for (int j = i + 1; j < n; ++j) {
-        if (!net.Get(i, j).universal()) push(i, j);
+  for (std::uint8_t bits = label.bits(); bits != 0; bits &= bits - 1) {
+    if (index-- == 0) return Rcc8Set(static_cast<std::uint8_t>(bits & -bits));
+  }
+  return Rcc8Set();
+}
+
+// The pairs whose labels may be outside Ĥ8, so that picking one need not scan the network: those
+// outside to start with, and those that a change on the trail took out of it or, undone, brings
+// back (its old label). A search narrows few pairs out of Ĥ8, so the list stays short.
+class H8Candidates {
+ public:
+  explicit H8Candidates(const ConstraintNetwork& net)
+      : n_(net.size()), listed_(static_cast<std::size_t>(n_) * n_, false) {
+    for (int i = 0; i < n_; ++i) {
+      for (int j = i + 1; j < n_; ++j) {
+        if (!InH8(net.Get(i, j))) Add(i, j);
       }
     }
   }
-  for (const auto& [i, j] : seeds) push(i, j);
-  while (!queue.empty()) {
-    const auto [i, j] = queue.top().second;
-    queue.pop();
-    queued[static_cast<std::size_t>(i) * n + j] = false;
-    const Rcc8Set ij = net.Get(i, j);
-    for (int k = 0; k < n; ++k) {
-      if (k == i || k == j) continue;
-      // i-j-k: refine i-to-k; k-i-j: refine k-to-j. Rows i and j only (k-to-i and k-to-j are
-      // the converses of i-to-k and j-to-k), so that the scan stays in two rows of memory.
-      const Rcc8Set ik = net.Get(i, k);
-      const Rcc8Set jk = net.Get(j, k);
-      const Rcc8Set new_ik = ik & Compose(ij, jk);
-      if (new_ik != ik) {
-        if (new_ik.empty()) return Clash{i, j, k, ij, jk, ik};
-        net.Set(i, k, new_ik);
-        push(i, k);
+
+  // The pair outside Ĥ8 whose label has the fewest relations, then the smallest cover, then the
+  // first listed; nullopt when every label is in Ĥ8. Lists what `trail` changed since last time.
+  std::optional<std::pair<int, int>> Pick(const ConstraintNetwork& net,
+                                          const std::vector<TrailEntry>& trail) {
+    scanned_ = std::min(scanned_, trail.size());
+    for (; scanned_ < trail.size(); ++scanned_) {
+      const TrailEntry& e = trail[scanned_];
+      if (!InH8(Rcc8Set(e.old)) || !InH8(net.Get(e.i, e.k))) Add(e.i, e.k);
+    }
+    std::optional<std::pair<int, int>> best;
+    int best_key = 1 << 30;
+    for (const auto& [i, j] : pairs_) {
+      const Rcc8Set s = net.Get(i, j);
+      if (InH8(s)) continue;
+      const int key = s.size() * 4 + static_cast<int>(H8Cover(s).size());
+      if (key < best_key) {
+        best_key = key;
+        best = {i, j};
       }
-      const Rcc8Set kj = Converse(jk);
-      const Rcc8Set new_kj = kj & Compose(Converse(net.Get(i, k)), ij);
-      if (new_kj != kj) {
-        if (new_kj.empty()) return Clash{k, i, j, net.Get(k, i), ij, kj};
-        net.Set(k, j, new_kj);
-        push(k, j);
-      }
+    }
+    return best;
+  }
+
+ private:
+  void Add(int i, int j) {
+    if (i > j) std::swap(i, j);
+    const std::size_t bit = static_cast<std::size_t>(i) * n_ + j;
+    if (listed_[bit]) return;
+    listed_[bit] = true;
+    pairs_.push_back({i, j});
+  }
+
+  int n_;
+  std::vector<bool> listed_;
+  std::vector<std::pair<int, int>> pairs_;
+  std::size_t scanned_ = 0;  // trail entries looked at
+};
+
+// The first pair from `from` on (i < j, row by row) that is not atomic; nullopt when none is.
+// Labels only shrink as a search goes deeper, so pairs before the deepest choice stay atomic.
+std::optional<std::pair<int, int>> PickBase(const ConstraintNetwork& net,
+                                            std::pair<int, int> from) {
+  for (int i = from.first; i < net.size(); ++i) {
+    for (int j = i == from.first ? from.second : i + 1; j < net.size(); ++j) {
+      if (!net.Get(i, j).atomic()) return std::make_pair(i, j);
     }
   }
   return std::nullopt;
 }
 
-}  // namespace
-
-std::optional<Clash> AlgebraicClosure(ConstraintNetwork* network) { return Close(network, {}); }
-
-namespace {
-
-bool SolveClosed(ConstraintNetwork* network) {
-  ConstraintNetwork& net = *network;
-  // The pair with the fewest relations above one.
-  int bi = -1, bj = -1, best = 9;
-  for (int i = 0; i < net.size(); ++i) {
-    for (int j = i + 1; j < net.size(); ++j) {
-      const int s = net.Get(i, j).size();
-      if (s > 1 && s < best) {
-        best = s;
-        bi = i;
-        bj = j;
+// Depth-first search over the choices of `split`, closing after each; the network must be
+// closed to start with. On success the network holds the closed refinement found (its changes
+// on `trail`); on failure it is back as it was.
+bool Search(ConstraintNetwork* network, ClosureWorkspace* workspace, std::vector<TrailEntry>* trail,
+            Split split) {
+  struct Frame {
+    int i, j;
+    Rcc8Set label;  // before the choice
+    int next;       // the next choice to try
+    std::size_t mark;
+  };
+  std::vector<Frame> stack;
+  std::optional<H8Candidates> candidates;
+  if (split == Split::kH8) candidates.emplace(*network);
+  while (true) {
+    const std::optional<std::pair<int, int>> pick =
+        split == Split::kH8
+            ? candidates->Pick(*network, *trail)
+            : PickBase(*network, stack.empty() ? std::make_pair(0, 1)
+                                               : std::make_pair(stack.back().i, stack.back().j));
+    if (!pick) return true;
+    const auto [i, j] = *pick;
+    stack.push_back({i, j, network->Get(i, j), 0, trail->size()});
+    // The next choice that closes, backtracking when a pair has none left.
+    while (true) {
+      if (stack.empty()) return false;
+      Frame& f = stack.back();
+      internal::Undo(network, trail, f.mark);
+      const Rcc8Set choice = Choice(split, f.label, f.next++);
+      if (choice.empty()) {
+        stack.pop_back();
+        continue;
       }
+      internal::SetTrailed(network, f.i, f.j, choice, trail);
+      if (!workspace->CloseFrom(network, f.i, f.j, trail)) break;
     }
   }
-  if (bi < 0) return true;  // atomic and closed: a consistent scenario
-  const Rcc8Set choices = net.Get(bi, bj);
-  for (Rcc8 r : choices.relations()) {
-    ConstraintNetwork trial = net;
-    trial.Set(bi, bj, r);
-    if (Close(&trial, {{bi, bj}})) continue;
-    if (SolveClosed(&trial)) {
-      net = std::move(trial);
-      return true;
-    }
-  }
-  return false;
 }
 
 bool IsNameChar(char c) {
@@ -150,9 +191,28 @@ bool IsNameChar(char c) {
 
 }  // namespace
 
+bool Consistent(ConstraintNetwork* network) {
+  ClosureWorkspace workspace;
+  if (workspace.CloseAll(network)) return false;
+  std::vector<TrailEntry> trail;
+  const bool consistent = Search(network, &workspace, &trail, Split::kH8);
+  internal::Undo(network, &trail, 0);
+  return consistent;
+}
+
 bool Solve(ConstraintNetwork* network) {
-  if (AlgebraicClosure(network)) return false;
-  return SolveClosed(network);
+  ClosureWorkspace workspace;
+  if (workspace.CloseAll(network)) return false;
+  std::vector<TrailEntry> trail;
+  if (!Search(network, &workspace, &trail, Split::kH8)) return false;
+  // Closed with every label in Ĥ8, the network is consistent. Narrowing one label to a base
+  // relation leaves a network over Ĥ8, consistent when its closure does not clash (and the
+  // relation a solution uses does not). So the search over base relations that follows never
+  // goes back beyond the pair it is trying.
+  if (Search(network, &workspace, &trail, Split::kBase)) return true;
+  assert(false && "a closed network over H8 had no atomic refinement");
+  internal::Undo(network, &trail, 0);
+  return false;
 }
 
 absl::StatusOr<ConstraintNetwork> ParseNetwork(absl::string_view text, absl::string_view source) {

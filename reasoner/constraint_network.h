@@ -1,7 +1,8 @@
 // Qualitative constraint networks over RCC-8: for each pair of entities (measured or only
 // planned) the set of relations still possible. Algebraic closure (path consistency) refines
-// every pair and finds inconsistencies; Solve finds a consistent atomic scenario or proves there
-// is none. The network file format of `qstrr reason` is read here too.
+// every pair and finds inconsistencies; Consistent decides whether there is a solution, Solve
+// finds a consistent atomic scenario or proves there is none. The network file format of
+// `qstrr reason` is read here too.
 #ifndef QSTRR_REASONER_CONSTRAINT_NETWORK_H_
 #define QSTRR_REASONER_CONSTRAINT_NETWORK_H_
 
@@ -15,6 +16,10 @@
 #include "reasoner/rcc8_algebra.h"
 
 namespace qstrr::reasoner {
+
+namespace internal {
+class ClosureWorkspace;
+}  // namespace internal
 
 // A complete network over named variables, stored densely (n x n bytes); every pair starts as
 // the universal relation, every variable is EQ to itself. Not synchronized.
@@ -35,6 +40,8 @@ class ConstraintNetwork {
   void Set(int i, int j, Rcc8Set s);
 
  private:
+  friend class internal::ClosureWorkspace;  // closure scans the rows in place
+
   std::size_t Index(int i, int j) const { return static_cast<std::size_t>(i) * stride_ + j; }
   void Grow();
 
@@ -56,8 +63,14 @@ struct Clash {
 // network is then path-consistent), the clash otherwise (the network is then partly refined).
 std::optional<Clash> AlgebraicClosure(ConstraintNetwork* network);
 
-// Full consistency by backtracking over base relations with closure after each choice. On
-// success the network holds a consistent atomic scenario that refines the input and true is
+// Whether the network has a solution: closure, then a backtracking search that splits labels
+// outside the tractable subclass Ĥ8 (reasoner/rcc8_horn.h) into members of it, closing after
+// each choice. Afterwards (either way) the network holds its algebraic closure; when that
+// closure itself clashes, the network is left as closure made it and false is returned.
+bool Consistent(ConstraintNetwork* network);
+
+// Full consistency, as Consistent, followed by the choice of one base relation for every pair.
+// On success the network holds a consistent atomic scenario that refines the input and true is
 // returned; false when there is none (the network is then left as closure made it).
 bool Solve(ConstraintNetwork* network);
 

@@ -39,11 +39,6 @@ std::string Text(const TopologicalRelation& r) {
 
 }  // namespace
 
-bool HasScenario(const ConstraintNetwork& network) {
-  ConstraintNetwork copy = network;
-  return Solve(&copy);
-}
-
 absl::StatusOr<std::unique_ptr<Scene>> Scene::Load(KnowledgeBase* kb,
                                                    const ReasoningContext& context) {
   std::unique_ptr<Scene> scene(new Scene(kb, context));
@@ -210,7 +205,7 @@ absl::StatusOr<Scene::Network> Scene::BuildNetwork(const std::vector<std::string
                        r.allowed);
     }
   }
-  if (!AlgebraicClosure(&n->net) && HasScenario(n->net)) return n;
+  if (Consistent(&n->net)) return n;  // and closed
   auto report = Check(ids);
   if (!report.ok()) return report.status();
   const std::string first =
@@ -227,7 +222,7 @@ absl::StatusOr<ConsistencyReport> Scene::Check(const std::vector<std::string>& i
   report.entities = n->net.size();
   report.measured = static_cast<int>(n->measured.size());
   ConstraintNetwork current = n->net;
-  if (AlgebraicClosure(&current) || !HasScenario(current)) {
+  if (!Consistent(&current)) {
     // Exact geometry is always consistent; within a tolerance it need not be.
     Conflict c;
     c.measured = n->measured;
@@ -248,7 +243,7 @@ absl::StatusOr<ConsistencyReport> Scene::Check(const std::vector<std::string>& i
     ConstraintNetwork trial = current;
     trial.Constrain(*trial.Find(r.assertion->subject_id), *trial.Find(r.assertion->object_id),
                     r.allowed);
-    if (!AlgebraicClosure(&trial) && HasScenario(trial)) {
+    if (Consistent(&trial)) {
       current = std::move(trial);
       accepted.push_back(k);
     } else {
@@ -277,7 +272,7 @@ Conflict Scene::Explain(const Network& network, const std::vector<int>& accepted
       const int s = net.Variable(a.subject_id), o = net.Variable(a.object_id);
       if (net.Constrain(s, o, requirements_[k].allowed).empty()) return true;
     }
-    return AlgebraicClosure(&net).has_value() || !HasScenario(net);
+    return !Consistent(&net);
   };
   auto entities_of = [&](const std::vector<int>& reqs) {
     absl::flat_hash_set<std::string> ids;

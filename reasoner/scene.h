@@ -102,9 +102,6 @@ class Scene {
   absl::flat_hash_map<std::string, std::unique_ptr<PlacedEntity>> entities_;
 };
 
-// Whether the network has a consistent scenario (leaves `network` unchanged).
-bool HasScenario(const ConstraintNetwork& network);
-
 }  // namespace qstrr::reasoner
 
 #endif  // QSTRR_REASONER_SCENE_H_

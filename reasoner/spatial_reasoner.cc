@@ -29,7 +29,7 @@ Rcc8Set MinimalLabel(const ConstraintNetwork& net, int i, int j) {
   for (Rcc8 r : label.relations()) {
     ConstraintNetwork trial = net;
     trial.Set(i, j, r);
-    if (!AlgebraicClosure(&trial) && HasScenario(trial)) minimal = minimal | r;
+    if (Consistent(&trial)) minimal = minimal | r;
   }
   return minimal;
 }
