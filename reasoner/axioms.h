@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "absl/container/flat_hash_map.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
 #include "ontology/instance.h"
@@ -46,11 +47,13 @@ class AxiomClosure {
   AxiomClosure(const ontology::Ontology* ontology,
                std::vector<ontology::RelationAssertion> assertions);
 
-  // Every fact relation(x, y) that follows, for `relation` itself (its specialisations'
-  // assertions count as it), restricted to subject x == `subject` and object y == `object` where
-  // those are not empty; one fact per pair, with the shortest chain. Reflexive axioms add no
-  // facts (x R x holds for every x and is not listed). INVALID_ARGUMENT for an unknown relation
-  // type or a topological one.
+  // Every fact relation(x, y) that follows, restricted to subject x == `subject` and object
+  // y == `object` where those are not empty: from assertions of the relation or a
+  // specialisation, reversed through a symmetric type or a converse between them, chained when
+  // the relation (or a specialisation of it) is transitive. One fact per pair, with the shortest
+  // chain; never x R x (reflexive relations hold of everything; an irreflexive one broken is a
+  // violation). The cost is one search from the given end (keep one of them set for large
+  // instance bases). INVALID_ARGUMENT for an unknown relation type or a topological one.
   absl::StatusOr<std::vector<Fact>> Holds(absl::string_view relation, absl::string_view subject,
                                           absl::string_view object) const;
 
@@ -58,18 +61,30 @@ class AxiomClosure {
   // object.
   std::vector<Fact> About(absl::string_view entity) const;
 
-  // The assertions that break irreflexive or asymmetric axioms, one violation per relation type
-  // and entity (or pair).
+  // The assertions that break irreflexive or asymmetric axioms (directly, or through a chain of
+  // a transitive relation); each set of assertions is reported once, irreflexive first.
   std::vector<AxiomViolation> Violations() const;
 
  private:
   struct Edge {
-    std::string from, to;
+    int from, to;           // nodes of the graph
     std::size_t assertion;  // index into assertions_
     std::string rule;
   };
-  std::vector<Edge> Edges(const ontology::RelationType& type) const;
-  std::vector<Fact> Derive(const ontology::RelationType& type) const;
+  // The edges of one relation type over the entities its assertions name.
+  struct Graph {
+    std::vector<Edge> edges;
+    absl::flat_hash_map<std::string, int> ids;
+    std::vector<std::string> names;
+    std::vector<std::vector<int>> out, in;  // edge indices per node
+  };
+  Graph Build(const ontology::RelationType& type) const;
+  std::vector<const ontology::RelationType*> Chaining(const ontology::RelationType& type) const;
+  static std::vector<std::vector<int>> Reach(const Graph& g, const std::string& start, bool forward,
+                                             bool transitive);
+  Fact ToFact(const Graph& g, const std::string& relation, const std::vector<int>& path) const;
+  std::vector<Fact> From(const ontology::RelationType& type, const std::string& start,
+                         bool forward) const;
 
   const ontology::Ontology* ontology_;
   std::vector<ontology::RelationAssertion> assertions_;

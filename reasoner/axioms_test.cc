@@ -1,6 +1,9 @@
 #include "reasoner/axioms.h"
 
+#include <algorithm>
+#include <string>
 #include <utility>
+#include <vector>
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
@@ -23,6 +26,46 @@ ontology::Ontology DefaultOntology() {
   directly.name = "directly_above";
   directly.parents = {"above"};
   EXPECT_TRUE(o->AddRelationType(directly).ok());
+  return *std::move(o);
+}
+
+ontology::RelationType Type(std::string name, std::vector<std::string> parents) {
+  ontology::RelationType t;
+  t.name = std::move(name);
+  t.parents = std::move(parents);
+  return t;
+}
+
+ontology::Ontology ExtendedOntology() {
+  auto defs = ontology::ReadOntologyFile(QSTRR_DEFAULT_ONTOLOGY);
+  EXPECT_TRUE(defs.ok()) << defs.status();
+  auto o = ontology::Ontology::Build(*std::move(defs));
+  EXPECT_TRUE(o.ok()) << o.status();
+  // higher (not transitive) > lifted (transitive); linked > joined (symmetric) > welded;
+  // lower > lo (inverse of hi) ; hi > directly_hi.
+  ontology::RelationType higher = Type("higher", {});
+  higher.family = ontology::RelationFamily::kSemantic;
+  EXPECT_TRUE(o->AddRelationType(higher).ok());
+  ontology::RelationType lifted = Type("lifted", {"higher"});
+  lifted.transitive = true;
+  EXPECT_TRUE(o->AddRelationType(lifted).ok());
+  ontology::RelationType linked = Type("linked", {});
+  linked.family = ontology::RelationFamily::kSemantic;
+  EXPECT_TRUE(o->AddRelationType(linked).ok());
+  ontology::RelationType joined = Type("joined", {"linked"});
+  joined.symmetric = true;
+  EXPECT_TRUE(o->AddRelationType(joined).ok());
+  EXPECT_TRUE(o->AddRelationType(Type("welded", {"joined"})).ok());
+  ontology::RelationType lower = Type("lower", {});
+  lower.family = ontology::RelationFamily::kSemantic;
+  EXPECT_TRUE(o->AddRelationType(lower).ok());
+  ontology::RelationType hi = Type("hi", {});
+  hi.family = ontology::RelationFamily::kSemantic;
+  EXPECT_TRUE(o->AddRelationType(hi).ok());
+  ontology::RelationType lo = Type("lo", {"lower"});
+  lo.inverse_of = "hi";
+  EXPECT_TRUE(o->AddRelationType(lo).ok());
+  EXPECT_TRUE(o->AddRelationType(Type("directly_hi", {"hi"})).ok());
   return *std::move(o);
 }
 
@@ -102,6 +145,51 @@ TEST(AxiomClosure, AboutListsEveryRelationOfAnEntity) {
   AxiomClosure c(&o, {A("1", "a", "above", "b"), A("2", "b", "parallel", "c")});
   EXPECT_THAT(Triples(c.About("b")),
               UnorderedElementsAre("a above b", "b under a", "b parallel c", "c parallel b"));
+}
+
+TEST(AxiomHierarchy, TransitiveSubrelationOfANonTransitiveType) {
+  const ontology::Ontology o = ExtendedOntology();
+  AxiomClosure c(&o, {A("1", "a", "lifted", "b"), A("2", "b", "lifted", "c")});
+  EXPECT_THAT(Triples(*c.Holds("higher", "a", "")),
+              UnorderedElementsAre("a higher b", "a higher c"));  // lifted(a, c) => higher(a, c)
+}
+
+TEST(AxiomHierarchy, SymmetricIntermediateAncestor) {
+  const ontology::Ontology o = ExtendedOntology();
+  AxiomClosure c(&o, {A("1", "w1", "welded", "w2")});
+  EXPECT_THAT(Triples(*c.Holds("linked", "w2", "")), UnorderedElementsAre("w2 linked w1"));
+}
+
+TEST(AxiomHierarchy, InverseOfAnAncestor) {
+  const ontology::Ontology o = ExtendedOntology();
+  AxiomClosure c(&o, {A("1", "a", "directly_hi", "b")});
+  EXPECT_THAT(Triples(*c.Holds("lower", "b", "")), UnorderedElementsAre("b lower a"));
+}
+
+TEST(AxiomHierarchy, ReflexiveRelationsListNoSelfFacts) {
+  const ontology::Ontology o = ExtendedOntology();
+  AxiomClosure c(&o, {A("1", "a", "equal_height", "b")});
+  EXPECT_THAT(Triples(*c.Holds("equal_height", "a", "a")), IsEmpty());
+}
+
+// A chain of 400 above assertions: a question about one entity searches from it only.
+TEST(AxiomHierarchy, LongChains) {
+  const ontology::Ontology o = ExtendedOntology();
+  std::vector<ontology::RelationAssertion> chain;
+  for (int i = 0; i < 400; ++i) {
+    chain.push_back(
+        A("h" + std::to_string(i), "f" + std::to_string(i), "above", "f" + std::to_string(i + 1)));
+  }
+  AxiomClosure c(&o, std::move(chain));
+  EXPECT_THAT(c.About("nobody"), IsEmpty());
+  auto above = c.Holds("above", "f0", "");
+  ASSERT_TRUE(above.ok());
+  EXPECT_EQ(above->size(), 400u);
+  auto last =
+      std::find_if(above->begin(), above->end(), [](const Fact& f) { return f.object == "f400"; });
+  ASSERT_NE(last, above->end());
+  EXPECT_EQ(last->assertion_ids.size(), 400u);  // f0 above f400 through every link
+  EXPECT_THAT(c.Violations(), IsEmpty());
 }
 
 }  // namespace

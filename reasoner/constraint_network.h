@@ -52,7 +52,9 @@ class ConstraintNetwork {
 };
 
 // Where closure found the network inconsistent: composing i-to-k with k-to-j left nothing of
-// i-to-j. The constraints are those at that moment (already refined by closure).
+// i-to-j. The constraints are those at that moment (already refined by closure). A pair whose
+// own constraints leave nothing has k == j and ij empty; a variable not EQ to itself has
+// i == k == j.
 struct Clash {
   int i = 0, k = 0, j = 0;
   Rcc8Set ik, kj, ij;

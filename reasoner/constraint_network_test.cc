@@ -1,6 +1,7 @@
 #include "reasoner/constraint_network.h"
 
 #include <random>
+#include <set>
 
 #include "absl/strings/str_cat.h"
 #include "gmock/gmock.h"
@@ -68,6 +69,22 @@ TEST(AlgebraicClosure, ReportsTheClash) {
   EXPECT_TRUE((Compose(clash->ik, clash->kj) & clash->ij).empty());
   ConstraintNetwork self = Parse("a a DC\n");
   EXPECT_TRUE(AlgebraicClosure(&self).has_value());
+}
+
+TEST(AlgebraicClosure, ConstraintsWithNothingInCommonClash) {
+  // Was a write before the queue's first bucket (a label of no relations was queued).
+  for (const char* text : {"a b TPP\na b DC\nc d DC\n", "c d DC\nb a TPPi\na b DC\n"}) {
+    ConstraintNetwork net = Parse(text);
+    std::optional<Clash> clash = AlgebraicClosure(&net);
+    ASSERT_TRUE(clash.has_value()) << text;
+    EXPECT_EQ(std::set<std::string>({net.name(clash->i), net.name(clash->j)}),
+              std::set<std::string>({"a", "b"}));
+    EXPECT_TRUE(clash->ij.empty());
+    ConstraintNetwork again = Parse(text);
+    EXPECT_FALSE(Consistent(&again));
+    ConstraintNetwork solve = Parse(text);
+    EXPECT_FALSE(Solve(&solve));
+  }
 }
 
 // Random networks: closure is idempotent and never loses a relation that a solution uses;

@@ -192,6 +192,8 @@ std::optional<Clash> ClosureWorkspace::CloseAll(ConstraintNetwork* network) {
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {
       const Rcc8Set s = net.Get(i, j);
+      // Constraints that intersect to nothing (A B TPP, A B DC) are a clash of their own.
+      if (s.empty()) return Clash{i, j, j, s, Rcc8::kEQ, s};
       if (!s.universal()) Push(i, j, s.size());
     }
   }

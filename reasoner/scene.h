@@ -39,6 +39,10 @@ struct PlacedEntity {
   bool measured() const { return solid.has_value() && placed; }
 };
 
+// The base relations a topological relation type allows: those that specialise it, or for a
+// type none does (a user's sealed_inside under NTPP) what its parents allow together.
+Rcc8Set RequiredSet(const ontology::Ontology& ontology, const std::string& relation);
+
 // A topological assertion with the base relations it allows.
 struct Requirement {
   const ontology::RelationAssertion* assertion;
@@ -63,6 +67,8 @@ class Scene {
   absl::StatusOr<std::vector<const PlacedEntity*>> Entities(const std::string& concept_name);
   // The ids the requirements name, in first-mention order.
   std::vector<std::string> RequirementEntities() const;
+  // `seeds` and every entity connected to one of them through requirements, seeds first.
+  std::vector<std::string> Component(const std::vector<std::string>& seeds) const;
 
   // The measured relation of a to b; nullopt unless both are measured in one frame.
   absl::StatusOr<std::optional<Rcc8>> Measured(const PlacedEntity& a, const PlacedEntity& b);
@@ -92,6 +98,9 @@ class Scene {
   Scene(KnowledgeBase* kb, ReasoningContext context) : kb_(kb), context_(std::move(context)) {}
 
   absl::StatusOr<Network> MeasuredNetwork(const std::vector<std::string>& ids);
+  // The entity `id` at t from its version (nullptr: none at t).
+  absl::StatusOr<std::unique_ptr<PlacedEntity>> Place(const std::string& id,
+                                                      const ontology::EntityVersion* version);
   Conflict Explain(const Network& measured, const std::vector<int>& accepted, int breaking) const;
 
   KnowledgeBase* const kb_;

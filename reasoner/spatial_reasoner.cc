@@ -11,13 +11,37 @@
 namespace qstrr::reasoner {
 namespace {
 
-// The requirements' entities, then `more`.
+absl::Status Prefixed(absl::string_view field, const absl::Status& s) {
+  return absl::Status(s.code(), absl::StrCat(field, ": ", s.message()));
+}
+
+// The scene at t with the request's entities checked: NOT_FOUND naming the field for one that
+// does not exist at t.
+absl::StatusOr<std::unique_ptr<Scene>> Load(
+    KnowledgeBase* kb, const ReasoningContext& context,
+    std::initializer_list<std::pair<absl::string_view, const std::string*>> named) {
+  auto scene = Scene::Load(kb, context);
+  if (!scene.ok()) return scene.status();
+  for (const auto& [field, id] : named) {
+    if (auto e = (*scene)->Entity(*id, /*require_exists=*/true); !e.ok()) {
+      return Prefixed(field, e.status());
+    }
+  }
+  for (std::size_t i = 0; i < context.entity_ids.size(); ++i) {
+    if (auto e = (*scene)->Entity(context.entity_ids[i], /*require_exists=*/true); !e.ok()) {
+      return Prefixed(absl::StrCat("context.entity_ids[", i, "]"), e.status());
+    }
+  }
+  return scene;
+}
+
+// The entities a question about `asked` needs: those and the context's, with everything the
+// requirements connect them to. Measured entities outside it relate to them through its
+// measured members (OneStep).
 std::vector<std::string> Participants(const Scene& scene, const ReasoningContext& context,
-                                      std::initializer_list<const std::string*> more) {
-  std::vector<std::string> ids = scene.RequirementEntities();
-  ids.insert(ids.end(), context.entity_ids.begin(), context.entity_ids.end());
-  for (const std::string* id : more) ids.push_back(*id);
-  return ids;
+                                      std::vector<std::string> asked) {
+  asked.insert(asked.end(), context.entity_ids.begin(), context.entity_ids.end());
+  return scene.Component(asked);
 }
 
 // The minimal label of (i, j) in a closed, consistent network: the base relations some
@@ -38,6 +62,23 @@ void Annotate(const ontology::Ontology& ontology, std::vector<TopologicalRelatio
   for (TopologicalRelation& r : *relations) r.holds = HoldingRelations(ontology, r.relations);
 }
 
+// The relation of a measured entity `x` outside the network to its variable `e`, through the
+// network's measured members m: the intersection of R(x, m) o R(m, e). Universal when none
+// ties them.
+absl::StatusOr<Rcc8Set> OneStep(Scene& scene, const Scene::Network& network, const PlacedEntity& x,
+                                int e) {
+  Rcc8Set label = Rcc8Set::All();
+  for (int m = 0; m < network.net.size(); ++m) {
+    if (m == e || !network.vars[m]->measured()) continue;
+    const Rcc8Set me = network.net.Get(m, e);
+    if (me.universal()) continue;
+    auto xm = scene.Measured(x, *network.vars[m]);
+    if (!xm.ok()) return xm.status();
+    if (*xm) label = label & Compose(**xm, me);
+  }
+  return label;
+}
+
 }  // namespace
 
 std::vector<std::string> HoldingRelations(const ontology::Ontology& ontology, Rcc8Set s) {
@@ -56,23 +97,18 @@ std::vector<std::string> HoldingRelations(const ontology::Ontology& ontology, Rc
 
 absl::StatusOr<ConsistencyReport> SpatialReasoner::CheckConsistency(
     const ReasoningContext& context) {
-  auto scene = Scene::Load(kb_, context);
+  auto scene = Load(kb_, context, {});
   if (!scene.ok()) return scene.status();
-  for (const std::string& id : context.entity_ids) {
-    if (auto e = (*scene)->Entity(id, /*require_exists=*/true); !e.ok()) return e.status();
-  }
-  return (*scene)->Check(Participants(**scene, context, {}));
+  std::vector<std::string> ids = (*scene)->RequirementEntities();
+  ids.insert(ids.end(), context.entity_ids.begin(), context.entity_ids.end());
+  return (*scene)->Check(ids);
 }
 
 absl::StatusOr<SpatialReasoner::Inference> SpatialReasoner::InferRelation(
     const std::string& subject, const std::string& object, const ReasoningContext& context) {
-  auto scene = Scene::Load(kb_, context);
+  auto scene = Load(kb_, context, {{"subject_id", &subject}, {"object_id", &object}});
   if (!scene.ok()) return scene.status();
-  auto a = (*scene)->Entity(subject, /*require_exists=*/true);
-  if (!a.ok()) return a.status();
-  auto b = (*scene)->Entity(object, /*require_exists=*/true);
-  if (!b.ok()) return b.status();
-  auto network = (*scene)->BuildNetwork(Participants(**scene, context, {&subject, &object}));
+  auto network = (*scene)->BuildNetwork(Participants(**scene, context, {subject, object}));
   if (!network.ok()) return network.status();
   const int i = *network->net.Find(subject), j = *network->net.Find(object);
   Inference out;
@@ -84,7 +120,8 @@ absl::StatusOr<SpatialReasoner::Inference> SpatialReasoner::InferRelation(
     r.relations = minimal;
   }
   r.holds = HoldingRelations((*scene)->ontology(), r.relations);
-  for (Fact& f : AxiomClosure(&(*scene)->ontology(), (*scene)->assertions()).About(subject)) {
+  const AxiomClosure axioms(&(*scene)->ontology(), (*scene)->assertions());
+  for (Fact& f : axioms.About(subject)) {
     if (f.subject == object || f.object == object) out.facts.push_back(std::move(f));
   }
   return out;
@@ -92,19 +129,15 @@ absl::StatusOr<SpatialReasoner::Inference> SpatialReasoner::InferRelation(
 
 absl::StatusOr<SpatialReasoner::Inferred> SpatialReasoner::ListInferred(
     const std::string& entity, const ReasoningContext& context) {
-  auto scene = Scene::Load(kb_, context);
+  auto scene = Load(kb_, context, {{"entity_id", &entity}});
   if (!scene.ok()) return scene.status();
-  auto e = (*scene)->Entity(entity, /*require_exists=*/true);
+  auto e = (*scene)->Entity(entity);
   if (!e.ok()) return e.status();
-  std::vector<std::string> ids = Participants(**scene, context, {&entity});
-  // Measured entities it touches or overlaps take part; the ones it is DC from are not listed.
-  auto everything = (*scene)->Entities("");
-  if (!everything.ok()) return everything.status();
-  for (const PlacedEntity* other : *everything) {
-    if (other->id == entity) continue;
-    auto r = (*scene)->Measured(**e, *other);
-    if (!r.ok()) return r.status();
-    if (*r && **r != Rcc8::kDC) ids.push_back(other->id);
+  // A measured entity relates to planned ones of any requirement through their measured
+  // members, so all requirements take part; a planned one needs only its own.
+  std::vector<std::string> ids = Participants(**scene, context, {entity});
+  if ((*e)->measured()) {
+    for (std::string& id : (*scene)->RequirementEntities()) ids.push_back(std::move(id));
   }
   auto network = (*scene)->BuildNetwork(ids);
   if (!network.ok()) return network.status();
@@ -112,7 +145,29 @@ absl::StatusOr<SpatialReasoner::Inferred> SpatialReasoner::ListInferred(
   const int i = *network->net.Find(entity);
   for (int j = 0; j < network->net.size(); ++j) {
     if (j == i || network->net.Get(i, j).universal()) continue;
-    out.topological.push_back((*scene)->Describe(*network, i, j));
+    TopologicalRelation r = (*scene)->Describe(*network, i, j);
+    if (r.basis == Basis::kMeasured && r.relations == Rcc8Set(Rcc8::kDC)) continue;
+    out.topological.push_back(std::move(r));
+  }
+  // The measured entities outside the network: measured against a measured entity (DC ones
+  // left out), through the network's measured members otherwise.
+  auto everything = (*scene)->Entities("");
+  if (!everything.ok()) return everything.status();
+  for (const PlacedEntity* other : *everything) {
+    if (network->net.Find(other->id) || !other->measured()) continue;
+    if ((*e)->measured()) {
+      auto r = (*scene)->Measured(**e, *other);
+      if (!r.ok()) return r.status();
+      if (*r && **r != Rcc8::kDC) {
+        out.topological.emplace_back(entity, other->id, **r, Basis::kMeasured);
+      }
+      continue;
+    }
+    auto label = OneStep(**scene, *network, *other, i);
+    if (!label.ok()) return label.status();
+    if (!label->universal()) {
+      out.topological.emplace_back(entity, other->id, Converse(*label), Basis::kInferred);
+    }
   }
   std::sort(out.topological.begin(), out.topological.end(),
             [](const auto& x, const auto& y) { return x.object < y.object; });
@@ -124,7 +179,7 @@ absl::StatusOr<SpatialReasoner::Inferred> SpatialReasoner::ListInferred(
 absl::StatusOr<SpatialReasoner::Related> SpatialReasoner::QueryRelated(
     const std::string& entity, const std::string& relation, const std::string& concept_name,
     bool entity_is_subject, const ReasoningContext& context) {
-  auto scene = Scene::Load(kb_, context);
+  auto scene = Load(kb_, context, {{"entity_id", &entity}});
   if (!scene.ok()) return scene.status();
   const ontology::Ontology& onto = (*scene)->ontology();
   const ontology::RelationType* type = onto.FindRelationType(relation);
@@ -136,11 +191,16 @@ absl::StatusOr<SpatialReasoner::Related> SpatialReasoner::QueryRelated(
     return absl::InvalidArgumentError(
         absl::StrCat("concept_name: unknown concept '", concept_name, "'"));
   }
-  auto e = (*scene)->Entity(entity, /*require_exists=*/true);
-  if (!e.ok()) return e.status();
   auto candidates = (*scene)->Entities(concept_name);
   if (!candidates.ok()) return candidates.status();
   Related out;
+  // The other end of a relation of `entity`, in the asked direction.
+  auto other_of = [&](const std::string& s, const std::string& o) -> const std::string& {
+    return entity_is_subject ? o : s;
+  };
+  auto by_other = [&](const auto& x, const auto& y) {
+    return entity_is_subject ? x.object < y.object : x.subject < y.subject;
+  };
   if (type->family != ontology::RelationFamily::kTopological) {
     absl::flat_hash_set<std::string> of_concept;
     for (const PlacedEntity* c : *candidates) of_concept.insert(c->id);
@@ -149,51 +209,66 @@ absl::StatusOr<SpatialReasoner::Related> SpatialReasoner::QueryRelated(
         entity_is_subject ? axioms.Holds(relation, entity, "") : axioms.Holds(relation, "", entity);
     if (!facts.ok()) return facts.status();
     for (Fact& f : *facts) {
-      const std::string& other = entity_is_subject ? f.object : f.subject;
-      if (other != entity && of_concept.contains(other)) out.facts.push_back(std::move(f));
+      if (of_concept.contains(other_of(f.subject, f.object))) out.facts.push_back(std::move(f));
     }
-    std::sort(out.facts.begin(), out.facts.end(), [&](const Fact& x, const Fact& y) {
-      return (entity_is_subject ? x.object < y.object : x.subject < y.subject);
-    });
+    std::sort(out.facts.begin(), out.facts.end(), by_other);
     return out;
   }
-  auto allowed = NamedRcc8Set(onto, relation);
-  if (!allowed.ok())
-    return absl::InvalidArgumentError(absl::StrCat("relation: ", allowed.status().message()));
-  // x qualifies when relation(x, entity) (or (entity, x)) can only be one of `allowed`.
-  auto qualifies = [&](const TopologicalRelation& r) {
-    return !r.relations.empty() && r.relations.SubsetOf(*allowed);
-  };
-  // Measured pairs need no network; the others are inferred in one.
-  std::vector<std::string> ids = Participants(**scene, context, {&entity});
-  std::vector<const PlacedEntity*> inferred;
-  for (const PlacedEntity* c : *candidates) {
-    if (c->id == entity) continue;
-    auto r = entity_is_subject ? (*scene)->Measured(**e, *c) : (*scene)->Measured(*c, **e);
-    if (!r.ok()) return r.status();
-    if (*r) {
-      TopologicalRelation m(entity_is_subject ? entity : c->id, entity_is_subject ? c->id : entity,
-                            **r, Basis::kMeasured);
-      if (qualifies(m)) out.topological.push_back(std::move(m));
-    } else {
-      inferred.push_back(c);
-      ids.push_back(c->id);
+  // The requirements on the entity are checked (a question over inconsistent ones is refused)
+  // whatever the candidates.
+  auto network = (*scene)->BuildNetwork(Participants(**scene, context, {entity}));
+  if (!network.ok()) return network.status();
+  const int e = *network->net.Find(entity);
+  auto named = NamedRcc8Set(onto, relation);
+  if (!named.ok()) {
+    // A type that no base relation specialises holds only where it, or a specialisation, is
+    // asserted; geometry and composition cannot tell it from its ancestors.
+    absl::flat_hash_set<std::string> of_concept;
+    for (const PlacedEntity* c : *candidates) of_concept.insert(c->id);
+    for (const Requirement& r : (*scene)->requirements()) {
+      const ontology::RelationAssertion& a = *r.assertion;
+      if (!onto.Specializes(a.relation, relation)) continue;
+      if ((entity_is_subject ? a.subject_id : a.object_id) != entity) continue;
+      const std::string& other = other_of(a.subject_id, a.object_id);
+      if (!of_concept.contains(other)) continue;
+      TopologicalRelation t(a.subject_id, a.object_id, r.allowed, Basis::kAsserted);
+      t.assertion_ids.push_back(a.id);
+      out.topological.push_back(std::move(t));
+    }
+  } else {
+    for (const PlacedEntity* c : *candidates) {
+      if (c->id == entity) continue;
+      TopologicalRelation r;
+      if (auto j = network->net.Find(c->id)) {
+        r = entity_is_subject ? (*scene)->Describe(*network, e, *j)
+                              : (*scene)->Describe(*network, *j, e);
+      } else if (c->measured()) {
+        // Outside the requirements: measured against a measured entity, else through the
+        // network's measured members.
+        Rcc8Set label;
+        if (network->vars[e]->measured()) {
+          auto m = (*scene)->Measured(*network->vars[e], *c);
+          if (!m.ok()) return m.status();
+          label = *m ? Rcc8Set(**m) : Rcc8Set::All();
+        } else {
+          auto one = OneStep(**scene, *network, *c, e);
+          if (!one.ok()) return one.status();
+          label = Converse(*one);
+        }
+        r = TopologicalRelation(entity, c->id, label,
+                                network->vars[e]->measured() ? Basis::kMeasured : Basis::kInferred);
+        if (!entity_is_subject) {
+          r = TopologicalRelation(c->id, entity, Converse(label), r.basis);
+        }
+      } else {
+        continue;  // planned, and no requirement ties it to the entity
+      }
+      if (!r.relations.empty() && r.relations.SubsetOf(*named)) {
+        out.topological.push_back(std::move(r));
+      }
     }
   }
-  if (!inferred.empty()) {
-    auto network = (*scene)->BuildNetwork(ids);
-    if (!network.ok()) return network.status();
-    const int i = *network->net.Find(entity);
-    for (const PlacedEntity* c : inferred) {
-      const int j = *network->net.Find(c->id);
-      TopologicalRelation r = entity_is_subject ? (*scene)->Describe(*network, i, j)
-                                                : (*scene)->Describe(*network, j, i);
-      if (qualifies(r)) out.topological.push_back(std::move(r));
-    }
-  }
-  std::sort(out.topological.begin(), out.topological.end(), [&](const auto& x, const auto& y) {
-    return entity_is_subject ? x.object < y.object : x.subject < y.subject;
-  });
+  std::sort(out.topological.begin(), out.topological.end(), by_other);
   Annotate(onto, &out.topological);
   return out;
 }

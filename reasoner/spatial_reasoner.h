@@ -7,6 +7,14 @@
 // the relations nobody measured or asserted. The other relations follow their axioms
 // (axioms.h). docs/reasoning.md describes the rules.
 //
+// A question about some entities takes the network over them, the context's entity_ids and
+// everything the requirements connect them to (their component); a measured entity outside it
+// relates to its members through the component's measured entities (R(x, m) o R(m, e)), which
+// needs no network. Errors of every call: NOT_FOUND naming the field for an entity (asked, or
+// in context.entity_ids) that does not exist at t; FAILED_PRECONDITION naming the first
+// conflict when the requirements the question needs are inconsistent; RESOURCE_EXHAUSTED when
+// they connect more than kMaxVariables entities.
+//
 // Thread safety: thread-safe (each call reads the knowledge base and builds its own network).
 #ifndef QSTRR_REASONER_SPATIAL_REASONER_H_
 #define QSTRR_REASONER_SPATIAL_REASONER_H_
@@ -57,6 +65,9 @@ struct TopologicalRelation {
 // Why the requirements fail: `assertion` cannot hold together with `with` (earlier assertions)
 // and `measured` (relations computed from geometry).
 struct Conflict {
+  // false when the search for a minimal set was cut short (a conflict of many constraints):
+  // `with` and `measured` then still rule the assertion out, but may hold more than needed.
+  bool minimal = true;
   ontology::RelationAssertion assertion;
   std::vector<ontology::RelationAssertion> with;
   std::vector<TopologicalRelation> measured;
@@ -78,18 +89,16 @@ class SpatialReasoner {
   explicit SpatialReasoner(KnowledgeBase* kb) : kb_(kb) {}
 
   // Checks the assertions that hold at context.valid_time: topological ones against each other
-  // and against the measured relations (each assertion is added in record order; one that leaves
-  // the network without a consistent scenario is a conflict, reported with a minimal set of
-  // earlier assertions and measured relations it contradicts, and left out of what follows),
-  // and the others against their axioms. RESOURCE_EXHAUSTED for a network larger than
-  // kMaxVariables.
+  // and against the measured relations between the entities they (and context.entity_ids)
+  // name: each is added in record order; one that leaves the network without a consistent
+  // scenario is a conflict, reported with a minimal set (QuickXplain, cut short past 64 checks
+  // and then marked not minimal) of earlier assertions and measured relations it contradicts,
+  // and left out of what follows. The others against their axioms.
   absl::StatusOr<ConsistencyReport> CheckConsistency(const ReasoningContext& context);
 
   // The relation of subject to object at t: measured when both are, otherwise the minimal label
-  // (every base relation that some consistent scenario of the network gives the pair).
-  // NOT_FOUND for an entity that does not exist at t; FAILED_PRECONDITION (naming the first
-  // conflict) when the requirements are inconsistent.
-  // Also the facts of the other relations between the two, either way round.
+  // (every base relation that some consistent scenario of the network gives the pair); and the
+  // facts of the other relations between the two, either way round.
   struct Inference {
     TopologicalRelation relation;
     std::vector<Fact> facts;
@@ -97,10 +106,10 @@ class SpatialReasoner {
   absl::StatusOr<Inference> InferRelation(const std::string& subject, const std::string& object,
                                           const ReasoningContext& context);
 
-  // Every relation of `entity` at t that is not the universal one: measured ones to the
-  // measured entities it is not DC from (and, when it is not measured, to all of them that the
-  // network ties to it), asserted and inferred ones (closure labels), and the facts of the other
-  // relations. Errors as InferRelation.
+  // Every relation of `entity` at t that is not the universal one (closure labels): measured
+  // ones except DC, asserted and inferred ones (for a measured entity, with every requirement
+  // taking part; for a planned one, its component and the measured entities tied to it through
+  // the component's measured members); and the facts of the other relations.
   struct Inferred {
     std::vector<TopologicalRelation> topological;
     std::vector<Fact> facts;
@@ -110,9 +119,11 @@ class SpatialReasoner {
   // The entities x of `concept_name` (and its subconcepts; any when empty) with
   // relation(x, entity) at t (relation(entity, x) when `entity_is_subject`), the relation
   // expanded by its hierarchy: for a topological relation, x qualifies when every base relation
-  // still possible for the pair is one of the relation's (a chair NTPP of a room is found by
-  // P); for the others, by their axioms. Sorted by id. INVALID_ARGUMENT for an unknown relation
-  // type or concept; other errors as InferRelation.
+  // still possible for the pair (closure labels, which contain the minimal ones: what is found
+  // certainly holds) is one of the relation's (a chair NTPP of a room is found by P); a
+  // topological type no base relation specialises (a user's sealed_inside under NTPP) where it
+  // is asserted; for the others, by their axioms. Sorted by the other entity's id.
+  // INVALID_ARGUMENT for an unknown relation type or concept.
   struct Related {
     std::vector<TopologicalRelation> topological;
     std::vector<Fact> facts;

@@ -93,6 +93,7 @@ grpc::Status ReasoningService::CheckConsistency(grpc::ServerContext*,
   for (const reasoner::Conflict& c : report->conflicts) {
     v1::Conflict* p = out->add_conflicts();
     p->set_message(c.message);
+    p->set_minimal(c.minimal);
     if (!c.assertion.id.empty()) server::ToProto(c.assertion, p->mutable_assertion());
     for (const auto& a : c.with) server::ToProto(a, p->add_with_assertions());
     for (const auto& m : c.measured) ToProto(m, p->add_measured());

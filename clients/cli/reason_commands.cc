@@ -52,6 +52,11 @@ void PrintClash(const ConstraintNetwork& net, const reasoner::Clash& c) {
     std::cout << net.name(c.i) << " " << net.name(c.i) << " (a region is EQ to itself)\n";
     return;
   }
+  if (c.k == c.j && c.ij.empty() && c.ik.empty()) {
+    std::cout << net.name(c.i) << " " << net.name(c.j)
+              << " (its constraints have no relation in common)\n";
+    return;
+  }
   std::cout << net.name(c.i) << " " << net.name(c.k) << " " << Names(c.ik) << "\n"
             << net.name(c.k) << " " << net.name(c.j) << " " << Names(c.kj) << "\n"
             << net.name(c.i) << " " << net.name(c.j) << " " << Names(c.ij) << "\n";

@@ -138,10 +138,13 @@ def test_every_furniture_that_is_part_of_room_2(room2):
 
 def test_list_inferred_for_an_entity(room2):
     topo, _ = room2.inferred("cabinet-1")
-    # Both in room 2: the cabinet cannot contain the sofa, nor be equal to it.
-    assert {(t.object, t.relations) for t in topo} == {
-        ("alcove", ("NTPP",)), ("room-2", ("NTPP",)),
-        ("sofa-1", ("DC", "EC", "PO", "TPP", "NTPP"))}
+    # Both in room 2: the cabinet cannot contain the sofa, nor be equal to it; likewise the
+    # desk (measured TPP of the room); the bench is measured DC from the room, so from the
+    # cabinet too. The chair and the box (NTPP of the room) could be anywhere relative to it.
+    part = ("DC", "EC", "PO", "TPP", "NTPP")
+    assert {(t.object, t.relations, t.basis) for t in topo} == {
+        ("alcove", ("NTPP",), "ASSERTED"), ("room-2", ("NTPP",), "INFERRED"),
+        ("sofa-1", part, "INFERRED"), ("desk-1", part, "INFERRED"), ("bench-1", ("DC",), "INFERRED")}
     topo, _ = room2.inferred("room-2")
     by = {t.object: t for t in topo}
     assert by["chair-1"].relations == ("NTPPi",) and by["chair-1"].basis == "MEASURED"

@@ -56,19 +56,35 @@ class InferredRelation:
 
 
 @dataclass(frozen=True)
+class Inference(TopologicalRelation):
+    """What infer_relation returns: the TopologicalRelation, and in ``inferred`` the relations of
+    the other types between the two (either way round) that follow from their axioms."""
+    inferred: Tuple[InferredRelation, ...] = ()
+
+    @classmethod
+    def from_response(cls, m):
+        t = m.relation
+        return cls(t.subject_id, t.object_id, tuple(t.relations), tuple(t.holds),
+                   _enum_name(reasoning_pb2.Basis, t.basis), tuple(t.assertion_ids), m,
+                   tuple(map(InferredRelation.from_proto, m.inferred)))
+
+
+@dataclass(frozen=True)
 class Conflict:
-    """An assertion that cannot hold with ``with_assertions`` and the ``measured`` relations."""
+    """An assertion that cannot hold with ``with_assertions`` and the ``measured`` relations
+    (a minimal set of them unless ``minimal`` is false: the search was cut short)."""
     message: str
     assertion: Optional[Relation]
     with_assertions: Tuple[Relation, ...]
     measured: Tuple[TopologicalRelation, ...]
+    minimal: bool = True
     proto: Any = _proto_field()
 
     @classmethod
     def from_proto(cls, m):
         return cls(m.message, Relation.from_proto(m.assertion) if m.HasField("assertion") else None,
                    tuple(map(Relation.from_proto, m.with_assertions)),
-                   tuple(map(TopologicalRelation.from_proto, m.measured)), m)
+                   tuple(map(TopologicalRelation.from_proto, m.measured)), m.minimal, m)
 
 
 @dataclass(frozen=True)
@@ -146,13 +162,14 @@ class ReasoningMixin:
 
     def infer_relation(self, subject, object, at=None, as_of=None,  # noqa: A002
                        tolerance=0.0, entities=()):
-        """The RCC-8 relation of subject to object as refined by everything known: a
-        TopologicalRelation (measured when both are placed shapes). FAILED_PRECONDITION when the
-        requirements are inconsistent."""
+        """The RCC-8 relation of subject to object as refined by everything known: an Inference
+        (a TopologicalRelation, measured when both are placed shapes, with the other relations
+        between the two in ``inferred``). FAILED_PRECONDITION when the requirements are
+        inconsistent."""
         req = _context(reasoning_pb2.InferRelationRequest(subject_id=subject, object_id=object),
                        at, as_of, tolerance, entities)
         r = self._call(self.reasoning_stub.InferRelation, req, "InferRelation")
-        return TopologicalRelation.from_proto(r.relation)
+        return Inference.from_response(r)
 
     def inferred(self, entity, at=None, as_of=None, tolerance=0.0, entities=()):
         """What is known or inferred of ``entity``: (topological relations that are not
@@ -175,5 +192,5 @@ class ReasoningMixin:
         return Related.from_proto(r)
 
 
-__all__ = ["AxiomViolation", "Conflict", "ConsistencyReport", "InferredRelation",
+__all__ = ["AxiomViolation", "Conflict", "ConsistencyReport", "Inference", "InferredRelation",
            "ReasoningMixin", "Related", "TopologicalRelation"]
