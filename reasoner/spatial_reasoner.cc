@@ -108,13 +108,26 @@ absl::StatusOr<SpatialReasoner::Inference> SpatialReasoner::InferRelation(
     const std::string& subject, const std::string& object, const ReasoningContext& context) {
   auto scene = Load(kb_, context, {{"subject_id", &subject}, {"object_id", &object}});
   if (!scene.ok()) return scene.status();
-  auto network = (*scene)->BuildNetwork(Participants(**scene, context, {subject, object}));
-  if (!network.ok()) return network.status();
-  const int i = *network->net.Find(subject), j = *network->net.Find(object);
   Inference out;
   TopologicalRelation& r = out.relation;
-  r = (*scene)->Describe(*network, i, j);
-  if (r.basis != Basis::kMeasured) {
+  // A measured relation is a fact whatever the requirements say (CheckConsistency tells which
+  // of them it breaks); anything else needs them consistent.
+  auto measured = (*scene)->Measured(**(*scene)->Entity(subject), **(*scene)->Entity(object));
+  if (!measured.ok()) return measured.status();
+  if (*measured) {
+    r = TopologicalRelation(subject, object, **measured, Basis::kMeasured);
+    for (const Requirement& q : (*scene)->requirements()) {
+      const ontology::RelationAssertion& a = *q.assertion;
+      if ((a.subject_id == subject && a.object_id == object) ||
+          (a.subject_id == object && a.object_id == subject)) {
+        r.assertion_ids.push_back(a.id);
+      }
+    }
+  } else {
+    auto network = (*scene)->BuildNetwork(Participants(**scene, context, {subject, object}));
+    if (!network.ok()) return network.status();
+    const int i = *network->net.Find(subject), j = *network->net.Find(object);
+    r = (*scene)->Describe(*network, i, j);
     const Rcc8Set minimal = MinimalLabel(network->net, i, j);
     if (minimal != r.relations) r.basis = Basis::kInferred;
     r.relations = minimal;

@@ -96,9 +96,10 @@ class SpatialReasoner {
   // and left out of what follows. The others against their axioms.
   absl::StatusOr<ConsistencyReport> CheckConsistency(const ReasoningContext& context);
 
-  // The relation of subject to object at t: measured when both are, otherwise the minimal label
-  // (every base relation that some consistent scenario of the network gives the pair); and the
-  // facts of the other relations between the two, either way round.
+  // The relation of subject to object at t: measured when both are (a fact, given whatever the
+  // requirements say), otherwise the minimal label (every base relation that some consistent
+  // scenario of the network gives the pair); and the facts of the other relations between the
+  // two, either way round.
   struct Inference {
     TopologicalRelation relation;
     std::vector<Fact> facts;

@@ -655,6 +655,9 @@ def test_example_design_tool_runs(qstrrd):
     assert "server: SERVING" in out
     assert "asserted ex-cam-view NTPP ex-room" in out
     assert "['NTPP']" in out
+    assert "measured: ex-cam-view PO ex-room (MEASURED)" in out
+    assert ("conflict: assertion '" in out and "(ex-cam-view NTPP ex-room) cannot hold with the "
+            "measured relation ex-cam-view PO ex-room" in out), out
     assert "streamed 61 poses" in out
     assert "(interpolated: True)" in out
     assert re.search(r"as of \S+: 3\.00", out), out

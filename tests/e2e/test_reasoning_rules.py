@@ -69,13 +69,21 @@ def test_two_contradicting_requirements_on_one_pair_do_not_crash_the_server(kb):
     assert [c.assertion.id for c in report.conflicts] == ["s2"]
 
 
-def test_requirement_contradicting_a_measured_pair_is_refused(room2):
-    # A requirement that excludes the measured relation of its pair.
+def test_requirement_contradicting_a_measured_pair(room2):
+    # A requirement that excludes the measured relation of its pair: the measurement is still
+    # given (it is a fact, with the assertion named), inference through the pair is refused, and
+    # the check names both.
     kb = room2
     assert_(kb, "chair-1", "DC", "room-2", "bad")  # measured NTPP
+    r = kb.infer_relation("chair-1", "room-2")
+    assert (r.relations, r.basis, r.assertion_ids) == (("NTPP",), "MEASURED", ("bad",))
     with pytest.raises(qstrr.QstrrError) as e:
-        kb.infer_relation("chair-1", "room-2")
-    assert e.value.code == grpc.StatusCode.FAILED_PRECONDITION
+        kb.infer_relation("chair-1", "sofa-1")
+    assert e.value.code == grpc.StatusCode.FAILED_PRECONDITION and "'bad'" in e.value.message
+    (c,) = kb.check_consistency().conflicts
+    assert c.assertion.id == "bad" and c.with_assertions == ()
+    assert [(m.subject, m.relation, m.object) for m in c.measured] == [
+        ("room-2", "NTPPi", "chair-1")]
 
 
 # --- QueryRelated ---------------------------------------------------------------------------

@@ -74,6 +74,13 @@ def main():
         parts = [r.relation for r in kb.relations(entity=room.id, relation="P")]
         print("parts of the room (P and its specialisations):", parts)
 
+        # The claim checked against the geometry: the frustum reaches 4 m and opens 45 degrees
+        # vertically, so it pokes through the 3 m ceiling.
+        measured = kb.infer_relation(view.id, room.id, at=t0)
+        print(f"measured: {view.id} {measured.relation} {room.id} ({measured.basis})")
+        for conflict in kb.check_consistency(at=t0).conflicts:
+            print("conflict:", conflict.message)
+
         # A robot drives through: its poses streamed in batches, each acknowledged once durable.
         robot = kb.create_entity("Robot", id=f"{p}-robot", label="mapper 1", valid_time=t0,
                                  shape=qstrr.oriented_box((0, 0, 0.4), (0.35, 0.25, 0.4)),
