@@ -3,7 +3,7 @@
 #
 # Two targets so that most of the module compiles in seconds: qstrr_geometry_core has no CGAL;
 # qstrr_geometry adds the few CGAL translation units (each 25-80 s and up to 2.5 GB to compile).
-add_library(qstrr_geometry_core STATIC mesh.cc pose.cc rcc8.cc triangle_distance.cc)
+add_library(qstrr_geometry_core STATIC mesh.cc motion.cc pose.cc rcc8.cc triangle_distance.cc)
 target_include_directories(qstrr_geometry_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qstrr_geometry_core
   PUBLIC Eigen3::Eigen absl::status absl::statusor absl::strings
@@ -34,6 +34,6 @@ target_link_libraries(qstrr_geometry
   PUBLIC qstrr_geometry_core
   PRIVATE CGAL::CGAL absl::flat_hash_map absl::str_format)
 
-qstrr_add_test(NAME geometry_pose_test SOURCES pose_test.cc LIBS qstrr_geometry_core)
+qstrr_add_test(NAME geometry_pose_test SOURCES pose_test.cc motion_test.cc LIBS qstrr_geometry_core)
 qstrr_add_test(NAME geometry_shapes_test SOURCES shapes_test.cc LIBS qstrr_geometry)
 qstrr_add_test(NAME geometry_relate_test SOURCES relate_test.cc LIBS qstrr_geometry)

@@ -1,6 +1,7 @@
 # reasoner/: the engine that applies requests to the semantic model (and, with their issues, the
 # RCC-8 algebra, the temporal monitor and coverage).
 add_library(qstrr_reasoner STATIC axioms.cc constraint_network.cc knowledge_base.cc rcc8_algebra.cc
+  events.cc transitions.cc
   scene.cc spatial_reasoner.cc
   network_closure.cc rcc8_horn.cc shape_solid.cc)
 target_include_directories(qstrr_reasoner PUBLIC ${PROJECT_SOURCE_DIR})
@@ -19,5 +20,10 @@ endif()
 qstrr_add_test(NAME reasoner_axioms_test SOURCES axioms_test.cc LIBS qstrr_reasoner)
 if(QSTRR_BUILD_TESTS)
   target_compile_definitions(reasoner_axioms_test
+    PRIVATE QSTRR_DEFAULT_ONTOLOGY="${QSTRR_DEFAULT_ONTOLOGY}")
+endif()
+qstrr_add_test(NAME reasoner_transitions_test SOURCES transitions_test.cc LIBS qstrr_reasoner)
+if(QSTRR_BUILD_TESTS)
+  target_compile_definitions(reasoner_transitions_test
     PRIVATE QSTRR_DEFAULT_ONTOLOGY="${QSTRR_DEFAULT_ONTOLOGY}")
 endif()

@@ -8,6 +8,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "geometry/motion.h"
 #include "geometry/relate.h"
 #include "reasoner/axioms.h"
 #include "reasoner/network_closure.h"
@@ -19,16 +20,6 @@ namespace {
 
 using ontology::RelationAssertion;
 using ontology::TimeNs;
-
-geometry::Aabb WorldBounds(const geometry::Aabb& local, const geometry::Pose& pose) {
-  geometry::Aabb out;
-  for (int c = 0; c < 8; ++c) {
-    out.Extend(pose * Eigen::Vector3d(c & 1 ? local.max.x() : local.min.x(),
-                                      c & 2 ? local.max.y() : local.min.y(),
-                                      c & 4 ? local.max.z() : local.min.z()));
-  }
-  return out;
-}
 
 std::string Text(const RelationAssertion& a) {
   return absl::StrCat("assertion '", a.id, "' (", a.subject_id, " ", a.relation, " ", a.object_id,
@@ -184,7 +175,8 @@ absl::StatusOr<std::unique_ptr<PlacedEntity>> Scene::Place(const std::string& id
     // to measure with; the entity takes part unmeasured.
     return pose.status();
   }
-  if (placed->placed) placed->world_bounds = WorldBounds(placed->solid->bounds(), placed->pose);
+  if (placed->placed)
+    placed->world_bounds = geometry::Transformed(placed->solid->bounds(), placed->pose);
   return placed;
 }
 

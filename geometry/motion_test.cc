@@ -1,0 +1,52 @@
+#include "geometry/motion.h"
+
+#include <cmath>
+
+#include "gtest/gtest.h"
+
+namespace qstrr::geometry {
+namespace {
+
+Pose At(double x, double angle = 0) {
+  return Pose{Eigen::Vector3d(x, 0, 0),
+              Eigen::Quaterniond(Eigen::AngleAxisd(angle, Eigen::Vector3d::UnitZ()))};
+}
+
+TEST(Trajectory, InterpolatesAndHoldsAtTheEnds) {
+  auto t = Trajectory::FromSamples({{10, At(0)}, {20, At(10, M_PI / 2)}});
+  ASSERT_TRUE(t.ok());
+  EXPECT_DOUBLE_EQ(t->At(0).translation.x(), 0);   // before the first: held
+  EXPECT_DOUBLE_EQ(t->At(15).translation.x(), 5);  // halfway
+  EXPECT_NEAR(t->At(15).rotation.angularDistance(At(0, M_PI / 4).rotation), 0, 1e-12);
+  EXPECT_DOUBLE_EQ(t->At(99).translation.x(), 10);  // after the last: held
+  EXPECT_TRUE(t->moving());
+  EXPECT_FALSE(Trajectory(At(3)).moving());
+  EXPECT_EQ(t->KnotsBetween(0, 30), (std::vector<Instant>{10, 20}));
+  EXPECT_EQ(t->KnotsBetween(10, 20), std::vector<Instant>{});
+}
+
+TEST(Trajectory, RefusesSamplesOutOfOrder) {
+  EXPECT_FALSE(Trajectory::FromSamples({}).ok());
+  auto bad = Trajectory::FromSamples({{10, At(0)}, {10, At(1)}});
+  EXPECT_EQ(bad.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(bad.status().message().find("sample 1"), std::string::npos);
+}
+
+TEST(MaxDisplacement, BoundsEveryPointOnTheWay) {
+  const Pose a = At(0), b = At(1, M_PI / 2);
+  const double bound = MaxDisplacement(a, b, 2.0);
+  EXPECT_DOUBLE_EQ(bound, 1 + 2.0 * M_PI / 2);
+  // Points within radius 2 never get farther than the bound from where they started.
+  for (double f = 0; f <= 1; f += 0.05) {
+    const Pose p = Interpolate(a, b, f);
+    for (const Eigen::Vector3d& q :
+         {Eigen::Vector3d(2, 0, 0), Eigen::Vector3d(0, -2, 0), Eigen::Vector3d(1.2, 1.2, 0.9)}) {
+      EXPECT_LE((p * q - a * q).norm(), bound + 1e-12);
+    }
+  }
+  EXPECT_DOUBLE_EQ(Radius(Aabb{Eigen::Vector3d(-1, -2, 0), Eigen::Vector3d(3, 1, 2)}),
+                   std::sqrt(9.0 + 4 + 4));
+}
+
+}  // namespace
+}  // namespace qstrr::geometry
