@@ -2,22 +2,111 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 
 namespace qstrr::geometry {
 
+namespace {
+
+absl::Status CheckIncreasing(absl::string_view what, std::size_t n,
+                             const std::function<Instant(std::size_t)>& at) {
+  for (std::size_t i = 1; i < n; ++i) {
+    if (at(i) <= at(i - 1)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(what, " must have increasing instants: ", "sample ", i, " at ", at(i),
+                       " ns is not after ", at(i - 1), " ns"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
+double Joint::ValueAt(Instant t) const {
+  if (values.empty()) return 0;
+  if (t <= values.front().first) return values.front().second;
+  if (t >= values.back().first) return values.back().second;
+  auto after = std::upper_bound(values.begin(), values.end(), t,
+                                [](Instant x, const auto& v) { return x < v.first; });
+  auto before = after - 1;
+  const double f =
+      static_cast<double>(t - before->first) / static_cast<double>(after->first - before->first);
+  return before->second + f * (after->second - before->second);
+}
+
+Pose Joint::At(Instant t) const {
+  switch (kind) {
+    case Kind::kFixed:
+      return Pose::Identity();
+    case Kind::kHinge:
+      return Pose{Eigen::Vector3d::Zero(), Eigen::Quaterniond(Eigen::AngleAxisd(ValueAt(t), axis))};
+    case Kind::kSlider:
+      return Pose{ValueAt(t) * axis, Eigen::Quaterniond::Identity()};
+  }
+  return Pose::Identity();
+}
+
 Trajectory::Trajectory(Pose pose) { samples_.emplace_back(0, pose); }
+
+absl::StatusOr<Trajectory> Trajectory::Attached(const Trajectory* parent, Pose offset,
+                                                Joint joint) {
+  if (joint.kind != Joint::Kind::kFixed && std::abs(joint.axis.norm() - 1) > 1e-9) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("joint axis must be a unit vector (norm ", joint.axis.norm(), ")"));
+  }
+  if (auto s = CheckIncreasing("joint values", joint.values.size(),
+                               [&](std::size_t i) { return joint.values[i].first; });
+      !s.ok()) {
+    return s;
+  }
+  Trajectory t;
+  t.samples_.clear();
+  t.parent_ = parent;
+  t.offset_ = offset;
+  t.joint_ = std::move(joint);
+  return t;
+}
+
+bool Trajectory::moving() const {
+  if (parent_ == nullptr) return samples_.size() > 1;
+  return parent_->moving() || (joint_.kind != Joint::Kind::kFixed && joint_.values.size() > 1);
+}
+
+double Trajectory::MaxDisplacement(Instant t0, Instant t1, double radius) const {
+  std::vector<Instant> knots = {t0};
+  for (Instant k : KnotsBetween(t0, t1)) knots.push_back(k);
+  knots.push_back(t1);
+  double total = 0;
+  for (std::size_t i = 1; i < knots.size(); ++i) {
+    const Instant a = knots[i - 1], b = knots[i];
+    if (parent_ == nullptr) {
+      total += geometry::MaxDisplacement(At(a), At(b), radius);
+      continue;
+    }
+    // The point moves in the parent's frame by the joint, and with the parent's frame, whose
+    // points at the attachment lie within |offset| + radius (+ the slider's reach) of its origin.
+    double reach = radius;
+    double joint_move = 0;
+    const double va = joint_.ValueAt(a), vb = joint_.ValueAt(b);
+    if (joint_.kind == Joint::Kind::kHinge) joint_move = radius * std::abs(vb - va);
+    if (joint_.kind == Joint::Kind::kSlider) {
+      joint_move = std::abs(vb - va);
+      reach += std::max(std::abs(va), std::abs(vb));
+    }
+    total += joint_move + parent_->MaxDisplacement(a, b, offset_.translation.norm() + reach);
+  }
+  return total;
+}
 
 absl::StatusOr<Trajectory> Trajectory::FromSamples(std::vector<std::pair<Instant, Pose>> samples) {
   if (samples.empty()) return absl::InvalidArgumentError("a trajectory needs at least one sample");
-  for (std::size_t i = 1; i < samples.size(); ++i) {
-    if (samples[i].first <= samples[i - 1].first) {
-      return absl::InvalidArgumentError(
-          absl::StrCat("trajectory samples must have increasing instants: sample ", i, " at ",
-                       samples[i].first, " ns is not after ", samples[i - 1].first, " ns"));
-    }
+  if (auto s = CheckIncreasing("trajectory samples", samples.size(),
+                               [&](std::size_t i) { return samples[i].first; });
+      !s.ok()) {
+    return s;
   }
   Trajectory t;
   t.samples_ = std::move(samples);
@@ -25,6 +114,7 @@ absl::StatusOr<Trajectory> Trajectory::FromSamples(std::vector<std::pair<Instant
 }
 
 Pose Trajectory::At(Instant t) const {
+  if (parent_ != nullptr) return Compose(Compose(parent_->At(t), offset_), joint_.At(t));
   if (samples_.size() == 1 || t <= samples_.front().first) return samples_.front().second;
   if (t >= samples_.back().first) return samples_.back().second;
   auto after = std::upper_bound(samples_.begin(), samples_.end(), t,
@@ -41,7 +131,38 @@ std::vector<Instant> Trajectory::KnotsBetween(Instant t0, Instant t1) const {
   for (const auto& [t, pose] : samples_) {
     if (t > t0 && t < t1) out.push_back(t);
   }
+  if (parent_ != nullptr) {
+    out = parent_->KnotsBetween(t0, t1);
+    if (joint_.kind != Joint::Kind::kFixed) {
+      for (const auto& [t, v] : joint_.values) {
+        if (t > t0 && t < t1) out.push_back(t);
+      }
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+  }
   return out;
+}
+
+absl::StatusOr<Trajectory> PlannedPath(Instant start, const std::vector<Pose>& waypoints,
+                                       double speed) {
+  if (waypoints.empty()) return absl::InvalidArgumentError("a planned path needs waypoints");
+  if (!std::isfinite(speed) || speed <= 0) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("speed must be a positive number of m/s, not ", speed));
+  }
+  std::vector<std::pair<Instant, Pose>> samples = {{start, waypoints.front()}};
+  double seconds = 0;
+  for (std::size_t i = 1; i < waypoints.size(); ++i) {
+    const double leg = (waypoints[i].translation - waypoints[i - 1].translation).norm();
+    if (leg == 0) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "waypoints ", i - 1, " and ", i, " are at the same position (give times instead)"));
+    }
+    seconds += leg / speed;
+    samples.push_back({start + static_cast<Instant>(std::llround(seconds * 1e9)), waypoints[i]});
+  }
+  return Trajectory::FromSamples(std::move(samples));
 }
 
 double MaxDisplacement(const Pose& a, const Pose& b, double radius) {

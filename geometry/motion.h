@@ -9,6 +9,7 @@
 #include <utility>
 #include <vector>
 
+#include "Eigen/Core"
 #include "absl/status/statusor.h"
 #include "geometry/mesh.h"
 #include "geometry/pose.h"
@@ -18,25 +19,62 @@ namespace qstrr::geometry {
 // Instants in int64 nanoseconds (ontology/time.h's TimeNs; geometry does not depend on it).
 using Instant = std::int64_t;
 
+// How a child's frame moves in its parent's (the ontology's quantitative constraints): fixed
+// (origins and orientations locked: a camera's range space on the camera), a hinge (free
+// rotation around one axis: a door on its wall) or a slider (translation along one axis: a
+// sliding door), whose angle (radians) or distance (metres) has its own samples, interpolated
+// linearly and held at the ends.
+struct Joint {
+  enum class Kind { kFixed, kHinge, kSlider };
+  Kind kind = Kind::kFixed;
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // unit, in the child's attachment frame
+  std::vector<std::pair<Instant, double>> values;   // increasing instants
+
+  // The joint's transform at t (identity for kFixed or without values).
+  Pose At(Instant t) const;
+  double ValueAt(Instant t) const;
+};
+
 class Trajectory {
  public:
   // At rest at `pose`.
   explicit Trajectory(Pose pose = Pose::Identity());
   // INVALID_ARGUMENT unless `samples` is non-empty with strictly increasing instants.
   static absl::StatusOr<Trajectory> FromSamples(std::vector<std::pair<Instant, Pose>> samples);
+  // The motion of a child attached to `parent` at `offset` (its attachment frame in the
+  // parent's) through `joint`: pose(t) = parent(t) * offset * joint(t). `parent` is borrowed
+  // and must outlive the result (attachments form a tree; the caller refuses cycles).
+  // INVALID_ARGUMENT for a joint axis that is not a unit vector or joint values whose instants
+  // do not increase.
+  static absl::StatusOr<Trajectory> Attached(const Trajectory* parent, Pose offset, Joint joint);
 
   // The pose at t: interpolated between the samples around t, the first before it, the last
   // after it.
   Pose At(Instant t) const;
   const std::vector<std::pair<Instant, Pose>>& samples() const { return samples_; }
-  bool moving() const { return samples_.size() > 1; }
+  bool moving() const;
 
-  // The sample instants strictly inside (t0, t1): where the motion may change direction.
+  // The sample instants strictly inside (t0, t1) (the parent's and the joint's too): where the
+  // motion may change direction.
   std::vector<Instant> KnotsBetween(Instant t0, Instant t1) const;
 
+  // An upper bound on how far any point within `radius` of the local origin gets from where it
+  // was at t0 during [t0, t1] (the motion may have knots inside).
+  double MaxDisplacement(Instant t0, Instant t1, double radius) const;
+
  private:
-  std::vector<std::pair<Instant, Pose>> samples_;
+  std::vector<std::pair<Instant, Pose>> samples_;  // own samples (empty when attached)
+  const Trajectory* parent_ = nullptr;
+  Pose offset_;
+  Joint joint_;
 };
+
+// A planned path at a constant speed (m/s, > 0): the waypoints' poses reached at `start` plus
+// the distance along the polyline so far over the speed (the orientation turns with each leg).
+// INVALID_ARGUMENT for no waypoints, a speed that is not a positive finite number, or two
+// consecutive waypoints at the same position (the leg would take no time).
+absl::StatusOr<Trajectory> PlannedPath(Instant start, const std::vector<Pose>& waypoints,
+                                       double speed);
 
 // An upper bound on how far any point within `radius` of the local origin gets from where it
 // was at pose a while moving to pose b by Interpolate (the translation plus the arc of the

@@ -48,5 +48,20 @@ TEST(MaxDisplacement, BoundsEveryPointOnTheWay) {
                    std::sqrt(9.0 + 4 + 4));
 }
 
+TEST(PlannedPath, ReachesEachWaypointAtTheSpeed) {
+  auto path = PlannedPath(1000, {At(0), At(10), At(10, M_PI)}, 2.0);
+  ASSERT_FALSE(path.ok());  // the last two are at the same position
+  path = PlannedPath(
+      1000, {At(0), At(10), Pose{Eigen::Vector3d(10, 5, 0), At(0, M_PI / 2).rotation}}, 2.0);
+  ASSERT_TRUE(path.ok()) << path.status();
+  ASSERT_EQ(path->samples().size(), 3u);
+  EXPECT_EQ(path->samples()[1].first, 1000 + 5'000'000'000);  // 10 m at 2 m/s
+  EXPECT_EQ(path->samples()[2].first, 1000 + 7'500'000'000);  // then 5 m more
+  EXPECT_DOUBLE_EQ(path->At(1000 + 2'500'000'000).translation.x(), 5);
+  EXPECT_FALSE(PlannedPath(0, {}, 1).ok());
+  EXPECT_FALSE(PlannedPath(0, {At(0), At(1)}, 0).ok());
+  EXPECT_FALSE(PlannedPath(0, {At(0), At(1)}, NAN).ok());
+}
+
 }  // namespace
 }  // namespace qstrr::geometry

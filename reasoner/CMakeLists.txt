@@ -1,7 +1,7 @@
 # reasoner/: the engine that applies requests to the semantic model (and, with their issues, the
 # RCC-8 algebra, the temporal monitor and coverage).
 add_library(qstrr_reasoner STATIC axioms.cc constraint_network.cc knowledge_base.cc rcc8_algebra.cc
-  events.cc transitions.cc
+  coverage.cc events.cc transitions.cc
   scene.cc spatial_reasoner.cc
   network_closure.cc rcc8_horn.cc shape_solid.cc)
 target_include_directories(qstrr_reasoner PUBLIC ${PROJECT_SOURCE_DIR})

@@ -75,8 +75,8 @@ absl::StatusOr<RelationTrack> TrackRelation(const geometry::Solid& a,
   Rcc8 r_lo = track.initial;
   for (std::size_t k = 1; k < knots.size(); ++k) {
     const Instant u0 = knots[k - 1], u1 = knots[k];
-    const double moved_a = geometry::MaxDisplacement(ta.At(u0), ta.At(u1), ra);
-    const double moved_b = geometry::MaxDisplacement(tb.At(u0), tb.At(u1), rb);
+    const double moved_a = ta.MaxDisplacement(u0, u1, ra);
+    const double moved_b = tb.MaxDisplacement(u0, u1, rb);
     const double moved = moved_a + moved_b;
     // Every point stays within `moved_x` of where it was at u0: boxes that far apart stay DC.
     if (r_lo == Rcc8::kDC) {

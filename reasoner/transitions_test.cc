@@ -12,6 +12,7 @@
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "ontology/ontology_format.h"
+#include "reasoner/coverage.h"
 #include "reasoner/events.h"
 
 namespace qstrr::reasoner {
@@ -162,6 +163,83 @@ TEST(TrackRelation, StaticPairsAreProbedOnce) {
   EXPECT_EQ(track->initial, Rcc8::kEC);
   EXPECT_TRUE(track->transitions.empty());
   EXPECT_LE(track->probes, 2);
+}
+
+// A camera carried along x at 1 m/s, 3 m up; its range space is attached to it (fixed joint,
+// looking down) and enters the footprint of a crate when its leading edge reaches the crate.
+TEST(TrackRelation, AnAttachedRangeSpaceMovesWithItsCamera) {
+  const Trajectory camera =
+      *Trajectory::FromSamples({{0, At(-10, 0, 3)}, {20 * kSecond, At(10, 0, 3)}});
+  const Eigen::Quaterniond down(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()));
+  const Trajectory view =
+      *Trajectory::Attached(&camera, Pose{Eigen::Vector3d::Zero(), down}, geometry::Joint{});
+  const geometry::Solid frustum =
+      *geometry::MakeFrustum(Pose::Identity(), M_PI / 3, M_PI / 3, 0.5, 3);
+  const geometry::Solid crate = *geometry::MakeBox({-0.5, -0.5, 0}, {0.5, 0.5, 1});
+  auto track = TrackRelation(crate, Trajectory(), frustum, view, 0, 20 * kSecond);
+  ASSERT_TRUE(track.ok()) << track.status();
+  ASSERT_GE(track->transitions.size(), 2u);
+  // The far plane's leading edge x_c + w meets the crate's face x = -0.5.
+  const double w = 3 * std::tan(M_PI / 6);
+  EXPECT_EQ(track->transitions[0].to, Rcc8::kEC);
+  EXPECT_NEAR(track->transitions[0].time, (10 - 0.5 - w) * kSecond, kMs);
+  EXPECT_EQ(track->transitions.back().to, Rcc8::kDC);
+  EXPECT_NEAR(track->transitions.back().time, (10 + 0.5 + w) * kSecond, kMs);
+}
+
+// A 1 m door leaf hinged at the origin swings from 0 to 90 degrees in 2 s and hits a box in its
+// operational space when the leaf reaches the box's corner nearest in angle, (0.8, 0.5).
+TEST(TrackRelation, AHingedDoorSweepsItsOperationalSpace) {
+  const geometry::Solid leaf = *geometry::MakeBox({0, -0.05, 0}, {1, 0, 2});
+  const geometry::Solid box = *geometry::MakeBox({0.6, 0.5, 0}, {0.8, 0.7, 1});
+  const Trajectory wall;  // the door's parent, at rest
+  geometry::Joint hinge{
+      geometry::Joint::Kind::kHinge, Eigen::Vector3d::UnitZ(), {{0, 0.0}, {2 * kSecond, M_PI / 2}}};
+  const Trajectory door = *Trajectory::Attached(&wall, Pose::Identity(), hinge);
+  auto track = TrackRelation(leaf, door, box, Trajectory(), 0, 2 * kSecond);
+  ASSERT_TRUE(track.ok()) << track.status();
+  ASSERT_FALSE(track->transitions.empty());
+  const double contact = std::atan2(0.5, 0.8) / (M_PI / 2) * 2;
+  EXPECT_EQ(track->transitions[0].from, Rcc8::kDC);
+  EXPECT_EQ(track->transitions[0].to, Rcc8::kEC);
+  EXPECT_NEAR(track->transitions[0].time, contact * kSecond, kMs);
+  EXPECT_FALSE(Trajectory::Attached(&wall, Pose::Identity(),
+                                    {geometry::Joint::Kind::kHinge, Eigen::Vector3d(1, 1, 0), {}})
+                   .ok());
+}
+
+// Two ceiling cameras 20 m apart over the car's lane: it is seen under each for the time its
+// 4 m length overlaps the 2 w wide footprint of the range space, and blind between and around.
+TEST(Coverage, VisibleSpansAndBlindSpots) {
+  const geometry::Solid car = *geometry::MakeBox({-2, -1, 0}, {2, 1, 1.5});
+  const Trajectory path = CarPath(0, 1 * kSecond, false);
+  const Eigen::Quaterniond down(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()));
+  const geometry::Solid west =
+      *geometry::MakeFrustum(Pose{Eigen::Vector3d(-10, 0, 3), down}, M_PI / 3, M_PI / 3, 0.5, 3);
+  const geometry::Solid east =
+      *geometry::MakeFrustum(Pose{Eigen::Vector3d(10, 0, 3), down}, M_PI / 3, M_PI / 3, 0.5, 3);
+  const Trajectory fixed;
+  auto coverage = ComputeCoverage(
+      {"car", &car, &path}, {{"west", &west, &fixed}, {"east", &east, &fixed}}, 0, 4 * kSecond);
+  ASSERT_TRUE(coverage.ok()) << coverage.status();
+  const double w = 3 * std::tan(M_PI / 6);
+  auto near = [](const TimeSpan& s, double b, double e) {
+    return std::abs(s.begin - b * kSecond) <= kMs && std::abs(s.end - e * kSecond) <= kMs;
+  };
+  ASSERT_EQ(coverage->per_range_space.size(), 2u);
+  ASSERT_EQ(coverage->per_range_space[0].visible.size(), 1u);
+  EXPECT_TRUE(near(coverage->per_range_space[0].visible[0], (10 - w - 2) / 10, (10 + w + 2) / 10));
+  ASSERT_EQ(coverage->per_range_space[1].visible.size(), 1u);
+  EXPECT_TRUE(near(coverage->per_range_space[1].visible[0], (30 - w - 2) / 10, (30 + w + 2) / 10));
+  ASSERT_EQ(coverage->blind.size(), 3u);
+  EXPECT_EQ(coverage->blind[0].begin, 0);
+  EXPECT_TRUE(near(coverage->blind[1], (10 + w + 2) / 10, (30 - w - 2) / 10));
+  EXPECT_EQ(coverage->blind[2].end, 4 * kSecond);
+  EXPECT_FALSE(ComputeCoverage({"car", &car, &path}, {}, 5, 5).ok());
+  // No range spaces: blind all along.
+  auto none = ComputeCoverage({"car", &car, &path}, {}, 0, kSecond);
+  ASSERT_TRUE(none.ok());
+  EXPECT_EQ(none->blind, (std::vector<TimeSpan>{{0, kSecond}}));
 }
 
 }  // namespace
