@@ -1,7 +1,7 @@
 # reasoner/: the engine that applies requests to the semantic model (and, with their issues, the
 # RCC-8 algebra, the temporal monitor and coverage).
 add_library(qstrr_reasoner STATIC axioms.cc constraint_network.cc knowledge_base.cc rcc8_algebra.cc
-  coverage.cc events.cc transitions.cc
+  coverage.cc events.cc monitor.cc transitions.cc
   scene.cc spatial_reasoner.cc
   network_closure.cc rcc8_horn.cc shape_solid.cc)
 target_include_directories(qstrr_reasoner PUBLIC ${PROJECT_SOURCE_DIR})
@@ -25,5 +25,10 @@ endif()
 qstrr_add_test(NAME reasoner_transitions_test SOURCES transitions_test.cc LIBS qstrr_reasoner)
 if(QSTRR_BUILD_TESTS)
   target_compile_definitions(reasoner_transitions_test
+    PRIVATE QSTRR_DEFAULT_ONTOLOGY="${QSTRR_DEFAULT_ONTOLOGY}")
+endif()
+qstrr_add_test(NAME reasoner_monitor_test SOURCES monitor_test.cc LIBS qstrr_reasoner)
+if(QSTRR_BUILD_TESTS)
+  target_compile_definitions(reasoner_monitor_test
     PRIVATE QSTRR_DEFAULT_ONTOLOGY="${QSTRR_DEFAULT_ONTOLOGY}")
 endif()

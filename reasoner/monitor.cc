@@ -1,0 +1,316 @@
+#include "reasoner/monitor.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "absl/container/flat_hash_set.h"
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "reasoner/rcc8_algebra.h"
+
+namespace qstrr::reasoner {
+
+using geometry::Pose;
+using geometry::Rcc8;
+
+namespace {
+constexpr Instant kForever = std::numeric_limits<Instant>::max();
+constexpr Instant kAlways = std::numeric_limits<Instant>::min();
+}  // namespace
+
+struct Monitor::Entity {
+  Entity(std::string id, std::string concept_name, geometry::Solid solid, Pose rest)
+      : id(std::move(id)),
+        concept_name(std::move(concept_name)),
+        solid(std::move(solid)),
+        radius(geometry::Radius(this->solid.bounds())),
+        rest(rest),
+        motion(rest) {}
+
+  std::string id;
+  std::string concept_name;
+  geometry::Solid solid;
+  double radius = 0;
+  Pose rest;
+  std::vector<std::pair<Instant, Pose>> samples;
+  geometry::Trajectory motion;  // stable address: children point to it
+  Entity* parent = nullptr;
+  std::vector<Entity*> children;
+  Pose offset;
+  geometry::Joint joint;
+  std::uint64_t handle = 0;
+  bool indexed = false;
+};
+
+struct Monitor::Pair {
+  Instant frontier = kAlways;
+  Rcc8 current = Rcc8::kDC;
+  PairHistory forward;   // subject = the smaller id
+  PairHistory backward;  // subject = the larger id
+};
+
+Monitor::Monitor(const ontology::Ontology* ontology, MonitorOptions options)
+    : ontology_(ontology), options_(options) {}
+
+Monitor::~Monitor() = default;
+
+absl::Status Monitor::AddEntity(const std::string& id, const std::string& concept_name,
+                                geometry::Solid solid, Pose pose) {
+  if (entities_.contains(id)) {
+    return absl::AlreadyExistsError(absl::StrCat("the monitor follows '", id, "' already"));
+  }
+  auto e = std::make_unique<Entity>(id, concept_name, std::move(solid), pose);
+  e->handle = by_handle_.size();
+  if (auto s = static_index_.Insert(e->handle, geometry::Transformed(e->solid.bounds(), pose));
+      !s.ok()) {
+    return s;
+  }
+  e->indexed = true;
+  by_handle_.push_back(e.get());
+  entities_.emplace(id, std::move(e));
+  return absl::OkStatus();
+}
+
+bool Monitor::Contains(const std::string& id) const { return entities_.contains(id); }
+
+absl::Status Monitor::Attach(const std::string& child, const std::string& parent, Pose offset,
+                             geometry::Joint joint) {
+  auto c = entities_.find(child);
+  auto p = entities_.find(parent);
+  if (c == entities_.end() || p == entities_.end()) {
+    return absl::NotFoundError(
+        absl::StrCat("the monitor does not follow '", c == entities_.end() ? child : parent, "'"));
+  }
+  Entity& ce = *c->second;
+  if (!ce.samples.empty() || ce.parent != nullptr) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "'", child, "' ", ce.parent != nullptr ? "is attached already" : "has pose samples"));
+  }
+  for (const Entity* up = p->second.get(); up != nullptr; up = up->parent) {
+    if (up == &ce) {
+      return absl::FailedPreconditionError(absl::StrCat("attaching '", child, "' to '", parent,
+                                                        "' would close a cycle of attachments"));
+    }
+  }
+  auto motion = geometry::Trajectory::Attached(&p->second->motion, offset, joint);
+  if (!motion.ok()) return motion.status();
+  ce.parent = p->second.get();
+  ce.offset = offset;
+  ce.joint = std::move(joint);
+  ce.motion = *std::move(motion);
+  p->second->children.push_back(&ce);
+  if (ce.indexed) {
+    if (auto s = static_index_.Remove(ce.handle); !s.ok()) return s;
+    ce.indexed = false;
+  }
+  return absl::OkStatus();
+}
+
+Instant Monitor::Newest(const Entity& e) const {
+  if (e.parent != nullptr) {
+    Instant n = Newest(*e.parent);
+    if (e.joint.kind != geometry::Joint::Kind::kFixed && !e.joint.values.empty()) {
+      n = std::min(n, e.joint.values.back().first);
+    }
+    return n;
+  }
+  return e.samples.empty() ? kForever : e.samples.back().first;
+}
+
+Instant Monitor::Start(const Entity& e) const {
+  if (e.parent != nullptr) return Start(*e.parent);
+  return e.samples.empty() ? kAlways : e.samples.front().first;
+}
+
+absl::Status Monitor::Rebuild(Entity& e) {
+  if (e.parent != nullptr) {
+    auto m = geometry::Trajectory::Attached(&e.parent->motion, e.offset, e.joint);
+    if (!m.ok()) return m.status();
+    e.motion = *std::move(m);
+    return absl::OkStatus();
+  }
+  auto m = e.samples.empty() ? absl::StatusOr<geometry::Trajectory>(geometry::Trajectory(e.rest))
+                             : geometry::Trajectory::FromSamples(e.samples);
+  if (!m.ok()) return m.status();
+  e.motion = *std::move(m);  // same address: the children's pointer stays valid
+  return absl::OkStatus();
+}
+
+absl::StatusOr<MonitorUpdate> Monitor::AppendSamples(
+    const std::string& id, const std::vector<std::pair<Instant, Pose>>& samples) {
+  auto it = entities_.find(id);
+  if (it == entities_.end()) {
+    return absl::NotFoundError(absl::StrCat("the monitor does not follow '", id, "'"));
+  }
+  Entity& e = *it->second;
+  if (e.parent != nullptr) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("'", id, "' is attached to '", e.parent->id, "': it moves with it"));
+  }
+  if (samples.empty()) return MonitorUpdate{};
+  if (auto check = geometry::Trajectory::FromSamples(samples); !check.ok()) {
+    return check.status();
+  }
+  const Instant newest = e.samples.empty() ? kAlways : e.samples.back().first;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const Instant before = i == 0 ? newest : samples[i - 1].first;
+    if (samples[i].first <= before) {
+      return absl::InvalidArgumentError(absl::StrCat("samples[", i, "] of '", id, "' at ",
+                                                     samples[i].first, " ns is not after ", before,
+                                                     " ns"));
+    }
+  }
+  std::vector<std::pair<Entity*, Instant>> moved;
+  for (Entity* m : Subtree(e)) {
+    // An entity that starts moving now has been followed up to its first sample.
+    const Instant prev = Newest(*m);
+    moved.push_back({m, prev == kForever ? samples.front().first : prev});
+  }
+  e.samples.insert(e.samples.end(), samples.begin(), samples.end());
+  if (e.indexed) {
+    if (auto s = static_index_.Remove(e.handle); !s.ok()) return s;
+    e.indexed = false;
+  }
+  return FollowMoved(moved);
+}
+
+absl::StatusOr<MonitorUpdate> Monitor::AppendJointValues(
+    const std::string& id, const std::vector<std::pair<Instant, double>>& values) {
+  auto it = entities_.find(id);
+  if (it == entities_.end()) {
+    return absl::NotFoundError(absl::StrCat("the monitor does not follow '", id, "'"));
+  }
+  Entity& e = *it->second;
+  if (e.parent == nullptr || e.joint.kind == geometry::Joint::Kind::kFixed) {
+    return absl::FailedPreconditionError(absl::StrCat("'", id, "' has no hinge or slider to move"));
+  }
+  if (values.empty()) return MonitorUpdate{};
+  const Instant newest = e.joint.values.empty() ? kAlways : e.joint.values.back().first;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const Instant before = i == 0 ? newest : values[i - 1].first;
+    if (values[i].first <= before) {
+      return absl::InvalidArgumentError(absl::StrCat("values[", i, "] of '", id, "' at ",
+                                                     values[i].first, " ns is not after ", before,
+                                                     " ns"));
+    }
+  }
+  std::vector<std::pair<Entity*, Instant>> moved;
+  for (Entity* m : Subtree(e)) {
+    const Instant prev = Newest(*m);
+    moved.push_back({m, prev == kForever ? values.front().first : prev});
+  }
+  e.joint.values.insert(e.joint.values.end(), values.begin(), values.end());
+  return FollowMoved(moved);
+}
+
+std::vector<Monitor::Entity*> Monitor::Subtree(Entity& root) {
+  std::vector<Entity*> subtree = {&root};
+  for (std::size_t i = 0; i < subtree.size(); ++i) {
+    for (Entity* c : subtree[i]->children) subtree.push_back(c);
+  }
+  return subtree;
+}
+
+absl::StatusOr<MonitorUpdate> Monitor::FollowMoved(
+    const std::vector<std::pair<Entity*, Instant>>& moved) {
+  MonitorUpdate update;
+  absl::flat_hash_set<std::pair<Entity*, Entity*>> done;
+  absl::flat_hash_map<Entity*, Instant> before;  // newest before this update
+  for (const auto& [m, prev] : moved) before[m] = prev;
+  auto previous = [&](Entity* e) {
+    auto it = before.find(e);
+    return it != before.end() ? it->second : Newest(*e);
+  };
+  for (const auto& [m, prev] : moved) {
+    if (auto s = Rebuild(*m); !s.ok()) return s;
+  }
+  for (const auto& [m, prev] : moved) {
+    const Instant to_m = Newest(*m);
+    // Candidates: whatever is not static, and the static entities within the motion's reach
+    // since its previous newest sample (before that every pair with them was followed).
+    std::vector<Entity*> candidates;
+    for (const auto& [id, other] : entities_) {
+      if (other.get() != m && !other->indexed) candidates.push_back(other.get());
+    }
+    if (to_m != kForever) {
+      geometry::Aabb reach = geometry::Transformed(m->solid.bounds(), m->motion.At(prev));
+      const double grow =
+          m->motion.MaxDisplacement(prev, to_m, m->radius) + options_.track.tolerance;
+      reach.min.array() -= grow;
+      reach.max.array() += grow;
+      std::vector<geometry::SpatialIndex::Handle> near;
+      static_index_.Query(reach, &near);
+      for (auto h : near) candidates.push_back(by_handle_[h]);
+    }
+    for (Entity* other : candidates) {
+      Entity* a = m->id < other->id ? m : other;
+      Entity* b = a == m ? other : m;
+      if (!done.insert({a, b}).second) continue;
+      auto p = pairs_.find(std::make_pair(a->id, b->id));
+      // A pair never followed was DC up to where both its entities had been followed.
+      const Instant from =
+          p != pairs_.end() ? p->second->frontier : std::min(previous(a), previous(b));
+      const Instant to = std::min(Newest(*a), Newest(*b));
+      if (to == kForever || from == kAlways || from >= to) continue;
+      if (auto s = Follow(*a, *b, from, to, &update); !s.ok()) return s;
+    }
+  }
+  std::stable_sort(update.events.begin(), update.events.end(),
+                   [](const MonitorEvent& x, const MonitorEvent& y) { return x.time < y.time; });
+  return update;
+}
+
+absl::Status Monitor::Follow(Entity& a, Entity& b, Instant from, Instant to,
+                             MonitorUpdate* update) {
+  auto track = TrackRelation(a.solid, a.motion, b.solid, b.motion, from, to, options_.track);
+  if (!track.ok()) {
+    return absl::Status(track.status().code(), absl::StrCat("relating '", a.id, "' to '", b.id,
+                                                            "': ", track.status().message()));
+  }
+  ++update->pairs_tracked;
+  auto [it, added] = pairs_.try_emplace(std::make_pair(a.id, b.id));
+  if (added) {
+    it->second = std::make_unique<Pair>();
+    it->second->forward = PairHistory(track->initial);
+    it->second->backward = PairHistory(geometry::Converse(track->initial));
+    if (track->initial != Rcc8::kDC) {
+      update->changes.push_back({a.id, b.id, from, track->initial});
+    }
+  } else if (track->initial != it->second->current) {
+    // The pair's state at the frontier is what it was; a different start means the motion
+    // before the frontier changed (a correction): begin again from here.
+    track->transitions.insert(track->transitions.begin(),
+                              Transition{from, it->second->current, track->initial});
+  }
+  Pair& pair = *it->second;
+  std::vector<Transition> converse;
+  for (const Transition& t : track->transitions) {
+    update->changes.push_back({a.id, b.id, t.time, t.to});
+    converse.push_back({t.time, geometry::Converse(t.from), geometry::Converse(t.to)});
+  }
+  for (const DerivedEvent& e : pair.forward.Advance(
+           track->transitions, EventPatterns(*ontology_, a.concept_name, b.concept_name))) {
+    update->events.push_back({e.type, a.id, b.id, e.time});
+  }
+  for (const DerivedEvent& e :
+       pair.backward.Advance(converse, EventPatterns(*ontology_, b.concept_name, a.concept_name))) {
+    update->events.push_back({e.type, b.id, a.id, e.time});
+  }
+  if (!track->transitions.empty())
+    pair.current = track->transitions.back().to;
+  else
+    pair.current = track->initial;
+  pair.frontier = to;
+  return absl::OkStatus();
+}
+
+std::optional<std::pair<Rcc8, Instant>> Monitor::Current(const std::string& a,
+                                                         const std::string& b) const {
+  const bool ordered = a < b;
+  auto it = pairs_.find(ordered ? std::make_pair(a, b) : std::make_pair(b, a));
+  if (it == pairs_.end()) return std::nullopt;
+  const Rcc8 r = it->second->current;
+  return std::make_pair(ordered ? r : geometry::Converse(r), it->second->frontier);
+}
+
+}  // namespace qstrr::reasoner

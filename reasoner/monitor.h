@@ -1,0 +1,115 @@
+// The temporal monitor (../shared/DESIGN.md, "Over time"): it follows entities as they move and
+// derives, for every pair, the RCC-8 relation over time (as changes: "from t on, a is R to b")
+// and the events of the ontology's event types (onEnter at the instant the subject begins to
+// overlap the object). Entities are static (placed as given) until their first pose sample;
+// attached ones move with their parent through a joint (geometry/motion.h). A pair is followed
+// up to its frontier, the earlier of its two entities' newest samples (a static entity's is
+// +infinity): past it one of them has no motion yet. In memory; the knowledge base persists
+// what it derives.
+//
+// Thread safety: not thread-safe.
+#ifndef QSTRR_REASONER_MONITOR_H_
+#define QSTRR_REASONER_MONITOR_H_
+
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "absl/container/flat_hash_map.h"
+#include "absl/status/statusor.h"
+#include "geometry/motion.h"
+#include "geometry/solid.h"
+#include "geometry/spatial_index.h"
+#include "ontology/ontology.h"
+#include "reasoner/events.h"
+#include "reasoner/transitions.h"
+
+namespace qstrr::reasoner {
+
+// From `time` on, the relation of `subject` to `object` is `relation` (subject < object).
+struct RelationChange {
+  std::string subject;
+  std::string object;
+  Instant time;
+  geometry::Rcc8 relation;
+};
+
+struct MonitorEvent {
+  std::string type;
+  std::string subject;
+  std::string object;
+  Instant time;
+};
+
+struct MonitorUpdate {
+  std::vector<RelationChange> changes;  // in time order per pair
+  std::vector<MonitorEvent> events;     // in time order
+  int pairs_tracked = 0;                // pairs whose frontier moved
+};
+
+struct MonitorOptions {
+  TrackOptions track;
+};
+
+class Monitor {
+ public:
+  // `ontology` is borrowed (its event types are read on each update) and must outlive the
+  // monitor.
+  Monitor(const ontology::Ontology* ontology, MonitorOptions options);
+  ~Monitor();
+
+  // Adds an entity with its solid, static at `pose` until samples come. ALREADY_EXISTS for a
+  // known id. Its relations to the others start at the first update that involves it.
+  absl::Status AddEntity(const std::string& id, const std::string& concept_name,
+                         geometry::Solid solid, geometry::Pose pose = geometry::Pose::Identity());
+  bool Contains(const std::string& id) const;
+
+  // Attaches `child` to `parent` at `offset` through `joint`: from then on the child moves
+  // with its parent and has no samples of its own. NOT_FOUND for an unknown id;
+  // FAILED_PRECONDITION when the child has samples, is attached already, or the attachment
+  // would close a cycle; INVALID_ARGUMENT for a bad joint.
+  absl::Status Attach(const std::string& child, const std::string& parent, geometry::Pose offset,
+                      geometry::Joint joint);
+
+  // Appends pose samples of `id` (increasing instants, after its newest) and follows every pair
+  // whose frontier moves: that entity's (and its attached descendants') pairs with every other
+  // entity that comes near. NOT_FOUND, INVALID_ARGUMENT (instants), FAILED_PRECONDITION (an
+  // attached entity); nothing changes on error.
+  absl::StatusOr<MonitorUpdate> AppendSamples(
+      const std::string& id, const std::vector<std::pair<Instant, geometry::Pose>>& samples);
+
+  // Appends joint values (angle or distance, increasing instants after the newest) of an
+  // attached entity with a hinge or a slider, and follows its pairs as AppendSamples does.
+  // NOT_FOUND, INVALID_ARGUMENT, FAILED_PRECONDITION (not attached, or a fixed joint).
+  absl::StatusOr<MonitorUpdate> AppendJointValues(
+      const std::string& id, const std::vector<std::pair<Instant, double>>& values);
+
+  // The relation of a to b now known at its frontier, and that frontier; nullopt for unknown
+  // ids or a pair not followed yet.
+  std::optional<std::pair<geometry::Rcc8, Instant>> Current(const std::string& a,
+                                                            const std::string& b) const;
+
+ private:
+  struct Entity;
+  struct Pair;
+  Instant Newest(const Entity& e) const;
+  Instant Start(const Entity& e) const;
+  absl::Status Rebuild(Entity& e);
+  static std::vector<Entity*> Subtree(Entity& root);
+  // Rebuilds the motions of `moved` (entities with their newest instant before the update, in
+  // parent-first order) and follows every pair of theirs whose frontier moves.
+  absl::StatusOr<MonitorUpdate> FollowMoved(const std::vector<std::pair<Entity*, Instant>>& moved);
+  absl::Status Follow(Entity& a, Entity& b, Instant from, Instant to, MonitorUpdate* update);
+
+  const ontology::Ontology* ontology_;
+  MonitorOptions options_;
+  absl::flat_hash_map<std::string, std::unique_ptr<Entity>> entities_;
+  absl::flat_hash_map<std::pair<std::string, std::string>, std::unique_ptr<Pair>> pairs_;
+  geometry::SpatialIndex static_index_;  // entities without motion, by handle
+  std::vector<Entity*> by_handle_;
+};
+
+}  // namespace qstrr::reasoner
+
+#endif  // QSTRR_REASONER_MONITOR_H_

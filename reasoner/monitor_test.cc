@@ -1,0 +1,197 @@
+#include "reasoner/monitor.h"
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "geometry/shapes.h"
+#include "gmock/gmock.h"
+#include "gtest/gtest.h"
+#include "ontology/ontology_format.h"
+
+namespace qstrr::reasoner {
+namespace {
+
+using geometry::Pose;
+using geometry::Rcc8;
+using ::testing::ElementsAre;
+
+constexpr Instant kSecond = 1'000'000'000;
+constexpr Instant kMs = 1'000'000;
+
+ontology::Ontology DefaultOntology() {
+  auto defs = ontology::ReadOntologyFile(QSTRR_DEFAULT_ONTOLOGY);
+  EXPECT_TRUE(defs.ok()) << defs.status();
+  auto o = ontology::Ontology::Build(*std::move(defs));
+  EXPECT_TRUE(o.ok()) << o.status();
+  return *std::move(o);
+}
+
+Pose At(double x, double y = 0, double z = 0) {
+  return Pose{Eigen::Vector3d(x, y, z), Eigen::Quaterniond::Identity()};
+}
+
+// "type subject object" of each event.
+std::vector<std::string> Names(const std::vector<MonitorEvent>& events) {
+  std::vector<std::string> out;
+  for (const auto& e : events) out.push_back(e.type + " " + e.subject + " " + e.object);
+  return out;
+}
+
+class MonitorTest : public ::testing::Test {
+ protected:
+  MonitorTest() : ontology_(DefaultOntology()), monitor_(&ontology_, {}) {
+    // A 20 m garage; a car of 4 x 2 x 1.5 m drives in from x = -10 at 5 m/s.
+    EXPECT_TRUE(
+        monitor_.AddEntity("garage", "Garage", *geometry::MakeBox({0, 0, 0}, {20, 10, 3})).ok());
+    EXPECT_TRUE(
+        monitor_.AddEntity("car", "Car", *geometry::MakeBox({-2, -1, 0}, {2, 1, 1.5})).ok());
+  }
+
+  // Samples of the car every `dt` from `t0` to `t1` along x = -10 + 5 t.
+  static std::vector<std::pair<Instant, Pose>> Drive(Instant t0, Instant t1, Instant dt) {
+    std::vector<std::pair<Instant, Pose>> out;
+    for (Instant t = t0; t <= t1; t += dt) {
+      out.push_back({t, At(-10 + 5.0 * t / kSecond, 5, 0.1)});
+    }
+    return out;
+  }
+
+  ontology::Ontology ontology_;
+  Monitor monitor_;
+};
+
+TEST_F(MonitorTest, ACarDrivingIntoTheGarage) {
+  auto update = monitor_.AppendSamples("car", Drive(0, 4 * kSecond, 2 * kSecond));
+  ASSERT_TRUE(update.ok()) << update.status();
+  // Front at x = 0 when -10 + 5t + 2 = 0: 1.6 s; wholly inside when the back passes 0: 2.4 s.
+  EXPECT_THAT(Names(update->events), ElementsAre("onEnter car garage", "onStartInside car garage"));
+  EXPECT_NEAR(update->events[0].time, 1.6 * kSecond, kMs);
+  EXPECT_NEAR(update->events[1].time, 2.4 * kSecond, kMs);
+  auto now = monitor_.Current("garage", "car");
+  ASSERT_TRUE(now.has_value());
+  EXPECT_EQ(now->first, Rcc8::kNTPPi);
+  EXPECT_EQ(now->second, 4 * kSecond);
+  // The relation changes, oldest first, the subject the smaller id.
+  std::vector<Rcc8> states;
+  for (const auto& c : update->changes) {
+    EXPECT_EQ(c.subject, "car");
+    states.push_back(c.relation);
+  }
+  EXPECT_THAT(states, ElementsAre(Rcc8::kEC, Rcc8::kPO, Rcc8::kTPP, Rcc8::kNTPP));
+}
+
+TEST_F(MonitorTest, UpdatesInPiecesGiveTheSameEventsAsOne) {
+  std::vector<MonitorEvent> all;
+  for (Instant t = 0; t < 4 * kSecond; t += 2 * kSecond) {
+    auto update = monitor_.AppendSamples(
+        "car", Drive(t == 0 ? 0 : t + kSecond / 2, t + 2 * kSecond, kSecond / 2));
+    ASSERT_TRUE(update.ok()) << update.status();
+    all.insert(all.end(), update->events.begin(), update->events.end());
+  }
+  ASSERT_THAT(Names(all), ElementsAre("onEnter car garage", "onStartInside car garage"));
+  EXPECT_NEAR(all[0].time, 1.6 * kSecond, kMs);
+  EXPECT_NEAR(all[1].time, 2.4 * kSecond, kMs);
+}
+
+TEST_F(MonitorTest, APairWaitsForTheSlowerOfTwoMovingEntities) {
+  // A person walks along the car's lane towards it; the person's samples lag behind.
+  ASSERT_TRUE(
+      monitor_.AddEntity("walker", "Person", *geometry::MakeBox({-0.3, -0.3, 0}, {0.3, 0.3, 1.8}))
+          .ok());
+  ASSERT_TRUE(monitor_.AppendSamples("walker", {{0, At(-2, 5)}}).ok());
+  auto car = monitor_.AppendSamples("car", Drive(0, 4 * kSecond, kSecond));
+  ASSERT_TRUE(car.ok());
+  // The walker's newest sample is at 0: the pair waits for it (followed up to 0, nothing yet).
+  EXPECT_FALSE(monitor_.Current("car", "walker").has_value());
+  auto walker = monitor_.AppendSamples("walker", {{4 * kSecond, At(-2, 5)}});
+  ASSERT_TRUE(walker.ok());
+  // Standing at x = -2 (spanning -2.3..-1.7) the car (front at -10 + 5t + 2) touches at 1.06 s.
+  std::vector<std::string> names = Names(walker->events);
+  EXPECT_TRUE(names.empty()) << "a person is not a space: no onEnter for the pair";
+  ASSERT_FALSE(walker->changes.empty());
+  EXPECT_EQ(walker->changes[0].relation, Rcc8::kEC);
+  EXPECT_NEAR(walker->changes[0].time, (10 - 2 - 2.3) / 5 * kSecond, kMs);
+  EXPECT_EQ(monitor_.Current("car", "walker")->second, 4 * kSecond);
+}
+
+TEST_F(MonitorTest, AnAttachedRangeSpaceMovesWithItsRobot) {
+  ASSERT_TRUE(
+      monitor_.AddEntity("robot", "Robot", *geometry::MakeBox({-0.3, -0.3, 0}, {0.3, 0.3, 1}))
+          .ok());
+  const Eigen::Quaterniond down(Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitY()));
+  ASSERT_TRUE(monitor_
+                  .AddEntity("robot-view", "CameraRangeSpace",
+                             *geometry::MakeFrustum(Pose::Identity(), M_PI / 3, M_PI / 3, 0.2, 1.0))
+                  .ok());
+  ASSERT_TRUE(
+      monitor_
+          .Attach("robot-view", "robot", Pose{Eigen::Vector3d(0, 0, 1.0), down}, geometry::Joint{})
+          .ok());
+  ASSERT_TRUE(
+      monitor_.AddEntity("bag", "Backpack", *geometry::MakeBox({29.8, 29.8, 0}, {30.2, 30.2, 0.4}))
+          .ok());
+  // The robot drives along y = 30 from x = 25 to 35 in 10 s; its view reaches x + tan(30) at
+  // the floor and meets the bag at x = 29.8 - 0.577: 4.22 s after the start.
+  auto update = monitor_.AppendSamples("robot", {{0, At(25, 30)}, {10 * kSecond, At(35, 30)}});
+  ASSERT_TRUE(update.ok()) << update.status();
+  std::vector<MonitorEvent> bag;
+  for (const auto& e : update->events) {
+    if (e.subject == "bag" && e.object == "robot-view") bag.push_back(e);
+  }
+  // The bag fits in the view: wholly inside between entering and leaving.
+  ASSERT_THAT(Names(bag), ElementsAre("onEnter bag robot-view", "onStartInside bag robot-view",
+                                      "onStopInside bag robot-view", "onLeave bag robot-view"));
+  EXPECT_NEAR(bag[0].time, (29.8 - std::tan(M_PI / 6) - 25) * kSecond, kMs);
+  EXPECT_NEAR(bag[3].time, (30.2 + std::tan(M_PI / 6) - 25) * kSecond, kMs);
+}
+
+TEST_F(MonitorTest, AHingedDoorSwingsWithItsJointValues) {
+  ASSERT_TRUE(
+      monitor_.AddEntity("wall", "Wall", *geometry::MakeBox({-1, -0.2, 0}, {0, 0, 2})).ok());
+  ASSERT_TRUE(
+      monitor_.AddEntity("door", "Door", *geometry::MakeBox({0, -0.05, 0}, {1, 0, 2})).ok());
+  ASSERT_TRUE(
+      monitor_
+          .AddEntity("swing", "DoorSwingSpace", *geometry::MakeBox({0.6, 0.5, 0}, {0.8, 0.7, 1}))
+          .ok());
+  ASSERT_TRUE(monitor_
+                  .Attach("door", "wall", Pose::Identity(),
+                          {geometry::Joint::Kind::kHinge, Eigen::Vector3d::UnitZ(), {{0, 0.0}}})
+                  .ok());
+  auto update = monitor_.AppendJointValues("door", {{2 * kSecond, M_PI / 2}});
+  ASSERT_TRUE(update.ok()) << update.status();
+  std::vector<RelationChange> door_swing;
+  for (const auto& c : update->changes) {
+    if (c.subject == "door" && c.object == "swing") door_swing.push_back(c);
+  }
+  ASSERT_FALSE(door_swing.empty());
+  EXPECT_EQ(door_swing[0].relation, Rcc8::kEC);
+  EXPECT_NEAR(door_swing[0].time, std::atan2(0.5, 0.8) / (M_PI / 2) * 2 * kSecond, kMs);
+  EXPECT_THAT(Names(update->events), ::testing::Contains("onEnter door swing"));
+}
+
+TEST_F(MonitorTest, BadUpdatesChangeNothing) {
+  EXPECT_EQ(monitor_.AppendSamples("nobody", {{0, At(0)}}).status().code(),
+            absl::StatusCode::kNotFound);
+  ASSERT_TRUE(monitor_.AppendSamples("car", {{kSecond, At(-10, 5)}}).ok());
+  auto old = monitor_.AppendSamples("car", {{kSecond, At(-9, 5)}});
+  EXPECT_EQ(old.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(old.status().message().find("not after"), std::string::npos);
+  EXPECT_EQ(monitor_.AddEntity("car", "Car", *geometry::MakeBox({0, 0, 0}, {1, 1, 1})).code(),
+            absl::StatusCode::kAlreadyExists);
+  // Attachments: the car has samples; cycles are refused.
+  EXPECT_EQ(monitor_.Attach("car", "garage", Pose::Identity(), {}).code(),
+            absl::StatusCode::kFailedPrecondition);
+  ASSERT_TRUE(monitor_.AddEntity("a", "Box", *geometry::MakeBox({0, 0, 0}, {1, 1, 1})).ok());
+  ASSERT_TRUE(monitor_.AddEntity("b", "Box", *geometry::MakeBox({0, 0, 0}, {1, 1, 1})).ok());
+  ASSERT_TRUE(monitor_.Attach("a", "b", Pose::Identity(), {}).ok());
+  auto cycle = monitor_.Attach("b", "a", Pose::Identity(), {});
+  EXPECT_EQ(cycle.code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_NE(cycle.message().find("cycle"), std::string::npos);
+  EXPECT_EQ(monitor_.AppendSamples("a", {{0, At(0)}}).status().code(),
+            absl::StatusCode::kFailedPrecondition);
+}
+
+}  // namespace
+}  // namespace qstrr::reasoner
