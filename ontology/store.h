@@ -16,6 +16,7 @@
 #define QSTRR_ONTOLOGY_STORE_H_
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -51,9 +52,36 @@ struct EntityPage {
   std::string next_after_id;  // empty on the last page
 };
 
+// What the monitor derives from a pose batch, written in the batch's transaction (the batch's
+// record time is its provenance). Subjects and objects are entity ids.
+struct RelationChange {
+  std::string subject;
+  std::string object;
+  std::string relation;  // an RCC-8 base relation: from valid_time on, subject to object
+  TimeNs valid_time = 0;
+  TimeNs record_time = 0;  // set by the store
+  int64_t seq = 0;         // set by the store
+};
+
+struct Event {
+  std::string type;
+  std::string subject;
+  std::string object;
+  TimeNs valid_time = 0;
+  TimeNs record_time = 0;  // set by the store: the record time of the samples that caused it
+  int64_t seq = 0;         // set by the store: increasing over the store
+};
+
+struct DerivedFacts {
+  std::vector<RelationChange> changes;
+  std::vector<Event> events;
+};
+
 struct PoseBatch {
   std::vector<PoseSample> samples;
   bool correction = false;
+  // What the monitor derived from the samples: written in the same transaction.
+  DerivedFacts derived = {};
 };
 
 // The stored samples around a valid time t: the newest at or before t, and the first after it.
@@ -73,6 +101,23 @@ struct PoseQuery {
 struct PosePage {
   std::vector<PoseSample> samples;
   std::optional<TimeNs> next_begin;  // where the next page starts; unset on the last page
+};
+
+struct EventQuery {
+  Interval window;                 // events whose valid time is in it
+  std::vector<std::string> types;  // empty: any
+  std::string entity_id;           // subject or object; empty: any
+  ReadOptions read;
+  // Page after this (valid time, seq); unset: from the start of the window.
+  std::optional<std::pair<TimeNs, int64_t>> after;
+  int limit = 100;
+};
+
+struct EventPage {
+  std::vector<Event> events;  // by valid time, then sequence number
+  // Where the next page starts (its first event's (valid time, seq) follows these); unset on
+  // the last page.
+  std::optional<std::pair<TimeNs, int64_t>> next;
 };
 
 struct RelationQuery {
@@ -125,10 +170,21 @@ class Store {
   virtual absl::StatusOr<std::vector<EntityVersion>> EntityHistory(const std::string& id,
                                                                    ReadOptions read) = 0;
 
-  // Appends a batch of samples atomically and returns its record time. NOT_FOUND for an unknown
-  // entity; FAILED_PRECONDITION for a deleted one, or, without `correction`, for a sample not
-  // newer than the entity's newest stored one. \pre valid times increase per entity in the batch.
+  // Appends a batch of samples, with what was derived from them, atomically and returns its
+  // record time. NOT_FOUND for an unknown entity (of a sample or a derived fact);
+  // FAILED_PRECONDITION for a deleted one, or, without `correction`, for a sample not newer than
+  // the entity's newest stored one. \pre valid times increase per entity in the batch.
   virtual absl::StatusOr<TimeNs> AppendPoses(const PoseBatch& batch) = 0;
+
+  // The events of `query`, by valid time then sequence number.
+  virtual absl::StatusOr<EventPage> ListEvents(const EventQuery& query) = 0;
+
+  // The relation changes of the pair (either order given; subject and object as stored) with
+  // valid time before `until`, oldest first, as of `read`.
+  virtual absl::StatusOr<std::vector<RelationChange>> RelationChanges(const std::string& a,
+                                                                      const std::string& b,
+                                                                      TimeNs until,
+                                                                      ReadOptions read) = 0;
 
   // NOT_FOUND for an unknown entity.
   virtual absl::StatusOr<PoseNeighbours> GetPoseNeighbours(const std::string& entity_id, TimeNs t,

@@ -97,8 +97,12 @@ absl::StatusOr<std::unique_ptr<KnowledgeBase>> KnowledgeBase::Open(ontology::Def
   if (!changes.ok()) return changes.status();
   auto current = Replay(base, *changes);
   if (!current.ok()) return current.status();
-  return std::unique_ptr<KnowledgeBase>(
-      new KnowledgeBase(std::move(base), *std::move(current), store));
+  std::unique_ptr<KnowledgeBase> kb(new KnowledgeBase(std::move(base), *std::move(current), store));
+  absl::MutexLock lock(&kb->monitor_mutex_);
+  if (auto s = kb->LoadMonitor(); !s.ok()) {
+    return absl::Status(s.code(), absl::StrCat("loading the monitor: ", s.message()));
+  }
+  return kb;
 }
 
 absl::StatusOr<Ontology> KnowledgeBase::GetOntology(ontology::ReadOptions read) const {
@@ -176,7 +180,9 @@ absl::StatusOr<EntityVersion> KnowledgeBase::CreateEntity(ontology::Entity entit
   } else if (auto s = ontology::ValidateId(entity.id); !s.ok()) {
     return Prefixed("entity.id: ", s);
   }
-  return store_->CreateEntity(entity, valid_from);
+  auto created = store_->CreateEntity(entity, valid_from);
+  if (created.ok()) MonitorEntity(*created);
+  return created;
 }
 
 absl::StatusOr<EntityVersion> KnowledgeBase::UpdateEntity(ontology::Entity entity,
@@ -194,19 +200,23 @@ absl::StatusOr<EntityVersion> KnowledgeBase::UpdateEntity(ontology::Entity entit
       return Prefixed("entity.shape.", s);
     }
   }
-  return store_->UpdateEntity(entity.id, valid_from, [&](ontology::Entity& e) {
+  auto updated = store_->UpdateEntity(entity.id, valid_from, [&](ontology::Entity& e) {
     if (fields.concept_name) e.concept_name = entity.concept_name;
     if (fields.label) e.label = entity.label;
     if (fields.attributes) e.attributes = entity.attributes;
     if (fields.shape) e.shape = entity.shape;
     return absl::OkStatus();
   });
+  if (updated.ok() && fields.shape) MonitorEntity(*updated);
+  return updated;
 }
 
 absl::StatusOr<EntityVersion> KnowledgeBase::DeleteEntity(const std::string& id,
                                                           TimeNs valid_from) {
   if (auto s = ontology::ValidateId(id); !s.ok()) return Prefixed("id: ", s);
-  return store_->DeleteEntity(id, valid_from);
+  auto deleted = store_->DeleteEntity(id, valid_from);
+  if (deleted.ok()) ForgetEntity(id);
+  return deleted;
 }
 
 absl::StatusOr<EntityVersion> KnowledgeBase::GetEntity(const std::string& id, TimeNs valid_time,
@@ -261,7 +271,17 @@ absl::StatusOr<TimeNs> KnowledgeBase::AppendPoses(ontology::PoseBatch batch) {
       it->second = s.valid_time;
     }
   }
-  return store_->AppendPoses(batch);
+  absl::MutexLock lock(&monitor_mutex_);
+  if (auto s = Derive(&batch); !s.ok()) return s;
+  auto record_time = store_->AppendPoses(batch);
+  if (!record_time.ok() && !(batch.derived.changes.empty() && batch.derived.events.empty())) {
+    // The monitor moved on with samples the store refused: start it again from the store.
+    if (auto s = LoadMonitor(); !s.ok()) {
+      return absl::InternalError(absl::StrCat(record_time.status().message(),
+                                              "; and reloading the monitor failed: ", s.message()));
+    }
+  }
+  return record_time;
 }
 
 absl::StatusOr<PoseAt> KnowledgeBase::GetPose(const std::string& entity_id, TimeNs t,

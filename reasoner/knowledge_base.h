@@ -22,6 +22,7 @@
 #include "ontology/instance.h"
 #include "ontology/ontology.h"
 #include "ontology/store.h"
+#include "reasoner/monitor.h"
 
 namespace qstrr::reasoner {
 
@@ -80,13 +81,27 @@ class KnowledgeBase {
                                                                      ontology::ReadOptions read);
 
   // Checks and normalises the samples (ids, frames, finite positions, unit quaternions,
-  // increasing valid times per entity) and appends them atomically. Returns the record time.
+  // increasing valid times per entity) and appends them atomically, with the relation changes
+  // and events the monitor derives from them (reasoner/monitor.h) in the same transaction.
+  // Returns the record time. (A correction is stored without recomputing what it changes.)
   absl::StatusOr<ontology::TimeNs> AppendPoses(ontology::PoseBatch batch);
   // The pose at valid time t: interpolated between the samples around t, held after the
   // newest; OUT_OF_RANGE before the first sample.
   absl::StatusOr<PoseAt> GetPose(const std::string& entity_id, ontology::TimeNs t,
                                  ontology::ReadOptions read);
   absl::StatusOr<ontology::PosePage> ListPoses(const ontology::PoseQuery& query);
+
+  // Events the monitor derived, by valid time: `query.types` holds at most one event type.
+  absl::StatusOr<ontology::EventPage> ListEvents(ontology::EventQuery query);
+
+  // The relation of a to b at valid time t as the monitor derived it, and since when (unset:
+  // since before anything was followed); DC when nothing was ever derived for the pair.
+  struct RelationAt {
+    geometry::Rcc8 relation = geometry::Rcc8::kDC;
+    std::optional<ontology::TimeNs> since;
+  };
+  absl::StatusOr<RelationAt> GetRelationAt(const std::string& a, const std::string& b,
+                                           ontology::TimeNs t, ontology::ReadOptions read);
 
   // Checks the relation type exists, the interval, and the relation's axioms (an irreflexive
   // relation of an entity to itself is refused); an empty id gets a generated one.
@@ -108,8 +123,22 @@ class KnowledgeBase {
   absl::StatusOr<ontology::OntologyChange> Extend(
       const std::string& definition, const std::function<absl::Status(ontology::Ontology&)>& add);
 
+  // The monitor: loaded from the store on open (entities with shapes, then every sample), fed
+  // by AppendPoses, told of entities created, reshaped and deleted (knowledge_base_monitor.cc).
+  absl::Status LoadMonitor() ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
+  absl::Status FeedMonitor(const std::string& id, ontology::ReadOptions read)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
+  void MonitorEntity(const ontology::EntityVersion& version);
+  void ForgetEntity(const std::string& id);
+  // Fills batch->derived; the monitor has then moved on (on a failed write it is reloaded).
+  absl::Status Derive(ontology::PoseBatch* batch) ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
+
   const ontology::Definitions base_;
   ontology::Store* const store_;
+
+  // Taken before mutex_ (the monitor reads the ontology's event types).
+  absl::Mutex monitor_mutex_ ABSL_ACQUIRED_BEFORE(mutex_);
+  std::unique_ptr<Monitor> monitor_ ABSL_GUARDED_BY(monitor_mutex_);
 
   mutable absl::Mutex mutex_;
   ontology::Ontology current_ ABSL_GUARDED_BY(mutex_);

@@ -73,6 +73,58 @@ absl::Status Monitor::AddEntity(const std::string& id, const std::string& concep
 
 bool Monitor::Contains(const std::string& id) const { return entities_.contains(id); }
 
+std::optional<Instant> Monitor::Newest(const std::string& id) const {
+  auto it = entities_.find(id);
+  if (it == entities_.end()) return std::nullopt;
+  const Instant n = Newest(*it->second);
+  if (n == kForever) return std::nullopt;
+  return n;
+}
+
+absl::Status Monitor::UpdateSolid(const std::string& id, geometry::Solid solid) {
+  auto it = entities_.find(id);
+  if (it == entities_.end()) {
+    return absl::NotFoundError(absl::StrCat("the monitor does not follow '", id, "'"));
+  }
+  Entity& e = *it->second;
+  e.solid = std::move(solid);
+  e.radius = geometry::Radius(e.solid.bounds());
+  if (e.indexed) {
+    return static_index_.Update(e.handle, geometry::Transformed(e.solid.bounds(), e.rest));
+  }
+  return absl::OkStatus();
+}
+
+absl::Status Monitor::Remove(const std::string& id) {
+  auto it = entities_.find(id);
+  if (it == entities_.end()) {
+    return absl::NotFoundError(absl::StrCat("the monitor does not follow '", id, "'"));
+  }
+  Entity& e = *it->second;
+  const Instant newest = Newest(e);
+  for (Entity* c : e.children) {
+    // Left where it is: at rest at its pose at the parent's newest instant.
+    c->rest = c->motion.At(newest == kForever ? 0 : newest);
+    c->parent = nullptr;
+    c->samples.clear();
+    if (auto s = Rebuild(*c); !s.ok()) return s;
+    if (auto s = static_index_.Insert(c->handle, geometry::Transformed(c->solid.bounds(), c->rest));
+        !s.ok()) {
+      return s;
+    }
+    c->indexed = true;
+  }
+  if (e.parent != nullptr) std::erase(e.parent->children, &e);
+  if (e.indexed) {
+    if (auto s = static_index_.Remove(e.handle); !s.ok()) return s;
+  }
+  by_handle_[e.handle] = nullptr;
+  absl::erase_if(pairs_,
+                 [&](const auto& p) { return p.first.first == id || p.first.second == id; });
+  entities_.erase(it);
+  return absl::OkStatus();
+}
+
 absl::Status Monitor::Attach(const std::string& child, const std::string& parent, Pose offset,
                              geometry::Joint joint) {
   auto c = entities_.find(child);

@@ -64,6 +64,17 @@ class Monitor {
   absl::Status AddEntity(const std::string& id, const std::string& concept_name,
                          geometry::Solid solid, geometry::Pose pose = geometry::Pose::Identity());
   bool Contains(const std::string& id) const;
+  // The newest instant of its motion (its own samples, or its parent's); nullopt for an
+  // unknown id or an entity at rest.
+  std::optional<Instant> Newest(const std::string& id) const;
+
+  // Replaces the solid of a followed entity (its shape was updated); its pairs go on from their
+  // frontiers with the new shape. NOT_FOUND for an unknown id.
+  absl::Status UpdateSolid(const std::string& id, geometry::Solid solid);
+
+  // Stops following an entity (it was deleted): its pairs are dropped, and entities attached to
+  // it stay where they are at their newest instant, at rest. NOT_FOUND for an unknown id.
+  absl::Status Remove(const std::string& id);
 
   // Attaches `child` to `parent` at `offset` through `joint`: from then on the child moves
   // with its parent and has no samples of its own. NOT_FOUND for an unknown id;

@@ -8,6 +8,7 @@ configure_file(default_ontology.cc.in ${CMAKE_CURRENT_BINARY_DIR}/default_ontolo
 add_library(qstrr_server STATIC
   convert.cc
   entity_service.cc
+  event_service.cc
   ontology_service.cc
   pose_service.cc
   reasoning_service.cc

@@ -11,6 +11,7 @@
 #include "reasoner/knowledge_base.h"
 #include "reasoner/spatial_reasoner.h"
 #include "server/entity_service.h"
+#include "server/event_service.h"
 #include "server/ontology_service.h"
 #include "server/pose_service.h"
 #include "server/reasoning_service.h"
@@ -29,6 +30,7 @@ struct Server::State {
   std::unique_ptr<RelationService> relation_service;
   std::unique_ptr<reasoner::SpatialReasoner> reasoner;
   std::unique_ptr<ReasoningService> reasoning_service;
+  std::unique_ptr<EventService> event_service;
   std::unique_ptr<grpc::Server> grpc_server;
   int port = 0;
 };
@@ -63,6 +65,7 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerOptions& optio
   state->relation_service = std::make_unique<RelationService>(state->kb.get());
   state->reasoner = std::make_unique<reasoner::SpatialReasoner>(state->kb.get());
   state->reasoning_service = std::make_unique<ReasoningService>(state->reasoner.get());
+  state->event_service = std::make_unique<EventService>(state->kb.get());
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -77,6 +80,7 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerOptions& optio
   builder.RegisterService(state->pose_service.get());
   builder.RegisterService(state->relation_service.get());
   builder.RegisterService(state->reasoning_service.get());
+  builder.RegisterService(state->event_service.get());
   state->grpc_server = builder.BuildAndStart();
   if (state->grpc_server == nullptr || state->port == 0) {
     return absl::UnavailableError(

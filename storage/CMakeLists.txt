@@ -4,6 +4,7 @@ add_library(qstrr_storage STATIC
   schema.cc
   sqlite_connection.cc
   sqlite_entities.cc
+  sqlite_events.cc
   sqlite_poses.cc
   sqlite_relations.cc
   sqlite_store.cc)

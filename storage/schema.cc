@@ -72,6 +72,30 @@ CREATE TABLE relation_retractions(
 CREATE INDEX relation_assertions_by_subject ON relation_assertions(subject_key);
 CREATE INDEX relation_assertions_by_object ON relation_assertions(object_key);
 )sql",
+    // 2 -> 3: what the monitor derives from pose samples, written in the samples' transaction
+    // (their record time is the provenance): relation changes ("from valid_time on, subject is
+    // relation to object") and events, each with a store-wide sequence number.
+    R"sql(
+CREATE TABLE relation_changes(
+  seq INTEGER PRIMARY KEY,
+  subject_key INTEGER NOT NULL REFERENCES entities(key),
+  object_key INTEGER NOT NULL REFERENCES entities(key),
+  relation TEXT NOT NULL,
+  valid_time INTEGER NOT NULL,
+  record_time INTEGER NOT NULL);
+CREATE INDEX relation_changes_by_pair ON relation_changes(subject_key, object_key, valid_time);
+
+CREATE TABLE events(
+  seq INTEGER PRIMARY KEY,
+  type TEXT NOT NULL,
+  subject_key INTEGER NOT NULL REFERENCES entities(key),
+  object_key INTEGER NOT NULL REFERENCES entities(key),
+  valid_time INTEGER NOT NULL,
+  record_time INTEGER NOT NULL);
+CREATE INDEX events_by_valid_time ON events(valid_time);
+CREATE INDEX events_by_subject ON events(subject_key, valid_time);
+CREATE INDEX events_by_object ON events(object_key, valid_time);
+)sql",
 };
 
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kSchemaVersion);

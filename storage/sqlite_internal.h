@@ -7,6 +7,7 @@
 
 #include "absl/status/statusor.h"
 #include "ontology/instance.h"
+#include "ontology/store.h"
 #include "ontology/time.h"
 #include "storage/sqlite_connection.h"
 
@@ -14,6 +15,11 @@ namespace qstrr::storage::internal {
 
 // The row key of an entity id recorded by `as_of`; NOT_FOUND naming the id otherwise.
 absl::StatusOr<int64_t> EntityKey(Connection& db, const std::string& id, ontology::TimeNs as_of);
+
+// Writes what the monitor derived from a pose batch (sqlite_events.cc), in the caller's
+// transaction. NOT_FOUND for an entity that does not exist.
+absl::Status WriteDerived(Connection& db, const ontology::DerivedFacts& derived,
+                          ontology::TimeNs record_time);
 
 // The valid time from which the entity is deleted (its newest tombstone as of `as_of`), if any.
 absl::StatusOr<std::optional<ontology::TimeNs>> DeletedFrom(Connection& db, int64_t key,

@@ -136,6 +136,7 @@ absl::StatusOr<TimeNs> SqliteStore::AppendPoses(const ontology::PoseBatch& batch
       if (auto r = row.Run(); !r.ok()) return r;
       row.Reset();
     }
+    if (auto d = internal::WriteDerived(db, batch.derived, record_time); !d.ok()) return d;
     committed = record_time;
     return absl::OkStatus();
   });

@@ -179,6 +179,65 @@ TEST_F(SqliteStoreTest, ListEntitiesFiltersAndPages) {
   EXPECT_TRUE(std::holds_alternative<std::monostate>(all->entities[0].entity.shape));
 }
 
+TEST_F(SqliteStoreTest, DerivedFactsAreWrittenWithTheirSamples) {
+  for (const char* id : {"car", "garage", "cam"}) {
+    ASSERT_TRUE(store_->CreateEntity(MakeEntity(id), 0).ok());
+  }
+  ontology::PoseBatch batch{{Sample("car", 10, 1), Sample("car", 20, 2)}};
+  batch.derived.changes = {
+      {"car", "garage", "EC", 12}, {"car", "garage", "PO", 12}, {"car", "cam", "PO", 18}};
+  batch.derived.events = {{"onEnter", "car", "garage", 12}, {"onEnter", "car", "cam", 18}};
+  auto first = store_->AppendPoses(batch);
+  ASSERT_TRUE(first.ok()) << first.status();
+  ontology::PoseBatch later{{Sample("car", 30, 3)}};
+  later.derived.events = {{"onLeave", "car", "cam", 25}};
+  ASSERT_TRUE(store_->AppendPoses(later).ok());
+  // A refused batch writes none of its facts: an unknown entity in a derived fact.
+  ontology::PoseBatch bad{{Sample("car", 40, 4)}};
+  bad.derived.events = {{"onEnter", "car", "ghost", 35}};
+  EXPECT_EQ(store_->AppendPoses(bad).status().code(), absl::StatusCode::kNotFound);
+  EXPECT_EQ(store_->GetPoseNeighbours("car", 50, {})->at_or_before->valid_time, 30);
+
+  ontology::EventQuery q;
+  auto all = store_->ListEvents(q);
+  ASSERT_TRUE(all.ok()) << all.status();
+  ASSERT_EQ(all->events.size(), 3u);
+  EXPECT_EQ(all->events[0].type, "onEnter");
+  EXPECT_EQ(all->events[0].record_time, *first);  // provenance: the samples' record time
+  EXPECT_LT(all->events[0].seq, all->events[1].seq);
+  EXPECT_EQ(all->events[2].type, "onLeave");
+  // Filters: window, type, entity, as of; and pages.
+  q.window = {15, 26};
+  EXPECT_EQ(store_->ListEvents(q)->events.size(), 2u);
+  q.types = {"onLeave"};
+  EXPECT_EQ(store_->ListEvents(q)->events.size(), 1u);
+  q = {};
+  q.entity_id = "garage";
+  EXPECT_EQ(store_->ListEvents(q)->events.size(), 1u);
+  q = {};
+  q.read.as_of = *first;
+  EXPECT_EQ(store_->ListEvents(q)->events.size(), 2u);
+  q = {};
+  q.limit = 2;
+  auto page = store_->ListEvents(q);
+  ASSERT_TRUE(page->next.has_value());
+  q.after = page->next;
+  auto rest = store_->ListEvents(q);
+  ASSERT_EQ(rest->events.size(), 1u);
+  EXPECT_EQ(rest->events[0].type, "onLeave");
+  EXPECT_FALSE(rest->next.has_value());
+  q = {};
+  q.entity_id = "nobody";
+  EXPECT_EQ(store_->ListEvents(q).status().code(), absl::StatusCode::kNotFound);
+
+  auto changes = store_->RelationChanges("garage", "car", ontology::kTimeMax, {});
+  ASSERT_TRUE(changes.ok()) << changes.status();
+  ASSERT_EQ(changes->size(), 2u);
+  EXPECT_EQ((*changes)[1].relation, "PO");
+  EXPECT_EQ((*changes)[1].subject, "car");
+  EXPECT_EQ(store_->RelationChanges("car", "garage", 12, {})->size(), 0u);  // before 12
+}
+
 TEST_F(SqliteStoreTest, PosesMustBeNewerUnlessCorrection) {
   ASSERT_TRUE(store_->CreateEntity(MakeEntity("robot"), 0).ok());
   ASSERT_TRUE(store_->AppendPoses({{Sample("robot", 10, 1), Sample("robot", 20, 2)}}).ok());

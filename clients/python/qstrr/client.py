@@ -22,9 +22,11 @@ from google.protobuf import field_mask_pb2
 from qstrr import _time, types
 from qstrr._std import health_pb2, health_pb2_grpc
 from qstrr.errors import QstrrError
+from qstrr.events import EventsMixin
 from qstrr.reasoning import ReasoningMixin
-from qstrr.v1 import (entity_pb2, entity_pb2_grpc, ontology_pb2, ontology_pb2_grpc, pose_pb2,
-                      pose_pb2_grpc, reasoning_pb2_grpc, relation_pb2, relation_pb2_grpc)
+from qstrr.v1 import (entity_pb2, entity_pb2_grpc, event_pb2_grpc, ontology_pb2,
+                      ontology_pb2_grpc, pose_pb2, pose_pb2_grpc, reasoning_pb2_grpc,
+                      relation_pb2, relation_pb2_grpc)
 
 DEFAULT_ADDRESS = "127.0.0.1:50051"
 
@@ -50,14 +52,15 @@ def _read(request, as_of):
     return request
 
 
-class Client(ReasoningMixin):
+class Client(ReasoningMixin, EventsMixin):
     """A connection to a qstrrd. Cheap to create; use it as a context manager or call close().
 
     ``timeout`` is the deadline in seconds of each unary call (None: no deadline); streams have
     none. ``channel`` uses an existing grpc.Channel instead of opening one to ``address``.
 
     The raw stubs are there for what the wrapper does not cover: ``ontology_stub``,
-    ``entity_stub``, ``pose_stub``, ``relation_stub``, ``reasoning_stub``, ``health_stub``.
+    ``entity_stub``, ``pose_stub``, ``relation_stub``, ``reasoning_stub``, ``event_stub``,
+    ``health_stub``.
     """
 
     def __init__(self, address=DEFAULT_ADDRESS, timeout=30.0, channel=None, options=()):
@@ -71,6 +74,7 @@ class Client(ReasoningMixin):
         self.pose_stub = pose_pb2_grpc.PoseServiceStub(self.channel)
         self.relation_stub = relation_pb2_grpc.RelationServiceStub(self.channel)
         self.reasoning_stub = reasoning_pb2_grpc.ReasoningServiceStub(self.channel)
+        self.event_stub = event_pb2_grpc.EventServiceStub(self.channel)
         self.health_stub = health_pb2_grpc.HealthStub(self.channel)
 
     def close(self):

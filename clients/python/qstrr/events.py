@@ -1,0 +1,66 @@
+"""The events half of qstrr.Client (EventService): what the monitor derived as things moved, the
+events of the ontology's event types (onEnter, onLeave, ...) and the relation of a pair at a
+time."""
+
+from dataclasses import dataclass
+from typing import Any, Optional
+
+from qstrr import _time
+from qstrr.types import _proto_field
+from qstrr.v1 import event_pb2
+
+
+@dataclass(frozen=True)
+class Event:
+    """``type`` happened between subject and object at ``time`` (valid time); ``seq`` increases
+    over the store; ``record_time`` is when the samples that caused it were recorded."""
+    seq: int
+    type: str
+    subject: str
+    object: str
+    time: Optional[_time.Time]
+    record_time: Optional[_time.Time] = None
+    proto: Any = _proto_field()
+
+    @classmethod
+    def from_proto(cls, m):
+        return cls(m.seq, m.type, m.subject_id, m.object_id, _time.field_time(m, "valid_time"),
+                   _time.field_time(m, "record_time"), m)
+
+
+@dataclass(frozen=True)
+class RelationAt:
+    """The relation of subject to object at a time, and since when (None: always, as far as the
+    monitor followed them)."""
+    relation: str
+    since: Optional[_time.Time]
+
+
+class EventsMixin:
+    """The EventService methods of qstrr.Client (which sets ``event_stub``)."""
+
+    def events(self, begin=None, end=None, type=None, entity=None,  # noqa: A002
+               as_of=None, page_size=None):
+        """Generator of the events with valid time in [begin, end), of ``type``, whose subject
+        or object is ``entity``, by valid time."""
+        req = event_pb2.ListEventsRequest(event_type=type or "", entity_id=entity or "",
+                                          page_size=page_size or 0)
+        _time.set_time(req.window, "begin", begin)
+        _time.set_time(req.window, "end", end)
+        if as_of is not None:
+            _time.set_time(req.read, "as_of", as_of)
+        for m in self._pages(self.event_stub.ListEvents, req, "ListEvents", "events"):
+            yield Event.from_proto(m)
+
+    def relation_at(self, subject, object, at=None, as_of=None):  # noqa: A002
+        """The RCC-8 relation of subject to object at ``at`` (default now) as the monitor
+        derived it."""
+        req = event_pb2.GetRelationAtRequest(subject_id=subject, object_id=object)
+        _time.set_time(req, "valid_time", at)
+        if as_of is not None:
+            _time.set_time(req.read, "as_of", as_of)
+        r = self._call(self.event_stub.GetRelationAt, req, "GetRelationAt")
+        return RelationAt(r.relation, _time.field_time(r, "since"))
+
+
+__all__ = ["Event", "EventsMixin", "RelationAt"]

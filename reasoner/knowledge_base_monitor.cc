@@ -1,0 +1,169 @@
+// The knowledge base's monitor (knowledge_base.h): loading it from the store, keeping it told of
+// entities, deriving relation changes and events from pose batches, and reading them back.
+#include <algorithm>
+#include <utility>
+
+#include "absl/container/flat_hash_map.h"
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "ontology/validate.h"
+#include "reasoner/knowledge_base.h"
+#include "reasoner/shape_solid.h"
+
+namespace qstrr::reasoner {
+
+using ontology::TimeNs;
+
+absl::Status KnowledgeBase::LoadMonitor() {
+  {
+    absl::ReaderMutexLock lock(&mutex_);
+    monitor_ = std::make_unique<Monitor>(&current_, MonitorOptions{});
+  }
+  ontology::EntityQuery query;
+  query.limit = 1000;
+  std::vector<std::string> followed;
+  while (true) {
+    auto page = store_->ListEntities(query);
+    if (!page.ok()) return page.status();
+    for (const ontology::EntityVersion& v : page->entities) {
+      auto solid = ToSolid(v.entity.shape);
+      if (!solid.ok() || !*solid) continue;
+      if (auto s = monitor_->AddEntity(v.entity.id, v.entity.concept_name, **std::move(solid));
+          !s.ok()) {
+        return s;
+      }
+      followed.push_back(v.entity.id);
+    }
+    if (page->next_after_id.empty()) break;
+    query.after_id = page->next_after_id;
+  }
+  // Every sample again, the first of each entity before the rest: a pair is followed up to the
+  // earlier of its entities' newest samples, so none may look static while the other catches up.
+  absl::flat_hash_map<std::string, std::vector<std::pair<Instant, geometry::Pose>>> samples;
+  for (const std::string& id : followed) {
+    ontology::PoseQuery q;
+    q.entity_id = id;
+    q.limit = 10000;
+    auto& out = samples[id];
+    while (true) {
+      auto page = store_->ListPoses(q);
+      if (!page.ok()) return page.status();
+      for (const auto& s : page->samples) {
+        out.push_back({s.valid_time, ToGeometryPose(s.pose)});
+      }
+      if (!page->next_begin) break;
+      q.begin = *page->next_begin;
+    }
+  }
+  absl::ReaderMutexLock lock(&mutex_);
+  for (const std::string& id : followed) {
+    const auto& s = samples[id];
+    if (!s.empty()) {
+      if (auto u = monitor_->AppendSamples(id, {s.front()}); !u.ok()) return u.status();
+    }
+  }
+  for (const std::string& id : followed) {
+    const auto& s = samples[id];
+    if (s.size() > 1) {
+      if (auto u = monitor_->AppendSamples(id, {s.begin() + 1, s.end()}); !u.ok()) {
+        return u.status();
+      }
+    }
+  }
+  return absl::OkStatus();
+}
+
+void KnowledgeBase::MonitorEntity(const ontology::EntityVersion& version) {
+  auto solid = ToSolid(version.entity.shape);
+  absl::MutexLock lock(&monitor_mutex_);
+  if (!solid.ok() || !*solid) {
+    (void)monitor_->Remove(version.entity.id);  // a shape taken away: nothing to follow
+    return;
+  }
+  if (monitor_->Contains(version.entity.id)) {
+    (void)monitor_->UpdateSolid(version.entity.id, **std::move(solid));
+    return;
+  }
+  (void)monitor_->AddEntity(version.entity.id, version.entity.concept_name, **std::move(solid));
+}
+
+void KnowledgeBase::ForgetEntity(const std::string& id) {
+  absl::MutexLock lock(&monitor_mutex_);
+  (void)monitor_->Remove(id);
+}
+
+absl::Status KnowledgeBase::Derive(ontology::PoseBatch* batch) {
+  if (batch->correction) return absl::OkStatus();
+  // Each entity's samples in batch order; a batch the store will refuse derives nothing.
+  std::vector<std::string> order;
+  absl::flat_hash_map<std::string, std::vector<std::pair<Instant, geometry::Pose>>> by_entity;
+  for (const ontology::PoseSample& s : batch->samples) {
+    auto [it, added] = by_entity.try_emplace(s.entity_id);
+    if (added) order.push_back(s.entity_id);
+    it->second.push_back({s.valid_time, ToGeometryPose(s.pose)});
+  }
+  for (const std::string& id : order) {
+    if (!monitor_->Contains(id)) continue;
+    if (auto newest = monitor_->Newest(id); newest && by_entity[id].front().first <= *newest) {
+      return absl::OkStatus();  // the store refuses it (not newer than the newest sample)
+    }
+  }
+  absl::ReaderMutexLock lock(&mutex_);
+  for (const std::string& id : order) {
+    if (!monitor_->Contains(id)) continue;
+    auto update = monitor_->AppendSamples(id, by_entity[id]);
+    if (!update.ok()) return update.status();
+    for (const RelationChange& c : update->changes) {
+      batch->derived.changes.push_back(
+          {c.subject, c.object, std::string(geometry::Rcc8Name(c.relation)), c.time});
+    }
+    for (const MonitorEvent& e : update->events) {
+      batch->derived.events.push_back({e.type, e.subject, e.object, e.time});
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<ontology::EventPage> KnowledgeBase::ListEvents(ontology::EventQuery query) {
+  if (!query.entity_id.empty()) {
+    if (auto s = ontology::ValidateId(query.entity_id); !s.ok()) {
+      return absl::Status(s.code(), absl::StrCat("entity_id: ", s.message()));
+    }
+  }
+  if (query.window.end && *query.window.end < query.window.begin) {
+    return absl::InvalidArgumentError("window: end precedes begin");
+  }
+  if (query.types.size() > 1) return absl::InvalidArgumentError("at most one event type");
+  if (!query.types.empty()) {
+    absl::ReaderMutexLock lock(&mutex_);
+    if (current_.FindEventType(query.types[0]) == nullptr) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("event_type: unknown event type '", query.types[0], "'"));
+    }
+  }
+  return store_->ListEvents(query);
+}
+
+absl::StatusOr<KnowledgeBase::RelationAt> KnowledgeBase::GetRelationAt(const std::string& a,
+                                                                       const std::string& b,
+                                                                       TimeNs t,
+                                                                       ontology::ReadOptions read) {
+  if (auto s = ontology::ValidateId(a); !s.ok()) {
+    return absl::Status(s.code(), absl::StrCat("subject_id: ", s.message()));
+  }
+  if (auto s = ontology::ValidateId(b); !s.ok()) {
+    return absl::Status(s.code(), absl::StrCat("object_id: ", s.message()));
+  }
+  auto changes = store_->RelationChanges(a, b, t == ontology::kTimeMax ? t : t + 1, read);
+  if (!changes.ok()) return changes.status();
+  RelationAt at;
+  if (changes->empty()) return at;
+  const ontology::RelationChange& last = changes->back();
+  std::optional<geometry::Rcc8> r = geometry::Rcc8FromName(last.relation);
+  if (!r) return absl::InternalError(absl::StrCat("stored relation '", last.relation, "'"));
+  at.relation = last.subject == a ? *r : geometry::Converse(*r);
+  at.since = last.valid_time;
+  return at;
+}
+
+}  // namespace qstrr::reasoner

@@ -1,0 +1,26 @@
+// EventService: the events and relations over time the monitor derived (reasoner/monitor.h).
+#ifndef QSTRR_SERVER_EVENT_SERVICE_H_
+#define QSTRR_SERVER_EVENT_SERVICE_H_
+
+#include "qstrr/v1/event.grpc.pb.h"
+#include "reasoner/knowledge_base.h"
+
+namespace qstrr::server {
+
+class EventService final : public v1::EventService::Service {
+ public:
+  // `kb` is borrowed and outlives the service.
+  explicit EventService(reasoner::KnowledgeBase* kb) : kb_(kb) {}
+
+  grpc::Status ListEvents(grpc::ServerContext*, const v1::ListEventsRequest*,
+                          v1::ListEventsResponse*) override;
+  grpc::Status GetRelationAt(grpc::ServerContext*, const v1::GetRelationAtRequest*,
+                             v1::GetRelationAtResponse*) override;
+
+ private:
+  reasoner::KnowledgeBase* const kb_;
+};
+
+}  // namespace qstrr::server
+
+#endif  // QSTRR_SERVER_EVENT_SERVICE_H_

@@ -1,0 +1,147 @@
+// What the monitor derives from pose samples: relation changes and events (schema v3), written
+// in the samples' transaction (sqlite_poses.cc calls WriteDerived) and read by window and pair.
+#include "absl/container/flat_hash_map.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "storage/sqlite_internal.h"
+#include "storage/sqlite_store.h"
+
+namespace qstrr::storage {
+
+using ontology::TimeNs;
+
+namespace internal {
+
+absl::Status WriteDerived(Connection& db, const ontology::DerivedFacts& derived,
+                          TimeNs record_time) {
+  absl::flat_hash_map<std::string, int64_t> keys;
+  auto key_of = [&](const std::string& id) -> absl::StatusOr<int64_t> {
+    auto it = keys.find(id);
+    if (it != keys.end()) return it->second;
+    auto key = EntityKey(db, id, ontology::kTimeMax);
+    if (!key.ok()) return key.status();
+    keys.emplace(id, *key);
+    return *key;
+  };
+  if (!derived.changes.empty()) {
+    auto insert = db.Prepare(
+        "INSERT INTO relation_changes(subject_key, object_key, relation, valid_time, "
+        "record_time) VALUES (?1, ?2, ?3, ?4, ?5)");
+    if (!insert.ok()) return insert.status();
+    for (const ontology::RelationChange& c : derived.changes) {
+      auto s = key_of(c.subject);
+      if (!s.ok()) return s.status();
+      auto o = key_of(c.object);
+      if (!o.ok()) return o.status();
+      (*insert)->Bind(1, *s).Bind(2, *o).Bind(3, c.relation).Bind(4, c.valid_time);
+      (*insert)->Bind(5, record_time);
+      if (auto r = (*insert)->Run(); !r.ok()) return r;
+      (*insert)->Reset();
+    }
+  }
+  if (!derived.events.empty()) {
+    auto insert = db.Prepare(
+        "INSERT INTO events(type, subject_key, object_key, valid_time, record_time) "
+        "VALUES (?1, ?2, ?3, ?4, ?5)");
+    if (!insert.ok()) return insert.status();
+    for (const ontology::Event& e : derived.events) {
+      auto s = key_of(e.subject);
+      if (!s.ok()) return s.status();
+      auto o = key_of(e.object);
+      if (!o.ok()) return o.status();
+      (*insert)->Bind(1, e.type).Bind(2, *s).Bind(3, *o).Bind(4, e.valid_time);
+      (*insert)->Bind(5, record_time);
+      if (auto r = (*insert)->Run(); !r.ok()) return r;
+      (*insert)->Reset();
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace internal
+
+absl::StatusOr<ontology::EventPage> SqliteStore::ListEvents(const ontology::EventQuery& q) {
+  ontology::EventPage page;
+  absl::Status s = Read([&](Connection& db) -> absl::Status {
+    std::optional<int64_t> entity_key;
+    if (!q.entity_id.empty()) {
+      auto key = internal::EntityKey(db, q.entity_id, q.read.as_of);
+      if (!key.ok()) return key.status();
+      entity_key = *key;
+    }
+    auto stmt = db.Prepare(
+        "SELECT e.seq, e.type, s.id, o.id, e.valid_time, e.record_time "
+        "FROM events e JOIN entities s ON s.key = e.subject_key "
+        "JOIN entities o ON o.key = e.object_key "
+        "WHERE e.record_time <= ?1 AND e.valid_time >= ?2 AND e.valid_time < ?3 "
+        "AND (?4 IS NULL OR e.subject_key = ?4 OR e.object_key = ?4) "
+        "AND (?5 IS NULL OR e.type IN (SELECT value FROM json_each(?5))) "
+        "AND (e.valid_time > ?6 OR (e.valid_time = ?6 AND e.seq > ?7)) "
+        "ORDER BY e.valid_time, e.seq LIMIT ?8");
+    if (!stmt.ok()) return stmt.status();
+    (*stmt)->Bind(1, q.read.as_of).Bind(2, q.window.begin).Bind(3, q.window.EndOrMax());
+    (*stmt)->Bind(4, entity_key);
+    if (q.types.empty()) {
+      (*stmt)->BindNull(5);
+    } else {
+      // Event type names are identifiers: no JSON escaping needed.
+      (*stmt)->Bind(5, absl::StrCat("[\"", absl::StrJoin(q.types, "\",\""), "\"]"));
+    }
+    (*stmt)->Bind(6, q.after ? q.after->first : ontology::kTimeMin);
+    (*stmt)->Bind(7, q.after ? q.after->second : int64_t{-1});
+    (*stmt)->Bind(8, int64_t{q.limit} + 1);
+    return internal::ForEachRow(**stmt, [&](Statement& row) -> absl::StatusOr<bool> {
+      if (static_cast<int>(page.events.size()) == q.limit) {
+        page.next = std::make_pair(page.events.back().valid_time, page.events.back().seq);
+        return false;
+      }
+      ontology::Event e;
+      e.seq = row.Int(0);
+      e.type = row.Text(1);
+      e.subject = row.Text(2);
+      e.object = row.Text(3);
+      e.valid_time = row.Int(4);
+      e.record_time = row.Int(5);
+      page.events.push_back(std::move(e));
+      return true;
+    });
+  });
+  if (!s.ok()) return s;
+  return page;
+}
+
+absl::StatusOr<std::vector<ontology::RelationChange>> SqliteStore::RelationChanges(
+    const std::string& a, const std::string& b, TimeNs until, ontology::ReadOptions read) {
+  std::vector<ontology::RelationChange> out;
+  absl::Status s = Read([&](Connection& db) -> absl::Status {
+    auto ka = internal::EntityKey(db, a, read.as_of);
+    if (!ka.ok()) return ka.status();
+    auto kb = internal::EntityKey(db, b, read.as_of);
+    if (!kb.ok()) return kb.status();
+    auto stmt = db.Prepare(
+        "SELECT c.seq, s.id, o.id, c.relation, c.valid_time, c.record_time "
+        "FROM relation_changes c JOIN entities s ON s.key = c.subject_key "
+        "JOIN entities o ON o.key = c.object_key "
+        "WHERE c.record_time <= ?1 AND c.valid_time < ?4 AND "
+        "((c.subject_key = ?2 AND c.object_key = ?3) OR (c.subject_key = ?3 AND c.object_key = "
+        "?2)) "
+        "ORDER BY c.valid_time, c.seq");
+    if (!stmt.ok()) return stmt.status();
+    (*stmt)->Bind(1, read.as_of).Bind(2, *ka).Bind(3, *kb).Bind(4, until);
+    return internal::ForEachRow(**stmt, [&](Statement& row) -> absl::StatusOr<bool> {
+      ontology::RelationChange c;
+      c.seq = row.Int(0);
+      c.subject = row.Text(1);
+      c.object = row.Text(2);
+      c.relation = row.Text(3);
+      c.valid_time = row.Int(4);
+      c.record_time = row.Int(5);
+      out.push_back(std::move(c));
+      return true;
+    });
+  });
+  if (!s.ok()) return s;
+  return out;
+}
+
+}  // namespace qstrr::storage

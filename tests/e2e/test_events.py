@@ -1,0 +1,103 @@
+"""The monitor behind the service: pose samples yield relation changes and events (onEnter,
+onStartInside, ...) at the right instants, stored with the samples, read back by window, type and
+entity, and carried on by a restarted qstrrd (the monitor is loaded from the store)."""
+
+import datetime
+
+import grpc
+import pytest
+
+import qstrr
+
+T0 = datetime.datetime(2026, 12, 12, 2, 0, 0)
+
+
+def at(seconds):
+    return T0 + datetime.timedelta(seconds=seconds)
+
+
+def near(t, seconds):
+    """Whether qstrr.Time t is within 1 ms of T0 + seconds."""
+    return abs(t.ns - qstrr.to_ns(at(seconds))) <= 1_000_000
+
+
+def garage_and_car(kb):
+    """A 20 x 10 m garage and a 4 x 2 m car that drives in along y = 5 at 5 m/s: from x = -10 at
+    T0, x = 0 at 2 s, x = 10 at 4 s. Front at the door (x = 0) at 1.6 s, wholly in at 2.4 s."""
+    kb.create_entity("Garage", id="garage", shape=qstrr.box((0, 0, 0), (20, 10, 3)),
+                     valid_time=T0 - datetime.timedelta(days=1))
+    kb.create_entity("Car", id="car", shape=qstrr.box((-2, -1, 0), (2, 1, 1.5)),
+                     valid_time=T0 - datetime.timedelta(days=1))
+    return kb.append_poses([qstrr.PoseSample("car", at(s), (-10 + 5 * s, 5, 0.1))
+                            for s in (0, 2, 4)])
+
+
+def test_events_come_at_the_right_instants(kb):
+    ack = garage_and_car(kb)
+    events = list(kb.events())
+    assert [(e.type, e.subject, e.object) for e in events] == [
+        ("onEnter", "car", "garage"), ("onStartInside", "car", "garage")]
+    assert near(events[0].time, 1.6) and near(events[1].time, 2.4)
+    assert events[0].seq < events[1].seq
+    assert events[0].record_time == ack.record_time  # caused by that batch
+    # The relation over time, either way round.
+    assert kb.relation_at("car", "garage", at=at(1)).relation == "DC"
+    r = kb.relation_at("car", "garage", at=at(2))
+    assert r.relation == "PO" and near(r.since, 1.6)
+    r = kb.relation_at("garage", "car", at=at(4))
+    assert r.relation == "NTPPi" and near(r.since, 2.4)
+
+
+def test_filters_and_pages(kb):
+    garage_and_car(kb)
+    assert [e.type for e in kb.events(type="onStartInside")] == ["onStartInside"]
+    assert [e.type for e in kb.events(begin=at(2))] == ["onStartInside"]
+    assert [e.type for e in kb.events(end=at(2))] == ["onEnter"]
+    assert len(list(kb.events(entity="garage"))) == 2
+    assert len(list(kb.events(page_size=1))) == 2  # one page each
+    kb.create_entity("Room", id="elsewhere", shape=qstrr.box((100, 100, 0), (110, 110, 3)))
+    assert list(kb.events(entity="elsewhere")) == []
+
+
+def test_a_restarted_qstrrd_carries_on(qstrrd_factory):
+    first = qstrrd_factory()
+    with qstrr.Client(first.address) as kb:
+        garage_and_car(kb)
+    first.stop()
+    second = qstrrd_factory(db_path=first.db_path)
+    with qstrr.Client(second.address) as kb:
+        assert [e.type for e in kb.events()] == ["onEnter", "onStartInside"]
+        # Out through the far wall (x = 20): the back at 20 when x = 22, at 6.4 s.
+        kb.append_poses([qstrr.PoseSample("car", at(s), (-10 + 5 * s, 5, 0.1)) for s in (6, 8)])
+        events = list(kb.events())
+        assert [e.type for e in events] == ["onEnter", "onStartInside", "onStopInside", "onLeave"]
+        assert near(events[2].time, (20 - 2 + 10) / 5) and near(events[3].time, (20 + 2 + 10) / 5)
+
+
+def test_a_refused_batch_derives_nothing(kb):
+    garage_and_car(kb)
+    with pytest.raises(qstrr.QstrrError) as e:  # not newer than the newest sample
+        kb.append_poses([qstrr.PoseSample("car", at(3), (50, 5, 0.1))])
+    assert e.value.code == grpc.StatusCode.FAILED_PRECONDITION
+    with pytest.raises(qstrr.QstrrError) as e:  # an unknown entity in the batch
+        kb.append_poses([qstrr.PoseSample("car", at(6), (30, 5, 0.1)),
+                         qstrr.PoseSample("ghost", at(6), (0, 0, 0))])
+    assert e.value.code == grpc.StatusCode.NOT_FOUND
+    assert len(list(kb.events())) == 2
+    # The monitor was not left ahead of the store: the same samples again work.
+    kb.append_poses([qstrr.PoseSample("car", at(6), (20, 5, 0.1))])
+    assert [e.type for e in kb.events()] == ["onEnter", "onStartInside", "onStopInside"]
+
+
+@pytest.mark.parametrize("call, code, words", [
+    (lambda kb: list(kb.events(type="onTeleport")), grpc.StatusCode.INVALID_ARGUMENT, "onTeleport"),
+    (lambda kb: list(kb.events(entity="nobody")), grpc.StatusCode.NOT_FOUND, "nobody"),
+    (lambda kb: list(kb.events(begin=at(5), end=at(1))), grpc.StatusCode.INVALID_ARGUMENT,
+     "window"),
+    (lambda kb: kb.relation_at("car", "nobody"), grpc.StatusCode.NOT_FOUND, "nobody"),
+])
+def test_bad_requests(kb, call, code, words):
+    garage_and_car(kb)
+    with pytest.raises(qstrr.QstrrError) as e:
+        call(kb)
+    assert e.value.code == code and words in e.value.message
