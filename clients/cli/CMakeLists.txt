@@ -31,6 +31,7 @@ add_library(qstrr_cli STATIC
   command_line.cc
   command_line.h
   entity_commands.cc
+  event_commands.cc
   geometry_commands.cc
   health_command.cc
   help.cc

@@ -131,6 +131,8 @@ std::vector<CommandSpec> OntologyCommands();
 std::vector<CommandSpec> EntityCommands();
 std::vector<CommandSpec> PoseCommands();
 std::vector<CommandSpec> RelationCommands();
+// event list, event relation: what the monitor derived (event_commands.cc).
+std::vector<CommandSpec> EventCommands();
 // relate, shape check: computed in the client from mesh files, no server (geometry_commands.cc).
 std::vector<CommandSpec> GeometryCommands();
 std::vector<CommandSpec> ReasonCommands();

@@ -101,3 +101,22 @@ def test_bad_requests(kb, call, code, words):
     with pytest.raises(qstrr.QstrrError) as e:
         call(kb)
     assert e.value.code == code and words in e.value.message
+
+
+def test_the_command_line(qstrrd, qstrr_bin):
+    from test_cli import Cli, table
+
+    with qstrr.Client(qstrrd.address) as kb:
+        garage_and_car(kb)
+    cli = Cli(qstrr_bin, qstrrd.address)
+    rows = table(cli.out("event", "list"))
+    assert rows[0] == ["SEQ", "TIME", "EVENT", "SUBJECT", "OBJECT"]
+    assert [r[2:] for r in rows[1:]] == [["onEnter", "car", "garage"],
+                                         ["onStartInside", "car", "garage"]]
+    assert len(table(cli.out("event", "list", "--type", "onEnter"))) == 2
+    doc = cli.json("event", "list", "--entity", "garage", "--limit", "1")
+    assert len(doc["events"]) == 1 and doc["events"][0]["type"] == "onEnter"
+    out = cli.out("event", "relation", "car", "garage", "--at", "2026-12-12T02:00:02Z")
+    assert out.startswith("car PO garage (since 2026-12-12T02:00:01.6")
+    err = cli.error("event", "list", "--type", "onTeleport")
+    assert "INVALID_ARGUMENT" in err and "onTeleport" in err
