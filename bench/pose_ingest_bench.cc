@@ -15,6 +15,7 @@
 #include "benchmark/benchmark.h"
 #include "grpcpp/grpcpp.h"
 #include "qstrr/v1/entity.grpc.pb.h"
+#include "qstrr/v1/event.grpc.pb.h"
 #include "qstrr/v1/pose.grpc.pb.h"
 #include "server/server.h"
 
@@ -167,12 +168,125 @@ void BM_StreamPoses(benchmark::State& state) {
       benchmark::Counter::kIsRate);
 }
 
+// Issue 5: the same stream through the monitor, among 10,000 static entities (1 m boxes on a
+// 4 m grid: rooms, furniture, cameras) with 100 moving ones (0.6 m robots at 1 m/s sampled at
+// 10 Hz, each batch one second of all of them), beside the same stream with the monitor off
+// (state.range(0) == 0), in the same run. Target: at least 100,000 updates/s, the monitor
+// costing at most half of the throughput.
+void BM_StreamPosesMonitored(benchmark::State& state) {
+  const bool monitor = state.range(0) != 0;
+  constexpr int kStatic = 10000, kMoving = 100, kSeconds = 30, kHz = 10;
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto dir = FreshDir(monitor ? "monitored" : "unmonitored");
+    qstrr::server::ServerOptions options;
+    options.listen = "127.0.0.1:0";
+    options.db_path = (dir / "kb.db").string();
+    options.monitor = monitor;
+    auto server = qstrr::server::Server::Start(options);
+    if (!server.ok()) {
+      state.SkipWithError(std::string(server.status().message()).c_str());
+      return;
+    }
+    auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string((*server)->port()),
+                                       grpc::InsecureChannelCredentials());
+    auto entities = qstrr::v1::EntityService::NewStub(channel);
+    auto create = [&](const std::string& id, const char* concept_name, double x, double y,
+                      double size) {
+      grpc::ClientContext ctx;
+      qstrr::v1::CreateEntityRequest req;
+      req.mutable_entity()->set_id(id);
+      req.mutable_entity()->set_concept_name(concept_name);
+      auto* box = req.mutable_entity()->mutable_shape()->mutable_box();
+      box->mutable_min()->set_x(x);
+      box->mutable_min()->set_y(y);
+      box->mutable_max()->set_x(x + size);
+      box->mutable_max()->set_y(y + size);
+      box->mutable_max()->set_z(size);
+      qstrr::v1::Entity out;
+      if (auto st = entities->CreateEntity(&ctx, req, &out); !st.ok()) {
+        std::fprintf(stderr, "create %s: %s\n", id.c_str(), st.error_message().c_str());
+        std::abort();
+      }
+    };
+    for (int i = 0; i < kStatic; ++i) {
+      create("thing-" + std::to_string(i), i % 2 ? "Room" : "Cabinet", (i % 100) * 4.0,
+             (i / 100) * 4.0, 1.0);
+    }
+    for (int m = 0; m < kMoving; ++m)
+      create("robot-" + std::to_string(m), "Robot", -0.3, -0.3, 0.6);
+    // Robot m drives along x at 1 m/s from x = 2 m + 40 (m % 10).
+    std::vector<qstrr::v1::AppendPosesRequest> requests;
+    for (int sec = 0; sec < kSeconds; ++sec) {
+      qstrr::v1::AppendPosesRequest req;
+      req.set_batch_id(sec);
+      for (int m = 0; m < kMoving; ++m) {
+        for (int k = 0; k < kHz; ++k) {
+          const int64_t step = sec * kHz + k;
+          auto* sample = req.add_samples();
+          sample->set_entity_id("robot-" + std::to_string(m));
+          const int64_t t = kStart + step * 100'000'000;
+          sample->mutable_valid_time()->set_seconds(t / 1000000000);
+          sample->mutable_valid_time()->set_nanos(t % 1000000000);
+          sample->set_frame_id("map");
+          sample->mutable_pose()->mutable_position()->set_x(2 + step * 0.1 + (m % 10) * 40);
+          // Even robots drive through a row of boxes (entering and leaving each), odd ones
+          // between two rows.
+          sample->mutable_pose()->mutable_position()->set_y(m / 10 * 40 + (m % 2 ? 2.6 : 0.5));
+          sample->mutable_pose()->mutable_orientation()->set_w(1);
+        }
+      }
+      requests.push_back(std::move(req));
+    }
+    state.ResumeTiming();
+    auto poses = qstrr::v1::PoseService::NewStub(channel);
+    grpc::ClientContext ctx;
+    auto stream = poses->StreamPoses(&ctx);
+    qstrr::v1::AppendPosesResponse ack;
+    int64_t acknowledged = 0;
+    for (const auto& req : requests) {
+      if (!stream->Write(req) || !stream->Read(&ack)) break;
+      acknowledged += ack.accepted();
+    }
+    stream->WritesDone();
+    grpc::Status status = stream->Finish();
+    state.PauseTiming();
+    if (!status.ok()) std::fprintf(stderr, "stream: %s\n", status.error_message().c_str());
+    if (acknowledged != int64_t{kSeconds} * kMoving * kHz) {
+      state.SkipWithError("not every sample acknowledged");
+    }
+    // What the monitor found, to show it did work.
+    auto events = qstrr::v1::EventService::NewStub(channel);
+    grpc::ClientContext ectx;
+    qstrr::v1::ListEventsRequest ereq;
+    ereq.set_page_size(1000);
+    qstrr::v1::ListEventsResponse eresp;
+    if (events->ListEvents(&ectx, ereq, &eresp).ok()) {
+      state.counters["events_first_page"] = eresp.events_size();
+    }
+    (*server)->Shutdown(absl::Seconds(5));
+    (*server)->Wait();
+    server->reset();
+    std::filesystem::remove_all(dir);
+    state.ResumeTiming();
+  }
+  state.counters["updates_per_second"] =
+      benchmark::Counter(static_cast<double>(kSeconds * kMoving * kHz) * state.iterations(),
+                         benchmark::Counter::kIsRate);
+}
+
 BENCHMARK(BM_RawSqliteInsert)
     ->Arg(1000)
     ->Arg(5000)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(3);
+BENCHMARK(BM_StreamPosesMonitored)
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
 BENCHMARK(BM_StreamPoses)
     ->Args({1000, 1})
     ->Args({5000, 1})

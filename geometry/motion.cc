@@ -110,6 +110,7 @@ absl::StatusOr<Trajectory> Trajectory::FromSamples(std::vector<std::pair<Instant
   }
   Trajectory t;
   t.samples_ = std::move(samples);
+  t.moving_samples_ = true;
   return t;
 }
 
@@ -126,11 +127,29 @@ Pose Trajectory::At(Instant t) const {
   return Interpolate(before->second, after->second, f);
 }
 
+absl::Status Trajectory::Append(const std::vector<std::pair<Instant, Pose>>& samples) {
+  if (parent_ != nullptr) {
+    return absl::FailedPreconditionError("an attached trajectory has no samples of its own");
+  }
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const Instant before = i == 0 ? samples_.back().first : samples[i - 1].first;
+    if (samples[i].first <= before && !(i == 0 && !moving_samples_)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("trajectory samples must have increasing ", "instants: sample ", i, " at ",
+                       samples[i].first, " ns is not after ", before, " ns"));
+    }
+  }
+  if (!moving_samples_) samples_.clear();  // the rest pose gives way to the samples
+  moving_samples_ = true;
+  samples_.insert(samples_.end(), samples.begin(), samples.end());
+  return absl::OkStatus();
+}
+
 std::vector<Instant> Trajectory::KnotsBetween(Instant t0, Instant t1) const {
   std::vector<Instant> out;
-  for (const auto& [t, pose] : samples_) {
-    if (t > t0 && t < t1) out.push_back(t);
-  }
+  auto first = std::upper_bound(samples_.begin(), samples_.end(), t0,
+                                [](Instant x, const auto& s) { return x < s.first; });
+  for (auto it = first; it != samples_.end() && it->first < t1; ++it) out.push_back(it->first);
   if (parent_ != nullptr) {
     out = parent_->KnotsBetween(t0, t1);
     if (joint_.kind != Joint::Kind::kFixed) {

@@ -48,6 +48,10 @@ class Trajectory {
   // do not increase.
   static absl::StatusOr<Trajectory> Attached(const Trajectory* parent, Pose offset, Joint joint);
 
+  // Appends samples after the newest (a trajectory at rest takes them as its first samples).
+  // INVALID_ARGUMENT for instants that do not increase; FAILED_PRECONDITION when attached.
+  absl::Status Append(const std::vector<std::pair<Instant, Pose>>& samples);
+
   // The pose at t: interpolated between the samples around t, the first before it, the last
   // after it.
   Pose At(Instant t) const;
@@ -64,6 +68,7 @@ class Trajectory {
 
  private:
   std::vector<std::pair<Instant, Pose>> samples_;  // own samples (empty when attached)
+  bool moving_samples_ = false;  // samples_ holds samples, not the rest pose at instant 0
   const Trajectory* parent_ = nullptr;
   Pose offset_;
   Joint joint_;

@@ -92,12 +92,14 @@ absl::Status CheckEntityContent(const Ontology& ontology, const ontology::Entity
 }  // namespace
 
 absl::StatusOr<std::unique_ptr<KnowledgeBase>> KnowledgeBase::Open(ontology::Definitions base,
-                                                                   ontology::Store* store) {
+                                                                   ontology::Store* store,
+                                                                   KnowledgeBaseOptions options) {
   auto changes = store->ListOntologyChanges({});
   if (!changes.ok()) return changes.status();
   auto current = Replay(base, *changes);
   if (!current.ok()) return current.status();
   std::unique_ptr<KnowledgeBase> kb(new KnowledgeBase(std::move(base), *std::move(current), store));
+  kb->options_ = options;
   absl::MutexLock lock(&kb->monitor_mutex_);
   if (auto s = kb->LoadMonitor(); !s.ok()) {
     return absl::Status(s.code(), absl::StrCat("loading the monitor: ", s.message()));

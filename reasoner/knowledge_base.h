@@ -41,6 +41,11 @@ struct PoseAt {
   bool interpolated = false;
 };
 
+struct KnowledgeBaseOptions {
+  // Derive relation changes and events from pose samples (off only to measure what it costs).
+  bool monitor = true;
+};
+
 class KnowledgeBase {
  public:
   // Builds the ontology from `base` (the ontology file's definitions) and replays the
@@ -48,7 +53,8 @@ class KnowledgeBase {
   // fits the file (the message names the version and both definitions). `store` is borrowed and
   // must outlive the knowledge base.
   static absl::StatusOr<std::unique_ptr<KnowledgeBase>> Open(ontology::Definitions base,
-                                                             ontology::Store* store);
+                                                             ontology::Store* store,
+                                                             KnowledgeBaseOptions options = {});
 
   // The ontology as of a record time (a copy; the current one when as_of is now).
   absl::StatusOr<ontology::Ontology> GetOntology(ontology::ReadOptions read) const;
@@ -135,6 +141,7 @@ class KnowledgeBase {
 
   const ontology::Definitions base_;
   ontology::Store* const store_;
+  KnowledgeBaseOptions options_;
 
   // Taken before mutex_ (the monitor reads the ontology's event types).
   absl::Mutex monitor_mutex_ ABSL_ACQUIRED_BEFORE(mutex_);

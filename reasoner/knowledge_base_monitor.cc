@@ -19,6 +19,7 @@ absl::Status KnowledgeBase::LoadMonitor() {
     absl::ReaderMutexLock lock(&mutex_);
     monitor_ = std::make_unique<Monitor>(&current_, MonitorOptions{});
   }
+  if (!options_.monitor) return absl::OkStatus();
   ontology::EntityQuery query;
   query.limit = 1000;
   std::vector<std::string> followed;
@@ -74,6 +75,7 @@ absl::Status KnowledgeBase::LoadMonitor() {
 }
 
 void KnowledgeBase::MonitorEntity(const ontology::EntityVersion& version) {
+  if (!options_.monitor) return;
   auto solid = ToSolid(version.entity.shape);
   absl::MutexLock lock(&monitor_mutex_);
   if (!solid.ok() || !*solid) {
@@ -93,7 +95,7 @@ void KnowledgeBase::ForgetEntity(const std::string& id) {
 }
 
 absl::Status KnowledgeBase::Derive(ontology::PoseBatch* batch) {
-  if (batch->correction) return absl::OkStatus();
+  if (batch->correction || !options_.monitor) return absl::OkStatus();
   // Each entity's samples in batch order; a batch the store will refuse derives nothing.
   std::vector<std::string> order;
   absl::flat_hash_map<std::string, std::vector<std::pair<Instant, geometry::Pose>>> by_entity;

@@ -113,12 +113,14 @@ absl::Status Monitor::Remove(const std::string& id) {
       return s;
     }
     c->indexed = true;
+    moving_.erase(c);
   }
   if (e.parent != nullptr) std::erase(e.parent->children, &e);
   if (e.indexed) {
     if (auto s = static_index_.Remove(e.handle); !s.ok()) return s;
   }
   by_handle_[e.handle] = nullptr;
+  moving_.erase(&e);
   absl::erase_if(pairs_,
                  [&](const auto& p) { return p.first.first == id || p.first.second == id; });
   entities_.erase(it);
@@ -154,6 +156,7 @@ absl::Status Monitor::Attach(const std::string& child, const std::string& parent
   if (ce.indexed) {
     if (auto s = static_index_.Remove(ce.handle); !s.ok()) return s;
     ce.indexed = false;
+    moving_.insert(&ce);
   }
   return absl::OkStatus();
 }
@@ -219,9 +222,11 @@ absl::StatusOr<MonitorUpdate> Monitor::AppendSamples(
     moved.push_back({m, prev == kForever ? samples.front().first : prev});
   }
   e.samples.insert(e.samples.end(), samples.begin(), samples.end());
+  if (auto s = e.motion.Append(samples); !s.ok()) return s;
   if (e.indexed) {
     if (auto s = static_index_.Remove(e.handle); !s.ok()) return s;
     e.indexed = false;
+    moving_.insert(&e);
   }
   return FollowMoved(moved);
 }
@@ -252,6 +257,7 @@ absl::StatusOr<MonitorUpdate> Monitor::AppendJointValues(
     moved.push_back({m, prev == kForever ? values.front().first : prev});
   }
   e.joint.values.insert(e.joint.values.end(), values.begin(), values.end());
+  if (auto s = Rebuild(e); !s.ok()) return s;  // the motion holds a copy of the joint
   return FollowMoved(moved);
 }
 
@@ -273,17 +279,19 @@ absl::StatusOr<MonitorUpdate> Monitor::FollowMoved(
     auto it = before.find(e);
     return it != before.end() ? it->second : Newest(*e);
   };
-  for (const auto& [m, prev] : moved) {
-    if (auto s = Rebuild(*m); !s.ok()) return s;
-  }
+  // Motions are up to date: own samples were appended in place, and an attached motion reads
+  // its parent's through a pointer.
   for (const auto& [m, prev] : moved) {
     const Instant to_m = Newest(*m);
     // Candidates: whatever is not static, and the static entities within the motion's reach
     // since its previous newest sample (before that every pair with them was followed).
     std::vector<Entity*> candidates;
-    for (const auto& [id, other] : entities_) {
-      if (other.get() != m && !other->indexed) candidates.push_back(other.get());
+    for (Entity* other : moving_) {
+      if (other != m) candidates.push_back(other);
     }
+    // By id: the same input gives the same output, in the same order.
+    std::sort(candidates.begin(), candidates.end(),
+              [](const Entity* x, const Entity* y) { return x->id < y->id; });
     if (to_m != kForever) {
       geometry::Aabb reach = geometry::Transformed(m->solid.bounds(), m->motion.At(prev));
       const double grow =
@@ -304,6 +312,23 @@ absl::StatusOr<MonitorUpdate> Monitor::FollowMoved(
           p != pairs_.end() ? p->second->frontier : std::min(previous(a), previous(b));
       const Instant to = std::min(Newest(*a), Newest(*b));
       if (to == kForever || from == kAlways || from >= to) continue;
+      // Apart at the start and too far for the motion of either to close the gap: DC all along.
+      if (p == pairs_.end() || p->second->current == Rcc8::kDC) {
+        auto reach = [&](const Entity& e) {
+          geometry::Aabb box = geometry::Transformed(e.solid.bounds(), e.motion.At(from));
+          const double grow = e.motion.MaxDisplacement(from, to, e.radius);
+          box.min.array() -= grow;
+          box.max.array() += grow;
+          return box;
+        };
+        const geometry::Aabb ra = reach(*a), rb = reach(*b);
+        const double tol = options_.track.tolerance;
+        if ((ra.min.array() > rb.max.array() + tol).any() ||
+            (rb.min.array() > ra.max.array() + tol).any()) {
+          if (p != pairs_.end()) p->second->frontier = to;
+          continue;
+        }
+      }
       if (auto s = Follow(*a, *b, from, to, &update); !s.ok()) return s;
     }
   }
@@ -354,6 +379,19 @@ absl::Status Monitor::Follow(Entity& a, Entity& b, Instant from, Instant to,
     pair.current = track->initial;
   pair.frontier = to;
   return absl::OkStatus();
+}
+
+const std::vector<EventPattern>& Monitor::Patterns(const std::string& subject,
+                                                   const std::string& object) {
+  if (patterns_version_ != ontology_->version() ||
+      patterns_events_ != ontology_->event_types().size()) {
+    patterns_.clear();  // the ontology was extended
+    patterns_version_ = ontology_->version();
+    patterns_events_ = ontology_->event_types().size();
+  }
+  auto [it, added] = patterns_.try_emplace(std::make_pair(subject, object));
+  if (added) it->second = EventPatterns(*ontology_, subject, object);
+  return it->second;
 }
 
 std::optional<std::pair<Rcc8, Instant>> Monitor::Current(const std::string& a,

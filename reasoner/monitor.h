@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "absl/container/flat_hash_map.h"
+#include "absl/container/flat_hash_set.h"
 #include "absl/status/statusor.h"
 #include "geometry/motion.h"
 #include "geometry/solid.h"
@@ -112,6 +113,8 @@ class Monitor {
   // parent-first order) and follows every pair of theirs whose frontier moves.
   absl::StatusOr<MonitorUpdate> FollowMoved(const std::vector<std::pair<Entity*, Instant>>& moved);
   absl::Status Follow(Entity& a, Entity& b, Instant from, Instant to, MonitorUpdate* update);
+  // The event patterns of a subject and an object concept, cached per ontology version.
+  const std::vector<EventPattern>& Patterns(const std::string& subject, const std::string& object);
 
   const ontology::Ontology* ontology_;
   MonitorOptions options_;
@@ -119,6 +122,10 @@ class Monitor {
   absl::flat_hash_map<std::pair<std::string, std::string>, std::unique_ptr<Pair>> pairs_;
   geometry::SpatialIndex static_index_;  // entities without motion, by handle
   std::vector<Entity*> by_handle_;
+  absl::flat_hash_set<Entity*> moving_;  // the others: moving or attached
+  absl::flat_hash_map<std::pair<std::string, std::string>, std::vector<EventPattern>> patterns_;
+  int64_t patterns_version_ = -1;
+  std::size_t patterns_events_ = 0;
 };
 
 }  // namespace qstrr::reasoner

@@ -55,7 +55,8 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerOptions& optio
   auto store = storage::SqliteStore::Open(options.db_path);
   if (!store.ok()) return store.status();
   state->store = *std::move(store);
-  auto kb = reasoner::KnowledgeBase::Open(*std::move(definitions), state->store.get());
+  auto kb = reasoner::KnowledgeBase::Open(*std::move(definitions), state->store.get(),
+                                          {.monitor = options.monitor});
   if (!kb.ok()) return kb.status();
   state->kb = *std::move(kb);
 

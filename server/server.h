@@ -19,6 +19,8 @@ struct ServerOptions {
   std::string db_path = "var/qstrr.db";
   // An ontology file; empty for the built-in default ontology (ontology/default.qont).
   std::string ontology_path;
+  // Derive relation changes and events as things move (off only for benchmarks' baselines).
+  bool monitor = true;
 };
 
 class Server {
