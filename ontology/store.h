@@ -110,6 +110,9 @@ struct EventQuery {
   ReadOptions read;
   // Page after this (valid time, seq); unset: from the start of the window.
   std::optional<std::pair<TimeNs, int64_t>> after;
+  // Set: the events with a greater sequence number, in sequence order (a watcher's catch-up);
+  // `after` is then ignored.
+  std::optional<int64_t> after_seq;
   int limit = 100;
 };
 
@@ -176,8 +179,12 @@ class Store {
   // the entity's newest stored one. \pre valid times increase per entity in the batch.
   virtual absl::StatusOr<TimeNs> AppendPoses(const PoseBatch& batch) = 0;
 
-  // The events of `query`, by valid time then sequence number.
+  // The events of `query`, by valid time then sequence number (by sequence number with
+  // after_seq).
   virtual absl::StatusOr<EventPage> ListEvents(const EventQuery& query) = 0;
+
+  // The greatest event sequence number (0 when there are none).
+  virtual absl::StatusOr<int64_t> LatestEventSeq() = 0;
 
   // The relation changes of the pair (either order given; subject and object as stored) with
   // valid time before `until`, oldest first, as of `read`.

@@ -100,6 +100,9 @@ absl::StatusOr<std::unique_ptr<KnowledgeBase>> KnowledgeBase::Open(ontology::Def
   if (!current.ok()) return current.status();
   std::unique_ptr<KnowledgeBase> kb(new KnowledgeBase(std::move(base), *std::move(current), store));
   kb->options_ = options;
+  auto latest = store->LatestEventSeq();
+  if (!latest.ok()) return latest.status();
+  kb->latest_event_seq_ = *latest;
   absl::MutexLock lock(&kb->monitor_mutex_);
   if (auto s = kb->LoadMonitor(); !s.ok()) {
     return absl::Status(s.code(), absl::StrCat("loading the monitor: ", s.message()));
@@ -276,6 +279,13 @@ absl::StatusOr<TimeNs> KnowledgeBase::AppendPoses(ontology::PoseBatch batch) {
   absl::MutexLock lock(&monitor_mutex_);
   if (auto s = Derive(&batch); !s.ok()) return s;
   auto record_time = store_->AppendPoses(batch);
+  if (record_time.ok() && !batch.derived.events.empty()) {
+    // Watchers wake up; they read the new events from the store.
+    if (auto latest = store_->LatestEventSeq(); latest.ok()) {
+      absl::MutexLock events(&events_mutex_);
+      latest_event_seq_ = std::max(latest_event_seq_, *latest);
+    }
+  }
   if (!record_time.ok() && !(batch.derived.changes.empty() && batch.derived.events.empty())) {
     // The monitor moved on with samples the store refused: start it again from the store.
     if (auto s = LoadMonitor(); !s.ok()) {

@@ -19,6 +19,7 @@
 #include "absl/base/thread_annotations.h"
 #include "absl/status/statusor.h"
 #include "absl/synchronization/mutex.h"
+#include "absl/time/time.h"
 #include "ontology/instance.h"
 #include "ontology/ontology.h"
 #include "ontology/store.h"
@@ -100,6 +101,12 @@ class KnowledgeBase {
   // Events the monitor derived, by valid time: `query.types` holds at most one event type.
   absl::StatusOr<ontology::EventPage> ListEvents(ontology::EventQuery query);
 
+  // The greatest event sequence number stored (advanced after each batch that derived events).
+  int64_t LatestEventSeq() const;
+  // Waits until an event with a sequence number greater than `after` is stored, or `timeout`
+  // passes; returns the latest sequence number then. For watchers: it never holds up a write.
+  int64_t WaitForEvents(int64_t after, absl::Duration timeout) const;
+
   // The relation of a to b at valid time t as the monitor derived it, and since when (unset:
   // since before anything was followed); DC when nothing was ever derived for the pair.
   struct RelationAt {
@@ -149,6 +156,9 @@ class KnowledgeBase {
 
   mutable absl::Mutex mutex_;
   ontology::Ontology current_ ABSL_GUARDED_BY(mutex_);
+
+  mutable absl::Mutex events_mutex_;
+  int64_t latest_event_seq_ ABSL_GUARDED_BY(events_mutex_) = 0;
 };
 
 }  // namespace qstrr::reasoner

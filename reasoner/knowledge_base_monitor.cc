@@ -146,6 +146,20 @@ absl::StatusOr<ontology::EventPage> KnowledgeBase::ListEvents(ontology::EventQue
   return store_->ListEvents(query);
 }
 
+int64_t KnowledgeBase::LatestEventSeq() const {
+  absl::MutexLock lock(&events_mutex_);
+  return latest_event_seq_;
+}
+
+int64_t KnowledgeBase::WaitForEvents(int64_t after, absl::Duration timeout) const {
+  absl::MutexLock lock(&events_mutex_);
+  auto newer = [this, after]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(events_mutex_) {
+    return latest_event_seq_ > after;
+  };
+  events_mutex_.AwaitWithTimeout(absl::Condition(&newer), timeout);
+  return latest_event_seq_;
+}
+
 absl::StatusOr<KnowledgeBase::RelationAt> KnowledgeBase::GetRelationAt(const std::string& a,
                                                                        const std::string& b,
                                                                        TimeNs t,

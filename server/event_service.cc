@@ -12,6 +12,19 @@
 
 namespace qstrr::server {
 
+namespace {
+
+void ToProto(const ontology::Event& e, v1::Event* p) {
+  p->set_seq(e.seq);
+  p->set_type(e.type);
+  p->set_subject_id(e.subject);
+  p->set_object_id(e.object);
+  *p->mutable_valid_time() = server::ToProto(e.valid_time);
+  *p->mutable_record_time() = server::ToProto(e.record_time);
+}
+
+}  // namespace
+
 grpc::Status EventService::ListEvents(grpc::ServerContext*, const v1::ListEventsRequest* r,
                                       v1::ListEventsResponse* out) {
   ontology::EventQuery query;
@@ -38,15 +51,7 @@ grpc::Status EventService::ListEvents(grpc::ServerContext*, const v1::ListEvents
   }
   auto page = kb_->ListEvents(std::move(query));
   if (!page.ok()) return ToGrpcStatus(page.status());
-  for (const ontology::Event& e : page->events) {
-    v1::Event* p = out->add_events();
-    p->set_seq(e.seq);
-    p->set_type(e.type);
-    p->set_subject_id(e.subject);
-    p->set_object_id(e.object);
-    *p->mutable_valid_time() = ToProto(e.valid_time);
-    *p->mutable_record_time() = ToProto(e.record_time);
-  }
+  for (const ontology::Event& e : page->events) ToProto(e, out->add_events());
   if (page->next) {
     out->set_next_page_token(
         EncodePageToken("events", absl::StrCat(page->next->first, ":", page->next->second)));
@@ -68,6 +73,47 @@ grpc::Status EventService::GetRelationAt(grpc::ServerContext*, const v1::GetRela
   if (!at.ok()) return ToGrpcStatus(at.status());
   out->set_relation(std::string(geometry::Rcc8Name(at->relation)));
   if (at->since) *out->mutable_since() = ToProto(*at->since);
+  return grpc::Status::OK;
+}
+
+grpc::Status EventService::WatchEvents(grpc::ServerContext* context,
+                                       const v1::WatchEventsRequest* r,
+                                       grpc::ServerWriter<v1::WatchEventsResponse>* writer) {
+  if (r->after_seq() < 0) {
+    return ToGrpcStatus(
+        absl::InvalidArgumentError(absl::StrCat("after_seq: must be >= 0, not ", r->after_seq())));
+  }
+  ontology::EventQuery query;
+  if (!r->event_type().empty()) query.types.push_back(r->event_type());
+  query.entity_id = r->entity_id();
+  query.limit = 1000;
+  int64_t watched = r->after_seq();  // every event up to here has been considered
+  bool first = true;
+  while (!context->IsCancelled()) {
+    const int64_t latest = kb_->LatestEventSeq();
+    if (latest - watched > kMaxLag) {
+      return ToGrpcStatus(absl::ResourceExhaustedError(
+          absl::StrCat("the watcher fell behind (", latest - watched,
+                       " events); resume with after_seq = ", watched)));
+    }
+    query.after_seq = watched;
+    auto page = kb_->ListEvents(query);  // also checks the filter, on the first round
+    if (!page.ok()) return ToGrpcStatus(page.status());
+    v1::WatchEventsResponse out;
+    for (const ontology::Event& e : page->events) ToProto(e, out.add_events());
+    // A last page has seen everything up to `latest` (what the filter left out too).
+    watched = page->next
+                  ? page->events.back().seq
+                  : std::max(latest, page->events.empty() ? watched : page->events.back().seq);
+    out.set_watched_to_seq(watched);
+    if (!out.events().empty() || first) {
+      // The first message says where the catch-up ended, events or not.
+      if (!writer->Write(out)) return grpc::Status::OK;  // the client has gone
+      first = false;
+    }
+    if (page->next) continue;
+    kb_->WaitForEvents(watched, absl::Milliseconds(500));
+  }
   return grpc::Status::OK;
 }
 

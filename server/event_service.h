@@ -16,6 +16,11 @@ class EventService final : public v1::EventService::Service {
                           v1::ListEventsResponse*) override;
   grpc::Status GetRelationAt(grpc::ServerContext*, const v1::GetRelationAtRequest*,
                              v1::GetRelationAtResponse*) override;
+  grpc::Status WatchEvents(grpc::ServerContext*, const v1::WatchEventsRequest*,
+                           grpc::ServerWriter<v1::WatchEventsResponse>*) override;
+
+  // How far a watcher may fall behind the newest event before it is ended.
+  static constexpr int64_t kMaxLag = 100000;
 
  private:
   reasoner::KnowledgeBase* const kb_;

@@ -76,8 +76,9 @@ absl::StatusOr<ontology::EventPage> SqliteStore::ListEvents(const ontology::Even
         "WHERE e.record_time <= ?1 AND e.valid_time >= ?2 AND e.valid_time < ?3 "
         "AND (?4 IS NULL OR e.subject_key = ?4 OR e.object_key = ?4) "
         "AND (?5 IS NULL OR e.type IN (SELECT value FROM json_each(?5))) "
-        "AND (e.valid_time > ?6 OR (e.valid_time = ?6 AND e.seq > ?7)) "
-        "ORDER BY e.valid_time, e.seq LIMIT ?8");
+        "AND (?9 IS NULL OR e.seq > ?9) "
+        "AND (?9 IS NOT NULL OR e.valid_time > ?6 OR (e.valid_time = ?6 AND e.seq > ?7)) "
+        "ORDER BY CASE WHEN ?9 IS NULL THEN e.valid_time ELSE 0 END, e.seq LIMIT ?8");
     if (!stmt.ok()) return stmt.status();
     (*stmt)->Bind(1, q.read.as_of).Bind(2, q.window.begin).Bind(3, q.window.EndOrMax());
     (*stmt)->Bind(4, entity_key);
@@ -90,6 +91,7 @@ absl::StatusOr<ontology::EventPage> SqliteStore::ListEvents(const ontology::Even
     (*stmt)->Bind(6, q.after ? q.after->first : ontology::kTimeMin);
     (*stmt)->Bind(7, q.after ? q.after->second : int64_t{-1});
     (*stmt)->Bind(8, int64_t{q.limit} + 1);
+    (*stmt)->Bind(9, q.after_seq);
     return internal::ForEachRow(**stmt, [&](Statement& row) -> absl::StatusOr<bool> {
       if (static_cast<int>(page.events.size()) == q.limit) {
         page.next = std::make_pair(page.events.back().valid_time, page.events.back().seq);
@@ -108,6 +110,20 @@ absl::StatusOr<ontology::EventPage> SqliteStore::ListEvents(const ontology::Even
   });
   if (!s.ok()) return s;
   return page;
+}
+
+absl::StatusOr<int64_t> SqliteStore::LatestEventSeq() {
+  int64_t seq = 0;
+  absl::Status s = Read([&](Connection& db) -> absl::Status {
+    auto stmt = db.Prepare("SELECT coalesce(max(seq), 0) FROM events");
+    if (!stmt.ok()) return stmt.status();
+    return internal::ForEachRow(**stmt, [&](Statement& row) -> absl::StatusOr<bool> {
+      seq = row.Int(0);
+      return false;
+    });
+  });
+  if (!s.ok()) return s;
+  return seq;
 }
 
 absl::StatusOr<std::vector<ontology::RelationChange>> SqliteStore::RelationChanges(

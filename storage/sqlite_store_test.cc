@@ -229,6 +229,13 @@ TEST_F(SqliteStoreTest, DerivedFactsAreWrittenWithTheirSamples) {
   q = {};
   q.entity_id = "nobody";
   EXPECT_EQ(store_->ListEvents(q).status().code(), absl::StatusCode::kNotFound);
+  // A watcher's catch-up: by sequence number after a given one.
+  q = {};
+  q.after_seq = all->events[0].seq;
+  auto since = store_->ListEvents(q);
+  ASSERT_EQ(since->events.size(), 2u);
+  EXPECT_EQ(since->events[0].seq, all->events[1].seq);
+  EXPECT_EQ(*store_->LatestEventSeq(), all->events[2].seq);
 
   auto changes = store_->RelationChanges("garage", "car", ontology::kTimeMax, {});
   ASSERT_TRUE(changes.ok()) << changes.status();

@@ -62,7 +62,9 @@ TEST_F(KnowledgeBaseTest, ExtensionIsVersionedAndReplayedAfterRestart) {
   auto before = kb_->GetOntology({});
   ASSERT_TRUE(before.ok());
   EXPECT_EQ(before->version(), 0);
-  ontology::Concept kiosk{.name = "Kiosk", .parents = {"Furniture"}};
+  ontology::Concept kiosk;
+  kiosk.name = "Kiosk";
+  kiosk.parents = {"Furniture"};
   auto change = kb_->AddConcept(kiosk);
   ASSERT_TRUE(change.ok()) << change.status();
   EXPECT_EQ(change->version, 1);
@@ -72,7 +74,10 @@ TEST_F(KnowledgeBaseTest, ExtensionIsVersionedAndReplayedAfterRestart) {
   EXPECT_EQ(dup.status().code(), absl::StatusCode::kAlreadyExists);
   EXPECT_THAT(dup.status().message(), HasSubstr("concept 'Kiosk' already exists"));
   // Another error of the ontology (an unknown parent) is INVALID_ARGUMENT, also recording nothing.
-  auto orphan = kb_->AddConcept({.name = "Orphan", .parents = {"Nowhere"}});
+  ontology::Concept orphan_def;
+  orphan_def.name = "Orphan";
+  orphan_def.parents = {"Nowhere"};
+  auto orphan = kb_->AddConcept(orphan_def);
   EXPECT_EQ(orphan.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(orphan.status().message(), HasSubstr("unknown parent 'Nowhere'"));
   Open();

@@ -120,3 +120,63 @@ def test_the_command_line(qstrrd, qstrr_bin):
     assert out.startswith("car PO garage (since 2026-12-12T02:00:01.6")
     err = cli.error("event", "list", "--type", "onTeleport")
     assert "INVALID_ARGUMENT" in err and "onTeleport" in err
+
+
+def _watch(kb, n, **kw):
+    """The first n events of a watch, then the watch closed (cancelled)."""
+    out = []
+    watch = kb.watch_events(**kw)
+    for e in watch:
+        out.append(e)
+        if len(out) == n:
+            break
+    watch.close()
+    return out
+
+
+def test_a_watcher_sees_stored_and_new_events_and_resumes(kb):
+    import threading
+
+    garage_and_car(kb)
+    seen = []
+    done = threading.Event()
+
+    def watch():
+        seen.extend(_watch(kb, 4))
+        done.set()
+
+    thread = threading.Thread(target=watch)
+    thread.start()
+    # The two stored events come first; then the car drives out, and the watcher sees it live.
+    kb.append_poses([qstrr.PoseSample("car", at(s), (-10 + 5 * s, 5, 0.1)) for s in (6, 8)])
+    assert done.wait(20), f"the watcher saw only {seen}"
+    thread.join()
+    assert [e.type for e in seen] == ["onEnter", "onStartInside", "onStopInside", "onLeave"]
+    assert [e.seq for e in seen] == sorted(e.seq for e in seen)
+    # Resuming after the second: exactly the last two again, no loss, no repeat.
+    assert [e.seq for e in _watch(kb, 2, after_seq=seen[1].seq)] == [e.seq for e in seen[2:]]
+    # A filter: only onLeave, and by entity.
+    assert [e.type for e in _watch(kb, 1, type="onLeave")] == ["onLeave"]
+    assert [e.type for e in _watch(kb, 1, entity="garage", after_seq=seen[2].seq)] == ["onLeave"]
+
+
+def test_a_watch_resumes_across_a_restart(qstrrd_factory):
+    first = qstrrd_factory()
+    with qstrr.Client(first.address) as kb:
+        garage_and_car(kb)
+        last = _watch(kb, 2)[-1].seq
+    first.kill()  # SIGKILL: every acknowledged event must be there after the restart
+    second = qstrrd_factory(db_path=first.db_path)
+    with qstrr.Client(second.address) as kb:
+        assert [e.seq for e in _watch(kb, 2)][-1] == last
+        kb.append_poses([qstrr.PoseSample("car", at(s), (-10 + 5 * s, 5, 0.1)) for s in (6, 8)])
+        assert [e.type for e in _watch(kb, 2, after_seq=last)] == ["onStopInside", "onLeave"]
+
+
+def test_a_bad_watch_is_refused(kb):
+    with pytest.raises(qstrr.QstrrError) as e:
+        next(kb.watch_events(type="onTeleport"))
+    assert e.value.code == grpc.StatusCode.INVALID_ARGUMENT and "onTeleport" in e.value.message
+    with pytest.raises(qstrr.QstrrError) as e:
+        next(kb.watch_events(after_seq=-1))
+    assert e.value.code == grpc.StatusCode.INVALID_ARGUMENT

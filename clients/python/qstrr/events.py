@@ -5,7 +5,10 @@ time."""
 from dataclasses import dataclass
 from typing import Any, Optional
 
+import grpc
+
 from qstrr import _time
+from qstrr.errors import QstrrError
 from qstrr.types import _proto_field
 from qstrr.v1 import event_pb2
 
@@ -51,6 +54,25 @@ class EventsMixin:
             _time.set_time(req.read, "as_of", as_of)
         for m in self._pages(self.event_stub.ListEvents, req, "ListEvents", "events"):
             yield Event.from_proto(m)
+
+    def watch_events(self, type=None, entity=None, after_seq=0):  # noqa: A002
+        """Generator of the stored events after ``after_seq`` (0: all), then of new ones as they
+        are stored, in sequence order, until closed (``close()`` on the generator cancels the
+        call). To resume after a disconnect, pass the ``seq`` of the last event received: nothing
+        is lost or repeated. A watcher that falls too far behind gets QstrrError
+        RESOURCE_EXHAUSTED, whose message names the sequence number to resume after."""
+        req = event_pb2.WatchEventsRequest(event_type=type or "", entity_id=entity or "",
+                                           after_seq=after_seq)
+        call = self.event_stub.WatchEvents(req)
+        try:
+            for r in call:
+                for m in r.events:
+                    yield Event.from_proto(m)
+        except grpc.RpcError as e:
+            if e.code() != grpc.StatusCode.CANCELLED:
+                raise QstrrError.from_rpc_error(e, "WatchEvents") from None
+        finally:
+            call.cancel()
 
     def relation_at(self, subject, object, at=None, as_of=None):  # noqa: A002
         """The RCC-8 relation of subject to object at ``at`` (default now) as the monitor
