@@ -6,7 +6,9 @@
 #include "absl/container/flat_hash_set.h"
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "reasoner/coverage.h"
 #include "reasoner/scene.h"
+#include "reasoner/shape_solid.h"
 
 namespace qstrr::reasoner {
 namespace {
@@ -283,6 +285,119 @@ absl::StatusOr<SpatialReasoner::Related> SpatialReasoner::QueryRelated(
   }
   std::sort(out.topological.begin(), out.topological.end(), by_other);
   Annotate(onto, &out.topological);
+  return out;
+}
+
+namespace {
+
+// The entity's solid and its motion over [begin, end]: the samples in the window with the one
+// before and the one after, or at rest without samples.
+struct Moving {
+  std::string id;
+  geometry::Solid solid;
+  geometry::Trajectory motion;
+};
+
+absl::StatusOr<Moving> LoadMoving(KnowledgeBase* kb, const std::string& field,
+                                  const std::string& id, ontology::TimeNs begin,
+                                  ontology::TimeNs end, ontology::ReadOptions read) {
+  auto version = kb->GetEntity(id, end - 1, read);
+  if (!version.ok()) return Prefixed(field, version.status());
+  auto solid = ToSolid(version->entity.shape);
+  if (!solid.ok()) return Prefixed(field, solid.status());
+  if (!*solid) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, ": entity '", id, "' has no shape to see or be seen with"));
+  }
+  std::vector<std::pair<Instant, geometry::Pose>> samples;
+  auto add = [&](const ontology::PoseSample& s) {
+    if (samples.empty() || s.valid_time > samples.back().first) {
+      samples.push_back({s.valid_time, ToGeometryPose(s.pose)});
+    }
+  };
+  ontology::PoseQuery all;
+  all.entity_id = id;
+  all.read = read;
+  all.limit = 1;
+  auto any = kb->ListPoses(all);
+  if (!any.ok()) return Prefixed(field, any.status());
+  if (any->samples.empty()) return Moving{id, **std::move(solid), geometry::Trajectory()};
+  auto first = kb->GetPose(id, begin, read);
+  if (first.ok()) add(first->sample);
+  ontology::PoseQuery window;
+  window.entity_id = id;
+  window.begin = begin;
+  window.end = end;
+  window.read = read;
+  window.limit = 10000;
+  while (true) {
+    auto page = kb->ListPoses(window);
+    if (!page.ok()) return Prefixed(field, page.status());
+    for (const auto& s : page->samples) add(s);
+    if (!page->next_begin) break;
+    window.begin = *page->next_begin;
+  }
+  ontology::PoseQuery after;
+  after.entity_id = id;
+  after.begin = end;
+  after.read = read;
+  after.limit = 1;
+  if (auto page = kb->ListPoses(after); page.ok()) {
+    for (const auto& s : page->samples) add(s);
+  }
+  if (samples.empty()) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(field, ": entity '", id, "' has no pose in the window"));
+  }
+  auto motion = geometry::Trajectory::FromSamples(std::move(samples));
+  if (!motion.ok()) return motion.status();
+  return Moving{id, **std::move(solid), *std::move(motion)};
+}
+
+}  // namespace
+
+absl::StatusOr<SpatialReasoner::CoverageReport> SpatialReasoner::Coverage(
+    const std::string& subject, const std::vector<std::string>& range_spaces,
+    ontology::TimeNs begin, ontology::TimeNs end, ontology::ReadOptions read) {
+  if (end <= begin) {
+    return absl::InvalidArgumentError("window: empty (its end is not after its begin)");
+  }
+  auto who = LoadMoving(kb_, "subject_id", subject, begin, end, read);
+  if (!who.ok()) return who.status();
+  std::vector<std::string> ids = range_spaces;
+  if (ids.empty()) {
+    ontology::EntityQuery q;
+    q.concepts = {"RangeSpace"};
+    q.valid_time = end - 1;
+    q.read = read;
+    q.limit = 1000;
+    while (true) {
+      auto page = kb_->ListEntities(q);
+      if (!page.ok()) return page.status();
+      for (const auto& v : page->entities) ids.push_back(v.entity.id);
+      if (page->next_after_id.empty()) break;
+      q.after_id = page->next_after_id;
+    }
+  }
+  std::vector<Moving> spaces;
+  spaces.reserve(ids.size());
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    auto m = LoadMoving(kb_, absl::StrCat("range_space_ids[", i, "]"), ids[i], begin, end, read);
+    if (!m.ok()) return m.status();
+    spaces.push_back(*std::move(m));
+  }
+  std::vector<MovingSolid> views;
+  for (const Moving& m : spaces) views.push_back({m.id, &m.solid, &m.motion});
+  auto coverage = ComputeCoverage({who->id, &who->solid, &who->motion}, views, begin, end);
+  if (!coverage.ok()) return coverage.status();
+  CoverageReport out;
+  auto interval = [](const TimeSpan& s) { return ontology::Interval{s.begin, s.end}; };
+  for (const auto& seen : coverage->per_range_space) {
+    std::vector<ontology::Interval> spans;
+    for (const TimeSpan& s : seen.visible) spans.push_back(interval(s));
+    out.visible.push_back({seen.range_space, std::move(spans)});
+  }
+  for (const TimeSpan& s : coverage->blind) out.blind.push_back(interval(s));
   return out;
 }
 

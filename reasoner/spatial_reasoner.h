@@ -133,6 +133,21 @@ class SpatialReasoner {
                                        const std::string& concept_name, bool entity_is_subject,
                                        const ReasoningContext& context);
 
+  // The CCTV evaluation over [begin, end): the spans in which the subject's interior overlaps
+  // each range space (`range_spaces`; every entity of concept RangeSpace and its subconcepts
+  // when empty), and the blind spots, when it overlaps none (reasoner/coverage.h; to within
+  // 1 ms). Motions are the entities' pose samples (static without samples). NOT_FOUND for an
+  // unknown id, INVALID_ARGUMENT for an empty window or an entity without a shape, or a subject
+  // that has no pose in the window.
+  struct CoverageReport {
+    std::vector<std::pair<std::string, std::vector<ontology::Interval>>> visible;
+    std::vector<ontology::Interval> blind;
+  };
+  absl::StatusOr<CoverageReport> Coverage(const std::string& subject,
+                                          const std::vector<std::string>& range_spaces,
+                                          ontology::TimeNs begin, ontology::TimeNs end,
+                                          ontology::ReadOptions read);
+
   static constexpr int kMaxVariables = 2000;
 
  private:

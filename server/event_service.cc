@@ -7,6 +7,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "ontology/validate.h"
 #include "server/convert.h"
 #include "server/status.h"
 
@@ -114,6 +115,37 @@ grpc::Status EventService::WatchEvents(grpc::ServerContext* context,
     if (page->next) continue;
     kb_->WaitForEvents(watched, absl::Milliseconds(500));
   }
+  return grpc::Status::OK;
+}
+
+grpc::Status EventService::GetCoverage(grpc::ServerContext*, const v1::GetCoverageRequest* r,
+                                       v1::GetCoverageResponse* out) {
+  if (auto s = ontology::ValidateId(r->subject_id()); !s.ok()) {
+    return ToGrpcStatus(absl::Status(s.code(), absl::StrCat("subject_id: ", s.message())));
+  }
+  std::vector<std::string> ids;
+  for (int i = 0; i < r->range_space_ids_size(); ++i) {
+    if (auto s = ontology::ValidateId(r->range_space_ids(i)); !s.ok()) {
+      return ToGrpcStatus(
+          absl::Status(s.code(), absl::StrCat("range_space_ids[", i, "]: ", s.message())));
+    }
+    ids.push_back(r->range_space_ids(i));
+  }
+  if (!r->has_window() || !r->window().has_end()) {
+    return ToGrpcStatus(absl::InvalidArgumentError("window: begin and end are required"));
+  }
+  auto window = FromProto(r->window(), true, /*begin_required=*/true, "window");
+  if (!window.ok()) return ToGrpcStatus(window.status());
+  auto read = FromProto(r->read(), r->has_read());
+  if (!read.ok()) return ToGrpcStatus(read.status());
+  auto report = reasoner_->Coverage(r->subject_id(), ids, window->begin, *window->end, *read);
+  if (!report.ok()) return ToGrpcStatus(report.status());
+  for (const auto& [id, spans] : report->visible) {
+    v1::RangeSpaceCoverage* c = out->add_range_spaces();
+    c->set_range_space_id(id);
+    for (const auto& span : spans) server::ToProto(span, c->add_visible());
+  }
+  for (const auto& span : report->blind) server::ToProto(span, out->add_blind());
   return grpc::Status::OK;
 }
 

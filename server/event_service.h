@@ -4,13 +4,15 @@
 
 #include "qstrr/v1/event.grpc.pb.h"
 #include "reasoner/knowledge_base.h"
+#include "reasoner/spatial_reasoner.h"
 
 namespace qstrr::server {
 
 class EventService final : public v1::EventService::Service {
  public:
-  // `kb` is borrowed and outlives the service.
-  explicit EventService(reasoner::KnowledgeBase* kb) : kb_(kb) {}
+  // `kb` and `reasoner` are borrowed and outlive the service.
+  EventService(reasoner::KnowledgeBase* kb, reasoner::SpatialReasoner* reasoner)
+      : kb_(kb), reasoner_(reasoner) {}
 
   grpc::Status ListEvents(grpc::ServerContext*, const v1::ListEventsRequest*,
                           v1::ListEventsResponse*) override;
@@ -18,12 +20,15 @@ class EventService final : public v1::EventService::Service {
                              v1::GetRelationAtResponse*) override;
   grpc::Status WatchEvents(grpc::ServerContext*, const v1::WatchEventsRequest*,
                            grpc::ServerWriter<v1::WatchEventsResponse>*) override;
+  grpc::Status GetCoverage(grpc::ServerContext*, const v1::GetCoverageRequest*,
+                           v1::GetCoverageResponse*) override;
 
   // How far a watcher may fall behind the newest event before it is ended.
   static constexpr int64_t kMaxLag = 100000;
 
  private:
   reasoner::KnowledgeBase* const kb_;
+  reasoner::SpatialReasoner* const reasoner_;
 };
 
 }  // namespace qstrr::server

@@ -66,7 +66,7 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerOptions& optio
   state->relation_service = std::make_unique<RelationService>(state->kb.get());
   state->reasoner = std::make_unique<reasoner::SpatialReasoner>(state->kb.get());
   state->reasoning_service = std::make_unique<ReasoningService>(state->reasoner.get());
-  state->event_service = std::make_unique<EventService>(state->kb.get());
+  state->event_service = std::make_unique<EventService>(state->kb.get(), state->reasoner.get());
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();

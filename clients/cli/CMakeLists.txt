@@ -32,6 +32,7 @@ add_library(qstrr_cli STATIC
   command_line.h
   entity_commands.cc
   event_commands.cc
+  coverage_command.cc
   geometry_commands.cc
   health_command.cc
   help.cc

@@ -133,6 +133,8 @@ std::vector<CommandSpec> PoseCommands();
 std::vector<CommandSpec> RelationCommands();
 // event list, event relation: what the monitor derived (event_commands.cc).
 std::vector<CommandSpec> EventCommands();
+// coverage: the CCTV evaluation (coverage_command.cc).
+std::vector<CommandSpec> CoverageCommands();
 // relate, shape check: computed in the client from mesh files, no server (geometry_commands.cc).
 std::vector<CommandSpec> GeometryCommands();
 std::vector<CommandSpec> ReasonCommands();

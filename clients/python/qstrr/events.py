@@ -39,6 +39,15 @@ class RelationAt:
     since: Optional[_time.Time]
 
 
+@dataclass(frozen=True)
+class Coverage:
+    """The CCTV evaluation: ``visible`` maps each range space to its (begin, end) spans in which
+    the subject's interior overlaps it; ``blind`` the spans when it overlaps none."""
+    visible: Any
+    blind: Any
+    proto: Any = _proto_field()
+
+
 class EventsMixin:
     """The EventService methods of qstrr.Client (which sets ``event_stub``)."""
 
@@ -74,6 +83,21 @@ class EventsMixin:
         finally:
             call.cancel()
 
+    def coverage(self, subject, begin, end, range_spaces=(), as_of=None):
+        """When ``subject`` is seen by the range spaces (default: every RangeSpace entity) over
+        [begin, end), and its blind spots: a Coverage of qstrr.Time pairs."""
+        req = event_pb2.GetCoverageRequest(subject_id=subject, range_space_ids=list(range_spaces))
+        _time.set_time(req.window, "begin", begin)
+        _time.set_time(req.window, "end", end)
+        if as_of is not None:
+            _time.set_time(req.read, "as_of", as_of)
+        r = self._call(self.event_stub.GetCoverage, req, "GetCoverage")
+
+        def spans(intervals):
+            return [(_time.field_time(i, "begin"), _time.field_time(i, "end")) for i in intervals]
+        return Coverage({c.range_space_id: spans(c.visible) for c in r.range_spaces},
+                        spans(r.blind), r)
+
     def relation_at(self, subject, object, at=None, as_of=None):  # noqa: A002
         """The RCC-8 relation of subject to object at ``at`` (default now) as the monitor
         derived it."""
@@ -85,4 +109,4 @@ class EventsMixin:
         return RelationAt(r.relation, _time.field_time(r, "since"))
 
 
-__all__ = ["Event", "EventsMixin", "RelationAt"]
+__all__ = ["Coverage", "Event", "EventsMixin", "RelationAt"]

@@ -1,0 +1,88 @@
+"""The CCTV evaluation against a real qstrrd: a car on a lane under two ceiling cameras is seen
+under each for the time its length overlaps the camera's footprint, blind between and around;
+as a Gantt chart and SVG from the command line."""
+
+import datetime
+import math
+import xml.etree.ElementTree as ET
+
+import grpc
+import pytest
+
+import qstrr
+
+T0 = datetime.datetime(2026, 12, 12, 2, 0, 0)
+DOWN = (math.cos(math.pi / 4), 0.0, math.sin(math.pi / 4), 0.0)  # +x turned to -z (about y)
+W = 3 * math.tan(math.pi / 6)  # the footprint's half-length on the floor
+
+
+def at(seconds):
+    return T0 + datetime.timedelta(seconds=seconds)
+
+
+@pytest.fixture
+def lane(kb):
+    """Cameras 3 m up at x = -10 and x = 10 looking down (60 degree fields of view, far plane on
+    the floor); a 4 x 2 m car driving from x = -20 to 20 at 10 m/s, sampled every second."""
+    earlier = T0 - datetime.timedelta(days=1)
+    for name, x in (("cam-west", -10), ("cam-east", 10)):
+        kb.create_entity("CameraRangeSpace", id=name, valid_time=earlier,
+                         shape=qstrr.frustum(math.pi / 3, math.pi / 3, 0.5, 3, apex=(x, 0, 3),
+                                             orientation=DOWN))
+    kb.create_entity("Car", id="car", shape=qstrr.box((-2, -1, 0), (2, 1, 1.5)), valid_time=earlier)
+    kb.append_poses([qstrr.PoseSample("car", at(s), (-20 + 10 * s, 0, 0)) for s in range(5)])
+    return kb
+
+
+def seconds(t):
+    return (t.ns - qstrr.to_ns(T0)) / 1e9
+
+
+def test_visible_spans_and_blind_spots(lane):
+    cov = lane.coverage("car", T0, at(4))
+    assert set(cov.visible) == {"cam-west", "cam-east"}
+    ((b, e),) = cov.visible["cam-west"]
+    assert seconds(b) == pytest.approx((10 - W - 2) / 10, abs=1e-3)
+    assert seconds(e) == pytest.approx((10 + W + 2) / 10, abs=1e-3)
+    ((b, e),) = cov.visible["cam-east"]
+    assert seconds(b) == pytest.approx((30 - W - 2) / 10, abs=1e-3)
+    blind = [(seconds(b), seconds(e)) for b, e in cov.blind]
+    assert len(blind) == 3 and blind[0][0] == 0 and blind[2][1] == 4
+    assert blind[1] == pytest.approx(((10 + W + 2) / 10, (30 - W - 2) / 10), abs=1e-3)
+    # One camera only: blind wherever it does not see.
+    only = lane.coverage("car", T0, at(4), range_spaces=["cam-east"])
+    assert list(only.visible) == ["cam-east"] and len(only.blind) == 2
+
+
+def test_bad_requests(lane):
+    with pytest.raises(qstrr.QstrrError) as e:
+        lane.coverage("car", at(4), T0)
+    assert e.value.code == grpc.StatusCode.INVALID_ARGUMENT and "window" in e.value.message
+    with pytest.raises(qstrr.QstrrError) as e:
+        lane.coverage("car", T0, at(4), range_spaces=["ghost"])
+    assert e.value.code == grpc.StatusCode.NOT_FOUND and "range_space_ids[0]" in e.value.message
+    lane.create_entity("Person", id="nobody-shaped", valid_time=T0 - datetime.timedelta(days=1))
+    with pytest.raises(qstrr.QstrrError) as e:
+        lane.coverage("nobody-shaped", T0, at(4))
+    assert e.value.code == grpc.StatusCode.INVALID_ARGUMENT and "no shape" in e.value.message
+
+
+def test_the_gantt_chart_and_svg(lane, qstrrd, qstrr_bin, tmp_path):
+    from test_cli import Cli
+
+    cli = Cli(qstrr_bin, qstrrd.address)
+    svg = tmp_path / "coverage.svg"
+    out = cli.out("coverage", "car", "--from", "2026-12-12T02:00:00Z", "--to",
+                  "2026-12-12T02:00:04Z", "--width", "40", "--svg", str(svg))
+    lines = out.splitlines()
+    assert lines[0].startswith("coverage of car from 2026-12-12T02:00:00Z")
+    rows = {line.split()[0]: line for line in lines[1:4]}
+    assert set(rows) == {"cam-west", "cam-east", "blind"}
+    bar = rows["cam-west"].split("|")[1]
+    assert len(bar) == 40 and "\u2588" in bar[:16] and "\u2588" not in bar[20:]
+    assert rows["blind"].split("|")[1].startswith("\u2588")
+    root = ET.parse(svg).getroot()
+    assert root.tag.endswith("svg")
+    assert len([r for r in root.iter() if r.tag.endswith("rect")]) >= 3 + 4  # rows and spans
+    assert "window" in cli.error("coverage", "car", "--from", "2026-12-12T02:00:04Z", "--to",
+                                 "2026-12-12T02:00:00Z")
