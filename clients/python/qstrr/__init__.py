@@ -13,7 +13,7 @@ health and reflection services in qstrr._std.
 from qstrr._time import Time, now, to_ns, to_timestamp
 from qstrr.client import DEFAULT_ADDRESS, Client
 from qstrr.errors import QstrrError
-from qstrr.events import Event, RelationAt
+from qstrr.events import Coverage, Event, RelationAt
 from qstrr.reasoning import (AxiomViolation, Conflict, ConsistencyReport, Inference,
                              InferredRelation, Related, TopologicalRelation)
 from qstrr.shapes import (box, convex_hull, extruded_polygon, frustum, mesh, oriented_box, polygon,
@@ -23,9 +23,10 @@ from qstrr.types import (Ack, Attributes, Batch, Concept, Entity, EventType, Exp
 
 __all__ = [
     "Ack", "Attributes", "AxiomViolation", "Batch", "Client", "Concept", "Conflict",
-    "ConsistencyReport", "DEFAULT_ADDRESS", "Entity", "Event", "EventType", "ExportedOntology",
-    "Inference", "InferredRelation", "Ontology", "OntologyChange", "PoseSample", "QstrrError",
-    "Record", "Related", "Relation", "RelationAt", "RelationType", "Time", "TopologicalRelation",
-    "box", "convex_hull", "extruded_polygon", "frustum", "mesh", "now", "oriented_box", "polygon",
-    "pose", "shape_kind", "to_ns", "to_timestamp", "triangles", "vertices",
+    "ConsistencyReport", "Coverage", "DEFAULT_ADDRESS", "Entity", "Event", "EventType",
+    "ExportedOntology", "Inference", "InferredRelation", "Ontology", "OntologyChange",
+    "PoseSample", "QstrrError", "Record", "Related", "Relation", "RelationAt", "RelationType",
+    "Time", "TopologicalRelation", "box", "convex_hull", "extruded_polygon", "frustum", "mesh",
+    "now", "oriented_box", "polygon", "pose", "shape_kind", "to_ns", "to_timestamp", "triangles",
+    "vertices",
 ]
