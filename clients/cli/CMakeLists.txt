@@ -32,7 +32,10 @@ add_library(qstrr_cli STATIC
   command_line.h
   entity_commands.cc
   event_commands.cc
+  coverage_chart.cc
   coverage_command.cc
+  scenario.cc
+  scenario_command.cc
   geometry_commands.cc
   health_command.cc
   help.cc

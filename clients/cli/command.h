@@ -135,6 +135,8 @@ std::vector<CommandSpec> RelationCommands();
 std::vector<CommandSpec> EventCommands();
 // coverage: the CCTV evaluation (coverage_command.cc).
 std::vector<CommandSpec> CoverageCommands();
+// scenario run (scenario_command.cc, scenario.cc).
+std::vector<CommandSpec> ScenarioCommands();
 // relate, shape check: computed in the client from mesh files, no server (geometry_commands.cc).
 std::vector<CommandSpec> GeometryCommands();
 std::vector<CommandSpec> ReasonCommands();

@@ -76,9 +76,9 @@ std::string CommandName(const CommandSpec& c) {
 
 std::vector<CommandSpec> AllCommands() {
   std::vector<CommandSpec> all;
-  for (auto area :
-       {HealthCommands, OntologyCommands, EntityCommands, PoseCommands, RelationCommands,
-        EventCommands, CoverageCommands, GeometryCommands, ReasonCommands, ReasoningCommands}) {
+  for (auto area : {HealthCommands, OntologyCommands, EntityCommands, PoseCommands,
+                    RelationCommands, EventCommands, CoverageCommands, ScenarioCommands,
+                    GeometryCommands, ReasonCommands, ReasoningCommands}) {
     for (CommandSpec& c : area()) all.push_back(std::move(c));
   }
   return all;

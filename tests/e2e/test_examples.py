@@ -4,6 +4,8 @@ import re
 import subprocess
 import sys
 
+import pytest
+
 from conftest import REPO_ROOT
 
 
@@ -22,3 +24,40 @@ def test_the_garage(qstrrd):
         assert re.search(rf"^{camera} \|[\u2588\u00b7]{{60}}\|", out, re.M), out
     blind = re.findall(r"^\s+([\d.]+) s \.\.\s+([\d.]+) s$", out, re.M)
     assert len(blind) == 2 and float(blind[0][0]) == 0.0, out  # before the first camera, a gap
+
+
+def test_the_garage_scenario(qstrrd, qstrr_bin, tmp_path):
+    from test_cli import Cli
+
+    cli = Cli(qstrr_bin, qstrrd.address)
+    scenario = REPO_ROOT / "examples" / "garage" / "garage.scenario"
+    out = cli.out("scenario", "run", str(scenario), "--prefix", "s1", "--svg",
+                  str(tmp_path / "garage.svg"))
+    assert out.startswith("18 entities, 31 pose samples over 14.8 s")
+    enter = re.search(r"^([\d.]+) s\s+onEnter\s+car\s+garage\s*$", out, re.M)
+    assert enter and abs(float(enter.group(1)) - 3.75 / (10 / 3.6)) < 0.01, out
+    assert re.search(r"onEnter\s+car\s+P3", out), out
+    assert re.findall(r"^blind\s+([\d.]+) s \.\.", out, re.M) == ["0.000", "5.932"], out
+    assert (tmp_path / "garage.svg").read_text().startswith("<svg")
+    # The same scenario again under another prefix: the same events.
+    doc = cli.json("scenario", "run", str(scenario), "--prefix", "s2")
+    assert [e["type"] for e in doc["events"]["events"]][:2] == ["onEnter", "onEnter"]
+    assert doc["coverage"][0]["subject"] == "s2-car"
+
+
+@pytest.mark.parametrize("text, words", [
+    ("entity Car car box 0,0,0,1,1,1\n", "file.scenario:1: the scenario must begin with 'start TIME'"),
+    ("start 2026-12-12T02:00:00Z\nentity Car car sphere 1\n", "file.scenario:2: unknown shape 'sphere'"),
+    ("start 2026-12-12T02:00:00Z\npath car speed=1 0,0 1,1\n", "file.scenario:2: unknown entity 'car'"),
+    ("start 2026-12-12T02:00:00Z\nentity Car car box 0,0,0,1,1\n", "has 5 numbers, expected 6"),
+    ("start 2026-12-12T02:00:00Z\nentity Car car box 0,0,0,1,1,1\npose car 5 0,0,0\n"
+     "pose car 4 1,0,0\n", "file.scenario:4: entity 'car' at 4 s is not after"),
+    ("start 2026-12-12T02:00:00Z\nteleport car\n", "unknown statement 'teleport'"),
+])
+def test_bad_scenarios_name_the_line(qstrrd, qstrr_bin, tmp_path, text, words):
+    from test_cli import Cli
+
+    path = tmp_path / "file.scenario"
+    path.write_text(text)
+    err = Cli(qstrr_bin, qstrrd.address).error("scenario", "run", str(path))
+    assert words in err, err

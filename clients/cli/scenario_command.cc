@@ -1,0 +1,192 @@
+// qstrr scenario run FILE: loads a scenario (docs/scenarios.md) into the server, plays its
+// motion, and prints the events and the coverage it asks for.
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
+#include "absl/container/flat_hash_set.h"
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/strings/str_join.h"
+#include "clients/cli/command.h"
+#include "clients/cli/coverage_chart.h"
+#include "clients/cli/output.h"
+#include "clients/cli/scenario.h"
+#include "clients/cli/values.h"
+#include "qstrr/v1/entity.grpc.pb.h"
+#include "qstrr/v1/event.grpc.pb.h"
+#include "qstrr/v1/ontology.grpc.pb.h"
+#include "qstrr/v1/pose.grpc.pb.h"
+
+namespace qstrr::cli {
+namespace {
+
+std::string Json(const google::protobuf::Message& m) {
+  std::ostringstream out;
+  PrintJson(m, out);
+  std::string s = out.str();
+  while (!s.empty() && s.back() == '\n') s.pop_back();
+  return s;
+}
+
+google::protobuf::Timestamp At(absl::Time start, double seconds) {
+  return *ToTimestamp(start + absl::Seconds(seconds));
+}
+
+int RunScenario(Context& ctx, const ParsedArgs& args) {
+  ArgReader r(&args);
+  const std::string path = r.Positional(0);
+  const std::string prefix = r.String("--prefix");
+  const std::string svg = r.String("--svg");
+  const int width = static_cast<int>(r.Int("--width", 10, 1000).value_or(60));
+  if (!r.ok()) return ctx.UsageError(r.status());
+  std::ifstream file(path);
+  if (!file) {
+    std::cerr << "qstrr: cannot open " << path << "\n";
+    return kExitUsage;
+  }
+  std::stringstream text;
+  text << file.rdbuf();
+  auto scenario = ParseScenario(text.str(), path);
+  if (!scenario.ok()) {
+    std::cerr << "qstrr: " << scenario.status().message() << "\n";
+    return kExitRpcError;
+  }
+  auto id = [&](const std::string& s) { return prefix.empty() ? s : absl::StrCat(prefix, "-", s); };
+  auto name = [&](const std::string& s) {
+    return prefix.empty() ? s : s.substr(std::min(s.size(), prefix.size() + 1));
+  };
+  auto channel = ctx.channel();
+  auto entities = qstrr::v1::EntityService::NewStub(channel);
+  auto ontology = qstrr::v1::OntologyService::NewStub(channel);
+  absl::flat_hash_set<std::string> ids;
+  std::vector<std::string> range_spaces;
+  for (const qstrr::v1::Entity& e : scenario->entities) {
+    qstrr::v1::CreateEntityRequest req;
+    *req.mutable_entity() = e;
+    req.mutable_entity()->set_id(id(e.id()));
+    *req.mutable_valid_time() = At(scenario->start, 0);
+    qstrr::v1::Entity out;
+    if (auto s = Call(ctx, *entities, &qstrr::v1::EntityService::Stub::CreateEntity, req, &out);
+        !s.ok()) {
+      return ctx.RpcError(
+          grpc::Status(s.error_code(), absl::StrCat("entity '", e.id(), "': ", s.error_message())));
+    }
+    ids.insert(out.id());
+    qstrr::v1::IsARequest is_a;
+    is_a.set_concept_name(e.concept_name());
+    is_a.set_ancestor("RangeSpace");
+    qstrr::v1::IsAResponse answer;
+    if (auto s = Call(ctx, *ontology, &qstrr::v1::OntologyService::Stub::IsA, is_a, &answer);
+        s.ok() && answer.is_a()) {
+      range_spaces.push_back(out.id());
+    }
+  }
+  // The motion: one batch, each entity's samples in time order.
+  qstrr::v1::AppendPosesRequest poses;
+  for (const Scenario::Sample& s : scenario->samples) {
+    auto* p = poses.add_samples();
+    p->set_entity_id(id(s.entity_id));
+    *p->mutable_valid_time() = At(scenario->start, s.t);
+    p->set_frame_id("map");
+    p->mutable_pose()->mutable_position()->set_x(s.x);
+    p->mutable_pose()->mutable_position()->set_y(s.y);
+    p->mutable_pose()->mutable_position()->set_z(s.z);
+    p->mutable_pose()->mutable_orientation()->set_w(std::cos(s.yaw / 2));
+    p->mutable_pose()->mutable_orientation()->set_z(std::sin(s.yaw / 2));
+  }
+  if (poses.samples_size() > 0) {
+    auto stub = qstrr::v1::PoseService::NewStub(channel);
+    qstrr::v1::AppendPosesResponse ack;
+    if (auto s = Call(ctx, *stub, &qstrr::v1::PoseService::Stub::AppendPoses, poses, &ack);
+        !s.ok()) {
+      return ctx.RpcError(s);
+    }
+  }
+  // The events between the scenario's entities, over its time.
+  auto events_stub = qstrr::v1::EventService::NewStub(channel);
+  qstrr::v1::ListEventsRequest ereq;
+  *ereq.mutable_window()->mutable_begin() = At(scenario->start, 0);
+  *ereq.mutable_window()->mutable_end() = At(scenario->start, scenario->end + 1);
+  ereq.set_page_size(1000);
+  qstrr::v1::ListEventsResponse events;
+  while (true) {
+    qstrr::v1::ListEventsResponse page;
+    if (auto s = Call(ctx, *events_stub, &qstrr::v1::EventService::Stub::ListEvents, ereq, &page);
+        !s.ok()) {
+      return ctx.RpcError(s);
+    }
+    for (const auto& e : page.events()) {
+      if (ids.contains(e.subject_id()) && ids.contains(e.object_id())) *events.add_events() = e;
+    }
+    if (page.next_page_token().empty()) break;
+    ereq.set_page_token(page.next_page_token());
+  }
+  std::vector<std::pair<qstrr::v1::GetCoverageRequest, qstrr::v1::GetCoverageResponse>> coverage;
+  for (const Scenario::CoverageQuery& q : scenario->coverage) {
+    qstrr::v1::GetCoverageRequest creq;
+    creq.set_subject_id(id(q.subject));
+    if (q.range_spaces.empty()) {
+      for (const std::string& rs : range_spaces) creq.add_range_space_ids(rs);
+    }
+    for (const std::string& rs : q.range_spaces) creq.add_range_space_ids(id(rs));
+    *creq.mutable_window()->mutable_begin() = At(scenario->start, 0);
+    *creq.mutable_window()->mutable_end() = At(scenario->start, scenario->end + 1);
+    qstrr::v1::GetCoverageResponse cresp;
+    if (auto s = Call(ctx, *events_stub, &qstrr::v1::EventService::Stub::GetCoverage, creq, &cresp);
+        !s.ok()) {
+      return ctx.RpcError(s);
+    }
+    coverage.push_back({creq, cresp});
+  }
+  if (ctx.json()) {
+    std::vector<std::string> parts;
+    for (const auto& [req, resp] : coverage) {
+      parts.push_back(
+          absl::StrCat("{\"subject\":\"", req.subject_id(), "\",\"coverage\":", Json(resp), "}"));
+    }
+    std::cout << "{\"events\":" << Json(events) << ",\"coverage\":[" << absl::StrJoin(parts, ",")
+              << "]}\n";
+    return kExitOk;
+  }
+  std::cout << absl::StrFormat("%d entities, %d pose samples over %.1f s\n\nevents:\n",
+                               scenario->entities.size(), poses.samples_size(), scenario->end);
+  Table table({"TIME", "EVENT", "SUBJECT", "OBJECT"});
+  const double origin = absl::ToDoubleSeconds(scenario->start - absl::UnixEpoch());
+  for (const auto& e : events.events()) {
+    const double t = e.valid_time().seconds() + e.valid_time().nanos() * 1e-9 - origin;
+    table.Add({absl::StrFormat("%.3f s", t), e.type(), name(e.subject_id()), name(e.object_id())});
+  }
+  table.Print(std::cout);
+  for (std::size_t i = 0; i < coverage.size(); ++i) {
+    std::cout << "\n";
+    const std::string file =
+        svg.empty() || coverage.size() == 1 ? svg : absl::StrCat(svg, ".", i + 1, ".svg");
+    if (int rc = PrintCoverage(ctx, coverage[i].first, coverage[i].second, file, width);
+        rc != kExitOk) {
+      return rc;
+    }
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+std::vector<CommandSpec> ScenarioCommands() {
+  // clang-format off
+  return {
+      {"scenario", "run", "FILE", 1, 1,
+       {{"--prefix", "P", "prefix every id with P- (to run a scenario again on one server)"},
+        {"--svg", "FILE", "also write the coverage chart as SVG"},
+        {"--width", "N", "columns of the coverage charts (default 60)"}},
+       "load a scenario (docs/scenarios.md), play its motion, print its events and coverage",
+       "Creates the scenario's entities, appends its pose samples (paths become samples at their "
+       "speed), then prints the events between its entities and a coverage chart for each "
+       "'coverage' statement. Errors in the file name FILE:LINE (exit 1).\n"
+       "  qstrr scenario run examples/garage/garage.scenario --prefix run1",
+       RunScenario},
+  };
+  // clang-format on
+}
+
+}  // namespace qstrr::cli
