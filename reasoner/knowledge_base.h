@@ -101,6 +101,18 @@ class KnowledgeBase {
   // Events the monitor derived, by valid time: `query.types` holds at most one event type.
   absl::StatusOr<ontology::EventPage> ListEvents(ontology::EventQuery query);
 
+  // The relation of a to b over `window` as the monitor derived it: consecutive spans, the first
+  // clipped to the window's begin, the last open (it holds as far as the pair was followed).
+  // DC where nothing was derived.
+  struct RelationSpan {
+    geometry::Rcc8 relation;
+    ontology::Interval valid;
+  };
+  absl::StatusOr<std::vector<RelationSpan>> RelationHistory(const std::string& a,
+                                                            const std::string& b,
+                                                            ontology::Interval window,
+                                                            ontology::ReadOptions read);
+
   // The greatest event sequence number stored (advanced after each batch that derived events).
   int64_t LatestEventSeq() const;
   // Waits until an event with a sequence number greater than `after` is stored, or `timeout`

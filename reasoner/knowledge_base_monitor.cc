@@ -160,6 +160,42 @@ int64_t KnowledgeBase::WaitForEvents(int64_t after, absl::Duration timeout) cons
   return latest_event_seq_;
 }
 
+absl::StatusOr<std::vector<KnowledgeBase::RelationSpan>> KnowledgeBase::RelationHistory(
+    const std::string& a, const std::string& b, ontology::Interval window,
+    ontology::ReadOptions read) {
+  if (auto s = ontology::ValidateId(a); !s.ok()) {
+    return absl::Status(s.code(), absl::StrCat("subject_id: ", s.message()));
+  }
+  if (auto s = ontology::ValidateId(b); !s.ok()) {
+    return absl::Status(s.code(), absl::StrCat("object_id: ", s.message()));
+  }
+  if (window.end && *window.end < window.begin) {
+    return absl::InvalidArgumentError("window: end precedes begin");
+  }
+  auto changes = store_->RelationChanges(a, b, window.EndOrMax(), read);
+  if (!changes.ok()) return changes.status();
+  std::vector<RelationSpan> spans;
+  geometry::Rcc8 current = geometry::Rcc8::kDC;
+  TimeNs since = ontology::kTimeMin;
+  auto close = [&](TimeNs until) {
+    const TimeNs begin = std::max(since, window.begin);
+    if (until > begin) spans.push_back({current, {begin, until}});
+  };
+  for (const ontology::RelationChange& c : *changes) {
+    std::optional<geometry::Rcc8> r = geometry::Rcc8FromName(c.relation);
+    if (!r) return absl::InternalError(absl::StrCat("stored relation '", c.relation, "'"));
+    const geometry::Rcc8 oriented = c.subject == a ? *r : geometry::Converse(*r);
+    if (oriented == current) continue;
+    close(c.valid_time);
+    current = oriented;
+    since = c.valid_time;
+  }
+  // The last span: open, or clipped to the window's end.
+  const TimeNs begin = std::max(since, window.begin);
+  spans.push_back({current, {begin, window.end}});
+  return spans;
+}
+
 absl::StatusOr<KnowledgeBase::RelationAt> KnowledgeBase::GetRelationAt(const std::string& a,
                                                                        const std::string& b,
                                                                        TimeNs t,

@@ -149,4 +149,21 @@ grpc::Status EventService::GetCoverage(grpc::ServerContext*, const v1::GetCovera
   return grpc::Status::OK;
 }
 
+grpc::Status EventService::GetRelationHistory(grpc::ServerContext*,
+                                              const v1::GetRelationHistoryRequest* r,
+                                              v1::GetRelationHistoryResponse* out) {
+  auto window = FromProto(r->window(), r->has_window(), /*begin_required=*/false, "window");
+  if (!window.ok()) return ToGrpcStatus(window.status());
+  auto read = FromProto(r->read(), r->has_read());
+  if (!read.ok()) return ToGrpcStatus(read.status());
+  auto spans = kb_->RelationHistory(r->subject_id(), r->object_id(), *window, *read);
+  if (!spans.ok()) return ToGrpcStatus(spans.status());
+  for (const auto& span : *spans) {
+    v1::RelationSpan* p = out->add_spans();
+    p->set_relation(std::string(geometry::Rcc8Name(span.relation)));
+    server::ToProto(span.valid, p->mutable_valid());
+  }
+  return grpc::Status::OK;
+}
+
 }  // namespace qstrr::server

@@ -22,6 +22,8 @@ class EventService final : public v1::EventService::Service {
                            grpc::ServerWriter<v1::WatchEventsResponse>*) override;
   grpc::Status GetCoverage(grpc::ServerContext*, const v1::GetCoverageRequest*,
                            v1::GetCoverageResponse*) override;
+  grpc::Status GetRelationHistory(grpc::ServerContext*, const v1::GetRelationHistoryRequest*,
+                                  v1::GetRelationHistoryResponse*) override;
 
   // How far a watcher may fall behind the newest event before it is ended.
   static constexpr int64_t kMaxLag = 100000;

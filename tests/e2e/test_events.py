@@ -48,6 +48,21 @@ def test_events_come_at_the_right_instants(kb):
     assert r.relation == "NTPPi" and near(r.since, 2.4)
 
 
+def test_the_history_of_a_pair(kb):
+    garage_and_car(kb)
+    spans = kb.relation_history("car", "garage", begin=T0, end=at(4))
+    # EC and TPP held for an instant (less than the monitor's 1 ms): no span of their own.
+    assert [s[0] for s in spans] == ["DC", "PO", "NTPP"]
+    assert spans[0][1].ns == qstrr.to_ns(T0) and near(spans[1][1], 1.6) and near(spans[2][1], 2.4)
+    assert spans[-1][2].ns == qstrr.to_ns(at(4))  # clipped to the window
+    # Either way round, open at the end without a window end.
+    back = kb.relation_history("garage", "car", begin=at(2))
+    assert [s[0] for s in back] == ["PO", "NTPPi"] and back[-1][2] is None
+    with pytest.raises(qstrr.QstrrError) as e:
+        kb.relation_history("car", "garage", begin=at(4), end=at(1))
+    assert e.value.code == grpc.StatusCode.INVALID_ARGUMENT
+
+
 def test_filters_and_pages(kb):
     garage_and_car(kb)
     assert [e.type for e in kb.events(type="onStartInside")] == ["onStartInside"]

@@ -98,6 +98,19 @@ class EventsMixin:
         return Coverage({c.range_space_id: spans(c.visible) for c in r.range_spaces},
                         spans(r.blind), r)
 
+    def relation_history(self, subject, object, begin=None, end=None,  # noqa: A002
+                         as_of=None):
+        """The relation of subject to object over [begin, end) as the monitor derived it: a list
+        of (relation, begin, end) in time order, end None for the span that still holds."""
+        req = event_pb2.GetRelationHistoryRequest(subject_id=subject, object_id=object)
+        _time.set_time(req.window, "begin", begin)
+        _time.set_time(req.window, "end", end)
+        if as_of is not None:
+            _time.set_time(req.read, "as_of", as_of)
+        r = self._call(self.event_stub.GetRelationHistory, req, "GetRelationHistory")
+        return [(s.relation, _time.field_time(s.valid, "begin"), _time.field_time(s.valid, "end"))
+                for s in r.spans]
+
     def relation_at(self, subject, object, at=None, as_of=None):  # noqa: A002
         """The RCC-8 relation of subject to object at ``at`` (default now) as the monitor
         derived it."""
