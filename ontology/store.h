@@ -107,6 +107,8 @@ struct EventQuery {
   Interval window;                 // events whose valid time is in it
   std::vector<std::string> types;  // empty: any
   std::string entity_id;           // subject or object; empty: any
+  // Set: only events whose subject or object is one of these (a concept's entities).
+  std::optional<std::vector<std::string>> among;
   ReadOptions read;
   // Page after this (valid time, seq); unset: from the start of the window.
   std::optional<std::pair<TimeNs, int64_t>> after;

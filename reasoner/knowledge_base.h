@@ -98,8 +98,11 @@ class KnowledgeBase {
                                  ontology::ReadOptions read);
   absl::StatusOr<ontology::PosePage> ListPoses(const ontology::PoseQuery& query);
 
-  // Events the monitor derived, by valid time: `query.types` holds at most one event type.
-  absl::StatusOr<ontology::EventPage> ListEvents(ontology::EventQuery query);
+  // Events the monitor derived, by valid time: `query.types` holds at most one event type;
+  // `concept_name` (unless empty) keeps the events whose subject or object is of that concept or
+  // a subconcept.
+  absl::StatusOr<ontology::EventPage> ListEvents(ontology::EventQuery query,
+                                                 const std::string& concept_name = "");
 
   // The relation of a to b over `window` as the monitor derived it: consecutive spans, the first
   // clipped to the window's begin, the last open (it holds as far as the pair was followed).

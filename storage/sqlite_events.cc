@@ -77,6 +77,8 @@ absl::StatusOr<ontology::EventPage> SqliteStore::ListEvents(const ontology::Even
         "AND (?4 IS NULL OR e.subject_key = ?4 OR e.object_key = ?4) "
         "AND (?5 IS NULL OR e.type IN (SELECT value FROM json_each(?5))) "
         "AND (?9 IS NULL OR e.seq > ?9) "
+        "AND (?10 IS NULL OR s.id IN (SELECT value FROM json_each(?10)) "
+        "     OR o.id IN (SELECT value FROM json_each(?10))) "
         "AND (?9 IS NOT NULL OR e.valid_time > ?6 OR (e.valid_time = ?6 AND e.seq > ?7)) "
         "ORDER BY CASE WHEN ?9 IS NULL THEN e.valid_time ELSE 0 END, e.seq LIMIT ?8");
     if (!stmt.ok()) return stmt.status();
@@ -92,6 +94,12 @@ absl::StatusOr<ontology::EventPage> SqliteStore::ListEvents(const ontology::Even
     (*stmt)->Bind(7, q.after ? q.after->second : int64_t{-1});
     (*stmt)->Bind(8, int64_t{q.limit} + 1);
     (*stmt)->Bind(9, q.after_seq);
+    if (q.among) {
+      // Entity ids are validated ([A-Za-z0-9_.:-]): no JSON escaping needed.
+      (*stmt)->Bind(10, absl::StrCat("[\"", absl::StrJoin(*q.among, "\",\""), "\"]"));
+    } else {
+      (*stmt)->BindNull(10);
+    }
     return internal::ForEachRow(**stmt, [&](Statement& row) -> absl::StatusOr<bool> {
       if (static_cast<int>(page.events.size()) == q.limit) {
         page.next = std::make_pair(page.events.back().valid_time, page.events.back().seq);

@@ -21,6 +21,7 @@ int RunList(Context& ctx, const ParsedArgs& args) {
   qstrr::v1::ListEventsRequest req;
   req.set_event_type(r.String("--type"));
   req.set_entity_id(r.String("--entity"));
+  req.set_concept_name(r.String("--concept"));
   if (auto t = r.Time("--from")) *req.mutable_window()->mutable_begin() = *t;
   if (auto t = r.Time("--to")) *req.mutable_window()->mutable_end() = *t;
   if (auto t = r.Time("--as-of")) *req.mutable_read()->mutable_as_of() = *t;
@@ -82,6 +83,7 @@ std::vector<CommandSpec> EventCommands() {
         {"--to", "T", "only events before T"},
         {"--type", "E", "only events of type E (onEnter, onLeave, ...)"},
         {"--entity", "ID", "only events whose subject or object is ID"},
+        {"--concept", "C", "only events whose subject or object is of concept C (or below)"},
         AsOfFlag(),
         LimitFlag(),
         PageTokenFlag()},

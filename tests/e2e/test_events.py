@@ -70,6 +70,9 @@ def test_filters_and_pages(kb):
     assert [e.type for e in kb.events(end=at(2))] == ["onEnter"]
     assert len(list(kb.events(entity="garage"))) == 2
     assert len(list(kb.events(page_size=1))) == 2  # one page each
+    assert len(list(kb.events(concept="Vehicle"))) == 2  # a car is a vehicle
+    assert len(list(kb.events(concept="BuildingSpace"))) == 2  # a garage is one
+    assert list(kb.events(concept="Furniture")) == []
     kb.create_entity("Room", id="elsewhere", shape=qstrr.box((100, 100, 0), (110, 110, 3)))
     assert list(kb.events(entity="elsewhere")) == []
 
@@ -107,6 +110,8 @@ def test_a_refused_batch_derives_nothing(kb):
 @pytest.mark.parametrize("call, code, words", [
     (lambda kb: list(kb.events(type="onTeleport")), grpc.StatusCode.INVALID_ARGUMENT, "onTeleport"),
     (lambda kb: list(kb.events(entity="nobody")), grpc.StatusCode.NOT_FOUND, "nobody"),
+    (lambda kb: list(kb.events(concept="Spaceship")), grpc.StatusCode.INVALID_ARGUMENT,
+     "Spaceship"),
     (lambda kb: list(kb.events(begin=at(5), end=at(1))), grpc.StatusCode.INVALID_ARGUMENT,
      "window"),
     (lambda kb: kb.relation_at("car", "nobody"), grpc.StatusCode.NOT_FOUND, "nobody"),

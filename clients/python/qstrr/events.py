@@ -52,11 +52,11 @@ class EventsMixin:
     """The EventService methods of qstrr.Client (which sets ``event_stub``)."""
 
     def events(self, begin=None, end=None, type=None, entity=None,  # noqa: A002
-               as_of=None, page_size=None):
+               concept=None, as_of=None, page_size=None):
         """Generator of the events with valid time in [begin, end), of ``type``, whose subject
-        or object is ``entity``, by valid time."""
+        or object is ``entity`` (or of ``concept`` or a subconcept), by valid time."""
         req = event_pb2.ListEventsRequest(event_type=type or "", entity_id=entity or "",
-                                          page_size=page_size or 0)
+                                          concept_name=concept or "", page_size=page_size or 0)
         _time.set_time(req.window, "begin", begin)
         _time.set_time(req.window, "end", end)
         if as_of is not None:
