@@ -8,3 +8,7 @@ target_link_libraries(relate_bench PRIVATE qstrr_geometry benchmark::benchmark)
 
 add_executable(closure_bench closure_bench.cc)
 target_link_libraries(closure_bench PRIVATE qstrr_reasoner qstrr_geometry benchmark::benchmark)
+
+add_executable(monitor_bench monitor_bench.cc)
+target_link_libraries(monitor_bench PRIVATE qstrr_reasoner qstrr_geometry benchmark::benchmark)
+target_compile_definitions(monitor_bench PRIVATE QSTRR_DEFAULT_ONTOLOGY="${QSTRR_DEFAULT_ONTOLOGY}")

@@ -76,6 +76,18 @@ bool Trajectory::moving() const {
 }
 
 double Trajectory::MaxDisplacement(Instant t0, Instant t1, double radius) const {
+  if (parent_ == nullptr) {
+    // Between the knots the motion is one interpolation: sum over the samples in (t0, t1).
+    auto first = std::upper_bound(samples_.begin(), samples_.end(), t0,
+                                  [](Instant x, const auto& s) { return x < s.first; });
+    Pose previous = At(t0);
+    double total = 0;
+    for (auto it = first; it != samples_.end() && it->first < t1; ++it) {
+      total += geometry::MaxDisplacement(previous, it->second, radius);
+      previous = it->second;
+    }
+    return total + geometry::MaxDisplacement(previous, At(t1), radius);
+  }
   std::vector<Instant> knots = {t0};
   for (Instant k : KnotsBetween(t0, t1)) knots.push_back(k);
   knots.push_back(t1);
@@ -187,12 +199,17 @@ absl::StatusOr<Trajectory> PlannedPath(Instant start, const std::vector<Pose>& w
 double MaxDisplacement(const Pose& a, const Pose& b, double radius) {
   // The arc, not the chord: a point on the way between a and b is never farther from where it
   // started than the translation plus the arc of its rotation.
-  return (b.translation - a.translation).norm() + radius * a.rotation.angularDistance(b.rotation);
+  const double moved = (b.translation - a.translation).norm();
+  if (a.rotation.coeffs() == b.rotation.coeffs()) return moved;  // a translation (the usual)
+  return moved + radius * a.rotation.angularDistance(b.rotation);
 }
 
 double Radius(const Aabb& box) { return box.min.cwiseAbs().cwiseMax(box.max.cwiseAbs()).norm(); }
 
 Aabb Transformed(const Aabb& box, const Pose& pose) {
+  if (pose.rotation.coeffs() == Eigen::Quaterniond::Identity().coeffs()) {
+    return Aabb{box.min + pose.translation, box.max + pose.translation};  // a translation
+  }
   Aabb out;
   for (int c = 0; c < 8; ++c) {
     out.Extend(pose * Eigen::Vector3d(c & 1 ? box.max.x() : box.min.x(),

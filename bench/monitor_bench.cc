@@ -1,0 +1,80 @@
+// The monitor alone (reasoner/monitor.h), without gRPC or the store: pose updates per second
+// with 10,000 static 1 m boxes on a 4 m grid (half of them rooms) and 100 robots at 1 m/s
+// sampled at 10 Hz, each update one second of one robot. The in-run baseline is the same
+// updates with no static entities (what the moving robots cost among themselves).
+//
+//   build/bin/monitor_bench
+#include <cstdio>
+#include <string>
+
+#include "absl/strings/str_cat.h"
+#include "benchmark/benchmark.h"
+#include "geometry/shapes.h"
+#include "ontology/ontology_format.h"
+#include "reasoner/monitor.h"
+
+namespace qstrr::reasoner {
+namespace {
+
+constexpr Instant kSecond = 1'000'000'000;
+
+ontology::Ontology DefaultOntology() {
+  auto defs = ontology::ReadOntologyFile(QSTRR_DEFAULT_ONTOLOGY);
+  auto o = ontology::Ontology::Build(*std::move(defs));
+  if (!o.ok()) std::abort();
+  return *std::move(o);
+}
+
+void BM_MonitorUpdates(benchmark::State& state) {
+  const int statics = static_cast<int>(state.range(0));
+  constexpr int kMoving = 100, kSeconds = 30, kHz = 10;
+  const ontology::Ontology ontology = DefaultOntology();
+  int64_t events = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    Monitor monitor(&ontology, {});
+    for (int i = 0; i < statics; ++i) {
+      const double x = (i % 100) * 4.0, y = (i / 100) * 4.0;
+      if (!monitor
+               .AddEntity(absl::StrCat("thing-", i), i % 2 ? "Room" : "Cabinet",
+                          *geometry::MakeBox({x, y, 0}, {x + 1, y + 1, 1}))
+               .ok()) {
+        std::abort();
+      }
+    }
+    for (int m = 0; m < kMoving; ++m) {
+      if (!monitor
+               .AddEntity(absl::StrCat("robot-", m), "Robot",
+                          *geometry::MakeBox({-0.3, -0.3, 0}, {0.3, 0.3, 0.6}))
+               .ok()) {
+        std::abort();
+      }
+    }
+    state.ResumeTiming();
+    for (int sec = 0; sec < kSeconds; ++sec) {
+      for (int m = 0; m < kMoving; ++m) {
+        std::vector<std::pair<Instant, geometry::Pose>> samples;
+        for (int k = 0; k < kHz; ++k) {
+          const int step = sec * kHz + k;
+          samples.push_back({step * kSecond / kHz,
+                             geometry::Pose{Eigen::Vector3d(2 + step * 0.1 + (m % 10) * 40,
+                                                            m / 10 * 40 + (m % 2 ? 2.6 : 0.5), 0),
+                                            Eigen::Quaterniond::Identity()}});
+        }
+        auto update = monitor.AppendSamples(absl::StrCat("robot-", m), samples);
+        if (!update.ok()) std::abort();
+        events += update->events.size();
+      }
+    }
+  }
+  state.counters["updates_per_second"] =
+      benchmark::Counter(static_cast<double>(kSeconds * kMoving * kHz) * state.iterations(),
+                         benchmark::Counter::kIsRate);
+  state.counters["events"] = static_cast<double>(events) / state.iterations();
+}
+BENCHMARK(BM_MonitorUpdates)->Arg(0)->Arg(10000)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+}  // namespace
+}  // namespace qstrr::reasoner
+
+BENCHMARK_MAIN();
