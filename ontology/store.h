@@ -195,6 +195,12 @@ class Store {
                                                                       TimeNs until,
                                                                       ReadOptions read) = 0;
 
+  // Every relation change of the entity with any other (it as subject or object), with valid
+  // time before `until`, oldest first, as of `read`. NOT_FOUND for an unknown entity.
+  virtual absl::StatusOr<std::vector<RelationChange>> RelationChangesOf(const std::string& entity,
+                                                                        TimeNs until,
+                                                                        ReadOptions read) = 0;
+
   // NOT_FOUND for an unknown entity.
   virtual absl::StatusOr<PoseNeighbours> GetPoseNeighbours(const std::string& entity_id, TimeNs t,
                                                            ReadOptions read) = 0;

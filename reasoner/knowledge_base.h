@@ -116,6 +116,38 @@ class KnowledgeBase {
                                                             ontology::Interval window,
                                                             ontology::ReadOptions read);
 
+  // Allen's relations between two intervals, and "intersects" (they share an instant).
+  enum class Allen {
+    kIntersects,
+    kBefore,
+    kMeets,
+    kOverlaps,
+    kStarts,
+    kDuring,
+    kFinishes,
+    kEquals,
+    kFinishedBy,
+    kContains,
+    kStartedBy,
+    kOverlappedBy,
+    kMetBy,
+    kAfter
+  };
+  // The entities x (of `concept_name` and its subconcepts; any when empty) whose relation to
+  // `entity`, as the monitor derived it, was one of `relation`'s base relations (its
+  // specialisations: P finds TPP and NTPP) over a span that stands in `allen` to `window`: the
+  // spans of each x, consecutive ones of the relation merged, sorted by begin then id.
+  // INVALID_ARGUMENT for an unknown or non-topological relation or concept; NOT_FOUND for an
+  // unknown entity.
+  struct RelatedSpan {
+    std::string entity_id;
+    std::vector<geometry::Rcc8> relations;  // the base relations that held in the span
+    ontology::Interval valid;
+  };
+  absl::StatusOr<std::vector<RelatedSpan>> ListRelatedOverTime(
+      const std::string& entity, const std::string& relation, const std::string& concept_name,
+      ontology::Interval window, Allen allen, ontology::ReadOptions read);
+
   // The greatest event sequence number stored (advanced after each batch that derived events).
   int64_t LatestEventSeq() const;
   // Waits until an event with a sequence number greater than `after` is stored, or `timeout`

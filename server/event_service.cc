@@ -1,5 +1,6 @@
 #include "server/event_service.h"
 
+#include <algorithm>
 #include <string>
 #include <utility>
 #include <vector>
@@ -161,6 +162,55 @@ grpc::Status EventService::GetRelationHistory(grpc::ServerContext*,
   for (const auto& span : *spans) {
     v1::RelationSpan* p = out->add_spans();
     p->set_relation(std::string(geometry::Rcc8Name(span.relation)));
+    server::ToProto(span.valid, p->mutable_valid());
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status EventService::ListRelated(grpc::ServerContext*, const v1::ListRelatedRequest* r,
+                                       v1::ListRelatedResponse* out) {
+  using Allen = reasoner::KnowledgeBase::Allen;
+  static const std::pair<const char*, Allen> kNames[] = {{"intersects", Allen::kIntersects},
+                                                         {"before", Allen::kBefore},
+                                                         {"meets", Allen::kMeets},
+                                                         {"overlaps", Allen::kOverlaps},
+                                                         {"starts", Allen::kStarts},
+                                                         {"during", Allen::kDuring},
+                                                         {"finishes", Allen::kFinishes},
+                                                         {"equals", Allen::kEquals},
+                                                         {"finished_by", Allen::kFinishedBy},
+                                                         {"contains", Allen::kContains},
+                                                         {"started_by", Allen::kStartedBy},
+                                                         {"overlapped_by", Allen::kOverlappedBy},
+                                                         {"met_by", Allen::kMetBy},
+                                                         {"after", Allen::kAfter}};
+  Allen allen = Allen::kIntersects;
+  if (!r->allen().empty()) {
+    auto it = std::find_if(std::begin(kNames), std::end(kNames),
+                           [&](const auto& n) { return r->allen() == n.first; });
+    if (it == std::end(kNames)) {
+      return ToGrpcStatus(absl::InvalidArgumentError(
+          absl::StrCat("allen: unknown relation '", r->allen(),
+                       "' (intersects, before, meets, overlaps, starts, during, finishes, equals, "
+                       "finished_by, contains, started_by, overlapped_by, met_by, after)")));
+    }
+    allen = it->second;
+  }
+  if (r->relation().empty()) {
+    return ToGrpcStatus(absl::InvalidArgumentError("relation: required (P, O, NTPP, ...)"));
+  }
+  auto window = FromProto(r->window(), r->has_window(), /*begin_required=*/false, "window");
+  if (!window.ok()) return ToGrpcStatus(window.status());
+  auto read = FromProto(r->read(), r->has_read());
+  if (!read.ok()) return ToGrpcStatus(read.status());
+  auto spans = kb_->ListRelatedOverTime(r->entity_id(), r->relation(), r->concept_name(), *window,
+                                        allen, *read);
+  if (!spans.ok()) return ToGrpcStatus(spans.status());
+  for (const auto& span : *spans) {
+    v1::RelatedSpan* p = out->add_spans();
+    p->set_entity_id(span.entity_id);
+    for (geometry::Rcc8 rel : span.relations)
+      p->add_relations(std::string(geometry::Rcc8Name(rel)));
     server::ToProto(span.valid, p->mutable_valid());
   }
   return grpc::Status::OK;

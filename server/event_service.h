@@ -24,6 +24,8 @@ class EventService final : public v1::EventService::Service {
                            v1::GetCoverageResponse*) override;
   grpc::Status GetRelationHistory(grpc::ServerContext*, const v1::GetRelationHistoryRequest*,
                                   v1::GetRelationHistoryResponse*) override;
+  grpc::Status ListRelated(grpc::ServerContext*, const v1::ListRelatedRequest*,
+                           v1::ListRelatedResponse*) override;
 
   // How far a watcher may fall behind the newest event before it is ended.
   static constexpr int64_t kMaxLag = 100000;

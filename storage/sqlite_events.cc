@@ -134,6 +134,36 @@ absl::StatusOr<int64_t> SqliteStore::LatestEventSeq() {
   return seq;
 }
 
+namespace {
+
+// The relation changes of entity key `a` with `b` (any partner when b is unset).
+absl::Status ReadChanges(Connection& db, int64_t a, std::optional<int64_t> b, TimeNs until,
+                         TimeNs as_of, std::vector<ontology::RelationChange>* out) {
+  auto stmt = db.Prepare(
+      "SELECT c.seq, s.id, o.id, c.relation, c.valid_time, c.record_time "
+      "FROM relation_changes c JOIN entities s ON s.key = c.subject_key "
+      "JOIN entities o ON o.key = c.object_key "
+      "WHERE c.record_time <= ?1 AND c.valid_time < ?4 AND "
+      "((c.subject_key = ?2 AND (?3 IS NULL OR c.object_key = ?3)) OR "
+      " (c.object_key = ?2 AND (?3 IS NULL OR c.subject_key = ?3))) "
+      "ORDER BY c.valid_time, c.seq");
+  if (!stmt.ok()) return stmt.status();
+  (*stmt)->Bind(1, as_of).Bind(2, a).Bind(3, b).Bind(4, until);
+  return internal::ForEachRow(**stmt, [&](Statement& row) -> absl::StatusOr<bool> {
+    ontology::RelationChange c;
+    c.seq = row.Int(0);
+    c.subject = row.Text(1);
+    c.object = row.Text(2);
+    c.relation = row.Text(3);
+    c.valid_time = row.Int(4);
+    c.record_time = row.Int(5);
+    out->push_back(std::move(c));
+    return true;
+  });
+}
+
+}  // namespace
+
 absl::StatusOr<std::vector<ontology::RelationChange>> SqliteStore::RelationChanges(
     const std::string& a, const std::string& b, TimeNs until, ontology::ReadOptions read) {
   std::vector<ontology::RelationChange> out;
@@ -142,27 +172,19 @@ absl::StatusOr<std::vector<ontology::RelationChange>> SqliteStore::RelationChang
     if (!ka.ok()) return ka.status();
     auto kb = internal::EntityKey(db, b, read.as_of);
     if (!kb.ok()) return kb.status();
-    auto stmt = db.Prepare(
-        "SELECT c.seq, s.id, o.id, c.relation, c.valid_time, c.record_time "
-        "FROM relation_changes c JOIN entities s ON s.key = c.subject_key "
-        "JOIN entities o ON o.key = c.object_key "
-        "WHERE c.record_time <= ?1 AND c.valid_time < ?4 AND "
-        "((c.subject_key = ?2 AND c.object_key = ?3) OR (c.subject_key = ?3 AND c.object_key = "
-        "?2)) "
-        "ORDER BY c.valid_time, c.seq");
-    if (!stmt.ok()) return stmt.status();
-    (*stmt)->Bind(1, read.as_of).Bind(2, *ka).Bind(3, *kb).Bind(4, until);
-    return internal::ForEachRow(**stmt, [&](Statement& row) -> absl::StatusOr<bool> {
-      ontology::RelationChange c;
-      c.seq = row.Int(0);
-      c.subject = row.Text(1);
-      c.object = row.Text(2);
-      c.relation = row.Text(3);
-      c.valid_time = row.Int(4);
-      c.record_time = row.Int(5);
-      out.push_back(std::move(c));
-      return true;
-    });
+    return ReadChanges(db, *ka, *kb, until, read.as_of, &out);
+  });
+  if (!s.ok()) return s;
+  return out;
+}
+
+absl::StatusOr<std::vector<ontology::RelationChange>> SqliteStore::RelationChangesOf(
+    const std::string& entity, TimeNs until, ontology::ReadOptions read) {
+  std::vector<ontology::RelationChange> out;
+  absl::Status s = Read([&](Connection& db) -> absl::Status {
+    auto key = internal::EntityKey(db, entity, read.as_of);
+    if (!key.ok()) return key.status();
+    return ReadChanges(db, *key, std::nullopt, until, read.as_of, &out);
   });
   if (!s.ok()) return s;
   return out;

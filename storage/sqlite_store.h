@@ -69,6 +69,8 @@ class SqliteStore final : public ontology::Store {
   absl::StatusOr<ontology::PosePage> ListPoses(const ontology::PoseQuery& query) override;
   absl::StatusOr<ontology::EventPage> ListEvents(const ontology::EventQuery& query) override;
   absl::StatusOr<int64_t> LatestEventSeq() override;
+  absl::StatusOr<std::vector<ontology::RelationChange>> RelationChangesOf(
+      const std::string& entity, ontology::TimeNs until, ontology::ReadOptions read) override;
   absl::StatusOr<std::vector<ontology::RelationChange>> RelationChanges(
       const std::string& a, const std::string& b, ontology::TimeNs until,
       ontology::ReadOptions read) override;

@@ -63,6 +63,34 @@ def test_the_history_of_a_pair(kb):
     assert e.value.code == grpc.StatusCode.INVALID_ARGUMENT
 
 
+def test_entities_in_a_relation_during_a_window(kb):
+    garage_and_car(kb)
+    kb.create_entity("Person", id="walker", shape=qstrr.box((-0.3, -0.3, 0), (0.3, 0.3, 1.8)),
+                     valid_time=T0 - datetime.timedelta(days=1))
+    # The walker steps into the garage at 3 s and out again at 5 s.
+    kb.append_poses([qstrr.PoseSample("walker", at(s), (x, 2, 0.1))
+                     for s, x in ((0, -5), (3, 2), (5, -5))])
+    inside = kb.related_over_time("garage", "PP")  # proper parts of the garage, ever
+    # By begin: the walker is wholly in at 2.27 s (its back past x = 0), the car at 2.4 s.
+    assert [(e, rels) for e, rels, b, end in inside] == [("walker", ("NTPP",)), ("car", ("NTPP",))]
+    walker, car = inside
+    assert near(car[2], 2.4) and car[3] is None  # still inside
+    assert walker[3] is not None
+    # Overlapping (O: PO or any part relation) with the garage during [2 s, 6 s): by Allen.
+    spans = kb.related_over_time("garage", "O", begin=at(2), end=at(6))
+    assert sorted(s[0] for s in spans) == ["car", "walker"]
+    during = kb.related_over_time("garage", "O", begin=at(2), end=at(6), allen="during")
+    assert [s[0] for s in during] == ["walker"]  # the car's span began before and goes on
+    assert kb.related_over_time("garage", "O", begin=at(2), end=at(6), allen="after") == []
+    assert [s[0] for s in kb.related_over_time("garage", "O", concept="Vehicle")] == ["car"]
+    with pytest.raises(qstrr.QstrrError) as e:
+        kb.related_over_time("garage", "O", allen="sometime")
+    assert e.value.code == grpc.StatusCode.INVALID_ARGUMENT and "sometime" in e.value.message
+    with pytest.raises(qstrr.QstrrError) as e:
+        kb.related_over_time("garage", "above")
+    assert e.value.code == grpc.StatusCode.INVALID_ARGUMENT
+
+
 def test_filters_and_pages(kb):
     garage_and_car(kb)
     assert [e.type for e in kb.events(type="onStartInside")] == ["onStartInside"]

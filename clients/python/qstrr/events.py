@@ -111,6 +111,22 @@ class EventsMixin:
         return [(s.relation, _time.field_time(s.valid, "begin"), _time.field_time(s.valid, "end"))
                 for s in r.spans]
 
+    def related_over_time(self, entity, relation, concept=None, begin=None, end=None,
+                          allen="intersects", as_of=None):
+        """The entities whose relation to ``entity`` was one of ``relation``'s (with its
+        specialisations: P finds TPP and NTPP) over a span standing in ``allen`` to [begin, end)
+        (intersects, during, overlaps, contains, before, after, ...): a list of
+        (entity id, (base relations), begin, end) by begin, end None while it holds."""
+        req = event_pb2.ListRelatedRequest(entity_id=entity, relation=relation,
+                                           concept_name=concept or "", allen=allen or "")
+        _time.set_time(req.window, "begin", begin)
+        _time.set_time(req.window, "end", end)
+        if as_of is not None:
+            _time.set_time(req.read, "as_of", as_of)
+        r = self._call(self.event_stub.ListRelated, req, "ListRelated")
+        return [(s.entity_id, tuple(s.relations), _time.field_time(s.valid, "begin"),
+                 _time.field_time(s.valid, "end")) for s in r.spans]
+
     def relation_at(self, subject, object, at=None, as_of=None):  # noqa: A002
         """The RCC-8 relation of subject to object at ``at`` (default now) as the monitor
         derived it."""
