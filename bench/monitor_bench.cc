@@ -10,25 +10,18 @@
 #include "absl/strings/str_cat.h"
 #include "benchmark/benchmark.h"
 #include "geometry/shapes.h"
-#include "ontology/ontology_format.h"
 #include "reasoner/monitor.h"
+#include "reasoner/test_ontology.h"
 
 namespace qstrr::reasoner {
 namespace {
 
 constexpr Instant kSecond = 1'000'000'000;
 
-ontology::Ontology DefaultOntology() {
-  auto defs = ontology::ReadOntologyFile(QSTRR_DEFAULT_ONTOLOGY);
-  auto o = ontology::Ontology::Build(*std::move(defs));
-  if (!o.ok()) std::abort();
-  return *std::move(o);
-}
-
 void BM_MonitorUpdates(benchmark::State& state) {
   const int statics = static_cast<int>(state.range(0));
   constexpr int kMoving = 100, kSeconds = 30, kHz = 10;
-  const ontology::Ontology ontology = DefaultOntology();
+  const ontology::Ontology ontology = DefaultOntologyForTests();
   int64_t events = 0;
   for (auto _ : state) {
     state.PauseTiming();

@@ -33,6 +33,32 @@ std::filesystem::path FreshDir(const std::string& name) {
   return dir;
 }
 
+// qstrrd in process on a free loopback port with a fresh database in `dir`, and a channel to it.
+struct InProcess {
+  std::unique_ptr<qstrr::server::Server> server;
+  std::shared_ptr<grpc::Channel> channel;
+
+  // Stops the server and removes its folder.
+  void Stop(const std::filesystem::path& dir) {
+    server->Shutdown(absl::Seconds(5));
+    server->Wait();
+    server.reset();
+    std::filesystem::remove_all(dir);
+  }
+};
+
+absl::StatusOr<InProcess> StartServer(const std::filesystem::path& dir, bool monitor = true) {
+  qstrr::server::ServerOptions options;
+  options.listen = "127.0.0.1:0";
+  options.db_path = (dir / "kb.db").string();
+  options.monitor = monitor;
+  auto server = qstrr::server::Server::Start(options);
+  if (!server.ok()) return server.status();
+  auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string((*server)->port()),
+                                     grpc::InsecureChannelCredentials());
+  return InProcess{*std::move(server), std::move(channel)};
+}
+
 void Check(int rc, sqlite3* db) {
   if (rc != SQLITE_OK && rc != SQLITE_DONE && rc != SQLITE_ROW) {
     std::fprintf(stderr, "sqlite: %s\n", sqlite3_errmsg(db));
@@ -94,16 +120,12 @@ void BM_StreamPoses(benchmark::State& state) {
   for (auto _ : state) {
     state.PauseTiming();
     auto dir = FreshDir("stream");
-    qstrr::server::ServerOptions options;
-    options.listen = "127.0.0.1:0";
-    options.db_path = (dir / "kb.db").string();
-    auto server = qstrr::server::Server::Start(options);
+    auto server = StartServer(dir);
     if (!server.ok()) {
       state.SkipWithError(std::string(server.status().message()).c_str());
       return;
     }
-    auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string((*server)->port()),
-                                       grpc::InsecureChannelCredentials());
+    auto channel = server->channel;
     auto entities = qstrr::v1::EntityService::NewStub(channel);
     for (int e = 0; e < kEntities; ++e) {
       grpc::ClientContext ctx;
@@ -157,10 +179,7 @@ void BM_StreamPoses(benchmark::State& state) {
     for (auto& c : clients) c.join();
     state.PauseTiming();
     if (acknowledged != per_stream * streams) state.SkipWithError("not every sample acknowledged");
-    (*server)->Shutdown(absl::Seconds(5));
-    (*server)->Wait();
-    server->reset();
-    std::filesystem::remove_all(dir);
+    server->Stop(dir);
     state.ResumeTiming();
   }
   state.counters["samples_per_second"] = benchmark::Counter(
@@ -179,17 +198,12 @@ void BM_StreamPosesMonitored(benchmark::State& state) {
   for (auto _ : state) {
     state.PauseTiming();
     auto dir = FreshDir(monitor ? "monitored" : "unmonitored");
-    qstrr::server::ServerOptions options;
-    options.listen = "127.0.0.1:0";
-    options.db_path = (dir / "kb.db").string();
-    options.monitor = monitor;
-    auto server = qstrr::server::Server::Start(options);
+    auto server = StartServer(dir, monitor);
     if (!server.ok()) {
       state.SkipWithError(std::string(server.status().message()).c_str());
       return;
     }
-    auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string((*server)->port()),
-                                       grpc::InsecureChannelCredentials());
+    auto channel = server->channel;
     auto entities = qstrr::v1::EntityService::NewStub(channel);
     auto create = [&](const std::string& id, const char* concept_name, double x, double y,
                       double size) {
@@ -264,10 +278,7 @@ void BM_StreamPosesMonitored(benchmark::State& state) {
     if (events->ListEvents(&ectx, ereq, &eresp).ok()) {
       state.counters["events_first_page"] = eresp.events_size();
     }
-    (*server)->Shutdown(absl::Seconds(5));
-    (*server)->Wait();
-    server->reset();
-    std::filesystem::remove_all(dir);
+    server->Stop(dir);
     state.ResumeTiming();
   }
   state.counters["updates_per_second"] =

@@ -57,6 +57,8 @@ class Trajectory {
   Pose At(Instant t) const;
   const std::vector<std::pair<Instant, Pose>>& samples() const { return samples_; }
   bool moving() const;
+  // Whether it has samples of its own (not at rest, not attached).
+  bool sampled() const { return moving_samples_; }
 
   // The sample instants strictly inside (t0, t1) (the parent's and the joint's too): where the
   // motion may change direction.

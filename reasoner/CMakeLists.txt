@@ -12,24 +12,11 @@ target_link_libraries(qstrr_reasoner
 
 qstrr_add_test(NAME reasoner_constraint_network_test SOURCES constraint_network_test.cc
   LIBS qstrr_reasoner)
-qstrr_add_test(NAME reasoner_rcc8_algebra_test SOURCES rcc8_algebra_test.cc
-  LIBS qstrr_reasoner qstrr_geometry)
-if(QSTRR_BUILD_TESTS)
-  target_compile_definitions(reasoner_rcc8_algebra_test
-    PRIVATE QSTRR_DEFAULT_ONTOLOGY="${QSTRR_DEFAULT_ONTOLOGY}")
-endif()
-qstrr_add_test(NAME reasoner_axioms_test SOURCES axioms_test.cc LIBS qstrr_reasoner)
-if(QSTRR_BUILD_TESTS)
-  target_compile_definitions(reasoner_axioms_test
-    PRIVATE QSTRR_DEFAULT_ONTOLOGY="${QSTRR_DEFAULT_ONTOLOGY}")
-endif()
-qstrr_add_test(NAME reasoner_transitions_test SOURCES transitions_test.cc LIBS qstrr_reasoner)
-if(QSTRR_BUILD_TESTS)
-  target_compile_definitions(reasoner_transitions_test
-    PRIVATE QSTRR_DEFAULT_ONTOLOGY="${QSTRR_DEFAULT_ONTOLOGY}")
-endif()
-qstrr_add_test(NAME reasoner_monitor_test SOURCES monitor_test.cc LIBS qstrr_reasoner)
-if(QSTRR_BUILD_TESTS)
-  target_compile_definitions(reasoner_monitor_test
-    PRIVATE QSTRR_DEFAULT_ONTOLOGY="${QSTRR_DEFAULT_ONTOLOGY}")
-endif()
+# Tests that read the default ontology file (reasoner/test_ontology.h).
+foreach(name rcc8_algebra axioms transitions monitor)
+  qstrr_add_test(NAME reasoner_${name}_test SOURCES ${name}_test.cc LIBS qstrr_reasoner)
+  if(QSTRR_BUILD_TESTS)
+    target_compile_definitions(reasoner_${name}_test
+      PRIVATE QSTRR_DEFAULT_ONTOLOGY="${QSTRR_DEFAULT_ONTOLOGY}")
+  endif()
+endforeach()

@@ -7,7 +7,7 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "ontology/ontology_format.h"
+#include "reasoner/test_ontology.h"
 
 namespace qstrr::reasoner {
 namespace {
@@ -17,16 +17,13 @@ using ::testing::IsEmpty;
 using ::testing::UnorderedElementsAre;
 
 ontology::Ontology DefaultOntology() {
-  auto defs = ontology::ReadOntologyFile(QSTRR_DEFAULT_ONTOLOGY);
-  EXPECT_TRUE(defs.ok()) << defs.status();
-  auto o = ontology::Ontology::Build(*std::move(defs));
-  EXPECT_TRUE(o.ok()) << o.status();
+  ontology::Ontology o = DefaultOntologyForTests();
   // A specialisation of above, to check that its assertions count as above.
   ontology::RelationType directly;
   directly.name = "directly_above";
   directly.parents = {"above"};
-  EXPECT_TRUE(o->AddRelationType(directly).ok());
-  return *std::move(o);
+  EXPECT_TRUE(o.AddRelationType(directly).ok());
+  return o;
 }
 
 ontology::RelationType Type(std::string name, std::vector<std::string> parents) {
@@ -37,36 +34,33 @@ ontology::RelationType Type(std::string name, std::vector<std::string> parents) 
 }
 
 ontology::Ontology ExtendedOntology() {
-  auto defs = ontology::ReadOntologyFile(QSTRR_DEFAULT_ONTOLOGY);
-  EXPECT_TRUE(defs.ok()) << defs.status();
-  auto o = ontology::Ontology::Build(*std::move(defs));
-  EXPECT_TRUE(o.ok()) << o.status();
+  ontology::Ontology o = DefaultOntologyForTests();
   // higher (not transitive) > lifted (transitive); linked > joined (symmetric) > welded;
   // lower > lo (inverse of hi) ; hi > directly_hi.
   ontology::RelationType higher = Type("higher", {});
   higher.family = ontology::RelationFamily::kSemantic;
-  EXPECT_TRUE(o->AddRelationType(higher).ok());
+  EXPECT_TRUE(o.AddRelationType(higher).ok());
   ontology::RelationType lifted = Type("lifted", {"higher"});
   lifted.transitive = true;
-  EXPECT_TRUE(o->AddRelationType(lifted).ok());
+  EXPECT_TRUE(o.AddRelationType(lifted).ok());
   ontology::RelationType linked = Type("linked", {});
   linked.family = ontology::RelationFamily::kSemantic;
-  EXPECT_TRUE(o->AddRelationType(linked).ok());
+  EXPECT_TRUE(o.AddRelationType(linked).ok());
   ontology::RelationType joined = Type("joined", {"linked"});
   joined.symmetric = true;
-  EXPECT_TRUE(o->AddRelationType(joined).ok());
-  EXPECT_TRUE(o->AddRelationType(Type("welded", {"joined"})).ok());
+  EXPECT_TRUE(o.AddRelationType(joined).ok());
+  EXPECT_TRUE(o.AddRelationType(Type("welded", {"joined"})).ok());
   ontology::RelationType lower = Type("lower", {});
   lower.family = ontology::RelationFamily::kSemantic;
-  EXPECT_TRUE(o->AddRelationType(lower).ok());
+  EXPECT_TRUE(o.AddRelationType(lower).ok());
   ontology::RelationType hi = Type("hi", {});
   hi.family = ontology::RelationFamily::kSemantic;
-  EXPECT_TRUE(o->AddRelationType(hi).ok());
+  EXPECT_TRUE(o.AddRelationType(hi).ok());
   ontology::RelationType lo = Type("lo", {"lower"});
   lo.inverse_of = "hi";
-  EXPECT_TRUE(o->AddRelationType(lo).ok());
-  EXPECT_TRUE(o->AddRelationType(Type("directly_hi", {"hi"})).ok());
-  return *std::move(o);
+  EXPECT_TRUE(o.AddRelationType(lo).ok());
+  EXPECT_TRUE(o.AddRelationType(Type("directly_hi", {"hi"})).ok());
+  return o;
 }
 
 ontology::RelationAssertion A(std::string id, std::string s, std::string r, std::string o) {

@@ -245,6 +245,25 @@ absl::StatusOr<ontology::EntityPage> KnowledgeBase::ListEntities(ontology::Entit
   return store_->ListEntities(query);
 }
 
+absl::StatusOr<std::vector<std::string>> KnowledgeBase::EntityIds(const std::string& concept_name,
+                                                                  TimeNs valid_time,
+                                                                  ontology::ReadOptions read) {
+  ontology::EntityQuery q;
+  if (!concept_name.empty()) q.concepts = {concept_name};
+  q.valid_time = valid_time;
+  q.read = read;
+  q.without_shapes = true;
+  q.limit = 1000;
+  std::vector<std::string> ids;
+  while (true) {
+    auto page = ListEntities(q);  // checks and expands the concept
+    if (!page.ok()) return page.status();
+    for (const auto& v : page->entities) ids.push_back(v.entity.id);
+    if (page->next_after_id.empty()) return ids;
+    q.after_id = page->next_after_id;
+  }
+}
+
 absl::StatusOr<std::vector<EntityVersion>> KnowledgeBase::EntityHistory(
     const std::string& id, ontology::ReadOptions read) {
   if (auto s = ontology::ValidateId(id); !s.ok()) return Prefixed("id: ", s);

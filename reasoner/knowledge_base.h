@@ -84,6 +84,11 @@ class KnowledgeBase {
                                                     ontology::ReadOptions read);
   // `query.concepts` holds at most one concept: it is expanded to its subconcepts here.
   absl::StatusOr<ontology::EntityPage> ListEntities(ontology::EntityQuery query);
+  // The ids of every entity of `concept_name` and its subconcepts (any when empty) as of
+  // `valid_time` (kTimeMax: the latest versions), every page. Errors as ListEntities.
+  absl::StatusOr<std::vector<std::string>> EntityIds(const std::string& concept_name,
+                                                     ontology::TimeNs valid_time,
+                                                     ontology::ReadOptions read);
   absl::StatusOr<std::vector<ontology::EntityVersion>> EntityHistory(const std::string& id,
                                                                      ontology::ReadOptions read);
 

@@ -73,19 +73,9 @@ absl::StatusOr<std::vector<KnowledgeBase::RelatedSpan>> KnowledgeBase::ListRelat
   }
   std::optional<absl::flat_hash_set<std::string>> of_concept;
   if (!concept_name.empty()) {
-    ontology::EntityQuery q;
-    q.concepts = {concept_name};
-    q.read = read;
-    q.without_shapes = true;
-    q.limit = 1000;
-    of_concept.emplace();
-    while (true) {
-      auto page = ListEntities(q);  // checks and expands the concept
-      if (!page.ok()) return page.status();
-      for (const auto& v : page->entities) of_concept->insert(v.entity.id);
-      if (page->next_after_id.empty()) break;
-      q.after_id = page->next_after_id;
-    }
+    auto ids = EntityIds(concept_name, ontology::kTimeMax, read);
+    if (!ids.ok()) return ids.status();
+    of_concept.emplace(ids->begin(), ids->end());
   }
   auto changes = store_->RelationChangesOf(entity, ontology::kTimeMax, read);
   if (!changes.ok()) return changes.status();

@@ -129,20 +129,9 @@ absl::Status KnowledgeBase::Derive(ontology::PoseBatch* batch) {
 absl::StatusOr<ontology::EventPage> KnowledgeBase::ListEvents(ontology::EventQuery query,
                                                               const std::string& concept_name) {
   if (!concept_name.empty()) {
-    ontology::EntityQuery q;
-    q.concepts = {concept_name};
-    q.read = query.read;
-    q.without_shapes = true;
-    q.limit = 1000;
-    std::vector<std::string> ids;
-    while (true) {
-      auto page = ListEntities(q);  // checks and expands the concept
-      if (!page.ok()) return page.status();
-      for (const auto& v : page->entities) ids.push_back(v.entity.id);
-      if (page->next_after_id.empty()) break;
-      q.after_id = page->next_after_id;
-    }
-    query.among = std::move(ids);
+    auto ids = EntityIds(concept_name, ontology::kTimeMax, query.read);
+    if (!ids.ok()) return ids.status();
+    query.among = *std::move(ids);
   }
   if (!query.entity_id.empty()) {
     if (auto s = ontology::ValidateId(query.entity_id); !s.ok()) {

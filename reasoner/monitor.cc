@@ -32,7 +32,6 @@ struct Monitor::Entity {
   geometry::Solid solid;
   double radius = 0;
   Pose rest;
-  std::vector<std::pair<Instant, Pose>> samples;
   geometry::Trajectory motion;  // stable address: children point to it
   Entity* parent = nullptr;
   std::vector<Entity*> children;
@@ -106,8 +105,7 @@ absl::Status Monitor::Remove(const std::string& id) {
     // Left where it is: at rest at its pose at the parent's newest instant.
     c->rest = c->motion.At(newest == kForever ? 0 : newest);
     c->parent = nullptr;
-    c->samples.clear();
-    if (auto s = Rebuild(*c); !s.ok()) return s;
+    c->motion = geometry::Trajectory(c->rest);  // in place: its children's pointer stays valid
     if (auto s = static_index_.Insert(c->handle, geometry::Transformed(c->solid.bounds(), c->rest));
         !s.ok()) {
       return s;
@@ -136,7 +134,7 @@ absl::Status Monitor::Attach(const std::string& child, const std::string& parent
         absl::StrCat("the monitor does not follow '", c == entities_.end() ? child : parent, "'"));
   }
   Entity& ce = *c->second;
-  if (!ce.samples.empty() || ce.parent != nullptr) {
+  if (ce.motion.sampled() || ce.parent != nullptr) {
     return absl::FailedPreconditionError(absl::StrCat(
         "'", child, "' ", ce.parent != nullptr ? "is attached already" : "has pose samples"));
   }
@@ -169,25 +167,18 @@ Instant Monitor::Newest(const Entity& e) const {
     }
     return n;
   }
-  return e.samples.empty() ? kForever : e.samples.back().first;
+  return e.motion.sampled() ? e.motion.samples().back().first : kForever;
 }
 
 Instant Monitor::Start(const Entity& e) const {
   if (e.parent != nullptr) return Start(*e.parent);
-  return e.samples.empty() ? kAlways : e.samples.front().first;
+  return e.motion.sampled() ? e.motion.samples().front().first : kAlways;
 }
 
 absl::Status Monitor::Rebuild(Entity& e) {
-  if (e.parent != nullptr) {
-    auto m = geometry::Trajectory::Attached(&e.parent->motion, e.offset, e.joint);
-    if (!m.ok()) return m.status();
-    e.motion = *std::move(m);
-    return absl::OkStatus();
-  }
-  auto m = e.samples.empty() ? absl::StatusOr<geometry::Trajectory>(geometry::Trajectory(e.rest))
-                             : geometry::Trajectory::FromSamples(e.samples);
+  auto m = geometry::Trajectory::Attached(&e.parent->motion, e.offset, e.joint);
   if (!m.ok()) return m.status();
-  e.motion = *std::move(m);  // same address: the children's pointer stays valid
+  e.motion = *std::move(m);  // same address: its own children's pointer stays valid
   return absl::OkStatus();
 }
 
@@ -203,10 +194,7 @@ absl::StatusOr<MonitorUpdate> Monitor::AppendSamples(
         absl::StrCat("'", id, "' is attached to '", e.parent->id, "': it moves with it"));
   }
   if (samples.empty()) return MonitorUpdate{};
-  if (auto check = geometry::Trajectory::FromSamples(samples); !check.ok()) {
-    return check.status();
-  }
-  const Instant newest = e.samples.empty() ? kAlways : e.samples.back().first;
+  const Instant newest = e.motion.sampled() ? e.motion.samples().back().first : kAlways;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const Instant before = i == 0 ? newest : samples[i - 1].first;
     if (samples[i].first <= before) {
@@ -221,7 +209,6 @@ absl::StatusOr<MonitorUpdate> Monitor::AppendSamples(
     const Instant prev = Newest(*m);
     moved.push_back({m, prev == kForever ? samples.front().first : prev});
   }
-  e.samples.insert(e.samples.end(), samples.begin(), samples.end());
   if (auto s = e.motion.Append(samples); !s.ok()) return s;
   if (e.indexed) {
     if (auto s = static_index_.Remove(e.handle); !s.ok()) return s;
@@ -269,6 +256,11 @@ std::vector<Monitor::Entity*> Monitor::Subtree(Entity& root) {
   return subtree;
 }
 
+geometry::Aabb Monitor::Reach(const Entity& e, Instant from, Instant to) const {
+  return geometry::Transformed(e.solid.bounds(), e.motion.At(from))
+      .Inflated(e.motion.MaxDisplacement(from, to, e.radius));
+}
+
 absl::StatusOr<MonitorUpdate> Monitor::FollowMoved(
     const std::vector<std::pair<Entity*, Instant>>& moved) {
   MonitorUpdate update;
@@ -293,13 +285,8 @@ absl::StatusOr<MonitorUpdate> Monitor::FollowMoved(
     std::sort(candidates.begin(), candidates.end(),
               [](const Entity* x, const Entity* y) { return x->id < y->id; });
     if (to_m != kForever) {
-      geometry::Aabb reach = geometry::Transformed(m->solid.bounds(), m->motion.At(prev));
-      const double grow =
-          m->motion.MaxDisplacement(prev, to_m, m->radius) + options_.track.tolerance;
-      reach.min.array() -= grow;
-      reach.max.array() += grow;
       std::vector<geometry::SpatialIndex::Handle> near;
-      static_index_.Query(reach, &near);
+      static_index_.Query(Reach(*m, prev, to_m).Inflated(options_.track.tolerance), &near);
       for (auto h : near) candidates.push_back(by_handle_[h]);
     }
     for (Entity* other : candidates) {
@@ -314,17 +301,9 @@ absl::StatusOr<MonitorUpdate> Monitor::FollowMoved(
       if (to == kForever || from == kAlways || from >= to) continue;
       // Apart at the start and too far for the motion of either to close the gap: DC all along.
       if (p == pairs_.end() || p->second->current == Rcc8::kDC) {
-        auto reach = [&](const Entity& e) {
-          geometry::Aabb box = geometry::Transformed(e.solid.bounds(), e.motion.At(from));
-          const double grow = e.motion.MaxDisplacement(from, to, e.radius);
-          box.min.array() -= grow;
-          box.max.array() += grow;
-          return box;
-        };
-        const geometry::Aabb ra = reach(*a), rb = reach(*b);
-        const double tol = options_.track.tolerance;
-        if ((ra.min.array() > rb.max.array() + tol).any() ||
-            (rb.min.array() > ra.max.array() + tol).any()) {
+        if (!Reach(*a, from, to)
+                 .Inflated(options_.track.tolerance)
+                 .Intersects(Reach(*b, from, to))) {
           if (p != pairs_.end()) p->second->frontier = to;
           continue;
         }

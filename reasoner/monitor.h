@@ -107,8 +107,12 @@ class Monitor {
   struct Pair;
   Instant Newest(const Entity& e) const;
   Instant Start(const Entity& e) const;
+  // Makes an attached entity's motion again (its joint changed).
   absl::Status Rebuild(Entity& e);
   static std::vector<Entity*> Subtree(Entity& root);
+  // Where the entity's solid can be during [from, to]: its box at `from` grown by how far its
+  // points can move.
+  geometry::Aabb Reach(const Entity& e, Instant from, Instant to) const;
   // Rebuilds the motions of `moved` (entities with their newest instant before the update, in
   // parent-first order) and follows every pair of theirs whose frontier moves.
   absl::StatusOr<MonitorUpdate> FollowMoved(const std::vector<std::pair<Entity*, Instant>>& moved);

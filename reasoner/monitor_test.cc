@@ -7,7 +7,7 @@
 #include "geometry/shapes.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "ontology/ontology_format.h"
+#include "reasoner/test_ontology.h"
 
 namespace qstrr::reasoner {
 namespace {
@@ -19,13 +19,7 @@ using ::testing::ElementsAre;
 constexpr Instant kSecond = 1'000'000'000;
 constexpr Instant kMs = 1'000'000;
 
-ontology::Ontology DefaultOntology() {
-  auto defs = ontology::ReadOntologyFile(QSTRR_DEFAULT_ONTOLOGY);
-  EXPECT_TRUE(defs.ok()) << defs.status();
-  auto o = ontology::Ontology::Build(*std::move(defs));
-  EXPECT_TRUE(o.ok()) << o.status();
-  return *std::move(o);
-}
+ontology::Ontology DefaultOntology() { return DefaultOntologyForTests(); }
 
 Pose At(double x, double y = 0, double z = 0) {
   return Pose{Eigen::Vector3d(x, y, z), Eigen::Quaterniond::Identity()};

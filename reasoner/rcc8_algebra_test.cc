@@ -6,7 +6,7 @@
 #include "geometry/shapes.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "ontology/ontology_format.h"
+#include "reasoner/test_ontology.h"
 
 namespace qstrr::reasoner {
 namespace {
@@ -133,19 +133,16 @@ TEST(Neighbourhood, IsSymmetricAndPathsStepAlongIt) {
 }
 
 TEST(NamedRcc8Set, FollowsTheOntologysHierarchy) {
-  absl::StatusOr<ontology::Definitions> defs = ontology::ReadOntologyFile(QSTRR_DEFAULT_ONTOLOGY);
-  ASSERT_TRUE(defs.ok()) << defs.status();
-  absl::StatusOr<ontology::Ontology> o = ontology::Ontology::Build(*std::move(defs));
-  ASSERT_TRUE(o.ok()) << o.status();
-  EXPECT_EQ(*NamedRcc8Set(*o, "P"), (Rcc8Set{EQ, TPP, NTPP}));
-  EXPECT_EQ(*NamedRcc8Set(*o, "PP"), (Rcc8Set{TPP, NTPP}));
-  EXPECT_EQ(*NamedRcc8Set(*o, "Pi"), (Rcc8Set{EQ, TPPi, NTPPi}));
-  EXPECT_EQ(*NamedRcc8Set(*o, "O"), (Rcc8Set{PO, EQ, TPP, TPPi, NTPP, NTPPi}));
-  EXPECT_EQ(*NamedRcc8Set(*o, "C"), (Rcc8Set{EC, PO, EQ, TPP, TPPi, NTPP, NTPPi}));
-  EXPECT_EQ(*NamedRcc8Set(*o, "DR"), (Rcc8Set{DC, EC}));
-  EXPECT_EQ(*NamedRcc8Set(*o, "TPPi"), Rcc8Set(TPPi));
-  EXPECT_FALSE(NamedRcc8Set(*o, "Unicorn").ok());
-  EXPECT_FALSE(NamedRcc8Set(*o, "above").ok());
+  const ontology::Ontology o = DefaultOntologyForTests();
+  EXPECT_EQ(*NamedRcc8Set(o, "P"), (Rcc8Set{EQ, TPP, NTPP}));
+  EXPECT_EQ(*NamedRcc8Set(o, "PP"), (Rcc8Set{TPP, NTPP}));
+  EXPECT_EQ(*NamedRcc8Set(o, "Pi"), (Rcc8Set{EQ, TPPi, NTPPi}));
+  EXPECT_EQ(*NamedRcc8Set(o, "O"), (Rcc8Set{PO, EQ, TPP, TPPi, NTPP, NTPPi}));
+  EXPECT_EQ(*NamedRcc8Set(o, "C"), (Rcc8Set{EC, PO, EQ, TPP, TPPi, NTPP, NTPPi}));
+  EXPECT_EQ(*NamedRcc8Set(o, "DR"), (Rcc8Set{DC, EC}));
+  EXPECT_EQ(*NamedRcc8Set(o, "TPPi"), Rcc8Set(TPPi));
+  EXPECT_FALSE(NamedRcc8Set(o, "Unicorn").ok());
+  EXPECT_FALSE(NamedRcc8Set(o, "above").ok());
 }
 
 }  // namespace

@@ -220,11 +220,7 @@ absl::StatusOr<std::optional<Rcc8>> Scene::Measured(const PlacedEntity& a, const
   if (!a.measured() || !b.measured()) return std::nullopt;
   if (!a.frame.empty() && !b.frame.empty() && a.frame != b.frame) return std::nullopt;
   const double tol = context_.tolerance;
-  const Eigen::Vector3d margin = Eigen::Vector3d::Constant(tol);
-  if ((a.world_bounds.min.array() > (b.world_bounds.max + margin).array()).any() ||
-      (b.world_bounds.min.array() > (a.world_bounds.max + margin).array()).any()) {
-    return Rcc8::kDC;
-  }
+  if (!a.world_bounds.Inflated(tol).Intersects(b.world_bounds)) return Rcc8::kDC;
   auto r = geometry::Relate(*a.solid, a.pose, *b.solid, b.pose, {.tolerance = tol});
   if (r.ok()) return *r;
   // A pair geometry cannot decide exactly (docs/rcc8.md) is left to reasoning.

@@ -366,18 +366,9 @@ absl::StatusOr<SpatialReasoner::CoverageReport> SpatialReasoner::Coverage(
   if (!who.ok()) return who.status();
   std::vector<std::string> ids = range_spaces;
   if (ids.empty()) {
-    ontology::EntityQuery q;
-    q.concepts = {"RangeSpace"};
-    q.valid_time = end - 1;
-    q.read = read;
-    q.limit = 1000;
-    while (true) {
-      auto page = kb_->ListEntities(q);
-      if (!page.ok()) return page.status();
-      for (const auto& v : page->entities) ids.push_back(v.entity.id);
-      if (page->next_after_id.empty()) break;
-      q.after_id = page->next_after_id;
-    }
+    auto all = kb_->EntityIds("RangeSpace", end - 1, read);
+    if (!all.ok()) return all.status();
+    ids = *std::move(all);
   }
   std::vector<Moving> spaces;
   spaces.reserve(ids.size());

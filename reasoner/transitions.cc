@@ -25,11 +25,7 @@ class Prober {
     const geometry::Pose pa = ta_.At(t), pb = tb_.At(t);
     const geometry::Aabb ba = geometry::Transformed(a_.bounds(), pa);
     const geometry::Aabb bb = geometry::Transformed(b_.bounds(), pb);
-    const Eigen::Vector3d margin = Eigen::Vector3d::Constant(options_.tolerance);
-    if ((ba.min.array() > (bb.max + margin).array()).any() ||
-        (bb.min.array() > (ba.max + margin).array()).any()) {
-      return Rcc8::kDC;
-    }
+    if (!ba.Inflated(options_.tolerance).Intersects(bb)) return Rcc8::kDC;
     return geometry::Relate(a_, pa, b_, pb, {.tolerance = options_.tolerance});
   }
   int probes() const { return probes_; }
@@ -82,9 +78,7 @@ absl::StatusOr<RelationTrack> TrackRelation(const geometry::Solid& a,
     if (r_lo == Rcc8::kDC) {
       const geometry::Aabb ba = geometry::Transformed(a.bounds(), ta.At(u0));
       const geometry::Aabb bb = geometry::Transformed(b.bounds(), tb.At(u0));
-      const Eigen::Vector3d margin = Eigen::Vector3d::Constant(moved + options.tolerance);
-      if ((ba.min.array() > (bb.max + margin).array()).any() ||
-          (bb.min.array() > (ba.max + margin).array()).any()) {
+      if (!ba.Inflated(moved + options.tolerance).Intersects(bb)) {
         lo = u1;
         continue;
       }

@@ -21,6 +21,11 @@ using ontology::TimeNs;
 
 namespace internal {
 
+std::string JsonNames(const std::vector<std::string>& names) {
+  if (names.empty()) return "[]";
+  return absl::StrCat("[\"", absl::StrJoin(names, "\",\""), "\"]");
+}
+
 absl::StatusOr<int64_t> EntityKey(Connection& db, const std::string& id, TimeNs as_of) {
   auto stmt = db.Prepare("SELECT key FROM entities WHERE id = ?1 AND record_time <= ?2");
   if (!stmt.ok()) return stmt.status();
@@ -248,8 +253,7 @@ absl::StatusOr<ontology::EntityPage> SqliteStore::ListEntities(const ontology::E
     if (q.concepts.empty()) {
       (*stmt)->BindNull(4);
     } else {
-      // Concept names are identifiers ([A-Za-z][A-Za-z0-9_]*): no JSON escaping needed.
-      (*stmt)->Bind(4, absl::StrCat("[\"", absl::StrJoin(q.concepts, "\",\""), "\"]"));
+      (*stmt)->Bind(4, internal::JsonNames(q.concepts));
     }
     (*stmt)->Bind(5, int64_t{q.without_shapes}).Bind(6, int64_t{q.limit} + 1);
     return internal::ForEachRow(**stmt, [&](Statement& row) -> absl::StatusOr<bool> {

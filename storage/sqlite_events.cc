@@ -2,7 +2,6 @@
 // in the samples' transaction (sqlite_poses.cc calls WriteDerived) and read by window and pair.
 #include "absl/container/flat_hash_map.h"
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_join.h"
 #include "storage/sqlite_internal.h"
 #include "storage/sqlite_store.h"
 
@@ -87,16 +86,14 @@ absl::StatusOr<ontology::EventPage> SqliteStore::ListEvents(const ontology::Even
     if (q.types.empty()) {
       (*stmt)->BindNull(5);
     } else {
-      // Event type names are identifiers: no JSON escaping needed.
-      (*stmt)->Bind(5, absl::StrCat("[\"", absl::StrJoin(q.types, "\",\""), "\"]"));
+      (*stmt)->Bind(5, internal::JsonNames(q.types));
     }
     (*stmt)->Bind(6, q.after ? q.after->first : ontology::kTimeMin);
     (*stmt)->Bind(7, q.after ? q.after->second : int64_t{-1});
     (*stmt)->Bind(8, int64_t{q.limit} + 1);
     (*stmt)->Bind(9, q.after_seq);
     if (q.among) {
-      // Entity ids are validated ([A-Za-z0-9_.:-]): no JSON escaping needed.
-      (*stmt)->Bind(10, absl::StrCat("[\"", absl::StrJoin(*q.among, "\",\""), "\"]"));
+      (*stmt)->Bind(10, internal::JsonNames(*q.among));
     } else {
       (*stmt)->BindNull(10);
     }

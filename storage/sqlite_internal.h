@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "ontology/instance.h"
@@ -24,6 +25,10 @@ absl::Status WriteDerived(Connection& db, const ontology::DerivedFacts& derived,
 // The valid time from which the entity is deleted (its newest tombstone as of `as_of`), if any.
 absl::StatusOr<std::optional<ontology::TimeNs>> DeletedFrom(Connection& db, int64_t key,
                                                             ontology::TimeNs as_of);
+
+// A JSON array of the names, for `IN (SELECT value FROM json_each(?))`. Ontology names are
+// identifiers and entity ids are validated ([A-Za-z0-9_.:-]): none needs JSON escaping.
+std::string JsonNames(const std::vector<std::string>& names);
 
 // Runs `stmt` and calls `row` for each result row until it returns false or rows run out.
 template <typename RowFn>

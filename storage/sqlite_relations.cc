@@ -1,7 +1,6 @@
 // SqliteStore: asserted relations. An assertion is immutable once recorded; a retraction is a
 // row of its own, so a read as of an earlier record time still sees the assertion.
 #include "absl/strings/str_cat.h"
-#include "absl/strings/str_join.h"
 #include "storage/sqlite_connection.h"
 #include "storage/sqlite_internal.h"
 #include "storage/sqlite_store.h"
@@ -118,8 +117,7 @@ absl::StatusOr<ontology::RelationPage> SqliteStore::ListRelations(
     if (q.relations.empty()) {
       (*stmt)->BindNull(4);
     } else {
-      // Relation names are identifiers ([A-Za-z][A-Za-z0-9_]*): no JSON escaping needed.
-      (*stmt)->Bind(4, absl::StrCat("[\"", absl::StrJoin(q.relations, "\",\""), "\"]"));
+      (*stmt)->Bind(4, internal::JsonNames(q.relations));
     }
     (*stmt)->Bind(5, q.window.begin).Bind(6, q.window.EndOrMax());
     (*stmt)->Bind(7, int64_t{q.include_retracted}).Bind(8, int64_t{q.limit} + 1);

@@ -2,35 +2,11 @@
 measured pairs, the axioms through the relation hierarchy, user-defined topological types, bad
 context, and a room with 2,000 measured parts. (Each was a defect found in review.)"""
 
-import datetime
-
 import grpc
 import pytest
 
 import qstrr
-
-PAST = datetime.datetime(2020, 1, 1)
-
-
-def assert_(kb, s, rel, o, id, begin=PAST, end=None):  # noqa: A002
-    return kb.assert_relation(s, rel, o, begin, end=end, id=id)
-
-
-@pytest.fixture
-def room2(kb):
-    """As in test_reasoning_api.py."""
-    kb.create_entity("Room", id="room-2", shape=qstrr.box((0, 0, 0), (10, 8, 3)))
-    kb.create_entity("Chair", id="chair-1", shape=qstrr.box((2, 2, 0.5), (3, 3, 1.5)))
-    kb.create_entity("Desk", id="desk-1", shape=qstrr.box((0, 4, 0), (2, 6, 1)))
-    kb.create_entity("Box", id="box-1", shape=qstrr.box((5, 5, 0.5), (6, 6, 1)))
-    kb.create_entity("Bench", id="bench-1", shape=qstrr.box((12, 0, 0), (14, 1, 1)))
-    kb.create_entity("Sofa", id="sofa-1")
-    kb.create_entity("Cabinet", id="cabinet-1")
-    kb.create_entity("EmptySpace", id="alcove")
-    assert_(kb, "sofa-1", "TPP", "room-2", "s1")
-    assert_(kb, "cabinet-1", "NTPP", "alcove", "s2")
-    assert_(kb, "alcove", "P", "room-2", "s3")
-    return kb
+from test_reasoning_api import assert_, room2  # noqa: F401 - room2 is a fixture
 
 
 # --- ListInferred ---------------------------------------------------------------------------
