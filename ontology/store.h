@@ -70,9 +70,25 @@ struct Event {
   TimeNs valid_time = 0;
   TimeNs record_time = 0;  // set by the store: the record time of the samples that caused it
   int64_t seq = 0;         // set by the store: increasing over the store
+  // Set by the store on a supersession record: the event of this seq no longer holds from the
+  // record's record time on (a correction recomputed it); the record repeats its type, entities
+  // and valid time.
+  int64_t supersedes = 0;
 };
 
+// The relation changes and events of a pair (either order) with valid time after `after` that
+// a correction's recomputed ones replace.
+struct Supersession {
+  std::string subject;
+  std::string object;
+  TimeNs after = kTimeMin;
+};
+
+// Supersessions are applied before the new changes and events are written. A superseded fact
+// stays stored (reads as of an earlier record time see it) and is marked by a supersession
+// record with its own sequence number.
 struct DerivedFacts {
+  std::vector<Supersession> superseded;
   std::vector<RelationChange> changes;
   std::vector<Event> events;
 };
@@ -112,9 +128,11 @@ struct EventQuery {
   ReadOptions read;
   // Page after this (valid time, seq); unset: from the start of the window.
   std::optional<std::pair<TimeNs, int64_t>> after;
-  // Set: the events with a greater sequence number, in sequence order (a watcher's catch-up);
-  // `after` is then ignored.
+  // Set: the events with a greater sequence number, in sequence order (a watcher's catch-up),
+  // supersession records and superseded events included; `after` is then ignored.
   std::optional<int64_t> after_seq;
+  // Also the events superseded by corrections, and their supersession records.
+  bool include_superseded = false;
   int limit = 100;
 };
 
@@ -189,7 +207,7 @@ class Store {
   virtual absl::StatusOr<int64_t> LatestEventSeq() = 0;
 
   // The relation changes of the pair (either order given; subject and object as stored) with
-  // valid time before `until`, oldest first, as of `read`.
+  // valid time before `until`, oldest first, as of `read` (superseded ones left out).
   virtual absl::StatusOr<std::vector<RelationChange>> RelationChanges(const std::string& a,
                                                                       const std::string& b,
                                                                       TimeNs until,

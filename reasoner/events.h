@@ -34,6 +34,8 @@ class PairHistory {
  public:
   PairHistory() = default;
   explicit PairHistory(geometry::Rcc8 current) { states_.push_back(current); }
+  // The states a pair passed through, oldest first (the pattern matching goes on from them).
+  explicit PairHistory(std::vector<geometry::Rcc8> states) : states_(std::move(states)) {}
 
   bool empty() const { return states_.empty(); }
   geometry::Rcc8 current() const { return states_.back(); }

@@ -296,17 +296,20 @@ absl::StatusOr<TimeNs> KnowledgeBase::AppendPoses(ontology::PoseBatch batch) {
     }
   }
   absl::MutexLock lock(&monitor_mutex_);
-  if (auto s = Derive(&batch); !s.ok()) return s;
-  auto record_time = store_->AppendPoses(batch);
-  if (record_time.ok() && !batch.derived.events.empty()) {
+  bool moved = false;
+  const absl::Status derived = Derive(&batch, &moved);
+  absl::StatusOr<TimeNs> record_time =
+      derived.ok() ? store_->AppendPoses(batch) : absl::StatusOr<TimeNs>(derived);
+  if (record_time.ok() &&
+      !(batch.derived.events.empty() && batch.derived.superseded.empty())) {
     // Watchers wake up; they read the new events from the store.
     if (auto latest = store_->LatestEventSeq(); latest.ok()) {
       absl::MutexLock events(&events_mutex_);
       latest_event_seq_ = std::max(latest_event_seq_, *latest);
     }
   }
-  if (!record_time.ok() && !(batch.derived.changes.empty() && batch.derived.events.empty())) {
-    // The monitor moved on with samples the store refused: start it again from the store.
+  if (!record_time.ok() && moved) {
+    // The monitor moved on with samples that were refused: start it again from the store.
     if (auto s = LoadMonitor(); !s.ok()) {
       return absl::InternalError(absl::StrCat(record_time.status().message(),
                                               "; and reloading the monitor failed: ", s.message()));

@@ -195,8 +195,10 @@ class KnowledgeBase {
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
   void MonitorEntity(const ontology::EntityVersion& version);
   void ForgetEntity(const std::string& id);
-  // Fills batch->derived; the monitor has then moved on (on a failed write it is reloaded).
-  absl::Status Derive(ontology::PoseBatch* batch) ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
+  // Fills batch->derived; `moved` tells whether the monitor moved on (a batch refused then, by
+  // the monitor or the store, has it reloaded from the store).
+  absl::Status Derive(ontology::PoseBatch* batch, bool* moved)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
 
   const ontology::Definitions base_;
   ontology::Store* const store_;

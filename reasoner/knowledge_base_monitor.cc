@@ -94,34 +94,57 @@ void KnowledgeBase::ForgetEntity(const std::string& id) {
   (void)monitor_->Remove(id);
 }
 
-absl::Status KnowledgeBase::Derive(ontology::PoseBatch* batch) {
-  if (batch->correction || !options_.monitor) return absl::OkStatus();
-  // Each entity's samples in batch order; a batch the store will refuse derives nothing.
-  std::vector<std::string> order;
-  absl::flat_hash_map<std::string, std::vector<std::pair<Instant, geometry::Pose>>> by_entity;
+namespace {
+
+void AddDerived(const MonitorUpdate& update, ontology::DerivedFacts* derived) {
+  for (const Rewind& r : update.rewound) {
+    derived->superseded.push_back({r.subject, r.object, r.after});
+  }
+  for (const RelationChange& c : update.changes) {
+    derived->changes.push_back(
+        {c.subject, c.object, std::string(geometry::Rcc8Name(c.relation)), c.time});
+  }
+  for (const MonitorEvent& e : update.events) {
+    derived->events.push_back({e.type, e.subject, e.object, e.time});
+  }
+}
+
+}  // namespace
+
+absl::Status KnowledgeBase::Derive(ontology::PoseBatch* batch, bool* moved) {
+  *moved = false;
+  if (!options_.monitor) return absl::OkStatus();
+  // Each followed entity's samples in batch order; a batch the store will refuse derives
+  // nothing.
+  PoseCorrections by_entity;
+  absl::flat_hash_map<std::string, std::size_t> index;
   for (const ontology::PoseSample& s : batch->samples) {
-    auto [it, added] = by_entity.try_emplace(s.entity_id);
-    if (added) order.push_back(s.entity_id);
-    it->second.push_back({s.valid_time, ToGeometryPose(s.pose)});
+    if (!monitor_->Contains(s.entity_id)) continue;  // no shape: nothing to relate
+    auto [it, added] = index.try_emplace(s.entity_id, by_entity.size());
+    if (added) by_entity.push_back({s.entity_id, {}});
+    by_entity[it->second].second.push_back({s.valid_time, ToGeometryPose(s.pose)});
   }
-  for (const std::string& id : order) {
-    if (!monitor_->Contains(id)) continue;
-    if (auto newest = monitor_->Newest(id); newest && by_entity[id].front().first <= *newest) {
-      return absl::OkStatus();  // the store refuses it (not newer than the newest sample)
-    }
-  }
+  if (by_entity.empty()) return absl::OkStatus();
   absl::ReaderMutexLock lock(&mutex_);
-  for (const std::string& id : order) {
-    if (!monitor_->Contains(id)) continue;
-    auto update = monitor_->AppendSamples(id, by_entity[id]);
+  if (batch->correction) {
+    auto update = monitor_->Correct(by_entity);
+    if (!update.ok()) return update.status();  // nothing changed
+    *moved = true;
+    AddDerived(*update, &batch->derived);
+    return absl::OkStatus();
+  }
+  for (const auto& [id, samples] : by_entity) {
+    if (auto s = monitor_->CheckSamples(id, samples); !s.ok()) {
+      // Not after the newest: the store refuses it with a better message.
+      if (s.code() == absl::StatusCode::kInvalidArgument) return absl::OkStatus();
+      return s;
+    }
+  }
+  for (const auto& [id, samples] : by_entity) {
+    *moved = true;  // past the checks: an error now leaves the monitor half moved
+    auto update = monitor_->AppendSamples(id, samples);
     if (!update.ok()) return update.status();
-    for (const RelationChange& c : update->changes) {
-      batch->derived.changes.push_back(
-          {c.subject, c.object, std::string(geometry::Rcc8Name(c.relation)), c.time});
-    }
-    for (const MonitorEvent& e : update->events) {
-      batch->derived.events.push_back({e.type, e.subject, e.object, e.time});
-    }
+    AddDerived(*update, &batch->derived);
   }
   return absl::OkStatus();
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <tuple>
 
 #include "absl/container/flat_hash_set.h"
 #include "absl/status/status.h"
@@ -44,6 +45,9 @@ struct Monitor::Entity {
 struct Monitor::Pair {
   Instant frontier = kAlways;
   Rcc8 current = Rcc8::kDC;
+  // Every state since the pair was first followed: (from when, relation), the first at that
+  // instant; a correction takes the pair back along it.
+  std::vector<std::pair<Instant, Rcc8>> log;
   PairHistory forward;   // subject = the smaller id
   PairHistory backward;  // subject = the larger id
 };
@@ -182,18 +186,17 @@ absl::Status Monitor::Rebuild(Entity& e) {
   return absl::OkStatus();
 }
 
-absl::StatusOr<MonitorUpdate> Monitor::AppendSamples(
-    const std::string& id, const std::vector<std::pair<Instant, Pose>>& samples) {
+absl::Status Monitor::CheckSamples(const std::string& id,
+                                   const std::vector<std::pair<Instant, Pose>>& samples) const {
   auto it = entities_.find(id);
   if (it == entities_.end()) {
     return absl::NotFoundError(absl::StrCat("the monitor does not follow '", id, "'"));
   }
-  Entity& e = *it->second;
+  const Entity& e = *it->second;
   if (e.parent != nullptr) {
     return absl::FailedPreconditionError(
         absl::StrCat("'", id, "' is attached to '", e.parent->id, "': it moves with it"));
   }
-  if (samples.empty()) return MonitorUpdate{};
   const Instant newest = e.motion.sampled() ? e.motion.samples().back().first : kAlways;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const Instant before = i == 0 ? newest : samples[i - 1].first;
@@ -203,6 +206,14 @@ absl::StatusOr<MonitorUpdate> Monitor::AppendSamples(
                                                      " ns"));
     }
   }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<MonitorUpdate> Monitor::AppendSamples(
+    const std::string& id, const std::vector<std::pair<Instant, Pose>>& samples) {
+  if (auto s = CheckSamples(id, samples); !s.ok()) return s;
+  if (samples.empty()) return MonitorUpdate{};
+  Entity& e = *entities_.at(id);
   std::vector<std::pair<Entity*, Instant>> moved;
   for (Entity* m : Subtree(e)) {
     // An entity that starts moving now has been followed up to its first sample.
@@ -329,6 +340,7 @@ absl::Status Monitor::Follow(Entity& a, Entity& b, Instant from, Instant to,
     it->second = std::make_unique<Pair>();
     it->second->forward = PairHistory(track->initial);
     it->second->backward = PairHistory(geometry::Converse(track->initial));
+    it->second->log.push_back({from, track->initial});
     if (track->initial != Rcc8::kDC) {
       update->changes.push_back({a.id, b.id, from, track->initial});
     }
@@ -342,14 +354,16 @@ absl::Status Monitor::Follow(Entity& a, Entity& b, Instant from, Instant to,
   std::vector<Transition> converse;
   for (const Transition& t : track->transitions) {
     update->changes.push_back({a.id, b.id, t.time, t.to});
+    pair.log.push_back({t.time, t.to});
     converse.push_back({t.time, geometry::Converse(t.from), geometry::Converse(t.to)});
   }
-  for (const DerivedEvent& e : pair.forward.Advance(
-           track->transitions, EventPatterns(*ontology_, a.concept_name, b.concept_name))) {
+  // One pattern list at a time: the cache may move its entries when it grows.
+  for (const DerivedEvent& e :
+       pair.forward.Advance(track->transitions, Patterns(a.concept_name, b.concept_name))) {
     update->events.push_back({e.type, a.id, b.id, e.time});
   }
   for (const DerivedEvent& e :
-       pair.backward.Advance(converse, EventPatterns(*ontology_, b.concept_name, a.concept_name))) {
+       pair.backward.Advance(converse, Patterns(b.concept_name, a.concept_name))) {
     update->events.push_back({e.type, b.id, a.id, e.time});
   }
   if (!track->transitions.empty())
@@ -358,6 +372,139 @@ absl::Status Monitor::Follow(Entity& a, Entity& b, Instant from, Instant to,
     pair.current = track->initial;
   pair.frontier = to;
   return absl::OkStatus();
+}
+
+bool Monitor::RewindPair(Pair& pair, const Entity& a, const Entity& b, Instant t) {
+  auto kept = std::upper_bound(pair.log.begin(), pair.log.end(), t,
+                               [](Instant x, const auto& entry) { return x < entry.first; });
+  pair.log.erase(kept, pair.log.end());
+  if (pair.log.empty()) return false;
+  std::size_t longest = 1;
+  for (const EventPattern& p : Patterns(a.concept_name, b.concept_name)) {
+    longest = std::max(longest, p.sequence.size());
+  }
+  for (const EventPattern& p : Patterns(b.concept_name, a.concept_name)) {
+    longest = std::max(longest, p.sequence.size());
+  }
+  std::vector<Rcc8> forward;
+  std::vector<Rcc8> backward;
+  const std::size_t first = pair.log.size() > longest ? pair.log.size() - longest : 0;
+  for (std::size_t i = first; i < pair.log.size(); ++i) {
+    forward.push_back(pair.log[i].second);
+    backward.push_back(geometry::Converse(pair.log[i].second));
+  }
+  pair.forward = PairHistory(std::move(forward));
+  pair.backward = PairHistory(std::move(backward));
+  pair.current = pair.log.back().second;
+  pair.frontier = t;
+  return true;
+}
+
+absl::StatusOr<MonitorUpdate> Monitor::Correct(const PoseCorrections& corrections) {
+  // Checked first, applied after: nothing changes on error.
+  struct Plan {
+    Entity* entity;
+    geometry::Trajectory motion;
+    Instant since;  // the newest unchanged sample before the first corrected one
+  };
+  std::vector<Plan> plans;
+  absl::flat_hash_set<const Entity*> named;
+  for (const auto& [id, samples] : corrections) {
+    auto it = entities_.find(id);
+    if (it == entities_.end()) {
+      return absl::NotFoundError(absl::StrCat("the monitor does not follow '", id, "'"));
+    }
+    Entity& e = *it->second;
+    if (!named.insert(&e).second) {
+      return absl::InvalidArgumentError(absl::StrCat("'", id, "' is corrected twice"));
+    }
+    if (e.parent != nullptr) {
+      return absl::FailedPreconditionError(
+          absl::StrCat("'", id, "' is attached to '", e.parent->id, "': it moves with it"));
+    }
+    if (samples.empty()) continue;
+    for (std::size_t i = 1; i < samples.size(); ++i) {
+      if (samples[i].first <= samples[i - 1].first) {
+        return absl::InvalidArgumentError(absl::StrCat("samples[", i, "] of '", id, "' at ",
+                                                       samples[i].first, " ns is not after ",
+                                                       samples[i - 1].first, " ns"));
+      }
+    }
+    // The stored samples and the corrections, merged by instant (a correction wins).
+    std::vector<std::pair<Instant, Pose>> merged;
+    Instant since = kAlways;
+    if (e.motion.sampled()) {
+      const auto& old = e.motion.samples();
+      merged.reserve(old.size() + samples.size());
+      std::size_t j = 0;
+      for (const auto& s : old) {
+        while (j < samples.size() && samples[j].first < s.first) merged.push_back(samples[j++]);
+        if (j < samples.size() && samples[j].first == s.first) {
+          merged.push_back(samples[j++]);
+        } else {
+          merged.push_back(s);
+        }
+        if (s.first < samples.front().first) since = s.first;
+      }
+      merged.insert(merged.end(), samples.begin() + j, samples.end());
+    } else {
+      merged = samples;
+    }
+    auto motion = geometry::Trajectory::FromSamples(std::move(merged));
+    if (!motion.ok()) return motion.status();
+    plans.push_back({&e, *std::move(motion), since});
+  }
+  // The new motions, and since when each entity's motion changed (its descendants' too).
+  absl::flat_hash_map<const Entity*, Instant> changed;
+  std::vector<Entity*> order;  // parent first
+  for (Plan& plan : plans) {
+    Entity& e = *plan.entity;
+    e.motion = std::move(plan.motion);  // in place: its children's pointer stays valid
+    if (e.indexed) {
+      if (auto s = static_index_.Remove(e.handle); !s.ok()) return s;
+      e.indexed = false;
+      moving_.insert(&e);
+    }
+    for (Entity* m : Subtree(e)) {
+      auto [it, added] = changed.try_emplace(m, plan.since);
+      if (added) {
+        order.push_back(m);
+      } else {
+        it->second = std::min(it->second, plan.since);
+      }
+    }
+  }
+  MonitorUpdate rewound;
+  for (auto it = pairs_.begin(); it != pairs_.end();) {
+    const Entity& a = *entities_.at(it->first.first);
+    const Entity& b = *entities_.at(it->first.second);
+    Instant t = kForever;
+    if (auto c = changed.find(&a); c != changed.end()) t = std::min(t, c->second);
+    if (auto c = changed.find(&b); c != changed.end()) t = std::min(t, c->second);
+    if (t == kForever || it->second->frontier <= t) {
+      ++it;
+      continue;
+    }
+    rewound.rewound.push_back({a.id, b.id, t});
+    if (RewindPair(*it->second, a, b, t)) {
+      ++it;
+    } else {
+      pairs_.erase(it++);
+    }
+  }
+  std::sort(rewound.rewound.begin(), rewound.rewound.end(),
+            [](const Rewind& x, const Rewind& y) {
+              return std::tie(x.subject, x.object) < std::tie(y.subject, y.object);
+            });
+  std::vector<std::pair<Entity*, Instant>> moved;
+  for (Entity* m : order) {
+    const Instant since = changed.at(m);
+    moved.push_back({m, since == kAlways ? Start(*m) : since});
+  }
+  auto update = FollowMoved(moved);
+  if (!update.ok()) return update.status();
+  update->rewound = std::move(rewound.rewound);
+  return update;
 }
 
 const std::vector<EventPattern>& Monitor::Patterns(const std::string& subject,

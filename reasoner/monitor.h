@@ -43,11 +43,25 @@ struct MonitorEvent {
   Instant time;
 };
 
+// A pair (subject < object) whose relation changes and events after `after` no longer hold: a
+// correction changed the motion of one of them after that instant, and the update's changes and
+// events of the pair replace them.
+struct Rewind {
+  std::string subject;
+  std::string object;
+  Instant after;
+};
+
 struct MonitorUpdate {
   std::vector<RelationChange> changes;  // in time order per pair
   std::vector<MonitorEvent> events;     // in time order
+  std::vector<Rewind> rewound;          // by subject, then object (Correct only)
   int pairs_tracked = 0;                // pairs whose frontier moved
 };
+
+// Corrections of the past: per entity, samples in increasing instants.
+using PoseCorrections =
+    std::vector<std::pair<std::string, std::vector<std::pair<Instant, geometry::Pose>>>>;
 
 struct MonitorOptions {
   TrackOptions track;
@@ -90,6 +104,18 @@ class Monitor {
   // attached entity); nothing changes on error.
   absl::StatusOr<MonitorUpdate> AppendSamples(
       const std::string& id, const std::vector<std::pair<Instant, geometry::Pose>>& samples);
+  // The checks of AppendSamples alone: OK when it would take the samples.
+  absl::Status CheckSamples(const std::string& id,
+                            const std::vector<std::pair<Instant, geometry::Pose>>& samples) const;
+
+  // Corrects the past: each entity's samples replace its samples at the same instants and are
+  // inserted among the others. The pairs of a corrected entity (and of its attached
+  // descendants) are followed again from its newest unchanged sample before its first corrected
+  // one (from its first sample when none is before); `rewound` names the pairs whose changes and
+  // events after that instant the update's replace. NOT_FOUND for an unknown id,
+  // INVALID_ARGUMENT (instants, an entity named twice), FAILED_PRECONDITION (an attached
+  // entity); nothing changes on error.
+  absl::StatusOr<MonitorUpdate> Correct(const PoseCorrections& corrections);
 
   // Appends joint values (angle or distance, increasing instants after the newest) of an
   // attached entity with a hinge or a slider, and follows its pairs as AppendSamples does.
@@ -117,6 +143,9 @@ class Monitor {
   // parent-first order) and follows every pair of theirs whose frontier moves.
   absl::StatusOr<MonitorUpdate> FollowMoved(const std::vector<std::pair<Entity*, Instant>>& moved);
   absl::Status Follow(Entity& a, Entity& b, Instant from, Instant to, MonitorUpdate* update);
+  // Takes a pair back to instant t (< its frontier): its state then, from its log. False when
+  // it was not followed at t (it is to be dropped).
+  bool RewindPair(Pair& pair, const Entity& a, const Entity& b, Instant t);
   // The event patterns of a subject and an object concept, cached per ontology version.
   const std::vector<EventPattern>& Patterns(const std::string& subject, const std::string& object);
 

@@ -1,6 +1,7 @@
 #include "reasoner/monitor.h"
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -185,6 +186,103 @@ TEST_F(MonitorTest, BadUpdatesChangeNothing) {
   EXPECT_NE(cycle.message().find("cycle"), std::string::npos);
   EXPECT_EQ(monitor_.AppendSamples("a", {{0, At(0)}}).status().code(),
             absl::StatusCode::kFailedPrecondition);
+}
+
+// A correction gives what the corrected samples would have given from the start.
+TEST_F(MonitorTest, ACorrectionRecomputesWhatFollows) {
+  ASSERT_TRUE(monitor_.AppendSamples("car", Drive(0, 4 * kSecond, kSecond)).ok());
+  // The car stopped at x = -3 (front at -1) from 1 s on: it never entered.
+  std::vector<std::pair<Instant, Pose>> stopped;
+  for (Instant t = 2 * kSecond; t <= 4 * kSecond; t += kSecond) stopped.push_back({t, At(-5, 5, 0.1)});
+  auto update = monitor_.Correct({{"car", stopped}});
+  ASSERT_TRUE(update.ok()) << update.status();
+  // The car's pair with the garage is taken back to its newest unchanged sample, at 1 s.
+  ASSERT_EQ(update->rewound.size(), 1u);
+  EXPECT_EQ(update->rewound[0].subject, "car");
+  EXPECT_EQ(update->rewound[0].object, "garage");
+  EXPECT_EQ(update->rewound[0].after, kSecond);
+  EXPECT_TRUE(update->events.empty());
+  EXPECT_TRUE(update->changes.empty());
+  EXPECT_EQ(monitor_.Current("car", "garage")->first, Rcc8::kDC);
+
+  // Corrected again: it went on at 1 s after all, a second later: onEnter and onStartInside
+  // anew, one second late, as a fresh monitor finds them.
+  std::vector<std::pair<Instant, Pose>> late;
+  for (Instant t = 2 * kSecond; t <= 5 * kSecond; t += kSecond) {
+    late.push_back({t, At(-10 + 5.0 * (t - kSecond) / kSecond, 5, 0.1)});
+  }
+  auto again = monitor_.Correct({{"car", late}});
+  ASSERT_TRUE(again.ok()) << again.status();
+  // The pair has nothing after 1 s to replace (the first correction took it away).
+  EXPECT_TRUE(again->rewound.empty());
+  ASSERT_THAT(Names(again->events), ElementsAre("onEnter car garage", "onStartInside car garage"));
+  EXPECT_NEAR(again->events[0].time, 2.6 * kSecond, kMs);
+  EXPECT_NEAR(again->events[1].time, 3.4 * kSecond, kMs);
+
+  Monitor fresh(&ontology_, {});
+  ASSERT_TRUE(
+      fresh.AddEntity("garage", "Garage", *geometry::MakeBox({0, 0, 0}, {20, 10, 3})).ok());
+  ASSERT_TRUE(fresh.AddEntity("car", "Car", *geometry::MakeBox({-2, -1, 0}, {2, 1, 1.5})).ok());
+  std::vector<std::pair<Instant, Pose>> all = Drive(0, kSecond, kSecond);
+  all.insert(all.end(), late.begin(), late.end());
+  auto direct = fresh.AppendSamples("car", all);
+  ASSERT_TRUE(direct.ok());
+  ASSERT_EQ(direct->events.size(), again->events.size());
+  for (std::size_t i = 0; i < direct->events.size(); ++i) {
+    EXPECT_NEAR(direct->events[i].time, again->events[i].time, kMs);
+  }
+  EXPECT_EQ(fresh.Current("car", "garage"), monitor_.Current("car", "garage"));
+}
+
+TEST_F(MonitorTest, ACorrectionBeforeTheFirstSampleFollowsEveryPairAgain) {
+  // First seen inside at 4 s; a correction adds where it was before: outside at 0 s.
+  ASSERT_TRUE(monitor_.AppendSamples("car", {{4 * kSecond, At(10, 5, 0.1)}}).ok());
+  ASSERT_TRUE(monitor_.AppendSamples("car", {{5 * kSecond, At(10, 5, 0.1)}}).ok());
+  EXPECT_EQ(monitor_.Current("car", "garage")->first, Rcc8::kNTPP);
+  auto update = monitor_.Correct({{"car", {{0, At(-10, 5, 0.1)}}}});
+  ASSERT_TRUE(update.ok()) << update.status();
+  ASSERT_EQ(update->rewound.size(), 1u);
+  EXPECT_EQ(update->rewound[0].after, std::numeric_limits<Instant>::min());
+  // From x = -10 at 0 s to 10 at 4 s: 5 m/s, the front at 0 at 1.6 s.
+  ASSERT_THAT(Names(update->events), ElementsAre("onEnter car garage", "onStartInside car garage"));
+  EXPECT_NEAR(update->events[0].time, 1.6 * kSecond, kMs);
+  EXPECT_EQ(monitor_.Current("car", "garage")->second, 5 * kSecond);
+}
+
+TEST_F(MonitorTest, ACorrectionMovesWhatIsAttached) {
+  // A camera's range space on a robot; the robot's corrected path takes it over the car parked
+  // at x = 10.
+  ASSERT_TRUE(monitor_.AppendSamples("car", {{0, At(10, 5, 0.1)}}).ok());
+  ASSERT_TRUE(monitor_.AddEntity("robot", "Robot", *geometry::MakeBox({-0.2, -0.2, 0}, {0.2, 0.2, 1}))
+                  .ok());
+  ASSERT_TRUE(monitor_.AddEntity("view", "RangeSpace", *geometry::MakeBox({-1, -1, 0}, {1, 1, 3}))
+                  .ok());
+  ASSERT_TRUE(monitor_.Attach("view", "robot", Pose::Identity(), {}).ok());
+  ASSERT_TRUE(monitor_.AppendSamples("robot", {{0, At(30, 5)}, {4 * kSecond, At(30, 5)}}).ok());
+  ASSERT_TRUE(monitor_.AppendSamples("car", {{4 * kSecond, At(10, 5, 0.1)}}).ok());
+  EXPECT_FALSE(monitor_.Current("car", "view").has_value()) << "too far apart to follow";
+  auto update = monitor_.Correct({{"robot", {{4 * kSecond, At(10, 5)}}}});
+  ASSERT_TRUE(update.ok()) << update.status();
+  EXPECT_EQ(monitor_.Current("car", "view")->first, Rcc8::kPO);
+  EXPECT_THAT(Names(update->events), ::testing::Contains("onEnter car view"));
+}
+
+TEST_F(MonitorTest, BadCorrectionsChangeNothing) {
+  ASSERT_TRUE(monitor_.AppendSamples("car", Drive(0, 4 * kSecond, kSecond)).ok());
+  EXPECT_EQ(monitor_.Correct({{"nobody", {{0, At(0)}}}}).status().code(),
+            absl::StatusCode::kNotFound);
+  EXPECT_EQ(monitor_.Correct({{"car", {{kSecond, At(0)}, {kSecond, At(1)}}}}).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(monitor_.Correct({{"car", {{kSecond, At(0)}}}, {"car", {{kSecond, At(0)}}}})
+                .status()
+                .code(),
+            absl::StatusCode::kInvalidArgument);
+  // The second entity is unknown: the first is not corrected either.
+  EXPECT_EQ(monitor_.Correct({{"car", {{kSecond, At(-20)}}}, {"nobody", {{0, At(0)}}}})
+                .status()
+                .code(),
+            absl::StatusCode::kNotFound);
+  EXPECT_EQ(monitor_.Current("car", "garage")->first, Rcc8::kNTPP);
 }
 
 }  // namespace

@@ -23,6 +23,7 @@ void ToProto(const ontology::Event& e, v1::Event* p) {
   p->set_object_id(e.object);
   *p->mutable_valid_time() = server::ToProto(e.valid_time);
   *p->mutable_record_time() = server::ToProto(e.record_time);
+  p->set_supersedes_seq(e.supersedes);
 }
 
 }  // namespace
@@ -35,6 +36,7 @@ grpc::Status EventService::ListEvents(grpc::ServerContext*, const v1::ListEvents
   query.window = *window;
   if (!r->event_type().empty()) query.types.push_back(r->event_type());
   query.entity_id = r->entity_id();
+  query.include_superseded = r->include_superseded();
   auto read = FromProto(r->read(), r->has_read());
   if (!read.ok()) return ToGrpcStatus(read.status());
   query.read = *read;

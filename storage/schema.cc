@@ -96,6 +96,15 @@ CREATE INDEX events_by_valid_time ON events(valid_time);
 CREATE INDEX events_by_subject ON events(subject_key, valid_time);
 CREATE INDEX events_by_object ON events(object_key, valid_time);
 )sql",
+    // 3 -> 4: corrections of past samples supersede derived facts: a supersession record is a
+    // row that repeats the superseded one and names its seq.
+    R"sql(
+ALTER TABLE relation_changes ADD COLUMN supersedes INTEGER REFERENCES relation_changes(seq);
+ALTER TABLE events ADD COLUMN supersedes INTEGER REFERENCES events(seq);
+CREATE INDEX relation_changes_superseded ON relation_changes(supersedes)
+  WHERE supersedes IS NOT NULL;
+CREATE INDEX events_superseded ON events(supersedes) WHERE supersedes IS NOT NULL;
+)sql",
 };
 
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kSchemaVersion);

@@ -22,6 +22,37 @@ absl::Status WriteDerived(Connection& db, const ontology::DerivedFacts& derived,
     keys.emplace(id, *key);
     return *key;
   };
+  if (!derived.superseded.empty()) {
+    // The live facts of the pair after the instant, each marked by a record of its own.
+    auto changes = db.Prepare(
+        "INSERT INTO relation_changes(subject_key, object_key, relation, valid_time, "
+        "record_time, supersedes) "
+        "SELECT c.subject_key, c.object_key, c.relation, c.valid_time, ?4, c.seq "
+        "FROM relation_changes c WHERE ((c.subject_key = ?1 AND c.object_key = ?2) OR "
+        "(c.subject_key = ?2 AND c.object_key = ?1)) AND c.valid_time > ?3 "
+        "AND c.supersedes IS NULL AND NOT EXISTS ("
+        "  SELECT 1 FROM relation_changes r WHERE r.supersedes = c.seq) ORDER BY c.seq");
+    if (!changes.ok()) return changes.status();
+    auto events = db.Prepare(
+        "INSERT INTO events(type, subject_key, object_key, valid_time, record_time, supersedes) "
+        "SELECT e.type, e.subject_key, e.object_key, e.valid_time, ?4, e.seq "
+        "FROM events e WHERE ((e.subject_key = ?1 AND e.object_key = ?2) OR "
+        "(e.subject_key = ?2 AND e.object_key = ?1)) AND e.valid_time > ?3 "
+        "AND e.supersedes IS NULL AND NOT EXISTS ("
+        "  SELECT 1 FROM events r WHERE r.supersedes = e.seq) ORDER BY e.valid_time, e.seq");
+    if (!events.ok()) return events.status();
+    for (const ontology::Supersession& p : derived.superseded) {
+      auto s = key_of(p.subject);
+      if (!s.ok()) return s.status();
+      auto o = key_of(p.object);
+      if (!o.ok()) return o.status();
+      for (Statement* stmt : {changes->get(), events->get()}) {
+        stmt->Bind(1, *s).Bind(2, *o).Bind(3, p.after).Bind(4, record_time);
+        if (auto r = stmt->Run(); !r.ok()) return r;
+        stmt->Reset();
+      }
+    }
+  }
   if (!derived.changes.empty()) {
     auto insert = db.Prepare(
         "INSERT INTO relation_changes(subject_key, object_key, relation, valid_time, "
@@ -69,10 +100,12 @@ absl::StatusOr<ontology::EventPage> SqliteStore::ListEvents(const ontology::Even
       entity_key = *key;
     }
     auto stmt = db.Prepare(
-        "SELECT e.seq, e.type, s.id, o.id, e.valid_time, e.record_time "
+        "SELECT e.seq, e.type, s.id, o.id, e.valid_time, e.record_time, e.supersedes "
         "FROM events e JOIN entities s ON s.key = e.subject_key "
         "JOIN entities o ON o.key = e.object_key "
         "WHERE e.record_time <= ?1 AND e.valid_time >= ?2 AND e.valid_time < ?3 "
+        "AND (?11 OR (e.supersedes IS NULL AND NOT EXISTS ("
+        "  SELECT 1 FROM events r WHERE r.supersedes = e.seq AND r.record_time <= ?1))) "
         "AND (?4 IS NULL OR e.subject_key = ?4 OR e.object_key = ?4) "
         "AND (?5 IS NULL OR e.type IN (SELECT value FROM json_each(?5))) "
         "AND (?9 IS NULL OR e.seq > ?9) "
@@ -97,6 +130,7 @@ absl::StatusOr<ontology::EventPage> SqliteStore::ListEvents(const ontology::Even
     } else {
       (*stmt)->BindNull(10);
     }
+    (*stmt)->Bind(11, int64_t{q.include_superseded || q.after_seq.has_value()});
     return internal::ForEachRow(**stmt, [&](Statement& row) -> absl::StatusOr<bool> {
       if (static_cast<int>(page.events.size()) == q.limit) {
         page.next = std::make_pair(page.events.back().valid_time, page.events.back().seq);
@@ -109,6 +143,7 @@ absl::StatusOr<ontology::EventPage> SqliteStore::ListEvents(const ontology::Even
       e.object = row.Text(3);
       e.valid_time = row.Int(4);
       e.record_time = row.Int(5);
+      if (!row.IsNull(6)) e.supersedes = row.Int(6);
       page.events.push_back(std::move(e));
       return true;
     });
@@ -140,7 +175,9 @@ absl::Status ReadChanges(Connection& db, int64_t a, std::optional<int64_t> b, Ti
       "SELECT c.seq, s.id, o.id, c.relation, c.valid_time, c.record_time "
       "FROM relation_changes c JOIN entities s ON s.key = c.subject_key "
       "JOIN entities o ON o.key = c.object_key "
-      "WHERE c.record_time <= ?1 AND c.valid_time < ?4 AND "
+      "WHERE c.record_time <= ?1 AND c.valid_time < ?4 AND c.supersedes IS NULL "
+      "AND NOT EXISTS (SELECT 1 FROM relation_changes r WHERE r.supersedes = c.seq "
+      "  AND r.record_time <= ?1) AND "
       "((c.subject_key = ?2 AND (?3 IS NULL OR c.object_key = ?3)) OR "
       " (c.object_key = ?2 AND (?3 IS NULL OR c.subject_key = ?3))) "
       "ORDER BY c.valid_time, c.seq");

@@ -245,6 +245,72 @@ TEST_F(SqliteStoreTest, DerivedFactsAreWrittenWithTheirSamples) {
   EXPECT_EQ(store_->RelationChanges("car", "garage", 12, {})->size(), 0u);  // before 12
 }
 
+TEST_F(SqliteStoreTest, ACorrectionSupersedesDerivedFactsAndKeepsThem) {
+  for (const char* id : {"car", "garage", "cam"}) {
+    ASSERT_TRUE(store_->CreateEntity(MakeEntity(id), 0).ok());
+  }
+  ontology::PoseBatch batch{{Sample("car", 10, 1), Sample("car", 20, 2)}};
+  batch.derived.changes = {{"car", "garage", "EC", 12}, {"car", "garage", "PO", 13},
+                           {"car", "cam", "PO", 18}};
+  batch.derived.events = {{"onEnter", "car", "garage", 13}, {"onEnter", "car", "cam", 18}};
+  auto first = store_->AppendPoses(batch);
+  ASSERT_TRUE(first.ok());
+  // The car was slower: it reached the garage at 15 and never the camera. The pair with the
+  // garage is superseded after 10 (given in either order), the pair with the camera too.
+  ontology::PoseBatch correction{{Sample("car", 20, 5)}, true};
+  correction.derived.superseded = {{"garage", "car", 10}, {"car", "cam", 10}};
+  correction.derived.changes = {{"car", "garage", "EC", 15}, {"car", "garage", "PO", 16}};
+  correction.derived.events = {{"onEnter", "car", "garage", 16}};
+  auto second = store_->AppendPoses(correction);
+  ASSERT_TRUE(second.ok()) << second.status();
+
+  ontology::EventQuery q;
+  auto now = store_->ListEvents(q);
+  ASSERT_EQ(now->events.size(), 1u);
+  EXPECT_EQ(now->events[0].valid_time, 16);
+  EXPECT_EQ(now->events[0].record_time, *second);
+  q.read.as_of = *first;  // as it was before the correction
+  auto before = store_->ListEvents(q);
+  ASSERT_EQ(before->events.size(), 2u);
+  EXPECT_EQ(before->events[0].valid_time, 13);
+  // The audit trail: both originals, their supersession records, the new event.
+  q = {};
+  q.include_superseded = true;
+  auto audit = store_->ListEvents(q);
+  ASSERT_EQ(audit->events.size(), 5u);
+  int records = 0;
+  for (const auto& e : audit->events) {
+    if (e.supersedes == 0) continue;
+    ++records;
+    EXPECT_EQ(e.record_time, *second);
+    EXPECT_TRUE(e.supersedes == before->events[0].seq || e.supersedes == before->events[1].seq);
+  }
+  EXPECT_EQ(records, 2);
+  // A watcher's catch-up sees the records in sequence order.
+  q = {};
+  q.after_seq = 0;
+  EXPECT_EQ(store_->ListEvents(q)->events.size(), 5u);
+
+  auto changes = store_->RelationChanges("car", "garage", ontology::kTimeMax, {});
+  ASSERT_EQ(changes->size(), 2u);
+  EXPECT_EQ((*changes)[0].valid_time, 15);
+  EXPECT_EQ(store_->RelationChanges("car", "garage", ontology::kTimeMax, {*first})->size(), 2u);
+  EXPECT_EQ((*store_->RelationChanges("car", "garage", ontology::kTimeMax, {*first}))[0].valid_time,
+            12);
+  EXPECT_TRUE(store_->RelationChanges("car", "cam", ontology::kTimeMax, {})->empty());
+  EXPECT_EQ(store_->RelationChangesOf("car", ontology::kTimeMax, {})->size(), 2u);
+
+  // Superseding again takes only what still holds: no second record for an old fact.
+  ontology::PoseBatch again{{Sample("car", 20, 6)}, true};
+  again.derived.superseded = {{"car", "garage", 14}};
+  ASSERT_TRUE(store_->AppendPoses(again).ok());
+  q = {};
+  q.include_superseded = true;
+  EXPECT_EQ(store_->ListEvents(q)->events.size(), 6u);
+  EXPECT_TRUE(store_->ListEvents({})->events.empty());
+  EXPECT_TRUE(store_->RelationChanges("car", "garage", ontology::kTimeMax, {})->empty());
+}
+
 TEST_F(SqliteStoreTest, PosesMustBeNewerUnlessCorrection) {
   ASSERT_TRUE(store_->CreateEntity(MakeEntity("robot"), 0).ok());
   ASSERT_TRUE(store_->AppendPoses({{Sample("robot", 10, 1), Sample("robot", 20, 2)}}).ok());

@@ -22,6 +22,8 @@ int RunList(Context& ctx, const ParsedArgs& args) {
   req.set_event_type(r.String("--type"));
   req.set_entity_id(r.String("--entity"));
   req.set_concept_name(r.String("--concept"));
+  const bool audit = r.Has("--include-superseded");
+  req.set_include_superseded(audit);
   if (auto t = r.Time("--from")) *req.mutable_window()->mutable_begin() = *t;
   if (auto t = r.Time("--to")) *req.mutable_window()->mutable_end() = *t;
   if (auto t = r.Time("--as-of")) *req.mutable_read()->mutable_as_of() = *t;
@@ -42,10 +44,15 @@ int RunList(Context& ctx, const ParsedArgs& args) {
     PrintJson(all, std::cout);
     return kExitOk;
   }
-  Table table({"SEQ", "TIME", "EVENT", "SUBJECT", "OBJECT"});
+  std::vector<std::string> header = {"SEQ", "TIME", "EVENT", "SUBJECT", "OBJECT"};
+  if (audit) header.push_back("SUPERSEDES");
+  Table table(header);
   for (const qstrr::v1::Event& e : all.events()) {
-    table.Add({absl::StrCat(e.seq()), TimeOrDash(e.has_valid_time(), e.valid_time()), e.type(),
-               e.subject_id(), e.object_id()});
+    std::vector<std::string> row = {absl::StrCat(e.seq()),
+                                    TimeOrDash(e.has_valid_time(), e.valid_time()), e.type(),
+                                    e.subject_id(), e.object_id()};
+    if (audit) row.push_back(e.supersedes_seq() == 0 ? "-" : absl::StrCat(e.supersedes_seq()));
+    table.Add(row);
   }
   table.Print(std::cout);
   return kExitOk;
@@ -84,6 +91,8 @@ std::vector<CommandSpec> EventCommands() {
         {"--type", "E", "only events of type E (onEnter, onLeave, ...)"},
         {"--entity", "ID", "only events whose subject or object is ID"},
         {"--concept", "C", "only events whose subject or object is of concept C (or below)"},
+        {"--include-superseded", "", "also the events corrections superseded, and the records "
+                                     "that superseded them (SUPERSEDES names the event)"},
         AsOfFlag(),
         LimitFlag(),
         PageTokenFlag()},

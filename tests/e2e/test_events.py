@@ -228,3 +228,43 @@ def test_a_bad_watch_is_refused(kb):
     with pytest.raises(qstrr.QstrrError) as e:
         next(kb.watch_events(after_seq=-1))
     assert e.value.code == grpc.StatusCode.INVALID_ARGUMENT
+
+
+def test_a_correction_recomputes_what_follows(qstrrd_factory, qstrr_bin):
+    from test_cli import Cli, table
+
+    first = qstrrd_factory()
+    with qstrr.Client(first.address) as kb:
+        before = garage_and_car(kb).record_time
+        # The car was seen wrongly: it stopped at x = -5 (its front 3 m short of the door).
+        kb.append_poses([qstrr.PoseSample("car", at(s), (-5, 5, 0.1)) for s in (2, 4)],
+                        correction=True)
+        assert list(kb.events()) == []
+        assert kb.relation_at("car", "garage", at=at(4)).relation == "DC"
+        assert [s[0] for s in kb.relation_history("car", "garage", begin=T0)] == ["DC"]
+        # History is kept: as of before the correction, and as the audit trail.
+        old = list(kb.events(as_of=before))
+        assert [e.type for e in old] == ["onEnter", "onStartInside"]
+        audit = list(kb.events(include_superseded=True))
+        assert sorted(e.supersedes for e in audit if e.supersedes) == [e.seq for e in old]
+        # A watcher from the start sees the events, then the records superseding them.
+        watched = _watch(kb, 4)
+        assert [e.supersedes for e in watched] == [0, 0] + [e.seq for e in old]
+        # Corrected again: from x = -5 at 2 s it went on at 5 m/s after all: the front at the
+        # door at 2.6 s, wholly in at 3.4 s.
+        kb.append_poses([qstrr.PoseSample("car", at(4), (5, 5, 0.1))], correction=True)
+        events = list(kb.events())
+        assert [e.type for e in events] == ["onEnter", "onStartInside"]
+        assert near(events[0].time, 2.6) and near(events[1].time, 3.4)
+        cli = Cli(qstrr_bin, first.address)
+        rows = table(cli.out("event", "list", "--include-superseded"))
+        assert rows[0][-1] == "SUPERSEDES" and len(rows) == 1 + 6
+    first.kill()  # SIGKILL: the corrected history is what the restarted monitor goes on from
+    second = qstrrd_factory(db_path=first.db_path)
+    with qstrr.Client(second.address) as kb:
+        assert [e.time for e in kb.events()] == [e.time for e in events]
+        # On at 7.5 m/s from x = 15 at 6 s: the front at the far wall at 6.4 s, out at 6.93 s.
+        kb.append_poses([qstrr.PoseSample("car", at(s), (x, 5, 0.1)) for s, x in ((6, 15), (8, 30))])
+        later = list(kb.events())[2:]
+        assert [e.type for e in later] == ["onStopInside", "onLeave"]
+        assert near(later[0].time, 6.4) and near(later[1].time, 6 + 7 / 7.5)

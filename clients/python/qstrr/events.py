@@ -16,19 +16,22 @@ from qstrr.v1 import event_pb2
 @dataclass(frozen=True)
 class Event:
     """``type`` happened between subject and object at ``time`` (valid time); ``seq`` increases
-    over the store; ``record_time`` is when the samples that caused it were recorded."""
+    over the store; ``record_time`` is when the samples that caused it were recorded.
+    ``supersedes`` is set (a seq) on a supersession record: a correction of past samples
+    recomputed what followed them, and that event no longer holds."""
     seq: int
     type: str
     subject: str
     object: str
     time: Optional[_time.Time]
     record_time: Optional[_time.Time] = None
+    supersedes: int = 0
     proto: Any = _proto_field()
 
     @classmethod
     def from_proto(cls, m):
         return cls(m.seq, m.type, m.subject_id, m.object_id, _time.field_time(m, "valid_time"),
-                   _time.field_time(m, "record_time"), m)
+                   _time.field_time(m, "record_time"), m.supersedes_seq, m)
 
 
 @dataclass(frozen=True)
@@ -52,11 +55,14 @@ class EventsMixin:
     """The EventService methods of qstrr.Client (which sets ``event_stub``)."""
 
     def events(self, begin=None, end=None, type=None, entity=None,  # noqa: A002
-               concept=None, as_of=None, page_size=None):
+               concept=None, as_of=None, page_size=None, include_superseded=False):
         """Generator of the events with valid time in [begin, end), of ``type``, whose subject
-        or object is ``entity`` (or of ``concept`` or a subconcept), by valid time."""
+        or object is ``entity`` (or of ``concept`` or a subconcept), by valid time; with
+        ``include_superseded`` also those corrections superseded, and the supersession
+        records."""
         req = event_pb2.ListEventsRequest(event_type=type or "", entity_id=entity or "",
-                                          concept_name=concept or "", page_size=page_size or 0)
+                                          concept_name=concept or "", page_size=page_size or 0,
+                                          include_superseded=include_superseded)
         _time.set_time(req.window, "begin", begin)
         _time.set_time(req.window, "end", end)
         if as_of is not None:
