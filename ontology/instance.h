@@ -126,6 +126,22 @@ struct PoseSample {
   TimeNs record_time = 0;  // set by the store
 };
 
+// A value of an attached entity's joint (radians for a hinge, metres for a slider).
+struct JointValue {
+  std::string entity_id;
+  TimeNs valid_time = 0;
+  double value = 0;
+  TimeNs record_time = 0;  // set by the store
+};
+
+// How the subject of an attachment relation moves with its object (proto Attachment):
+// pose(t) = object(t) * offset * joint(t), the joint turning about or sliding along `axis`.
+struct Attachment {
+  std::optional<Pose> offset;  // unset in a request: where the child is (KnowledgeBase fills it)
+  std::optional<Vec3> axis;  // a hinge's or a slider's; unset for a rigid attachment
+  bool operator==(const Attachment&) const = default;
+};
+
 struct RelationAssertion {
   std::string id;
   std::string subject_id;
@@ -135,6 +151,7 @@ struct RelationAssertion {
   std::string source;
   RecordInfo record;                   // set by the store
   std::optional<TimeNs> retracted_at;  // set by the store
+  std::optional<Attachment> attachment;
 };
 
 }  // namespace qstrr::ontology

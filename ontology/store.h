@@ -100,6 +100,27 @@ struct PoseBatch {
   DerivedFacts derived = {};
 };
 
+struct JointBatch {
+  std::vector<JointValue> values;
+  DerivedFacts derived = {};
+};
+
+struct JointQuery {
+  std::string entity_id;
+  TimeNs begin = kTimeMin;  // [begin, end)
+  TimeNs end = kTimeMax;
+  ReadOptions read;
+  int limit = 1000;
+  // Also the newest value before `begin` and the first at or after `end` (to interpolate
+  // over the window); `limit` counts the values inside only.
+  bool with_neighbours = false;
+};
+
+struct JointPage {
+  std::vector<JointValue> values;
+  std::optional<TimeNs> next_begin;  // where the next page starts; unset on the last page
+};
+
 // The stored samples around a valid time t: the newest at or before t, and the first after it.
 struct PoseNeighbours {
   std::optional<PoseSample> at_or_before;
@@ -199,6 +220,14 @@ class Store {
   // the entity's newest stored one. \pre valid times increase per entity in the batch.
   virtual absl::StatusOr<TimeNs> AppendPoses(const PoseBatch& batch) = 0;
 
+  // Appends a batch of joint values, with what was derived from them, atomically and returns
+  // its record time. NOT_FOUND for an unknown entity; FAILED_PRECONDITION for a deleted one or a
+  // value not newer than the entity's newest stored one. \pre valid times increase per entity.
+  virtual absl::StatusOr<TimeNs> AppendJointValues(const JointBatch& batch) = 0;
+
+  // Values with valid time in [begin, end), ascending. NOT_FOUND for an unknown entity.
+  virtual absl::StatusOr<JointPage> ListJointValues(const JointQuery& query) = 0;
+
   // The events of `query`, by valid time then sequence number (by sequence number with
   // after_seq).
   virtual absl::StatusOr<EventPage> ListEvents(const EventQuery& query) = 0;
@@ -226,9 +255,11 @@ class Store {
   // Samples with valid time in [begin, end), ascending; the latest record of each valid time.
   virtual absl::StatusOr<PosePage> ListPoses(const PoseQuery& query) = 0;
 
-  // Appends an assertion. ALREADY_EXISTS for a used id; NOT_FOUND for an unknown subject or
-  // object; FAILED_PRECONDITION for one deleted before the interval begins.
-  virtual absl::StatusOr<RelationAssertion> AssertRelation(const RelationAssertion& assertion) = 0;
+  // Appends an assertion (with its attachment, when set) and what was derived from it (an
+  // attachment moves its subject). ALREADY_EXISTS for a used id; NOT_FOUND for an unknown
+  // subject or object; FAILED_PRECONDITION for one deleted before the interval begins.
+  virtual absl::StatusOr<RelationAssertion> AssertRelation(const RelationAssertion& assertion,
+                                                           const DerivedFacts& derived) = 0;
 
   // Retracts an assertion (a tombstone; history keeps it). NOT_FOUND for an unknown id,
   // FAILED_PRECONDITION for one already retracted. Returns the record time.

@@ -233,4 +233,8 @@ absl::Status ValidateAttributes(const PhysicalAttributes& a) {
   return absl::OkStatus();
 }
 
+absl::Status WithField(absl::string_view field, const absl::Status& s) {
+  return absl::Status(s.code(), absl::StrCat(field, ": ", s.message()));
+}
+
 }  // namespace qstrr::ontology

@@ -14,6 +14,9 @@ namespace qstrr::ontology {
 // Entity and assertion ids: [A-Za-z0-9_.:-]{1,128}.
 absl::Status ValidateId(absl::string_view id);
 
+// `s` with "field: " before its message (the code kept): where in a request it went wrong.
+absl::Status WithField(absl::string_view field, const absl::Status& s);
+
 // Frame ids: 1 to 256 printable ASCII characters without spaces.
 absl::Status ValidateFrameId(absl::string_view frame_id);
 

@@ -285,6 +285,14 @@ absl::StatusOr<TimeNs> KnowledgeBase::AppendPoses(ontology::PoseBatch batch) {
     }
     if (auto st = ontology::ValidatePose(s.pose); !st.ok()) return Prefixed(where("pose"), st);
     auto [it, first] = last.emplace(s.entity_id, s.valid_time);
+    if (first) {
+      if (std::optional<AttachmentInfo> a = AttachmentOf(s.entity_id, {})) {
+        return absl::FailedPreconditionError(absl::StrCat(
+            "samples[", i, "]: entity '", s.entity_id, "' is attached to '", a->parent,
+            "' (assertion '", a->assertion_id, "'): it moves with its parent, send the ",
+            "parent's poses", a->kind == geometry::Joint::Kind::kFixed ? "" : " or joint values"));
+      }
+    }
     if (!first) {
       if (s.valid_time <= it->second) {
         return absl::InvalidArgumentError(absl::StrCat(
@@ -298,29 +306,34 @@ absl::StatusOr<TimeNs> KnowledgeBase::AppendPoses(ontology::PoseBatch batch) {
   absl::MutexLock lock(&monitor_mutex_);
   bool moved = false;
   const absl::Status derived = Derive(&batch, &moved);
-  absl::StatusOr<TimeNs> record_time =
-      derived.ok() ? store_->AppendPoses(batch) : absl::StatusOr<TimeNs>(derived);
-  if (record_time.ok() &&
-      !(batch.derived.events.empty() && batch.derived.superseded.empty())) {
-    // Watchers wake up; they read the new events from the store.
-    if (auto latest = store_->LatestEventSeq(); latest.ok()) {
-      absl::MutexLock events(&events_mutex_);
-      latest_event_seq_ = std::max(latest_event_seq_, *latest);
-    }
-  }
-  if (!record_time.ok() && moved) {
-    // The monitor moved on with samples that were refused: start it again from the store.
-    if (auto s = LoadMonitor(); !s.ok()) {
-      return absl::InternalError(absl::StrCat(record_time.status().message(),
-                                              "; and reloading the monitor failed: ", s.message()));
-    }
-  }
-  return record_time;
+  return Commit(moved, batch.derived, [&]() -> absl::StatusOr<TimeNs> {
+    if (!derived.ok()) return derived;
+    return store_->AppendPoses(batch);
+  });
 }
 
 absl::StatusOr<PoseAt> KnowledgeBase::GetPose(const std::string& entity_id, TimeNs t,
                                               ontology::ReadOptions read) {
   if (auto s = ontology::ValidateId(entity_id); !s.ok()) return Prefixed("entity_id: ", s);
+  if (AttachmentOf(entity_id, read)) {
+    // Composed from its parent's motion and its joint; a root without samples is at rest.
+    auto motion = MotionOf(entity_id, t, t, read);
+    if (!motion.ok()) return motion.status();
+    const geometry::Trajectory& root = *motion->chain.front();
+    if (motion->sampled && t < root.samples().front().first) {
+      return absl::OutOfRangeError(absl::StrCat(
+          "entity '", entity_id, "' has no pose at ", FormatTime(t), ": the first sample of the ",
+          "entity it is attached to is at ", FormatTime(root.samples().front().first)));
+    }
+    PoseAt out;
+    out.sample.entity_id = entity_id;
+    out.sample.valid_time = t;
+    out.sample.frame_id = motion->frame_id;
+    out.sample.record_time = motion->record_time;
+    out.sample.pose = FromGeometryPose(motion->trajectory().At(t));
+    out.interpolated = true;
+    return out;
+  }
   auto around = store_->GetPoseNeighbours(entity_id, t, read);
   if (!around.ok()) return around.status();
   if (!around->at_or_before) {
@@ -369,6 +382,7 @@ absl::StatusOr<ontology::RelationAssertion> KnowledgeBase::AssertRelation(
                      FormatTime(a.valid.begin), " (intervals are half-open and not empty)"));
   }
   if (a.source.size() > 1024) return absl::InvalidArgumentError("source is longer than 1024 bytes");
+  std::optional<geometry::Joint::Kind> kind;
   {
     absl::ReaderMutexLock lock(&mutex_);
     const ontology::RelationType* type = current_.FindRelationType(a.relation);
@@ -380,17 +394,34 @@ absl::StatusOr<ontology::RelationAssertion> KnowledgeBase::AssertRelation(
       return absl::InvalidArgumentError(absl::StrCat(
           "relation '", a.relation, "' is irreflexive: an entity cannot be in it with itself"));
     }
+    kind = AttachmentKind(a.relation);
+  }
+  if (a.attachment && !kind) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "attachment: relation '", a.relation, "' is not an attachment (origins_locked, ",
+        "free_rotation_around_axis, sliding, or a subrelation of one of them)"));
   }
   if (a.id.empty()) {
     a.id = GenerateId(a.relation);
   } else if (auto s = ontology::ValidateId(a.id); !s.ok()) {
     return Prefixed("id: ", s);
   }
-  return store_->AssertRelation(a);
+  if (kind) return Attach(std::move(a), *kind);
+  return store_->AssertRelation(a, {});
 }
 
 absl::StatusOr<TimeNs> KnowledgeBase::RetractRelation(const std::string& id) {
   if (auto s = ontology::ValidateId(id); !s.ok()) return Prefixed("id: ", s);
+  {
+    absl::MutexLock lock(&attachments_mutex_);
+    for (const auto& [child, a] : attachments_) {
+      if (a.assertion_id == id) {
+        return absl::FailedPreconditionError(absl::StrCat(
+            "relation assertion '", id, "' attaches '", child, "' to '", a.parent,
+            "': detaching is not supported (delete the child to take it away)"));
+      }
+    }
+  }
   return store_->RetractRelation(id);
 }
 

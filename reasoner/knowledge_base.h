@@ -11,12 +11,14 @@
 #ifndef QSTRR_REASONER_KNOWLEDGE_BASE_H_
 #define QSTRR_REASONER_KNOWLEDGE_BASE_H_
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "absl/base/thread_annotations.h"
+#include "absl/container/flat_hash_map.h"
 #include "absl/status/statusor.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
@@ -103,6 +105,32 @@ class KnowledgeBase {
                                  ontology::ReadOptions read);
   absl::StatusOr<ontology::PosePage> ListPoses(const ontology::PoseQuery& query);
 
+  // The samples of a planned path (geometry::PlannedPath: the waypoints at a constant speed
+  // from `start`), appended as one batch by AppendPoses.
+  absl::StatusOr<ontology::TimeNs> AppendPath(const std::string& entity_id,
+                                              const std::string& frame_id, ontology::TimeNs start,
+                                              std::vector<ontology::Pose> waypoints, double speed,
+                                              bool correction);
+
+  // Joint values of attached entities with a hinge or a slider (knowledge_base_motion.cc):
+  // FAILED_PRECONDITION for an entity that is not attached so, or a value not newer than its
+  // newest; what the monitor derives is written with them.
+  absl::StatusOr<ontology::TimeNs> AppendJointValues(ontology::JointBatch batch);
+  absl::StatusOr<ontology::JointPage> ListJointValues(const ontology::JointQuery& query);
+
+  // The motion of an entity around [begin, end]: its samples there (with the one before and the
+  // one after), at rest without samples, or, attached, its parent's motion through its joint.
+  // `chain` owns the trajectories from the root down (an attached one reads its parent's).
+  struct Motion {
+    std::vector<std::unique_ptr<geometry::Trajectory>> chain;
+    std::string frame_id;    // the root's frame; empty for a root at rest
+    ontology::TimeNs record_time = 0;  // the latest record time of what it was made of
+    bool sampled = false;    // the root has samples
+    const geometry::Trajectory& trajectory() const { return *chain.back(); }
+  };
+  absl::StatusOr<Motion> MotionOf(const std::string& entity_id, ontology::TimeNs begin,
+                                  ontology::TimeNs end, ontology::ReadOptions read);
+
   // Events the monitor derived, by valid time: `query.types` holds at most one event type;
   // `concept_name` (unless empty) keeps the events whose subject or object is of that concept or
   // a subconcept.
@@ -169,7 +197,9 @@ class KnowledgeBase {
                                            ontology::TimeNs t, ontology::ReadOptions read);
 
   // Checks the relation type exists, the interval, and the relation's axioms (an irreflexive
-  // relation of an entity to itself is refused); an empty id gets a generated one.
+  // relation of an entity to itself is refused); an empty id gets a generated one. An
+  // attachment relation (proto Attachment) attaches its subject to its object: checked and
+  // completed by PrepareAttachment, then followed by the monitor.
   absl::StatusOr<ontology::RelationAssertion> AssertRelation(ontology::RelationAssertion a);
   absl::StatusOr<ontology::TimeNs> RetractRelation(const std::string& id);
   // `query.relations` holds at most one relation type: it is expanded to its specialisations.
@@ -191,13 +221,42 @@ class KnowledgeBase {
   // The monitor: loaded from the store on open (entities with shapes, then every sample), fed
   // by AppendPoses, told of entities created, reshaped and deleted (knowledge_base_monitor.cc).
   absl::Status LoadMonitor() ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
-  absl::Status FeedMonitor(const std::string& id, ontology::ReadOptions read)
-      ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
   void MonitorEntity(const ontology::EntityVersion& version);
   void ForgetEntity(const std::string& id);
   // Fills batch->derived; `moved` tells whether the monitor moved on (a batch refused then, by
   // the monitor or the store, has it reloaded from the store).
   absl::Status Derive(ontology::PoseBatch* batch, bool* moved)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
+
+  // Attachments (knowledge_base_motion.cc).
+  struct AttachmentInfo {
+    std::string assertion_id;
+    std::string child;
+    std::string parent;
+    ontology::Attachment attachment;  // offset set
+    geometry::Joint::Kind kind = geometry::Joint::Kind::kFixed;
+    ontology::TimeNs record_time = 0;
+  };
+  // The attachment's joint with these values.
+  static geometry::Joint JointOf(const AttachmentInfo& a,
+                                 std::vector<std::pair<geometry::Instant, double>> values);
+  // The joint of an attachment relation type (origins_locked, free_rotation_around_axis,
+  // sliding and their subrelations); nullopt for any other relation.
+  std::optional<geometry::Joint::Kind> AttachmentKind(const std::string& relation) const
+      ABSL_SHARED_LOCKS_REQUIRED(mutex_);
+  absl::Status LoadAttachments() ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
+  // Checks an attachment (the entities, its being the child's only one, no cycle, the axis)
+  // and fills in its offset.
+  absl::Status PrepareAttachment(ontology::RelationAssertion& a, geometry::Joint::Kind kind)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
+  absl::StatusOr<ontology::RelationAssertion> Attach(ontology::RelationAssertion a,
+                                                     geometry::Joint::Kind kind);
+  std::optional<AttachmentInfo> AttachmentOf(const std::string& child,
+                                             ontology::ReadOptions read) const;
+  // Writes what `write` stores with the derived facts; a failure after the monitor moved
+  // reloads it; stored events wake the watchers.
+  absl::StatusOr<ontology::TimeNs> Commit(bool moved, const ontology::DerivedFacts& derived,
+                                          const std::function<absl::StatusOr<ontology::TimeNs>()>& write)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
 
   const ontology::Definitions base_;
@@ -210,6 +269,10 @@ class KnowledgeBase {
 
   mutable absl::Mutex mutex_;
   ontology::Ontology current_ ABSL_GUARDED_BY(mutex_);
+
+  mutable absl::Mutex attachments_mutex_ ABSL_ACQUIRED_AFTER(monitor_mutex_);
+  // By child id; loaded on open, extended by Attach.
+  absl::flat_hash_map<std::string, AttachmentInfo> attachments_ ABSL_GUARDED_BY(attachments_mutex_);
 
   mutable absl::Mutex events_mutex_;
   int64_t latest_event_seq_ ABSL_GUARDED_BY(events_mutex_) = 0;

@@ -1,6 +1,7 @@
 // The knowledge base's monitor (knowledge_base.h): loading it from the store, keeping it told of
 // entities, deriving relation changes and events from pose batches, and reading them back.
 #include <algorithm>
+#include <cmath>
 #include <utility>
 
 #include "absl/container/flat_hash_map.h"
@@ -12,6 +13,7 @@
 
 namespace qstrr::reasoner {
 
+using ontology::FormatTime;
 using ontology::TimeNs;
 
 absl::Status KnowledgeBase::LoadMonitor() {
@@ -19,7 +21,13 @@ absl::Status KnowledgeBase::LoadMonitor() {
     absl::ReaderMutexLock lock(&mutex_);
     monitor_ = std::make_unique<Monitor>(&current_, MonitorOptions{});
   }
+  if (auto s = LoadAttachments(); !s.ok()) return s;
   if (!options_.monitor) return absl::OkStatus();
+  absl::flat_hash_map<std::string, AttachmentInfo> attachments;
+  {
+    absl::MutexLock lock(&attachments_mutex_);
+    attachments = attachments_;
+  }
   ontology::EntityQuery query;
   query.limit = 1000;
   std::vector<std::string> followed;
@@ -29,7 +37,15 @@ absl::Status KnowledgeBase::LoadMonitor() {
     for (const ontology::EntityVersion& v : page->entities) {
       auto solid = ToSolid(v.entity.shape);
       if (!solid.ok() || !*solid) continue;
-      if (auto s = monitor_->AddEntity(v.entity.id, v.entity.concept_name, **std::move(solid));
+      // A child whose parent is gone stays where the parent left it.
+      geometry::Pose rest = geometry::Pose::Identity();
+      if (attachments.contains(v.entity.id)) {
+        auto motion = MotionOf(v.entity.id, ontology::kTimeMax, ontology::kTimeMax, {});
+        if (!motion.ok()) return motion.status();
+        rest = motion->trajectory().At(ontology::kTimeMax);
+      }
+      if (auto s = monitor_->AddEntity(v.entity.id, v.entity.concept_name, **std::move(solid),
+                                       rest);
           !s.ok()) {
         return s;
       }
@@ -56,12 +72,41 @@ absl::Status KnowledgeBase::LoadMonitor() {
       q.begin = *page->next_begin;
     }
   }
+  // Attachments (a parent the monitor does not follow is gone: its child stays put), first
+  // samples, joint values, the rest.
+  for (const auto& [child, a] : attachments) {
+    if (!monitor_->Contains(child) || !monitor_->Contains(a.parent)) continue;
+    if (auto s = monitor_->Attach(child, a.parent, ToGeometryPose(*a.attachment.offset),
+                                  JointOf(a, {}));
+        !s.ok()) {
+      return s;
+    }
+  }
+  absl::flat_hash_map<std::string, std::vector<std::pair<Instant, double>>> joints;
+  for (const auto& [child, a] : attachments) {
+    if (a.kind == geometry::Joint::Kind::kFixed || !monitor_->Contains(child)) continue;
+    ontology::JointQuery q;
+    q.entity_id = child;
+    q.limit = 10000;
+    auto& out = joints[child];
+    while (true) {
+      auto page = store_->ListJointValues(q);
+      if (!page.ok()) return page.status();
+      for (const auto& v : page->values) out.push_back({v.valid_time, v.value});
+      if (!page->next_begin) break;
+      q.begin = *page->next_begin;
+    }
+  }
   absl::ReaderMutexLock lock(&mutex_);
   for (const std::string& id : followed) {
     const auto& s = samples[id];
     if (!s.empty()) {
       if (auto u = monitor_->AppendSamples(id, {s.front()}); !u.ok()) return u.status();
     }
+  }
+  for (const auto& [child, values] : joints) {
+    if (values.empty()) continue;
+    if (auto u = monitor_->AppendJointValues(child, values); !u.ok()) return u.status();
   }
   for (const std::string& id : followed) {
     const auto& s = samples[id];
@@ -147,6 +192,85 @@ absl::Status KnowledgeBase::Derive(ontology::PoseBatch* batch, bool* moved) {
     AddDerived(*update, &batch->derived);
   }
   return absl::OkStatus();
+}
+
+absl::StatusOr<TimeNs> KnowledgeBase::Commit(
+    bool moved, const ontology::DerivedFacts& derived,
+    const std::function<absl::StatusOr<TimeNs>()>& write) {
+  absl::StatusOr<TimeNs> record_time = write();
+  if (record_time.ok() && !(derived.events.empty() && derived.superseded.empty())) {
+    // Watchers wake up; they read the new events from the store.
+    if (auto latest = store_->LatestEventSeq(); latest.ok()) {
+      absl::MutexLock events(&events_mutex_);
+      latest_event_seq_ = std::max(latest_event_seq_, *latest);
+    }
+  }
+  if (!record_time.ok() && moved) {
+    // The monitor moved on with values that were refused: start it again from the store.
+    if (auto s = LoadMonitor(); !s.ok()) {
+      return absl::InternalError(absl::StrCat(record_time.status().message(),
+                                              "; and reloading the monitor failed: ", s.message()));
+    }
+  }
+  return record_time;
+}
+
+absl::StatusOr<TimeNs> KnowledgeBase::AppendJointValues(ontology::JointBatch batch) {
+  if (batch.values.empty()) return absl::InvalidArgumentError("values is empty");
+  // Each entity's values in batch order, checked.
+  std::vector<std::pair<std::string, std::vector<std::pair<Instant, double>>>> by_entity;
+  absl::flat_hash_map<std::string, std::size_t> index;
+  for (std::size_t i = 0; i < batch.values.size(); ++i) {
+    const ontology::JointValue& v = batch.values[i];
+    const std::string where = absl::StrCat("values[", i, "]");
+    if (auto s = ontology::ValidateId(v.entity_id); !s.ok()) {
+      return ontology::WithField(absl::StrCat(where, ".entity_id"), s);
+    }
+    if (!std::isfinite(v.value)) {
+      return absl::InvalidArgumentError(absl::StrCat(where, ".value: not a finite number"));
+    }
+    auto [it, added] = index.try_emplace(v.entity_id, by_entity.size());
+    if (added) {
+      std::optional<AttachmentInfo> a = AttachmentOf(v.entity_id, {});
+      if (!a || a->kind == geometry::Joint::Kind::kFixed) {
+        return absl::FailedPreconditionError(absl::StrCat(
+            where, ": entity '", v.entity_id, "' is not attached by a hinge or a slider",
+            a ? absl::StrCat(" (its attachment to '", a->parent, "' is rigid)") : ""));
+      }
+      by_entity.push_back({v.entity_id, {}});
+    } else if (v.valid_time <= by_entity[it->second].second.back().first) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          where, ".valid_time: ", FormatTime(v.valid_time), " is not after the batch's previous ",
+          "value of entity '", v.entity_id, "' (valid times must increase per entity)"));
+    }
+    by_entity[it->second].second.push_back({v.valid_time, v.value});
+  }
+  absl::MutexLock lock(&monitor_mutex_);
+  bool moved = false;
+  absl::Status derived = [&]() -> absl::Status {
+    if (!options_.monitor) return absl::OkStatus();
+    for (const auto& [id, values] : by_entity) {
+      if (!monitor_->Contains(id)) continue;
+      if (auto s = monitor_->CheckJointValues(id, values); !s.ok()) {
+        // Not after the newest: the store refuses it with a better message.
+        if (s.code() == absl::StatusCode::kInvalidArgument) return absl::OkStatus();
+        return s;
+      }
+    }
+    absl::ReaderMutexLock ontology(&mutex_);
+    for (const auto& [id, values] : by_entity) {
+      if (!monitor_->Contains(id)) continue;
+      moved = true;
+      auto update = monitor_->AppendJointValues(id, values);
+      if (!update.ok()) return update.status();
+      AddDerived(*update, &batch.derived);
+    }
+    return absl::OkStatus();
+  }();
+  return Commit(moved, batch.derived, [&]() -> absl::StatusOr<TimeNs> {
+    if (!derived.ok()) return derived;
+    return store_->AppendJointValues(batch);
+  });
 }
 
 absl::StatusOr<ontology::EventPage> KnowledgeBase::ListEvents(ontology::EventQuery query,

@@ -229,17 +229,16 @@ absl::StatusOr<MonitorUpdate> Monitor::AppendSamples(
   return FollowMoved(moved);
 }
 
-absl::StatusOr<MonitorUpdate> Monitor::AppendJointValues(
-    const std::string& id, const std::vector<std::pair<Instant, double>>& values) {
+absl::Status Monitor::CheckJointValues(const std::string& id,
+                                       const std::vector<std::pair<Instant, double>>& values) const {
   auto it = entities_.find(id);
   if (it == entities_.end()) {
     return absl::NotFoundError(absl::StrCat("the monitor does not follow '", id, "'"));
   }
-  Entity& e = *it->second;
+  const Entity& e = *it->second;
   if (e.parent == nullptr || e.joint.kind == geometry::Joint::Kind::kFixed) {
     return absl::FailedPreconditionError(absl::StrCat("'", id, "' has no hinge or slider to move"));
   }
-  if (values.empty()) return MonitorUpdate{};
   const Instant newest = e.joint.values.empty() ? kAlways : e.joint.values.back().first;
   for (std::size_t i = 0; i < values.size(); ++i) {
     const Instant before = i == 0 ? newest : values[i - 1].first;
@@ -249,6 +248,14 @@ absl::StatusOr<MonitorUpdate> Monitor::AppendJointValues(
                                                      " ns"));
     }
   }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<MonitorUpdate> Monitor::AppendJointValues(
+    const std::string& id, const std::vector<std::pair<Instant, double>>& values) {
+  if (auto s = CheckJointValues(id, values); !s.ok()) return s;
+  if (values.empty()) return MonitorUpdate{};
+  Entity& e = *entities_.at(id);
   std::vector<std::pair<Entity*, Instant>> moved;
   for (Entity* m : Subtree(e)) {
     const Instant prev = Newest(*m);

@@ -122,6 +122,9 @@ class Monitor {
   // NOT_FOUND, INVALID_ARGUMENT, FAILED_PRECONDITION (not attached, or a fixed joint).
   absl::StatusOr<MonitorUpdate> AppendJointValues(
       const std::string& id, const std::vector<std::pair<Instant, double>>& values);
+  // The checks of AppendJointValues alone.
+  absl::Status CheckJointValues(const std::string& id,
+                                const std::vector<std::pair<Instant, double>>& values) const;
 
   // The relation of a to b now known at its frontier, and that frontier; nullopt for unknown
   // ids or a pair not followed yet.

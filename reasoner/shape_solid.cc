@@ -3,6 +3,7 @@
 #include <variant>
 
 #include "absl/strings/str_cat.h"
+#include "ontology/validate.h"
 #include "geometry/mass_properties.h"
 
 namespace qstrr::reasoner {
@@ -16,14 +17,10 @@ geometry::Ring2 ToRing(const ontology::Ring& r) {
   return out;
 }
 
-absl::Status Prefixed(absl::string_view field, const absl::Status& s) {
-  return absl::Status(s.code(), absl::StrCat(field, ": ", s.message()));
-}
-
 template <typename T>
 absl::StatusOr<std::optional<geometry::Solid>> Wrap(absl::string_view field,
                                                     absl::StatusOr<T> solid) {
-  if (!solid.ok()) return Prefixed(field, solid.status());
+  if (!solid.ok()) return ontology::WithField(field, solid.status());
   return std::optional<geometry::Solid>(*std::move(solid));
 }
 

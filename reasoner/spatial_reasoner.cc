@@ -6,16 +6,13 @@
 #include "absl/container/flat_hash_set.h"
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "ontology/validate.h"
 #include "reasoner/coverage.h"
 #include "reasoner/scene.h"
 #include "reasoner/shape_solid.h"
 
 namespace qstrr::reasoner {
 namespace {
-
-absl::Status Prefixed(absl::string_view field, const absl::Status& s) {
-  return absl::Status(s.code(), absl::StrCat(field, ": ", s.message()));
-}
 
 // The scene at t with the request's entities checked: NOT_FOUND naming the field for one that
 // does not exist at t.
@@ -26,12 +23,12 @@ absl::StatusOr<std::unique_ptr<Scene>> Load(
   if (!scene.ok()) return scene.status();
   for (const auto& [field, id] : named) {
     if (auto e = (*scene)->Entity(*id, /*require_exists=*/true); !e.ok()) {
-      return Prefixed(field, e.status());
+      return ontology::WithField(field, e.status());
     }
   }
   for (std::size_t i = 0; i < context.entity_ids.size(); ++i) {
     if (auto e = (*scene)->Entity(context.entity_ids[i], /*require_exists=*/true); !e.ok()) {
-      return Prefixed(absl::StrCat("context.entity_ids[", i, "]"), e.status());
+      return ontology::WithField(absl::StrCat("context.entity_ids[", i, "]"), e.status());
     }
   }
   return scene;
@@ -290,67 +287,26 @@ absl::StatusOr<SpatialReasoner::Related> SpatialReasoner::QueryRelated(
 
 namespace {
 
-// The entity's solid and its motion over [begin, end]: the samples in the window with the one
-// before and the one after, or at rest without samples.
+// The entity's solid and its motion around [begin, end] (KnowledgeBase::MotionOf).
 struct Moving {
   std::string id;
   geometry::Solid solid;
-  geometry::Trajectory motion;
+  KnowledgeBase::Motion motion;
 };
 
 absl::StatusOr<Moving> LoadMoving(KnowledgeBase* kb, const std::string& field,
                                   const std::string& id, ontology::TimeNs begin,
                                   ontology::TimeNs end, ontology::ReadOptions read) {
   auto version = kb->GetEntity(id, end - 1, read);
-  if (!version.ok()) return Prefixed(field, version.status());
+  if (!version.ok()) return ontology::WithField(field, version.status());
   auto solid = ToSolid(version->entity.shape);
-  if (!solid.ok()) return Prefixed(field, solid.status());
+  if (!solid.ok()) return ontology::WithField(field, solid.status());
   if (!*solid) {
     return absl::InvalidArgumentError(
         absl::StrCat(field, ": entity '", id, "' has no shape to see or be seen with"));
   }
-  std::vector<std::pair<Instant, geometry::Pose>> samples;
-  auto add = [&](const ontology::PoseSample& s) {
-    if (samples.empty() || s.valid_time > samples.back().first) {
-      samples.push_back({s.valid_time, ToGeometryPose(s.pose)});
-    }
-  };
-  ontology::PoseQuery all;
-  all.entity_id = id;
-  all.read = read;
-  all.limit = 1;
-  auto any = kb->ListPoses(all);
-  if (!any.ok()) return Prefixed(field, any.status());
-  if (any->samples.empty()) return Moving{id, **std::move(solid), geometry::Trajectory()};
-  auto first = kb->GetPose(id, begin, read);
-  if (first.ok()) add(first->sample);
-  ontology::PoseQuery window;
-  window.entity_id = id;
-  window.begin = begin;
-  window.end = end;
-  window.read = read;
-  window.limit = 10000;
-  while (true) {
-    auto page = kb->ListPoses(window);
-    if (!page.ok()) return Prefixed(field, page.status());
-    for (const auto& s : page->samples) add(s);
-    if (!page->next_begin) break;
-    window.begin = *page->next_begin;
-  }
-  ontology::PoseQuery after;
-  after.entity_id = id;
-  after.begin = end;
-  after.read = read;
-  after.limit = 1;
-  if (auto page = kb->ListPoses(after); page.ok()) {
-    for (const auto& s : page->samples) add(s);
-  }
-  if (samples.empty()) {
-    return absl::InvalidArgumentError(
-        absl::StrCat(field, ": entity '", id, "' has no pose in the window"));
-  }
-  auto motion = geometry::Trajectory::FromSamples(std::move(samples));
-  if (!motion.ok()) return motion.status();
+  auto motion = kb->MotionOf(id, begin, end, read);
+  if (!motion.ok()) return ontology::WithField(field, motion.status());
   return Moving{id, **std::move(solid), *std::move(motion)};
 }
 
@@ -378,8 +334,8 @@ absl::StatusOr<SpatialReasoner::CoverageReport> SpatialReasoner::Coverage(
     spaces.push_back(*std::move(m));
   }
   std::vector<MovingSolid> views;
-  for (const Moving& m : spaces) views.push_back({m.id, &m.solid, &m.motion});
-  auto coverage = ComputeCoverage({who->id, &who->solid, &who->motion}, views, begin, end);
+  for (const Moving& m : spaces) views.push_back({m.id, &m.solid, &m.motion.trajectory()});
+  auto coverage = ComputeCoverage({who->id, &who->solid, &who->motion.trajectory()}, views, begin, end);
   if (!coverage.ok()) return coverage.status();
   CoverageReport out;
   auto interval = [](const TimeSpan& s) { return ontology::Interval{s.begin, s.end}; };

@@ -288,6 +288,11 @@ absl::StatusOr<RelationAssertion> FromProto(const v1::RelationAssertion& a) {
   auto valid = FromProto(a.valid(), a.has_valid(), /*begin_required=*/true, "assertion.valid");
   if (!valid.ok()) return valid.status();
   out.valid = *valid;
+  if (a.has_attachment()) {
+    Attachment& at = out.attachment.emplace();
+    if (a.attachment().has_offset()) at.offset = FromProto(a.attachment().offset());
+    if (a.attachment().has_axis()) at.axis = FromProto(a.attachment().axis());
+  }
   return out;
 }
 
@@ -301,6 +306,31 @@ void ToProto(const RelationAssertion& a, v1::RelationAssertion* out) {
   *out->mutable_record()->mutable_record_time() = ToProto(a.record.record_time);
   out->mutable_record()->set_version(a.record.version);
   if (a.retracted_at) *out->mutable_retracted_at() = ToProto(*a.retracted_at);
+  if (a.attachment) {
+    v1::Attachment* at = out->mutable_attachment();
+    if (a.attachment->offset) ToProto(*a.attachment->offset, at->mutable_offset());
+    if (a.attachment->axis) ToProto(*a.attachment->axis, at->mutable_axis());
+  }
+}
+
+absl::StatusOr<JointValue> FromProto(const v1::JointValue& v, absl::string_view field) {
+  JointValue out;
+  out.entity_id = v.entity_id();
+  if (!v.has_valid_time()) {
+    return absl::InvalidArgumentError(absl::StrCat(field, ".valid_time: required"));
+  }
+  auto t = FromProto(v.valid_time(), absl::StrCat(field, ".valid_time"));
+  if (!t.ok()) return t.status();
+  out.valid_time = *t;
+  out.value = v.value();
+  return out;
+}
+
+void ToProto(const JointValue& v, v1::JointValue* out) {
+  out->set_entity_id(v.entity_id);
+  *out->mutable_valid_time() = ToProto(v.valid_time);
+  out->set_value(v.value);
+  *out->mutable_record_time() = ToProto(v.record_time);
 }
 
 absl::StatusOr<Concept> FromProto(const v1::Concept& c) {

@@ -50,6 +50,10 @@ absl::StatusOr<ontology::PoseSample> FromProto(const v1::PoseSample& sample,
                                                absl::string_view field);
 void ToProto(const ontology::PoseSample& sample, v1::PoseSample* out);
 
+absl::StatusOr<ontology::JointValue> FromProto(const v1::JointValue& value,
+                                               absl::string_view field);
+void ToProto(const ontology::JointValue& value, v1::JointValue* out);
+
 absl::StatusOr<ontology::RelationAssertion> FromProto(const v1::RelationAssertion& a);
 void ToProto(const ontology::RelationAssertion& a, v1::RelationAssertion* out);
 

@@ -102,4 +102,77 @@ grpc::Status PoseService::ListPoses(grpc::ServerContext*, const v1::ListPosesReq
   return grpc::Status::OK;
 }
 
+grpc::Status PoseService::AppendPath(grpc::ServerContext*, const v1::AppendPathRequest* r,
+                                     v1::AppendPosesResponse* out) {
+  if (!r->has_start()) return ToGrpcStatus(absl::InvalidArgumentError("start: required"));
+  auto start = FromProto(r->start(), "start");
+  if (!start.ok()) return ToGrpcStatus(start.status());
+  if (r->waypoints_size() > kMaxSamplesPerBatch) {
+    return ToGrpcStatus(absl::ResourceExhaustedError(absl::StrCat(
+        "path has ", r->waypoints_size(), " waypoints; at most ", kMaxSamplesPerBatch)));
+  }
+  std::vector<ontology::Pose> waypoints;
+  for (const v1::Pose& p : r->waypoints()) waypoints.push_back(FromProto(p));
+  auto record_time = kb_->AppendPath(r->entity_id(), r->frame_id(), *start, std::move(waypoints),
+                                     r->speed(), r->correction());
+  if (!record_time.ok()) return ToGrpcStatus(record_time.status());
+  out->set_accepted(r->waypoints_size());
+  *out->mutable_record_time() = ToProto(*record_time);
+  return grpc::Status::OK;
+}
+
+grpc::Status PoseService::AppendJointValues(grpc::ServerContext*,
+                                            const v1::AppendJointValuesRequest* r,
+                                            v1::AppendJointValuesResponse* out) {
+  if (r->values_size() > kMaxSamplesPerBatch) {
+    return ToGrpcStatus(absl::ResourceExhaustedError(
+        absl::StrCat("batch has ", r->values_size(), " values; at most ", kMaxSamplesPerBatch)));
+  }
+  ontology::JointBatch batch;
+  for (int i = 0; i < r->values_size(); ++i) {
+    auto v = FromProto(r->values(i), absl::StrCat("values[", i, "]"));
+    if (!v.ok()) return ToGrpcStatus(v.status());
+    batch.values.push_back(*std::move(v));
+  }
+  auto record_time = kb_->AppendJointValues(std::move(batch));
+  if (!record_time.ok()) return ToGrpcStatus(record_time.status());
+  out->set_batch_id(r->batch_id());
+  out->set_accepted(r->values_size());
+  *out->mutable_record_time() = ToProto(*record_time);
+  return grpc::Status::OK;
+}
+
+grpc::Status PoseService::ListJointValues(grpc::ServerContext*,
+                                          const v1::ListJointValuesRequest* r,
+                                          v1::ListJointValuesResponse* out) {
+  ontology::JointQuery query;
+  query.entity_id = r->entity_id();
+  auto read = FromProto(r->read(), r->has_read());
+  if (!read.ok()) return ToGrpcStatus(read.status());
+  query.read = *read;
+  auto window = FromProto(r->window(), r->has_window(), /*begin_required=*/false, "window");
+  if (!window.ok()) return ToGrpcStatus(window.status());
+  query.begin = window->begin;
+  query.end = window->EndOrMax();
+  auto limit = PageSize(r->page_size(), 1000, 100000);
+  if (!limit.ok()) return ToGrpcStatus(limit.status());
+  query.limit = *limit;
+  if (!r->page_token().empty()) {
+    auto position = DecodePageToken("joints", r->page_token());
+    int64_t begin = 0;
+    if (position.ok() && !absl::SimpleAtoi(*position, &begin)) {
+      position = absl::InvalidArgumentError("page_token: malformed");
+    }
+    if (!position.ok()) return ToGrpcStatus(position.status());
+    query.begin = std::max(query.begin, begin);
+  }
+  auto page = kb_->ListJointValues(query);
+  if (!page.ok()) return ToGrpcStatus(page.status());
+  for (const auto& v : page->values) ToProto(v, out->add_values());
+  if (page->next_begin) {
+    out->set_next_page_token(EncodePageToken("joints", absl::StrCat(*page->next_begin)));
+  }
+  return grpc::Status::OK;
+}
+
 }  // namespace qstrr::server

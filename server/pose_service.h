@@ -24,6 +24,12 @@ class PoseService final : public v1::PoseService::Service {
                        v1::GetPoseResponse*) override;
   grpc::Status ListPoses(grpc::ServerContext*, const v1::ListPosesRequest*,
                          v1::ListPosesResponse*) override;
+  grpc::Status AppendPath(grpc::ServerContext*, const v1::AppendPathRequest*,
+                          v1::AppendPosesResponse*) override;
+  grpc::Status AppendJointValues(grpc::ServerContext*, const v1::AppendJointValuesRequest*,
+                                 v1::AppendJointValuesResponse*) override;
+  grpc::Status ListJointValues(grpc::ServerContext*, const v1::ListJointValuesRequest*,
+                               v1::ListJointValuesResponse*) override;
 
  private:
   // Converts, checks and appends one batch; fills the acknowledgement.

@@ -13,10 +13,6 @@ namespace {
 
 using reasoner::Basis;
 
-absl::Status Prefixed(absl::string_view field, const absl::Status& s) {
-  return absl::Status(s.code(), absl::StrCat(field, ": ", s.message()));
-}
-
 absl::StatusOr<reasoner::ReasoningContext> FromProto(const v1::ReasoningContext& c,
                                                      bool has_context) {
   reasoner::ReasoningContext out;
@@ -28,7 +24,7 @@ absl::StatusOr<reasoner::ReasoningContext> FromProto(const v1::ReasoningContext&
     out.valid_time = *t;
   }
   auto read = server::FromProto(c.read(), c.has_read());
-  if (!read.ok()) return Prefixed("context.read", read.status());
+  if (!read.ok()) return ontology::WithField("context.read", read.status());
   out.read = *read;
   if (!std::isfinite(c.tolerance()) || c.tolerance() < 0) {
     return absl::InvalidArgumentError(absl::StrCat(
@@ -37,7 +33,7 @@ absl::StatusOr<reasoner::ReasoningContext> FromProto(const v1::ReasoningContext&
   out.tolerance = c.tolerance();
   for (int i = 0; i < c.entity_ids_size(); ++i) {
     if (auto s = ontology::ValidateId(c.entity_ids(i)); !s.ok()) {
-      return Prefixed(absl::StrCat("context.entity_ids[", i, "]"), s);
+      return ontology::WithField(absl::StrCat("context.entity_ids[", i, "]"), s);
     }
     out.entity_ids.push_back(c.entity_ids(i));
   }
@@ -76,7 +72,7 @@ void ToProto(const reasoner::Fact& f, v1::InferredRelation* out) {
 }
 
 absl::Status CheckEntity(absl::string_view field, const std::string& id) {
-  if (auto s = ontology::ValidateId(id); !s.ok()) return Prefixed(field, s);
+  if (auto s = ontology::ValidateId(id); !s.ok()) return ontology::WithField(field, s);
   return absl::OkStatus();
 }
 

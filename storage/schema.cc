@@ -105,6 +105,22 @@ CREATE INDEX relation_changes_superseded ON relation_changes(supersedes)
   WHERE supersedes IS NOT NULL;
 CREATE INDEX events_superseded ON events(supersedes) WHERE supersedes IS NOT NULL;
 )sql",
+    // 4 -> 5: attachments (the offset and axis of an attachment relation's assertion) and the
+    // values of their joints over time.
+    R"sql(
+CREATE TABLE attachments(
+  assertion_key INTEGER PRIMARY KEY REFERENCES relation_assertions(key),
+  px REAL NOT NULL, py REAL NOT NULL, pz REAL NOT NULL,
+  qw REAL NOT NULL, qx REAL NOT NULL, qy REAL NOT NULL, qz REAL NOT NULL,
+  ax REAL, ay REAL, az REAL);
+
+CREATE TABLE joint_values(
+  entity_key INTEGER NOT NULL REFERENCES entities(key),
+  valid_time INTEGER NOT NULL,
+  record_time INTEGER NOT NULL,
+  value REAL NOT NULL,
+  PRIMARY KEY(entity_key, valid_time, record_time)) WITHOUT ROWID;
+)sql",
 };
 
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kSchemaVersion);

@@ -26,8 +26,9 @@ struct EntityState {
   std::optional<TimeNs> newest;  // the newest valid time stored or added by this batch
 };
 
+// `table` holds the entity's timed values (pose_samples, joint_values).
 absl::StatusOr<EntityState> LoadEntityState(Connection& db, const std::string& id,
-                                            bool correction) {
+                                            bool correction, absl::string_view table) {
   EntityState state;
   auto key = internal::EntityKey(db, id, kTimeMax);
   if (!key.ok()) return key.status();
@@ -36,7 +37,9 @@ absl::StatusOr<EntityState> LoadEntityState(Connection& db, const std::string& i
   if (!deleted.ok()) return deleted.status();
   state.deleted_from = *deleted;
   if (!correction) {
-    auto stmt = db.Prepare("SELECT MAX(valid_time) FROM pose_samples WHERE entity_key = ?1");
+    const std::string sql =
+        absl::StrCat("SELECT MAX(valid_time) FROM ", table, " WHERE entity_key = ?1");
+    auto stmt = db.Prepare(sql.c_str());
     if (!stmt.ok()) return stmt.status();
     (*stmt)->Bind(1, state.key);
     auto row = (*stmt)->Step();
@@ -44,6 +47,26 @@ absl::StatusOr<EntityState> LoadEntityState(Connection& db, const std::string& i
     if (!(*stmt)->IsNull(0)) state.newest = (*stmt)->Int(0);
   }
   return state;
+}
+
+// A value at `valid_time` of the entity in state: not after its deletion, newer than its newest
+// (unless a correction); the newest moves on.
+absl::Status CheckTime(EntityState& state, absl::string_view field, std::size_t i,
+                       const std::string& id, TimeNs valid_time, bool correction) {
+  if (state.deleted_from && valid_time >= *state.deleted_from) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        field, "[", i, "]: entity '", id, "' was deleted at ", FormatTime(*state.deleted_from),
+        ", before the value's time ", FormatTime(valid_time)));
+  }
+  if (correction) return absl::OkStatus();
+  if (state.newest && valid_time <= *state.newest) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        field, "[", i, "]: entity '", id, "' at ", FormatTime(valid_time),
+        " is not newer than its newest stored value at ", FormatTime(*state.newest),
+        field == "samples" ? " (send it as a correction to change the past)" : ""));
+  }
+  state.newest = valid_time;
+  return absl::OkStatus();
 }
 
 absl::StatusOr<int64_t> FrameKey(Connection& db, const std::string& name) {
@@ -98,7 +121,7 @@ absl::StatusOr<TimeNs> SqliteStore::AppendPoses(const ontology::PoseBatch& batch
       const PoseSample& sample = batch.samples[i];
       auto it = entities.find(sample.entity_id);
       if (it == entities.end()) {
-        auto state = LoadEntityState(db, sample.entity_id, batch.correction);
+        auto state = LoadEntityState(db, sample.entity_id, batch.correction, "pose_samples");
         if (!state.ok()) {
           return absl::Status(state.status().code(),
                               absl::StrCat("samples[", i, "]: ", state.status().message()));
@@ -106,20 +129,10 @@ absl::StatusOr<TimeNs> SqliteStore::AppendPoses(const ontology::PoseBatch& batch
         it = entities.emplace(sample.entity_id, *state).first;
       }
       EntityState& state = it->second;
-      if (state.deleted_from && sample.valid_time >= *state.deleted_from) {
-        return absl::FailedPreconditionError(
-            absl::StrCat("samples[", i, "]: entity '", sample.entity_id, "' was deleted at ",
-                         FormatTime(*state.deleted_from), ", before the sample's time ",
-                         FormatTime(sample.valid_time)));
-      }
-      if (!batch.correction) {
-        if (state.newest && sample.valid_time <= *state.newest) {
-          return absl::FailedPreconditionError(absl::StrCat(
-              "samples[", i, "]: entity '", sample.entity_id, "' at ",
-              FormatTime(sample.valid_time), " is not newer than its newest sample at ",
-              FormatTime(*state.newest), " (send it as a correction to change the past)"));
-        }
-        state.newest = sample.valid_time;
+      if (auto c = CheckTime(state, "samples", i, sample.entity_id, sample.valid_time,
+                             batch.correction);
+          !c.ok()) {
+        return c;
       }
       auto frame = frames.find(sample.frame_id);
       if (frame == frames.end()) {
@@ -142,6 +155,87 @@ absl::StatusOr<TimeNs> SqliteStore::AppendPoses(const ontology::PoseBatch& batch
   });
   if (!s.ok()) return s;
   return committed;
+}
+
+absl::StatusOr<TimeNs> SqliteStore::AppendJointValues(const ontology::JointBatch& batch) {
+  TimeNs committed = 0;
+  absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {
+    absl::flat_hash_map<absl::string_view, EntityState> entities;
+    auto insert = db.Prepare(
+        "INSERT INTO joint_values(entity_key, valid_time, record_time, value) "
+        "VALUES (?1, ?2, ?3, ?4)");
+    if (!insert.ok()) return insert.status();
+    for (size_t i = 0; i < batch.values.size(); ++i) {
+      const ontology::JointValue& v = batch.values[i];
+      auto it = entities.find(v.entity_id);
+      if (it == entities.end()) {
+        auto state = LoadEntityState(db, v.entity_id, false, "joint_values");
+        if (!state.ok()) {
+          return absl::Status(state.status().code(),
+                              absl::StrCat("values[", i, "]: ", state.status().message()));
+        }
+        it = entities.emplace(v.entity_id, *state).first;
+      }
+      if (auto c = CheckTime(it->second, "values", i, v.entity_id, v.valid_time, false); !c.ok()) {
+        return c;
+      }
+      Statement& row = **insert;
+      row.Bind(1, it->second.key).Bind(2, v.valid_time).Bind(3, record_time).Bind(4, v.value);
+      if (auto r = row.Run(); !r.ok()) return r;
+      row.Reset();
+    }
+    if (auto d = internal::WriteDerived(db, batch.derived, record_time); !d.ok()) return d;
+    committed = record_time;
+    return absl::OkStatus();
+  });
+  if (!s.ok()) return s;
+  return committed;
+}
+
+absl::StatusOr<ontology::JointPage> SqliteStore::ListJointValues(const ontology::JointQuery& q) {
+  ontology::JointPage page;
+  absl::Status s = Read([&](Connection& db) -> absl::Status {
+    auto key = internal::EntityKey(db, q.entity_id, q.read.as_of);
+    if (!key.ok()) return key.status();
+    auto read = [&](const char* sql, bool inside) -> absl::Status {
+      auto stmt = db.Prepare(sql);
+      if (!stmt.ok()) return stmt.status();
+      (*stmt)->Bind(1, *key).Bind(2, q.begin).Bind(3, q.end).Bind(4, q.read.as_of);
+      return internal::ForEachRow(**stmt, [&](Statement& row) -> absl::StatusOr<bool> {
+        if (inside && static_cast<int>(page.values.size()) == q.limit) {
+          page.next_begin = row.Int(0);
+          return false;
+        }
+        page.values.push_back({q.entity_id, row.Int(0), row.Double(2), row.Int(1)});
+        return true;
+      });
+    };
+    if (q.with_neighbours) {
+      if (auto r = read("SELECT valid_time, record_time, value FROM joint_values "
+                        "WHERE entity_key = ?1 AND valid_time < ?2 AND record_time <= ?4 "
+                        "AND ?3 IS NOT NULL ORDER BY valid_time DESC LIMIT 1",
+                        false);
+          !r.ok()) {
+        return r;
+      }
+    }
+    if (auto r = read("SELECT valid_time, record_time, value FROM joint_values "
+                      "WHERE entity_key = ?1 AND valid_time >= ?2 AND valid_time < ?3 "
+                      "AND record_time <= ?4 ORDER BY valid_time",
+                      true);
+        !r.ok()) {
+      return r;
+    }
+    if (q.with_neighbours && !page.next_begin) {
+      return read("SELECT valid_time, record_time, value FROM joint_values "
+                  "WHERE entity_key = ?1 AND valid_time >= ?3 AND record_time <= ?4 "
+                  "AND ?2 IS NOT NULL ORDER BY valid_time LIMIT 1",
+                  false);
+    }
+    return absl::OkStatus();
+  });
+  if (!s.ok()) return s;
+  return page;
 }
 
 absl::StatusOr<ontology::PoseNeighbours> SqliteStore::GetPoseNeighbours(

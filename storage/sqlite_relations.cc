@@ -12,7 +12,8 @@ using ontology::kTimeMax;
 using ontology::RelationAssertion;
 using ontology::TimeNs;
 
-absl::StatusOr<RelationAssertion> SqliteStore::AssertRelation(const RelationAssertion& a) {
+absl::StatusOr<RelationAssertion> SqliteStore::AssertRelation(
+    const RelationAssertion& a, const ontology::DerivedFacts& derived) {
   RelationAssertion out = a;
   absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {
     auto find = db.Prepare("SELECT 1 FROM relation_assertions WHERE id = ?1");
@@ -47,16 +48,38 @@ absl::StatusOr<RelationAssertion> SqliteStore::AssertRelation(const RelationAsse
     if (!insert.ok()) return insert.status();
     out.record = {record_time, 1};
     out.retracted_at.reset();
-    return (*insert)
-        ->Bind(1, a.id)
-        .Bind(2, keys[0])
-        .Bind(3, a.relation)
-        .Bind(4, keys[1])
-        .Bind(5, a.valid.begin)
-        .Bind(6, a.valid.end)
-        .Bind(7, a.source)
-        .Bind(8, record_time)
-        .Run();
+    if (auto r = (*insert)
+                     ->Bind(1, a.id)
+                     .Bind(2, keys[0])
+                     .Bind(3, a.relation)
+                     .Bind(4, keys[1])
+                     .Bind(5, a.valid.begin)
+                     .Bind(6, a.valid.end)
+                     .Bind(7, a.source)
+                     .Bind(8, record_time)
+                     .Run();
+        !r.ok()) {
+      return r;
+    }
+    if (a.attachment) {
+      auto attach = db.Prepare(
+          "INSERT INTO attachments(assertion_key, px, py, pz, qw, qx, qy, qz, ax, ay, az) "
+          "VALUES (last_insert_rowid(), ?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
+      if (!attach.ok()) return attach.status();
+      if (!a.attachment->offset) return absl::InvalidArgumentError("attachment: no offset");
+      const ontology::Pose& o = *a.attachment->offset;
+      Statement& row = **attach;
+      row.Bind(1, o.position.x).Bind(2, o.position.y).Bind(3, o.position.z);
+      row.Bind(4, o.orientation.w).Bind(5, o.orientation.x).Bind(6, o.orientation.y);
+      row.Bind(7, o.orientation.z);
+      if (const auto& axis = a.attachment->axis) {
+        row.Bind(8, axis->x).Bind(9, axis->y).Bind(10, axis->z);
+      } else {
+        row.BindNull(8).BindNull(9).BindNull(10);
+      }
+      if (auto r = row.Run(); !r.ok()) return r;
+    }
+    return internal::WriteDerived(db, derived, record_time);
   });
   if (!s.ok()) return s;
   return out;
@@ -102,10 +125,11 @@ absl::StatusOr<ontology::RelationPage> SqliteStore::ListRelations(
     }
     auto stmt = db.Prepare(
         "SELECT a.id, s.id, a.relation, o.id, a.valid_begin, a.valid_end, a.source, "
-        "a.record_time, r.record_time "
-        "FROM relation_assertions a JOIN entities s ON s.key = a.subject_key "
+        "a.record_time, r.record_time, t.px, t.py, t.pz, t.qw, t.qx, t.qy, t.qz, t.ax, t.ay, "
+        "t.az FROM relation_assertions a JOIN entities s ON s.key = a.subject_key "
         "JOIN entities o ON o.key = a.object_key "
         "LEFT JOIN relation_retractions r ON r.assertion_key = a.key AND r.record_time <= ?1 "
+        "LEFT JOIN attachments t ON t.assertion_key = a.key "
         "WHERE a.record_time <= ?1 AND a.id > ?2 "
         "AND (?3 IS NULL OR a.subject_key = ?3 OR a.object_key = ?3) "
         "AND (?4 IS NULL OR a.relation IN (SELECT value FROM json_each(?4))) "
@@ -136,6 +160,13 @@ absl::StatusOr<ontology::RelationPage> SqliteStore::ListRelations(
       a.source = row.Text(6);
       a.record = {row.Int(7), 1};
       if (!row.IsNull(8)) a.retracted_at = row.Int(8);
+      if (!row.IsNull(9)) {
+        ontology::Attachment& t = a.attachment.emplace();
+        ontology::Pose& o = t.offset.emplace();
+        o.position = {row.Double(9), row.Double(10), row.Double(11)};
+        o.orientation = {row.Double(12), row.Double(13), row.Double(14), row.Double(15)};
+        if (!row.IsNull(16)) t.axis = ontology::Vec3{row.Double(16), row.Double(17), row.Double(18)};
+      }
       page.assertions.push_back(std::move(a));
       return true;
     });

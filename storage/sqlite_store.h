@@ -67,6 +67,8 @@ class SqliteStore final : public ontology::Store {
                                                              ontology::TimeNs t,
                                                              ontology::ReadOptions read) override;
   absl::StatusOr<ontology::PosePage> ListPoses(const ontology::PoseQuery& query) override;
+  absl::StatusOr<ontology::TimeNs> AppendJointValues(const ontology::JointBatch& batch) override;
+  absl::StatusOr<ontology::JointPage> ListJointValues(const ontology::JointQuery& query) override;
   absl::StatusOr<ontology::EventPage> ListEvents(const ontology::EventQuery& query) override;
   absl::StatusOr<int64_t> LatestEventSeq() override;
   absl::StatusOr<std::vector<ontology::RelationChange>> RelationChangesOf(
@@ -76,7 +78,8 @@ class SqliteStore final : public ontology::Store {
       ontology::ReadOptions read) override;
 
   absl::StatusOr<ontology::RelationAssertion> AssertRelation(
-      const ontology::RelationAssertion& assertion) override;
+      const ontology::RelationAssertion& assertion,
+      const ontology::DerivedFacts& derived) override;
   absl::StatusOr<ontology::TimeNs> RetractRelation(const std::string& id) override;
   absl::StatusOr<ontology::RelationPage> ListRelations(
       const ontology::RelationQuery& query) override;

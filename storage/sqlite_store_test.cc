@@ -373,6 +373,55 @@ TEST_F(SqliteStoreTest, ConcurrentWritersAreAllCommitted) {
   }
 }
 
+TEST_F(SqliteStoreTest, AttachmentsAndJointValues) {
+  ASSERT_TRUE(store_->CreateEntity(MakeEntity("wall"), 0).ok());
+  ASSERT_TRUE(store_->CreateEntity(MakeEntity("door"), 0).ok());
+  RelationAssertion a;
+  a.id = "hinge";
+  a.subject_id = "door";
+  a.relation = "free_rotation_around_axis";
+  a.object_id = "wall";
+  a.valid = {0, std::nullopt};
+  ontology::Pose offset;
+  offset.position = {1, 2, 3};
+  a.attachment = ontology::Attachment{offset, ontology::Vec3{0, 0, 1}};
+  ontology::DerivedFacts derived;
+  derived.events = {{"onEnter", "door", "wall", 5}};
+  ASSERT_TRUE(store_->AssertRelation(a, derived).ok());
+  ontology::RelationQuery q;
+  auto listed = store_->ListRelations(q);
+  ASSERT_EQ(listed->assertions.size(), 1u);
+  EXPECT_EQ(listed->assertions[0].attachment, a.attachment);
+  EXPECT_EQ(store_->ListEvents({})->events.size(), 1u);  // written with the assertion
+
+  ontology::JointBatch batch{{{"door", 10, 0.5}, {"door", 20, 1.0}}};
+  ASSERT_TRUE(store_->AppendJointValues(batch).ok());
+  auto old = store_->AppendJointValues({{{"door", 20, 2.0}}});
+  EXPECT_EQ(old.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_NE(old.status().message().find("not newer"), std::string::npos);
+  EXPECT_EQ(store_->AppendJointValues({{{"ghost", 30, 2.0}}}).status().code(),
+            absl::StatusCode::kNotFound);
+  ontology::JointQuery jq;
+  jq.entity_id = "door";
+  auto all = store_->ListJointValues(jq);
+  ASSERT_EQ(all->values.size(), 2u);
+  EXPECT_EQ(all->values[1].value, 1.0);
+  // A window with its neighbours, and pages.
+  jq.begin = 12;
+  jq.end = 15;
+  jq.with_neighbours = true;
+  auto around = store_->ListJointValues(jq);
+  ASSERT_EQ(around->values.size(), 2u);
+  EXPECT_EQ(around->values[0].valid_time, 10);
+  EXPECT_EQ(around->values[1].valid_time, 20);
+  jq = {};
+  jq.entity_id = "door";
+  jq.limit = 1;
+  auto page = store_->ListJointValues(jq);
+  ASSERT_EQ(page->values.size(), 1u);
+  EXPECT_EQ(page->next_begin, 20);
+}
+
 TEST_F(SqliteStoreTest, RelationsAssertRetractAndAsOf) {
   ASSERT_TRUE(store_->CreateEntity(MakeEntity("room", "Room"), 0).ok());
   ASSERT_TRUE(store_->CreateEntity(MakeEntity("chair"), 0).ok());
@@ -382,12 +431,12 @@ TEST_F(SqliteStoreTest, RelationsAssertRetractAndAsOf) {
   a.relation = "NTPP";
   a.object_id = "room";
   a.valid = {10, 20};
-  auto stored = store_->AssertRelation(a);
+  auto stored = store_->AssertRelation(a, {});
   ASSERT_TRUE(stored.ok()) << stored.status();
-  EXPECT_EQ(store_->AssertRelation(a).status().code(), absl::StatusCode::kAlreadyExists);
+  EXPECT_EQ(store_->AssertRelation(a, {}).status().code(), absl::StatusCode::kAlreadyExists);
   a.id = "r2";
   a.object_id = "nowhere";
-  EXPECT_EQ(store_->AssertRelation(a).status().code(), absl::StatusCode::kNotFound);
+  EXPECT_EQ(store_->AssertRelation(a, {}).status().code(), absl::StatusCode::kNotFound);
 
   ontology::RelationQuery q;
   q.entity_id = "room";

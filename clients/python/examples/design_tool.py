@@ -63,10 +63,12 @@ def main():
         view = kb.create_entity(
             "CameraRangeSpace", id=f"{p}-cam-view", label="CCTV west view", valid_time=t0,
             shape=qstrr.frustum(math.radians(60), math.radians(45), near=0.2, far=4.0))
-        mount = qstrr.PoseSample(cam.id, t0, (0.3, 3.0, 2.5), frame="map")
-        kb.append_poses([mount, qstrr.PoseSample(view.id, t0, mount.position, frame="map")])
-        for constraint in ("origins_locked", "orientations_locked"):
-            kb.assert_relation(view.id, constraint, cam.id, begin=t0, source="design_tool.py")
+        # Attached rigidly (origins locked), its frame the camera's (the identity offset); the
+        # orientations are locked too, a fact of the semantic model.
+        kb.attach(view.id, cam.id, begin=t0, offset=qstrr.pose(), source="design_tool.py")
+        kb.assert_relation(view.id, "orientations_locked", cam.id, begin=t0,
+                           source="design_tool.py")
+        kb.append_poses([qstrr.PoseSample(cam.id, t0, (0.3, 3.0, 2.5), frame="map")])
 
         # The designer's claim: the camera sees only the inside of the room.
         inside = kb.assert_relation(view.id, "NTPP", room.id, begin=t0, source="design_tool.py")

@@ -14,6 +14,7 @@ from qstrr._time import Time, now, to_ns, to_timestamp
 from qstrr.client import DEFAULT_ADDRESS, Client
 from qstrr.errors import QstrrError
 from qstrr.events import Coverage, Event, RelationAt
+from qstrr.motion import HINGE, RIGID, SLIDER, JointValue
 from qstrr.reasoning import (AxiomViolation, Conflict, ConsistencyReport, Inference,
                              InferredRelation, Related, TopologicalRelation)
 from qstrr.shapes import (box, convex_hull, extruded_polygon, frustum, mesh, oriented_box, polygon,
@@ -24,7 +25,8 @@ from qstrr.types import (Ack, Attributes, Batch, Concept, Entity, EventType, Exp
 __all__ = [
     "Ack", "Attributes", "AxiomViolation", "Batch", "Client", "Concept", "Conflict",
     "ConsistencyReport", "Coverage", "DEFAULT_ADDRESS", "Entity", "Event", "EventType",
-    "ExportedOntology", "Inference", "InferredRelation", "Ontology", "OntologyChange",
+    "ExportedOntology", "HINGE", "Inference", "InferredRelation", "JointValue", "Ontology",
+    "OntologyChange", "RIGID", "SLIDER",
     "PoseSample", "QstrrError", "Record", "Related", "Relation", "RelationAt", "RelationType",
     "Time", "TopologicalRelation", "box", "convex_hull", "extruded_polygon", "frustum", "mesh",
     "now", "oriented_box", "polygon", "pose", "shape_kind", "to_ns", "to_timestamp", "triangles",

@@ -23,6 +23,7 @@ from qstrr import _time, types
 from qstrr._std import health_pb2, health_pb2_grpc
 from qstrr.errors import QstrrError
 from qstrr.events import EventsMixin
+from qstrr.motion import MotionMixin
 from qstrr.reasoning import ReasoningMixin
 from qstrr.v1 import (entity_pb2, entity_pb2_grpc, event_pb2_grpc, ontology_pb2,
                       ontology_pb2_grpc, pose_pb2, pose_pb2_grpc, reasoning_pb2_grpc,
@@ -52,7 +53,7 @@ def _read(request, as_of):
     return request
 
 
-class Client(ReasoningMixin, EventsMixin):
+class Client(ReasoningMixin, EventsMixin, MotionMixin):
     """A connection to a qstrrd. Cheap to create; use it as a context manager or call close().
 
     ``timeout`` is the deadline in seconds of each unary call (None: no deadline); streams have

@@ -1,0 +1,333 @@
+// The knowledge base's motion beyond pose samples (knowledge_base.h): attachments (an attachment
+// relation's subject moves with its object through a joint), joint values, planned paths, and
+// the motion of an entity as the monitor and the reasoner see it.
+#include <cmath>
+#include <utility>
+#include <variant>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_join.h"
+#include "geometry/motion.h"
+#include "ontology/validate.h"
+#include "reasoner/knowledge_base.h"
+#include "reasoner/shape_solid.h"
+
+namespace qstrr::reasoner {
+
+using geometry::Joint;
+using ontology::FormatTime;
+using ontology::TimeNs;
+using ontology::WithField;
+
+namespace {
+
+constexpr const char* kRigid = "origins_locked";
+constexpr const char* kHinge = "free_rotation_around_axis";
+constexpr const char* kSlider = "sliding";
+
+const char* JointName(Joint::Kind kind) {
+  switch (kind) {
+    case Joint::Kind::kFixed:
+      return "a rigid attachment";
+    case Joint::Kind::kHinge:
+      return "a hinge";
+    case Joint::Kind::kSlider:
+      return "a slider";
+  }
+  return "";
+}
+
+// Attachments nest: a chain longer than this is refused (and a stored one is not followed).
+constexpr int kMaxDepth = 64;
+
+}  // namespace
+
+Joint KnowledgeBase::JointOf(const AttachmentInfo& a,
+                             std::vector<std::pair<geometry::Instant, double>> values) {
+  Joint joint;
+  joint.kind = a.kind;
+  if (a.attachment.axis) {
+    joint.axis = {a.attachment.axis->x, a.attachment.axis->y, a.attachment.axis->z};
+  }
+  joint.values = std::move(values);
+  return joint;
+}
+
+std::optional<Joint::Kind> KnowledgeBase::AttachmentKind(const std::string& relation) const {
+  for (auto [name, kind] : {std::pair{kRigid, Joint::Kind::kFixed},
+                            std::pair{kHinge, Joint::Kind::kHinge},
+                            std::pair{kSlider, Joint::Kind::kSlider}}) {
+    if (current_.FindRelationType(name) != nullptr && current_.Specializes(relation, name)) {
+      return kind;
+    }
+  }
+  return std::nullopt;
+}
+
+absl::Status KnowledgeBase::LoadAttachments() {
+  ontology::RelationQuery query;
+  {
+    absl::ReaderMutexLock lock(&mutex_);
+    for (const char* name : {kRigid, kHinge, kSlider}) {
+      if (current_.FindRelationType(name) == nullptr) continue;
+      for (std::string& r : current_.Subrelations(name, /*include_self=*/true)) {
+        query.relations.push_back(std::move(r));
+      }
+    }
+  }
+  absl::flat_hash_map<std::string, AttachmentInfo> loaded;
+  if (!query.relations.empty()) {
+    query.limit = 1000;
+    while (true) {
+      auto page = store_->ListRelations(query);
+      if (!page.ok()) return page.status();
+      for (const ontology::RelationAssertion& a : page->assertions) {
+        if (!a.attachment || !a.attachment->offset) continue;  // asserted before it attached
+        absl::ReaderMutexLock lock(&mutex_);
+        std::optional<Joint::Kind> kind = AttachmentKind(a.relation);
+        if (!kind) continue;
+        loaded[a.subject_id] = {a.id,        a.subject_id, a.object_id, *a.attachment,
+                                 *kind, a.record.record_time};
+      }
+      if (page->next_after_id.empty()) break;
+      query.after_id = page->next_after_id;
+    }
+  }
+  absl::MutexLock lock(&attachments_mutex_);
+  attachments_ = std::move(loaded);
+  return absl::OkStatus();
+}
+
+std::optional<KnowledgeBase::AttachmentInfo> KnowledgeBase::AttachmentOf(
+    const std::string& child, ontology::ReadOptions read) const {
+  absl::MutexLock lock(&attachments_mutex_);
+  auto it = attachments_.find(child);
+  if (it == attachments_.end() || it->second.record_time > read.as_of) return std::nullopt;
+  return it->second;
+}
+
+absl::Status KnowledgeBase::PrepareAttachment(ontology::RelationAssertion& a, Joint::Kind kind) {
+  if (a.valid.end) {
+    return absl::InvalidArgumentError(
+        "valid.end: an attachment holds for good (detaching is not supported): leave it unset");
+  }
+  if (a.subject_id == a.object_id) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("an entity cannot be attached to itself ('", a.subject_id, "')"));
+  }
+  ontology::Attachment& at = a.attachment ? *a.attachment : a.attachment.emplace();
+  if (kind == Joint::Kind::kFixed) {
+    if (at.axis) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "attachment.axis: '", a.relation, "' is a rigid attachment; it has no axis"));
+    }
+  } else {
+    if (!at.axis) {
+      return absl::InvalidArgumentError(absl::StrCat("attachment.axis: required for ",
+                                                     JointName(kind), " ('", a.relation, "')"));
+    }
+    const ontology::Vec3 v = *at.axis;
+    const double norm = std::sqrt(v.x * v.x + v.y * v.y + v.z * v.z);
+    if (!std::isfinite(norm) || norm < 1e-9) {
+      return absl::InvalidArgumentError(
+          "attachment.axis: must be a finite vector that is not zero");
+    }
+    at.axis = ontology::Vec3{v.x / norm, v.y / norm, v.z / norm};
+  }
+  if (at.offset) {
+    if (auto s = ontology::ValidatePose(*at.offset); !s.ok()) {
+      return WithField("attachment.offset", s);
+    }
+  }
+  // The entities: both exist, the parent of a child with a shape has one too (the monitor
+  // follows entities with shapes), the child has no samples of its own and no parent yet, and
+  // no cycle closes.
+  bool shaped[2] = {false, false};
+  for (int i = 0; i < 2; ++i) {
+    const std::string& id = i == 0 ? a.subject_id : a.object_id;
+    auto version = store_->GetEntity(id, ontology::kTimeMax, {});
+    if (!version.ok()) return WithField(i == 0 ? "subject_id" : "object_id", version.status());
+    shaped[i] = !std::holds_alternative<std::monostate>(version->entity.shape);
+  }
+  if (shaped[0] && !shaped[1]) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "object_id: entity '", a.object_id, "' has no shape, and only entities with shapes are ",
+        "followed as they move, so '", a.subject_id, "' could not move with it: give it one ",
+        "(its bounding box will do)"));
+  }
+  if (auto existing = AttachmentOf(a.subject_id, {})) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("'", a.subject_id, "' is attached to '", existing->parent,
+                     "' already (assertion '", existing->assertion_id, "')"));
+  }
+  ontology::PoseQuery samples;
+  samples.entity_id = a.subject_id;
+  samples.limit = 1;
+  auto own = store_->ListPoses(samples);
+  if (!own.ok()) return own.status();
+  if (!own->samples.empty()) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "'", a.subject_id, "' has pose samples of its own (the first at ",
+        FormatTime(own->samples[0].valid_time), "): only an entity without them can be attached"));
+  }
+  std::vector<std::string> chain = {a.subject_id, a.object_id};
+  for (std::optional<AttachmentInfo> up = AttachmentOf(a.object_id, {}); up;
+       up = AttachmentOf(up->parent, {})) {
+    chain.push_back(up->parent);
+    if (up->parent == a.subject_id) {
+      return absl::FailedPreconditionError(
+          absl::StrCat("attaching '", a.subject_id, "' to '", a.object_id,
+                       "' would close a cycle of attachments: ", absl::StrJoin(chain, " -> ")));
+    }
+    if (static_cast<int>(chain.size()) > kMaxDepth) {
+      return absl::FailedPreconditionError(
+          absl::StrCat("attachments nest at most ", kMaxDepth, " deep"));
+    }
+  }
+  if (!at.offset) {
+    // Where the child is: at its shape as given (it has no samples), so the offset undoes the
+    // parent's pose when the attachment begins.
+    auto parent = MotionOf(a.object_id, a.valid.begin, a.valid.begin, {});
+    if (!parent.ok()) return WithField("object_id", parent.status());
+    at.offset = FromGeometryPose(geometry::Inverse(parent->trajectory().At(a.valid.begin)));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<ontology::RelationAssertion> KnowledgeBase::Attach(ontology::RelationAssertion a,
+                                                                  Joint::Kind kind) {
+  absl::MutexLock lock(&monitor_mutex_);
+  if (auto s = PrepareAttachment(a, kind); !s.ok()) return s;
+  auto stored = store_->AssertRelation(a, {});
+  if (!stored.ok()) return stored.status();
+  AttachmentInfo info{stored->id,          stored->subject_id, stored->object_id,
+                      *stored->attachment, kind,               stored->record.record_time};
+  {
+    absl::MutexLock attachments(&attachments_mutex_);
+    attachments_[stored->subject_id] = info;
+  }
+  if (options_.monitor && monitor_->Contains(stored->subject_id)) {
+    // From the pairs' frontiers on, the child moves with its parent.
+    auto s = monitor_->Attach(stored->subject_id, stored->object_id,
+                              ToGeometryPose(*info.attachment.offset), JointOf(info, {}));
+    if (!s.ok()) {
+      if (auto reload = LoadMonitor(); !reload.ok()) return reload;
+    }
+  }
+  return stored;
+}
+
+absl::StatusOr<KnowledgeBase::Motion> KnowledgeBase::MotionOf(const std::string& entity_id,
+                                                             TimeNs begin, TimeNs end,
+                                                             ontology::ReadOptions read) {
+  // The chain from the entity up to its root.
+  std::vector<AttachmentInfo> up;
+  std::string root = entity_id;
+  for (std::optional<AttachmentInfo> a = AttachmentOf(root, read); a;
+       a = AttachmentOf(root, read)) {
+    if (static_cast<int>(up.size()) == kMaxDepth) {
+      return absl::FailedPreconditionError(
+          absl::StrCat("entity '", entity_id, "': attachments nest deeper than ", kMaxDepth));
+    }
+    root = a->parent;
+    up.push_back(*std::move(a));
+  }
+  Motion motion;
+  // The root's samples in [begin, end], with the one before and the one after.
+  std::vector<std::pair<geometry::Instant, geometry::Pose>> samples;
+  auto add = [&](const ontology::PoseSample& s) {
+    if (!samples.empty() && s.valid_time <= samples.back().first) return;
+    samples.push_back({s.valid_time, ToGeometryPose(s.pose)});
+    if (motion.frame_id.empty()) motion.frame_id = s.frame_id;
+    motion.record_time = std::max(motion.record_time, s.record_time);
+  };
+  auto around = store_->GetPoseNeighbours(root, begin, read);
+  if (!around.ok()) return around.status();
+  if (around->at_or_before) add(*around->at_or_before);
+  ontology::PoseQuery window;
+  window.entity_id = root;
+  window.begin = begin;
+  window.end = end;
+  window.read = read;
+  window.limit = 10000;
+  while (begin < end) {
+    auto page = store_->ListPoses(window);
+    if (!page.ok()) return page.status();
+    for (const auto& s : page->samples) add(s);
+    if (!page->next_begin) break;
+    window.begin = *page->next_begin;
+  }
+  if (auto after = store_->GetPoseNeighbours(root, end, read); !after.ok()) {
+    return after.status();
+  } else {
+    if (after->at_or_before) add(*after->at_or_before);
+    if (after->after) add(*after->after);
+  }
+  if (samples.empty()) {
+    motion.chain.push_back(std::make_unique<geometry::Trajectory>());
+  } else {
+    auto t = geometry::Trajectory::FromSamples(std::move(samples));
+    if (!t.ok()) return t.status();
+    motion.chain.push_back(std::make_unique<geometry::Trajectory>(*std::move(t)));
+    motion.sampled = true;
+  }
+  // Down the chain: each child through its joint, whose values around the window it reads.
+  for (auto it = up.rbegin(); it != up.rend(); ++it) {
+    Joint joint = JointOf(*it, {});
+    if (joint.kind != Joint::Kind::kFixed) {
+      ontology::JointQuery q;
+      q.entity_id = it->child;
+      q.begin = begin;
+      q.end = end;
+      q.read = read;
+      q.limit = 100000;
+      q.with_neighbours = true;
+      auto values = store_->ListJointValues(q);
+      if (!values.ok()) return values.status();
+      for (const ontology::JointValue& v : values->values) {
+        if (!joint.values.empty() && v.valid_time <= joint.values.back().first) continue;
+        joint.values.push_back({v.valid_time, v.value});
+        motion.record_time = std::max(motion.record_time, v.record_time);
+      }
+    }
+    motion.record_time = std::max(motion.record_time, it->record_time);
+    auto t = geometry::Trajectory::Attached(motion.chain.back().get(),
+                                            ToGeometryPose(*it->attachment.offset),
+                                            std::move(joint));
+    if (!t.ok()) return t.status();
+    motion.chain.push_back(std::make_unique<geometry::Trajectory>(*std::move(t)));
+  }
+  return motion;
+}
+
+absl::StatusOr<TimeNs> KnowledgeBase::AppendPath(const std::string& entity_id,
+                                                 const std::string& frame_id, TimeNs start,
+                                                 std::vector<ontology::Pose> waypoints,
+                                                 double speed, bool correction) {
+  if (auto s = ontology::ValidateId(entity_id); !s.ok()) return WithField("entity_id", s);
+  if (auto s = ontology::ValidateFrameId(frame_id); !s.ok()) return WithField("frame_id", s);
+  std::vector<geometry::Pose> poses;
+  for (std::size_t i = 0; i < waypoints.size(); ++i) {
+    if (auto s = ontology::ValidatePose(waypoints[i]); !s.ok()) {
+      return WithField(absl::StrCat("waypoints[", i, "]"), s);
+    }
+    poses.push_back(ToGeometryPose(waypoints[i]));
+  }
+  auto path = geometry::PlannedPath(start, poses, speed);
+  if (!path.ok()) return path.status();
+  ontology::PoseBatch batch;
+  batch.correction = correction;
+  for (const auto& [t, pose] : path->samples()) {
+    batch.samples.push_back({entity_id, t, frame_id, FromGeometryPose(pose)});
+  }
+  return AppendPoses(std::move(batch));
+}
+
+absl::StatusOr<ontology::JointPage> KnowledgeBase::ListJointValues(
+    const ontology::JointQuery& query) {
+  if (auto s = ontology::ValidateId(query.entity_id); !s.ok()) return WithField("entity_id", s);
+  if (query.end < query.begin) return absl::InvalidArgumentError("window: end precedes begin");
+  return store_->ListJointValues(query);
+}
+
+}  // namespace qstrr::reasoner
