@@ -190,6 +190,11 @@ absl::Status KnowledgeBase::PrepareAttachment(ontology::RelationAssertion& a, Jo
     auto parent = MotionOf(a.object_id, a.valid.begin, a.valid.begin, {});
     if (!parent.ok()) return WithField("object_id", parent.status());
     at.offset = FromGeometryPose(geometry::Inverse(parent->trajectory().At(a.valid.begin)));
+    for (double* v : {&at.offset->position.x, &at.offset->position.y, &at.offset->position.z,
+                      &at.offset->orientation.w, &at.offset->orientation.x,
+                      &at.offset->orientation.y, &at.offset->orientation.z}) {
+      *v += 0.0;  // no negative zeros from inverting an identity
+    }
   }
   return absl::OkStatus();
 }

@@ -12,6 +12,7 @@
 #include "clients/cli/command.h"
 #include "clients/cli/output.h"
 #include "clients/cli/pose_csv.h"
+#include "clients/cli/shape_flags.h"
 #include "clients/cli/values.h"
 #include "qstrr/v1/pose.grpc.pb.h"
 
@@ -43,17 +44,8 @@ int RunAppend(Context& ctx, const ParsedArgs& args) {
   std::vector<double> p = r.Numbers("--position", 3);
   std::vector<double> q = r.Numbers("--orientation", 4);
   if (!r.ok()) return ctx.UsageError(r.status());
-  auto* pos = s->mutable_pose()->mutable_position();
-  pos->set_x(p[0]);
-  pos->set_y(p[1]);
-  pos->set_z(p[2]);
-  if (!q.empty()) {
-    auto* o = s->mutable_pose()->mutable_orientation();
-    o->set_w(q[0]);
-    o->set_x(q[1]);
-    o->set_y(q[2]);
-    o->set_z(q[3]);
-  }
+  SetVector(p, 0, s->mutable_pose()->mutable_position());
+  if (!q.empty()) SetQuaternion(q, 0, s->mutable_pose()->mutable_orientation());
   qstrr::v1::AppendPosesResponse resp;
   auto stub = Stub(ctx);
   if (auto st = Call(ctx, *stub, &PoseService::Stub::AppendPoses, req, &resp); !st.ok()) {
@@ -259,6 +251,55 @@ int RunList(Context& ctx, const ParsedArgs& args) {
 
 }  // namespace
 
+int RunJoint(Context& ctx, const ParsedArgs& args) {
+  ArgReader r(&args);
+  qstrr::v1::AppendJointValuesRequest req;
+  qstrr::v1::JointValue* v = req.add_values();
+  v->set_entity_id(r.Positional(0));
+  if (auto t = r.Time("--time")) *v->mutable_valid_time() = *t;
+  if (auto value = r.Double("--value")) v->set_value(*value);
+  if (!r.ok()) return ctx.UsageError(r.status());
+  qstrr::v1::AppendJointValuesResponse resp;
+  auto stub = Stub(ctx);
+  if (auto st = Call(ctx, *stub, &PoseService::Stub::AppendJointValues, req, &resp); !st.ok()) {
+    return ctx.RpcError(st);
+  }
+  if (ctx.json()) {
+    PrintJson(resp, std::cout);
+  } else {
+    std::cout << "appended 1 joint value (recorded "
+              << TimeOrDash(resp.has_record_time(), resp.record_time()) << ")\n";
+  }
+  return kExitOk;
+}
+
+int RunPath(Context& ctx, const ParsedArgs& args) {
+  ArgReader r(&args);
+  qstrr::v1::AppendPathRequest req;
+  req.set_entity_id(r.Positional(0));
+  if (auto t = r.Time("--start")) *req.mutable_start() = *t;
+  req.set_frame_id(r.NonEmpty("--frame").value_or(""));
+  if (auto speed = r.Double("--speed")) req.set_speed(*speed);
+  req.set_correction(r.Has("--correction"));
+  std::vector<double> w = r.NumberMultiple("--waypoints", 3);
+  if (!r.ok()) return ctx.UsageError(r.status());
+  for (size_t i = 0; i < w.size(); i += 3) {
+    SetVector(w, i, req.add_waypoints()->mutable_position());
+  }
+  qstrr::v1::AppendPosesResponse resp;
+  auto stub = Stub(ctx);
+  if (auto st = Call(ctx, *stub, &PoseService::Stub::AppendPath, req, &resp); !st.ok()) {
+    return ctx.RpcError(st);
+  }
+  if (ctx.json()) {
+    PrintJson(resp, std::cout);
+  } else {
+    std::cout << "appended " << resp.accepted() << " samples along the path (recorded "
+              << TimeOrDash(resp.has_record_time(), resp.record_time()) << ")\n";
+  }
+  return kExitOk;
+}
+
 std::vector<CommandSpec> PoseCommands() {
   const FlagSpec correction = {"--correction", "",
                                "allow samples older than the entity's newest (they supersede "
@@ -284,6 +325,20 @@ std::vector<CommandSpec> PoseCommands() {
        "stream (exit 1); the error names the input line.\n"
        "With --json, prints each qstrr.v1.AppendPosesResponse as it arrives, one a line.",
        RunStream},
+      {"pose", "path", "ENTITY", 1, 1,
+       {{"--start", "T", "when the entity is at the first waypoint", true},
+        {"--speed", "M/S", "metres per second along the path", true},
+        {"--waypoints", "x,y,z,...", "the positions it passes through, three numbers each", true},
+        {"--frame", "FRAME", "the frame the positions are in, e.g. map", true},
+        correction},
+       "drive an entity through waypoints at a constant speed (one sample per waypoint)",
+       "Each waypoint becomes a pose sample at the time the distance along the path so far "
+       "takes at --speed; the orientation is the identity. All go as one batch.", RunPath},
+      {"pose", "joint", "ENTITY", 1, 1,
+       {{"--time", "T", "the valid time", true},
+        {"--value", "V", "the hinge's angle (radians) or the slider's distance (metres)", true}},
+       "append a joint value of an entity attached by a hinge or a slider",
+       "See qstrr relation attach.", RunJoint},
       {"pose", "get", "ENTITY", 1, 1,
        {{"--time", "T", "the valid time: interpolated between samples, held after the newest",
          true},

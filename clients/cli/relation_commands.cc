@@ -3,7 +3,9 @@
 
 #include "absl/strings/str_cat.h"
 #include "clients/cli/command.h"
+#include "absl/time/clock.h"
 #include "clients/cli/output.h"
+#include "clients/cli/shape_flags.h"
 #include "clients/cli/values.h"
 #include "qstrr/v1/relation.grpc.pb.h"
 
@@ -46,6 +48,48 @@ int RunAssert(Context& ctx, const ParsedArgs& args) {
     std::cout << "asserted " << resp.id() << ": " << resp.subject_id() << " " << resp.relation()
               << " " << resp.object_id() << " " << FormatInterval(resp.valid()) << " (recorded "
               << TimeOrDash(resp.record().has_record_time(), resp.record().record_time()) << ")\n";
+  }
+  return kExitOk;
+}
+
+int RunAttach(Context& ctx, const ParsedArgs& args) {
+  ArgReader r(&args);
+  qstrr::v1::AssertRelationRequest req;
+  RelationAssertion* a = req.mutable_assertion();
+  a->set_subject_id(r.Positional(0));
+  a->set_object_id(r.Positional(1));
+  a->set_relation(r.String("--relation", "origins_locked"));
+  if (auto t = r.Time("--from")) {
+    *a->mutable_valid()->mutable_begin() = *t;
+  } else if (auto now = ToTimestamp(absl::Now()); now.ok()) {
+    *a->mutable_valid()->mutable_begin() = *now;
+  }
+  a->set_id(r.String("--id"));
+  a->set_source(r.String("--source"));
+  qstrr::v1::Attachment* at = a->mutable_attachment();
+  std::vector<double> axis = r.Numbers("--axis", 3);
+  std::vector<double> position = r.Numbers("--offset-position", 3);
+  std::vector<double> orientation = r.Numbers("--offset-orientation", 4);
+  if (!r.ok()) return ctx.UsageError(r.status());
+  if (!axis.empty()) SetVector(axis, 0, at->mutable_axis());
+  if (!position.empty() || !orientation.empty()) {
+    qstrr::v1::Pose* offset = at->mutable_offset();
+    if (!position.empty()) SetVector(position, 0, offset->mutable_position());
+    if (!orientation.empty()) SetQuaternion(orientation, 0, offset->mutable_orientation());
+  }
+  RelationAssertion resp;
+  auto stub = Stub(ctx);
+  if (auto s = Call(ctx, *stub, &RelationService::Stub::AssertRelation, req, &resp); !s.ok()) {
+    return ctx.RpcError(s);
+  }
+  if (ctx.json()) {
+    PrintJson(resp, std::cout);
+  } else {
+    const qstrr::v1::Pose& o = resp.attachment().offset();
+    std::cout << "attached " << resp.subject_id() << " to " << resp.object_id() << " by "
+              << resp.relation() << " (" << resp.id() << "), offset "
+              << FormatVector(o.position()) << " "
+              << FormatQuaternion(o.has_orientation(), o.orientation()) << "\n";
   }
   return kExitOk;
 }
@@ -125,6 +169,20 @@ std::vector<CommandSpec> RelationCommands() {
         {"--id", "ID", "the assertion's id (default: generated)"},
         {"--source", "SOURCE", "who asserts it (a tool, a user)"}},
        "assert a relation of the ontology between two entities over [--from, --to)", "", RunAssert},
+      {"relation", "attach", "CHILD PARENT", 2, 2,
+       {{"--relation", "R", "origins_locked (rigid, the default), free_rotation_around_axis (a "
+                            "hinge), sliding (a slider), or a subrelation of one of them"},
+        {"--axis", "x,y,z", "the hinge's or the slider's axis in the attachment frame"},
+        {"--offset-position", "x,y,z", "the child's attachment frame in the parent's (default: "
+                                       "where the child is now)"},
+        {"--offset-orientation", "w,x,y,z", "its orientation (a unit quaternion)"},
+        {"--from", "T", "when the attachment begins (default: now)"},
+        {"--id", "ID", "the assertion's id (default: generated)"},
+        {"--source", "SOURCE", "who asserts it"}},
+       "attach CHILD to PARENT: from then on it moves with it",
+       "The child (an entity without pose samples of its own) moves rigidly with its parent, or "
+       "through a hinge or a slider whose values qstrr pose joint appends. Attachments form a "
+       "tree: a cycle is refused, and an attachment cannot be retracted.", RunAttach},
       {"relation", "retract", "ID", 1, 1,
        {},
        "retract an assertion (history keeps it)", "", RunRetract},

@@ -25,19 +25,6 @@ absl::StatusOr<std::string> ReadFile(const std::string& path) {
   return text.str();
 }
 
-void SetVector(const std::vector<double>& v, size_t at, qstrr::v1::Vector3* out) {
-  out->set_x(v[at]);
-  out->set_y(v[at + 1]);
-  out->set_z(v[at + 2]);
-}
-
-void SetQuaternion(const std::vector<double>& v, size_t at, qstrr::v1::Quaternion* out) {
-  out->set_w(v[at]);
-  out->set_x(v[at + 1]);
-  out->set_y(v[at + 2]);
-  out->set_z(v[at + 3]);
-}
-
 absl::StatusOr<qstrr::v1::Ring> ParseRing(absl::string_view text, absl::string_view where) {
   qstrr::v1::Ring ring;
   std::vector<std::string> points = SplitTrimmed(text, ',');
@@ -65,6 +52,20 @@ absl::StatusOr<qstrr::v1::Ring> ParseRing(absl::string_view text, absl::string_v
 }
 
 }  // namespace
+
+void SetVector(const std::vector<double>& v, size_t at, qstrr::v1::Vector3* out) {
+  out->set_x(v[at]);
+  out->set_y(v[at + 1]);
+  out->set_z(v[at + 2]);
+}
+
+void SetQuaternion(const std::vector<double>& v, size_t at, qstrr::v1::Quaternion* out) {
+  out->set_w(v[at]);
+  out->set_x(v[at + 1]);
+  out->set_y(v[at + 2]);
+  out->set_z(v[at + 3]);
+}
+
 
 std::vector<FlagSpec> ShapeFlags() {
   return {

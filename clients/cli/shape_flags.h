@@ -16,6 +16,10 @@
 
 namespace qstrr::cli {
 
+// v[at], v[at + 1], v[at + 2] (and v[at + 3] for a quaternion, w first) into *out.
+void SetVector(const std::vector<double>& v, size_t at, qstrr::v1::Vector3* out);
+void SetQuaternion(const std::vector<double>& v, size_t at, qstrr::v1::Quaternion* out);
+
 // --box, --oriented-box, --hull, --extrude with --z, --frustum, --mesh, --shape-json.
 std::vector<FlagSpec> ShapeFlags();
 // --mass, --center-of-mass, --inertia, --material, --friction, --restitution.

@@ -127,6 +127,7 @@ absl::StatusOr<std::vector<double>> ParseDoubleList(absl::string_view text) {
 }
 
 std::string FormatDouble(double v) {
+  if (v == 0) v = 0;  // -0 prints as 0
   char buf[64];
   auto [end, ec] = std::to_chars(buf, buf + sizeof(buf), v);
   if (ec != std::errc()) return absl::StrCat(v);

@@ -68,6 +68,7 @@ TEST(ParseDoubleListTest, NamesTheBadItem) {
 TEST(FormatDoubleTest, ShortestRoundTrip) {
   EXPECT_EQ(FormatDouble(0.1), "0.1");
   EXPECT_EQ(FormatDouble(3), "3");
+  EXPECT_EQ(FormatDouble(-0.0), "0");
   EXPECT_EQ(FormatDouble(1234.5678), "1234.5678");
 }
 

@@ -163,3 +163,34 @@ def test_an_entity_with_samples_cannot_be_attached_nor_an_attachment_retracted(k
     with pytest.raises(qstrr.QstrrError) as e:
         kb.retract_relation(hinge.id)
     assert e.value.code == grpc.StatusCode.FAILED_PRECONDITION and "detach" in e.value.message
+
+
+def test_the_command_line(qstrrd, qstrr_bin):
+    from test_cli import Cli
+
+    with qstrr.Client(qstrrd.address) as kb:
+        kb.create_entity("Wall", id="wall", shape=qstrr.box((0, -0.3, 0), (4, -0.1, 3)),
+                         valid_time=BEFORE)
+        kb.create_entity("Door", id="door", shape=qstrr.box((0, -0.05, 0), (1, 0, 2)),
+                         valid_time=BEFORE)
+        kb.create_entity("Robot", id="robot", shape=qstrr.box((-0.3, -0.3, 0), (0.3, 0.3, 1)),
+                         valid_time=BEFORE)
+    cli = Cli(qstrr_bin, qstrrd.address)
+    out = cli.out("relation", "attach", "door", "wall", "--relation", "free_rotation_around_axis",
+                  "--axis", "0,0,1", "--from", "2026-12-11T00:00:00Z")
+    assert out.startswith("attached door to wall by free_rotation_around_axis")
+    assert "offset 0,0,0" in out, out
+    cli.out("pose", "joint", "door", "--time", "2026-12-12T03:00:00Z", "--value", "0")
+    cli.out("pose", "joint", "door", "--time", "2026-12-12T03:00:02Z", "--value", "3.14159265")
+    doc = cli.json("pose", "get", "door", "--time", "2026-12-12T03:00:01Z")
+    q = doc["sample"]["pose"]["orientation"]
+    assert q["w"] == pytest.approx(math.cos(math.pi / 4), abs=1e-6)
+    out = cli.out("pose", "path", "robot", "--start", "2026-12-12T03:00:00Z", "--speed", "2",
+                  "--frame", "map", "--waypoints", "0,0,0,10,0,0")
+    assert out.startswith("appended 2 samples along the path")
+    doc = cli.json("pose", "get", "robot", "--time", "2026-12-12T03:00:05Z")
+    assert doc["sample"]["pose"]["position"]["x"] == pytest.approx(10)
+    err = cli.error("relation", "attach", "wall", "door")
+    assert "FAILED_PRECONDITION" in err and "cycle" in err
+    err = cli.error("pose", "joint", "robot", "--time", "2026-12-12T03:00:09Z", "--value", "1")
+    assert "FAILED_PRECONDITION" in err and "hinge" in err
