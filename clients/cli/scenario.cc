@@ -190,13 +190,48 @@ absl::Status ParsePath(const Line& line, Scenario* scenario) {
   return absl::OkStatus();
 }
 
+// Moves a shape of ParseEntity's kinds by -d (into a frame whose origin is at d).
+void Recentre(const std::vector<double>& d, qstrr::v1::Shape* shape) {
+  auto shift = [&](qstrr::v1::Vector3* v) {
+    v->set_x(v->x() - d[0]);
+    v->set_y(v->y() - d[1]);
+    v->set_z(v->z() - d[2]);
+  };
+  if (shape->has_box()) {
+    shift(shape->mutable_box()->mutable_min());
+    shift(shape->mutable_box()->mutable_max());
+  } else if (shape->has_extruded_polygon()) {
+    auto* p = shape->mutable_extruded_polygon();
+    p->set_z_min(p->z_min() - d[2]);
+    p->set_z_max(p->z_max() - d[2]);
+    for (auto& polygon : *p->mutable_polygons()) {
+      auto* xy = polygon.mutable_outer()->mutable_xy();
+      for (int i = 0; i + 1 < xy->size(); i += 2) {
+        xy->Set(i, xy->Get(i) - d[0]);
+        xy->Set(i + 1, xy->Get(i + 1) - d[1]);
+      }
+    }
+  } else if (shape->has_frustum()) {
+    shift(shape->mutable_frustum()->mutable_apex()->mutable_position());
+  }
+}
+
 }  // namespace
+
+std::optional<Scenario::Sample> FirstSample(const Scenario& scenario, const std::string& entity) {
+  for (const Scenario::Sample& s : scenario.samples) {
+    if (s.entity_id == entity) return s;  // samples of an entity are in time order
+  }
+  return std::nullopt;
+}
 
 absl::StatusOr<Scenario> ParseScenario(absl::string_view text, absl::string_view source) {
   Scenario scenario;
   bool started = false;
   absl::flat_hash_map<std::string, double> newest;  // per entity, seconds
   absl::flat_hash_map<std::string, bool> known;
+  absl::flat_hash_map<std::string, std::string> joint_of;  // attached entity -> its relation
+  absl::flat_hash_map<std::string, double> newest_joint;
   int number = 0;
   for (absl::string_view raw : absl::StrSplit(text, '\n')) {
     ++number;
@@ -224,10 +259,72 @@ absl::StatusOr<Scenario> ParseScenario(absl::string_view text, absl::string_view
         return line.Error(absl::StrCat("entity '", scenario.entities.back().id(), "' twice"));
       }
       known[scenario.entities.back().id()] = true;
+    } else if (verb == "attach") {
+      constexpr const char* kUsage =
+          "expected 'attach CHILD PARENT', 'attach CHILD PARENT hinge AX,AY,AZ PX,PY,PZ' or "
+          "'attach CHILD PARENT slider AX,AY,AZ'";
+      if (tokens.size() != 3 && tokens.size() != 5 && tokens.size() != 6) {
+        return line.Error(kUsage);
+      }
+      for (std::size_t i : {1, 2}) {
+        if (!known.contains(tokens[i])) {
+          return line.Error(absl::StrCat("unknown entity '", tokens[i],
+                                         "' (declare it with 'entity' first)"));
+        }
+      }
+      if (tokens[1] == tokens[2]) return line.Error("an entity cannot be attached to itself");
+      if (joint_of.contains(tokens[1])) {
+        return line.Error(absl::StrCat("'", tokens[1], "' is attached already"));
+      }
+      if (newest.contains(tokens[1])) {
+        return line.Error(absl::StrCat("'", tokens[1], "' has samples: it cannot be attached"));
+      }
+      Scenario::Attachment a{tokens[1], tokens[2], "origins_locked", {}};
+      if (tokens.size() > 3) {
+        if (tokens[3] != "hinge" && tokens[3] != "slider") {
+          return line.Error(absl::StrCat("'", tokens[3], "': expected hinge or slider"));
+        }
+        if ((tokens[3] == "hinge") != (tokens.size() == 6)) return line.Error(kUsage);
+        a.relation = tokens[3] == "hinge" ? "free_rotation_around_axis" : "sliding";
+        auto axis = line.Numbers(4, 3);
+        if (!axis.ok()) return axis.status();
+        a.axis = *axis;
+        if (tokens.size() == 6) {
+          auto pivot = line.Numbers(5, 3);
+          if (!pivot.ok()) return pivot.status();
+          a.pivot = *pivot;
+          for (qstrr::v1::Entity& e : scenario.entities) {
+            if (e.id() == a.child) Recentre(a.pivot, e.mutable_shape());
+          }
+        }
+      }
+      joint_of[a.child] = a.relation;
+      scenario.attachments.push_back(std::move(a));
+    } else if (verb == "joint") {
+      if (tokens.size() != 4) return line.Error("expected 'joint ID SECONDS VALUE'");
+      auto it = joint_of.find(tokens[1]);
+      if (it == joint_of.end() || it->second == "origins_locked") {
+        return line.Error(absl::StrCat("'", tokens[1], "' is not attached by a hinge or a slider"));
+      }
+      auto t = line.Number(2);
+      if (!t.ok()) return t.status();
+      auto v = line.Number(3);
+      if (!v.ok()) return v.status();
+      if (auto n = newest_joint.find(tokens[1]); n != newest_joint.end() && *t <= n->second) {
+        return line.Error(absl::StrCat("joint value of '", tokens[1], "' at ", *t,
+                                       " s is not after its previous one at ", n->second, " s"));
+      }
+      newest_joint[tokens[1]] = *t;
+      const double value = it->second == "sliding" ? *v : *v * kDegree;
+      scenario.joints.push_back({tokens[1], *t, value});
+      scenario.end = std::max(scenario.end, *t);
     } else if (verb == "path" || verb == "pose") {
       if (tokens.size() < 2 || !known.contains(tokens[1])) {
         return line.Error(absl::StrCat("unknown entity '", tokens.size() < 2 ? "" : tokens[1],
                                        "' (declare it with 'entity' first)"));
+      }
+      if (joint_of.contains(tokens[1])) {
+        return line.Error(absl::StrCat("'", tokens[1], "' is attached: it moves with its parent"));
       }
       if (verb == "path") {
         if (auto s = ParsePath(line, &scenario); !s.ok()) return s;
@@ -265,7 +362,8 @@ absl::StatusOr<Scenario> ParseScenario(absl::string_view text, absl::string_view
       scenario.coverage.push_back({tokens[1], {tokens.begin() + 2, tokens.end()}});
     } else {
       return line.Error(
-          absl::StrCat("unknown statement '", verb, "' (start, entity, path, pose, coverage)"));
+          absl::StrCat("unknown statement '", verb,
+                       "' (start, entity, attach, path, pose, joint, coverage)"));
     }
   }
   if (!started) {

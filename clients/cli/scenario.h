@@ -3,6 +3,7 @@
 #ifndef QSTRR_CLIENTS_CLI_SCENARIO_H_
 #define QSTRR_CLIENTS_CLI_SCENARIO_H_
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -30,11 +31,34 @@ struct Scenario {
     std::vector<std::string> range_spaces;  // empty: every range space of the scenario
   };
   std::vector<CoverageQuery> coverage;
+  // `attach CHILD PARENT [hinge AXIS PIVOT | slider AXIS]`: the child moves with its parent
+  // from `start`, both where they are then; a hinge turns it about AXIS through PIVOT (the
+  // child's shape is then kept relative to the pivot, its attachment frame's origin).
+  struct Attachment {
+    std::string child;
+    std::string parent;
+    std::string relation;        // origins_locked, free_rotation_around_axis or sliding
+    std::vector<double> axis;    // three numbers for a hinge or a slider
+    std::vector<double> pivot = {0, 0, 0};  // where the child's frame is at `start`
+  };
+  std::vector<Attachment> attachments;
+  // `joint ID SECONDS VALUE`: radians (given in degrees) or metres.
+  struct JointSample {
+    std::string entity_id;
+    double t;
+    double value;
+  };
+  std::vector<JointSample> joints;
   double end = 0;  // seconds: the last sample's time
 };
 
+// Where `entity` is at `start`: its first sample's pose (position, yaw), or nullopt for an
+// entity without samples (at its shape as given).
+std::optional<Scenario::Sample> FirstSample(const Scenario& scenario, const std::string& entity);
+
 // Parses a scenario; INVALID_ARGUMENT naming `source`:line for a bad statement, an unknown
-// entity, a sample out of time order, or a missing `start`.
+// entity, a sample out of time order, samples of an attached entity, an entity attached twice,
+// joint values of an entity without a hinge or a slider, or a missing `start`.
 absl::StatusOr<Scenario> ParseScenario(absl::string_view text, absl::string_view source);
 
 }  // namespace qstrr::cli

@@ -17,6 +17,7 @@
 #include "qstrr/v1/event.grpc.pb.h"
 #include "qstrr/v1/ontology.grpc.pb.h"
 #include "qstrr/v1/pose.grpc.pb.h"
+#include "qstrr/v1/relation.grpc.pb.h"
 
 namespace qstrr::cli {
 namespace {
@@ -82,6 +83,43 @@ int RunScenario(Context& ctx, const ParsedArgs& args) {
       range_spaces.push_back(out.id());
     }
   }
+  // Attachments, before any motion: each child keeps where it is at `start` relative to its
+  // parent (the inverse of the parent's first pose; the identity for a parent at rest or
+  // attached itself, which is at its shape as given then).
+  auto relations = qstrr::v1::RelationService::NewStub(channel);
+  for (const Scenario::Attachment& a : scenario->attachments) {
+    qstrr::v1::AssertRelationRequest req;
+    qstrr::v1::RelationAssertion* r = req.mutable_assertion();
+    r->set_subject_id(id(a.child));
+    r->set_object_id(id(a.parent));
+    r->set_relation(a.relation);
+    *r->mutable_valid()->mutable_begin() = At(scenario->start, 0);
+    r->set_source("qstrr scenario run");
+    // offset = inverse(parent at start) * (the pivot): the pivot in the parent's frame.
+    qstrr::v1::Pose* offset = r->mutable_attachment()->mutable_offset();
+    const Scenario::Sample first =
+        FirstSample(*scenario, a.parent).value_or(Scenario::Sample{a.parent, 0, 0, 0, 0, 0});
+    const double c = std::cos(first.yaw), s = std::sin(first.yaw);
+    const double dx = a.pivot[0] - first.x, dy = a.pivot[1] - first.y;
+    offset->mutable_position()->set_x(c * dx + s * dy);
+    offset->mutable_position()->set_y(-s * dx + c * dy);
+    offset->mutable_position()->set_z(a.pivot[2] - first.z);
+    offset->mutable_orientation()->set_w(std::cos(first.yaw / 2));
+    offset->mutable_orientation()->set_z(-std::sin(first.yaw / 2));
+    if (!a.axis.empty()) {
+      auto* axis = r->mutable_attachment()->mutable_axis();
+      axis->set_x(a.axis[0]);
+      axis->set_y(a.axis[1]);
+      axis->set_z(a.axis[2]);
+    }
+    qstrr::v1::RelationAssertion out;
+    if (auto s = Call(ctx, *relations, &qstrr::v1::RelationService::Stub::AssertRelation, req,
+                      &out);
+        !s.ok()) {
+      return ctx.RpcError(grpc::Status(
+          s.error_code(), absl::StrCat("attach '", a.child, "': ", s.error_message())));
+    }
+  }
   // The motion: one batch, each entity's samples in time order.
   qstrr::v1::AppendPosesRequest poses;
   for (const Scenario::Sample& s : scenario->samples) {
@@ -99,6 +137,21 @@ int RunScenario(Context& ctx, const ParsedArgs& args) {
     auto stub = qstrr::v1::PoseService::NewStub(channel);
     qstrr::v1::AppendPosesResponse ack;
     if (auto s = Call(ctx, *stub, &qstrr::v1::PoseService::Stub::AppendPoses, poses, &ack);
+        !s.ok()) {
+      return ctx.RpcError(s);
+    }
+  }
+  if (!scenario->joints.empty()) {
+    qstrr::v1::AppendJointValuesRequest joints;
+    for (const Scenario::JointSample& j : scenario->joints) {
+      auto* v = joints.add_values();
+      v->set_entity_id(id(j.entity_id));
+      *v->mutable_valid_time() = At(scenario->start, j.t);
+      v->set_value(j.value);
+    }
+    auto stub = qstrr::v1::PoseService::NewStub(channel);
+    qstrr::v1::AppendJointValuesResponse ack;
+    if (auto s = Call(ctx, *stub, &qstrr::v1::PoseService::Stub::AppendJointValues, joints, &ack);
         !s.ok()) {
       return ctx.RpcError(s);
     }

@@ -45,6 +45,29 @@ def test_the_garage_scenario(qstrrd, qstrr_bin, tmp_path):
     assert doc["coverage"][0]["subject"] == "s2-car"
 
 
+def test_the_patrol_scenario(qstrrd, qstrr_bin):
+    from test_cli import Cli
+
+    cli = Cli(qstrr_bin, qstrrd.address)
+    scenario = REPO_ROOT / "examples" / "garage" / "patrol.scenario"
+    doc = cli.json("scenario", "run", str(scenario), "--prefix", "p")
+    events = [(e["type"], e["subjectId"], e["objectId"], e["validTime"])
+              for e in doc["events"]["events"]]
+    assert [e[:3] for e in events] == [("onEnter", "p-car", "p-view"),
+                                       ("onLeave", "p-car", "p-view")]
+
+    def seconds(stamp):  # "2026-12-12T04:00:04.250999Z" -> 4.250999
+        return float(stamp[17:-1])
+
+    # The view moves with the robot: hand-computed 4.25 s and 5.75 s (to within 1 ms, after).
+    assert 0 <= seconds(events[0][3]) - 4.25 <= 0.001 and 0 <= seconds(events[1][3]) - 5.75 <= 0.001
+    out = cli.out("event", "relation", "p-door", "p-bin", "--at", "2026-12-12T04:00:01Z")
+    since = re.search(r"since 2026-12-12T04:00:0([\d.]+)Z", out)
+    assert out.startswith("p-door PO p-bin") and since, out
+    import math
+    assert 0 <= float(since.group(1)) - math.atan2(0.5, 0.8) / (math.pi / 2) * 2 <= 0.001, out
+
+
 @pytest.mark.parametrize("text, words", [
     ("entity Car car box 0,0,0,1,1,1\n", "file.scenario:1: the scenario must begin with 'start TIME'"),
     ("start 2026-12-12T02:00:00Z\nentity Car car sphere 1\n", "file.scenario:2: unknown shape 'sphere'"),
@@ -53,6 +76,12 @@ def test_the_garage_scenario(qstrrd, qstrr_bin, tmp_path):
     ("start 2026-12-12T02:00:00Z\nentity Car car box 0,0,0,1,1,1\npose car 5 0,0,0\n"
      "pose car 4 1,0,0\n", "file.scenario:4: entity 'car' at 4 s is not after"),
     ("start 2026-12-12T02:00:00Z\nteleport car\n", "unknown statement 'teleport'"),
+    ("start 2026-12-12T02:00:00Z\nentity Car car box 0,0,0,1,1,1\nentity Robot r box 0,0,0,1,1,1\n"
+     "attach car r\npose car 1 0,0,0\n", "file.scenario:5: 'car' is attached"),
+    ("start 2026-12-12T02:00:00Z\nentity Door d box 0,0,0,1,1,1\nentity Wall w box 0,0,0,1,1,1\n"
+     "attach d w hinge 0,0,1\n", "file.scenario:4: expected 'attach CHILD PARENT'"),
+    ("start 2026-12-12T02:00:00Z\nentity Door d box 0,0,0,1,1,1\nentity Wall w box 0,0,0,1,1,1\n"
+     "attach d w\njoint d 0 10\n", "file.scenario:5: 'd' is not attached by a hinge"),
 ])
 def test_bad_scenarios_name_the_line(qstrrd, qstrr_bin, tmp_path, text, words):
     from test_cli import Cli
