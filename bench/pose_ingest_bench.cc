@@ -40,10 +40,13 @@ struct InProcess {
 
   // Stops the server and removes its folder.
   void Stop(const std::filesystem::path& dir) {
+    Shutdown();
+    std::filesystem::remove_all(dir);
+  }
+  void Shutdown() {
     server->Shutdown(absl::Seconds(5));
     server->Wait();
     server.reset();
-    std::filesystem::remove_all(dir);
   }
 };
 
@@ -278,7 +281,16 @@ void BM_StreamPosesMonitored(benchmark::State& state) {
     if (events->ListEvents(&ectx, ereq, &eresp).ok()) {
       state.counters["events_first_page"] = eresp.events_size();
     }
-    server->Stop(dir);
+    // A restart on the same store: the monitor is loaded from the whole history.
+    server->Shutdown();
+    const absl::Time before = absl::Now();
+    auto again = StartServer(dir, monitor);
+    state.counters["restart_seconds"] = absl::ToDoubleSeconds(absl::Now() - before);
+    if (!again.ok()) {
+      state.SkipWithError(std::string(again.status().message()).c_str());
+      return;
+    }
+    again->Stop(dir);
     state.ResumeTiming();
   }
   state.counters["updates_per_second"] =

@@ -52,7 +52,7 @@ Pose Joint::At(Instant t) const {
 Trajectory::Trajectory(Pose pose) { samples_.emplace_back(0, pose); }
 
 absl::StatusOr<Trajectory> Trajectory::Attached(const Trajectory* parent, Pose offset,
-                                                Joint joint) {
+                                                Joint joint, Instant since, Pose rest) {
   if (joint.kind != Joint::Kind::kFixed && std::abs(joint.axis.norm() - 1) > 1e-9) {
     return absl::InvalidArgumentError(
         absl::StrCat("joint axis must be a unit vector (norm ", joint.axis.norm(), ")"));
@@ -67,7 +67,55 @@ absl::StatusOr<Trajectory> Trajectory::Attached(const Trajectory* parent, Pose o
   t.parent_ = parent;
   t.offset_ = offset;
   t.joint_ = std::move(joint);
+  t.since_ = since;
+  t.rest_ = rest;
   return t;
+}
+
+absl::Status Trajectory::Splice(const std::vector<std::pair<Instant, Pose>>& samples) {
+  if (parent_ != nullptr) {
+    return absl::FailedPreconditionError("an attached trajectory has no samples of its own");
+  }
+  if (auto s = CheckIncreasing("trajectory samples", samples.size(),
+                               [&](std::size_t i) { return samples[i].first; });
+      !s.ok()) {
+    return s;
+  }
+  if (samples.empty()) return absl::OkStatus();
+  if (!moving_samples_) {
+    samples_ = samples;
+    moving_samples_ = true;
+    return absl::OkStatus();
+  }
+  auto first = std::lower_bound(samples_.begin(), samples_.end(), samples.front().first,
+                                [](const auto& s, Instant x) { return s.first < x; });
+  std::vector<std::pair<Instant, Pose>> tail(first, samples_.end());
+  samples_.erase(first, samples_.end());
+  std::size_t i = 0, j = 0;
+  while (i < tail.size() || j < samples.size()) {
+    if (j == samples.size() || (i < tail.size() && tail[i].first < samples[j].first)) {
+      samples_.push_back(tail[i++]);
+    } else {
+      if (i < tail.size() && tail[i].first == samples[j].first) ++i;  // replaced
+      samples_.push_back(samples[j++]);
+    }
+  }
+  return absl::OkStatus();
+}
+
+absl::Status Trajectory::AppendJointValues(const std::vector<std::pair<Instant, double>>& values) {
+  if (parent_ == nullptr) return absl::FailedPreconditionError("not an attached trajectory");
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    const bool first = i == 0;
+    if (first ? !joint_.values.empty() && values[0].first <= joint_.values.back().first
+              : values[i].first <= values[i - 1].first) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("joint values must have increasing instants: value ", i, " at ",
+                       values[i].first, " ns is not after the one before"));
+    }
+  }
+  joint_.values.insert(joint_.values.end(), values.begin(), values.end());
+  return absl::OkStatus();
 }
 
 bool Trajectory::moving() const {
@@ -94,8 +142,9 @@ double Trajectory::MaxDisplacement(Instant t0, Instant t1, double radius) const 
   double total = 0;
   for (std::size_t i = 1; i < knots.size(); ++i) {
     const Instant a = knots[i - 1], b = knots[i];
-    if (parent_ == nullptr) {
-      total += geometry::MaxDisplacement(At(a), At(b), radius);
+    if (b <= since_) {
+      // At rest before it was attached; at `since` it may jump onto its place on the parent.
+      if (b == since_) total += geometry::MaxDisplacement(rest_, At(since_), radius);
       continue;
     }
     // The point moves in the parent's frame by the joint, and with the parent's frame, whose
@@ -127,7 +176,10 @@ absl::StatusOr<Trajectory> Trajectory::FromSamples(std::vector<std::pair<Instant
 }
 
 Pose Trajectory::At(Instant t) const {
-  if (parent_ != nullptr) return Compose(Compose(parent_->At(t), offset_), joint_.At(t));
+  if (parent_ != nullptr) {
+    if (t < since_) return rest_;
+    return Compose(Compose(parent_->At(t), offset_), joint_.At(t));
+  }
   if (samples_.size() == 1 || t <= samples_.front().first) return samples_.front().second;
   if (t >= samples_.back().first) return samples_.back().second;
   auto after = std::upper_bound(samples_.begin(), samples_.end(), t,
@@ -169,6 +221,7 @@ std::vector<Instant> Trajectory::KnotsBetween(Instant t0, Instant t1) const {
         if (t > t0 && t < t1) out.push_back(t);
       }
     }
+    if (since_ > t0 && since_ < t1) out.push_back(since_);
     std::sort(out.begin(), out.end());
     out.erase(std::unique(out.begin(), out.end()), out.end());
   }

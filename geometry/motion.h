@@ -6,6 +6,7 @@
 #define QSTRR_GEOMETRY_MOTION_H_
 
 #include <cstdint>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -44,13 +45,26 @@ class Trajectory {
   // The motion of a child attached to `parent` at `offset` (its attachment frame in the
   // parent's) through `joint`: pose(t) = parent(t) * offset * joint(t). `parent` is borrowed
   // and must outlive the result (attachments form a tree; the caller refuses cycles).
+  // Before `since` the child is at rest at `rest` (it was attached then; with the offset that
+  // keeps it where it was, the motion does not jump).
   // INVALID_ARGUMENT for a joint axis that is not a unit vector or joint values whose instants
   // do not increase.
-  static absl::StatusOr<Trajectory> Attached(const Trajectory* parent, Pose offset, Joint joint);
+  static absl::StatusOr<Trajectory> Attached(const Trajectory* parent, Pose offset, Joint joint,
+                                             Instant since = std::numeric_limits<Instant>::min(),
+                                             Pose rest = Pose::Identity());
 
   // Appends samples after the newest (a trajectory at rest takes them as its first samples).
   // INVALID_ARGUMENT for instants that do not increase; FAILED_PRECONDITION when attached.
   absl::Status Append(const std::vector<std::pair<Instant, Pose>>& samples);
+  // Merges samples (increasing instants) into the past and future: one at an instant already
+  // sampled replaces it (a correction); a trajectory at rest takes them as its samples. Costs
+  // the samples after the first merged one. INVALID_ARGUMENT for instants that do not
+  // increase; FAILED_PRECONDITION when attached.
+  absl::Status Splice(const std::vector<std::pair<Instant, Pose>>& samples);
+  // Appends joint values (increasing instants, after the newest) of an attached trajectory.
+  // INVALID_ARGUMENT for instants; FAILED_PRECONDITION when not attached.
+  absl::Status AppendJointValues(const std::vector<std::pair<Instant, double>>& values);
+  const Joint& joint() const { return joint_; }
 
   // The pose at t: interpolated between the samples around t, the first before it, the last
   // after it.
@@ -74,6 +88,8 @@ class Trajectory {
   const Trajectory* parent_ = nullptr;
   Pose offset_;
   Joint joint_;
+  Instant since_ = std::numeric_limits<Instant>::min();  // attached from then; at rest_ before
+  Pose rest_;
 };
 
 // A planned path at a constant speed (m/s, > 0): the waypoints' poses reached at `start` plus

@@ -32,6 +32,46 @@ TEST(Trajectory, RefusesSamplesOutOfOrder) {
   EXPECT_NE(bad.status().message().find("sample 1"), std::string::npos);
 }
 
+TEST(Trajectory, SpliceReplacesAndInsertsInThePast) {
+  auto t = Trajectory::FromSamples({{10, At(0)}, {20, At(10)}, {30, At(20)}});
+  ASSERT_TRUE(t.ok());
+  ASSERT_TRUE(t->Splice({{15, At(7)}, {20, At(12)}, {40, At(30)}}).ok());
+  std::vector<Instant> instants;
+  for (const auto& [i, p] : t->samples()) instants.push_back(i);
+  EXPECT_EQ(instants, (std::vector<Instant>{10, 15, 20, 30, 40}));
+  EXPECT_DOUBLE_EQ(t->At(20).translation.x(), 12);  // replaced
+  EXPECT_DOUBLE_EQ(t->At(15).translation.x(), 7);   // inserted
+  EXPECT_EQ(t->Splice({{5, At(0)}, {5, At(1)}}).code(), absl::StatusCode::kInvalidArgument);
+  Trajectory rest(At(3));
+  ASSERT_TRUE(rest.Splice({{1, At(4)}}).ok());
+  EXPECT_TRUE(rest.sampled());
+  EXPECT_DOUBLE_EQ(rest.At(0).translation.x(), 4);
+}
+
+TEST(Trajectory, AnAttachmentBeginsAtItsInstant) {
+  auto parent = Trajectory::FromSamples({{0, At(0)}, {100, At(100)}});
+  ASSERT_TRUE(parent.ok());
+  // At rest at x = 5 until 50, then 5 m ahead of the parent (at 50 on: 55 .. 105): it jumps.
+  auto child = Trajectory::Attached(&*parent, At(5), Joint{}, 50, At(5));
+  ASSERT_TRUE(child.ok());
+  EXPECT_DOUBLE_EQ(child->At(20).translation.x(), 5);
+  EXPECT_DOUBLE_EQ(child->At(50).translation.x(), 55);
+  EXPECT_DOUBLE_EQ(child->At(100).translation.x(), 105);
+  EXPECT_EQ(child->KnotsBetween(0, 100), std::vector<Instant>{50});
+  EXPECT_DOUBLE_EQ(child->MaxDisplacement(0, 40, 0), 0);         // at rest
+  EXPECT_GE(child->MaxDisplacement(0, 50, 0), 50);                // the jump
+  EXPECT_NEAR(child->MaxDisplacement(50, 100, 0), 50, 1e-9);     // with the parent
+  // Joint values appended in place.
+  Joint hinge;
+  hinge.kind = Joint::Kind::kHinge;
+  auto door = Trajectory::Attached(&*parent, Pose::Identity(), hinge);
+  ASSERT_TRUE(door.ok());
+  ASSERT_TRUE(door->AppendJointValues({{0, 0.0}, {10, 1.0}}).ok());
+  EXPECT_EQ(door->AppendJointValues({{10, 2.0}}).code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(door->joint().values.size(), 2u);
+  EXPECT_EQ(parent->AppendJointValues({{20, 1.0}}).code(), absl::StatusCode::kFailedPrecondition);
+}
+
 TEST(MaxDisplacement, BoundsEveryPointOnTheWay) {
   const Pose a = At(0), b = At(1, M_PI / 2);
   const double bound = MaxDisplacement(a, b, 2.0);

@@ -322,8 +322,8 @@ absl::StatusOr<PoseAt> KnowledgeBase::GetPose(const std::string& entity_id, Time
     const geometry::Trajectory& root = *motion->chain.front();
     if (motion->sampled && t < root.samples().front().first) {
       return absl::OutOfRangeError(absl::StrCat(
-          "entity '", entity_id, "' has no pose at ", FormatTime(t), ": the first sample of the ",
-          "entity it is attached to is at ", FormatTime(root.samples().front().first)));
+          "entity '", entity_id, "' has no pose at ", FormatTime(t), ": it moves with '",
+          motion->root, "', whose first sample is at ", FormatTime(root.samples().front().first)));
     }
     PoseAt out;
     out.sample.entity_id = entity_id;

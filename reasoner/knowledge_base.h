@@ -123,6 +123,7 @@ class KnowledgeBase {
   // `chain` owns the trajectories from the root down (an attached one reads its parent's).
   struct Motion {
     std::vector<std::unique_ptr<geometry::Trajectory>> chain;
+    std::string root;        // the entity at the top of the chain (the entity itself unattached)
     std::string frame_id;    // the root's frame; empty for a root at rest
     ontology::TimeNs record_time = 0;  // the latest record time of what it was made of
     bool sampled = false;    // the root has samples
@@ -223,6 +224,8 @@ class KnowledgeBase {
   absl::Status LoadMonitor() ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
   void MonitorEntity(const ontology::EntityVersion& version);
   void ForgetEntity(const std::string& id);
+  // The monitor's update as facts for the store.
+  static void AddDerived(const MonitorUpdate& update, ontology::DerivedFacts* derived);
   // Fills batch->derived; `moved` tells whether the monitor moved on (a batch refused then, by
   // the monitor or the store, has it reloaded from the store).
   absl::Status Derive(ontology::PoseBatch* batch, bool* moved)
@@ -235,8 +238,12 @@ class KnowledgeBase {
     std::string parent;
     ontology::Attachment attachment;  // offset set
     geometry::Joint::Kind kind = geometry::Joint::Kind::kFixed;
+    ontology::TimeNs begin = 0;        // valid from
     ontology::TimeNs record_time = 0;
   };
+  // Attaches in the monitor (with the joint's stored values); see Monitor::Attach.
+  absl::StatusOr<MonitorUpdate> AttachInMonitor(const AttachmentInfo& a, bool follow)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
   // The attachment's joint with these values.
   static geometry::Joint JointOf(const AttachmentInfo& a,
                                  std::vector<std::pair<geometry::Instant, double>> values);

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "absl/container/flat_hash_map.h"
+#include "absl/container/flat_hash_set.h"
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "ontology/validate.h"
@@ -74,48 +75,25 @@ absl::Status KnowledgeBase::LoadMonitor() {
   }
   // Attachments (a parent the monitor does not follow is gone: its child stays put), first
   // samples, joint values, the rest.
+  // Attachments with their joints' values (a parent the monitor does not follow is gone: its
+  // child stays put), then every entity's first sample, then the rest.
   for (const auto& [child, a] : attachments) {
     if (!monitor_->Contains(child) || !monitor_->Contains(a.parent)) continue;
-    if (auto s = monitor_->Attach(child, a.parent, ToGeometryPose(*a.attachment.offset),
-                                  JointOf(a, {}));
-        !s.ok()) {
-      return s;
-    }
-  }
-  absl::flat_hash_map<std::string, std::vector<std::pair<Instant, double>>> joints;
-  for (const auto& [child, a] : attachments) {
-    if (a.kind == geometry::Joint::Kind::kFixed || !monitor_->Contains(child)) continue;
-    ontology::JointQuery q;
-    q.entity_id = child;
-    q.limit = 10000;
-    auto& out = joints[child];
-    while (true) {
-      auto page = store_->ListJointValues(q);
-      if (!page.ok()) return page.status();
-      for (const auto& v : page->values) out.push_back({v.valid_time, v.value});
-      if (!page->next_begin) break;
-      q.begin = *page->next_begin;
-    }
+    if (auto s = AttachInMonitor(a, /*follow=*/false); !s.ok()) return s.status();
   }
   absl::ReaderMutexLock lock(&mutex_);
+  PoseCorrections firsts;
   for (const std::string& id : followed) {
     const auto& s = samples[id];
-    if (!s.empty()) {
-      if (auto u = monitor_->AppendSamples(id, {s.front()}); !u.ok()) return u.status();
-    }
+    if (!s.empty()) firsts.push_back({id, {s.front()}});
   }
-  for (const auto& [child, values] : joints) {
-    if (values.empty()) continue;
-    if (auto u = monitor_->AppendJointValues(child, values); !u.ok()) return u.status();
-  }
+  if (auto u = monitor_->Append(firsts); !u.ok()) return u.status();
+  PoseCorrections rest;
   for (const std::string& id : followed) {
     const auto& s = samples[id];
-    if (s.size() > 1) {
-      if (auto u = monitor_->AppendSamples(id, {s.begin() + 1, s.end()}); !u.ok()) {
-        return u.status();
-      }
-    }
+    if (s.size() > 1) rest.push_back({id, {s.begin() + 1, s.end()}});
   }
+  if (auto u = monitor_->Append(rest); !u.ok()) return u.status();
   return absl::OkStatus();
 }
 
@@ -132,6 +110,20 @@ void KnowledgeBase::MonitorEntity(const ontology::EntityVersion& version) {
     return;
   }
   (void)monitor_->AddEntity(version.entity.id, version.entity.concept_name, **std::move(solid));
+  // Given a shape after it was attached, or after what hangs on it was: attach them now (their
+  // pairs begin at the next update, as a new entity's do).
+  std::vector<AttachmentInfo> mine;
+  {
+    absl::MutexLock lock(&attachments_mutex_);
+    for (const auto& [child, a] : attachments_) {
+      if (child == version.entity.id || a.parent == version.entity.id) mine.push_back(a);
+    }
+  }
+  for (const AttachmentInfo& a : mine) {
+    if (monitor_->Contains(a.child) && monitor_->Contains(a.parent)) {
+      (void)AttachInMonitor(a, /*follow=*/false);  // refused when attached already
+    }
+  }
 }
 
 void KnowledgeBase::ForgetEntity(const std::string& id) {
@@ -139,9 +131,7 @@ void KnowledgeBase::ForgetEntity(const std::string& id) {
   (void)monitor_->Remove(id);
 }
 
-namespace {
-
-void AddDerived(const MonitorUpdate& update, ontology::DerivedFacts* derived) {
+void KnowledgeBase::AddDerived(const MonitorUpdate& update, ontology::DerivedFacts* derived) {
   for (const Rewind& r : update.rewound) {
     derived->superseded.push_back({r.subject, r.object, r.after});
   }
@@ -154,43 +144,46 @@ void AddDerived(const MonitorUpdate& update, ontology::DerivedFacts* derived) {
   }
 }
 
-}  // namespace
 
 absl::Status KnowledgeBase::Derive(ontology::PoseBatch* batch, bool* moved) {
   *moved = false;
   if (!options_.monitor) return absl::OkStatus();
-  // Each followed entity's samples in batch order; a batch the store will refuse derives
-  // nothing.
+  // Each followed entity's samples in batch order. A batch the store will refuse derives
+  // nothing and leaves the monitor as it was.
   PoseCorrections by_entity;
   absl::flat_hash_map<std::string, std::size_t> index;
+  absl::flat_hash_set<std::string> others;
   for (const ontology::PoseSample& s : batch->samples) {
-    if (!monitor_->Contains(s.entity_id)) continue;  // no shape: nothing to relate
+    if (!monitor_->Contains(s.entity_id)) {
+      others.insert(s.entity_id);  // no shape (nothing to relate), or unknown
+      continue;
+    }
     auto [it, added] = index.try_emplace(s.entity_id, by_entity.size());
     if (added) by_entity.push_back({s.entity_id, {}});
     by_entity[it->second].second.push_back({s.valid_time, ToGeometryPose(s.pose)});
   }
   if (by_entity.empty()) return absl::OkStatus();
-  absl::ReaderMutexLock lock(&mutex_);
-  if (batch->correction) {
-    auto update = monitor_->Correct(by_entity);
-    if (!update.ok()) return update.status();  // nothing changed
-    *moved = true;
-    AddDerived(*update, &batch->derived);
-    return absl::OkStatus();
-  }
-  for (const auto& [id, samples] : by_entity) {
-    if (auto s = monitor_->CheckSamples(id, samples); !s.ok()) {
-      // Not after the newest: the store refuses it with a better message.
-      if (s.code() == absl::StatusCode::kInvalidArgument) return absl::OkStatus();
-      return s;
+  for (const std::string& id : others) {
+    if (store_->EntityHistory(id, {}).status().code() == absl::StatusCode::kNotFound) {
+      return absl::OkStatus();  // an unknown entity: the store refuses the batch
     }
   }
-  for (const auto& [id, samples] : by_entity) {
-    *moved = true;  // past the checks: an error now leaves the monitor half moved
-    auto update = monitor_->AppendSamples(id, samples);
-    if (!update.ok()) return update.status();
-    AddDerived(*update, &batch->derived);
+  absl::ReaderMutexLock lock(&mutex_);
+  if (batch->correction) {
+    if (auto s = monitor_->CheckCorrections(by_entity); !s.ok()) return s;
+  } else {
+    for (const auto& [id, samples] : by_entity) {
+      if (auto s = monitor_->CheckSamples(id, samples); !s.ok()) {
+        // Not after the newest: the store refuses it with a better message.
+        if (s.code() == absl::StatusCode::kInvalidArgument) return absl::OkStatus();
+        return s;
+      }
+    }
   }
+  *moved = true;  // past the checks: an error now leaves the monitor half moved
+  auto update = batch->correction ? monitor_->Correct(by_entity) : monitor_->Append(by_entity);
+  if (!update.ok()) return update.status();
+  AddDerived(*update, &batch->derived);
   return absl::OkStatus();
 }
 
@@ -232,6 +225,11 @@ absl::StatusOr<TimeNs> KnowledgeBase::AppendJointValues(ontology::JointBatch bat
     auto [it, added] = index.try_emplace(v.entity_id, by_entity.size());
     if (added) {
       std::optional<AttachmentInfo> a = AttachmentOf(v.entity_id, {});
+      if (!a) {
+        if (auto known = store_->EntityHistory(v.entity_id, {}); !known.ok()) {
+          return ontology::WithField(where, known.status());
+        }
+      }
       if (!a || a->kind == geometry::Joint::Kind::kFixed) {
         return absl::FailedPreconditionError(absl::StrCat(
             where, ": entity '", v.entity_id, "' is not attached by a hinge or a slider",

@@ -86,8 +86,8 @@ absl::Status KnowledgeBase::LoadAttachments() {
         absl::ReaderMutexLock lock(&mutex_);
         std::optional<Joint::Kind> kind = AttachmentKind(a.relation);
         if (!kind) continue;
-        loaded[a.subject_id] = {a.id,        a.subject_id, a.object_id, *a.attachment,
-                                 *kind, a.record.record_time};
+        loaded[a.subject_id] = {a.id,    a.subject_id,  a.object_id,         *a.attachment,
+                                 *kind, a.valid.begin, a.record.record_time};
       }
       if (page->next_after_id.empty()) break;
       query.after_id = page->next_after_id;
@@ -199,27 +199,53 @@ absl::Status KnowledgeBase::PrepareAttachment(ontology::RelationAssertion& a, Jo
   return absl::OkStatus();
 }
 
+absl::StatusOr<MonitorUpdate> KnowledgeBase::AttachInMonitor(const AttachmentInfo& a,
+                                                             bool follow) {
+  std::vector<std::pair<geometry::Instant, double>> values;
+  if (a.kind != Joint::Kind::kFixed) {
+    ontology::JointQuery q;
+    q.entity_id = a.child;
+    q.limit = 10000;
+    while (true) {
+      auto page = store_->ListJointValues(q);
+      if (!page.ok()) return page.status();
+      for (const auto& v : page->values) values.push_back({v.valid_time, v.value});
+      if (!page->next_begin) break;
+      q.begin = *page->next_begin;
+    }
+  }
+  absl::ReaderMutexLock lock(&mutex_);
+  return monitor_->Attach(a.child, a.parent, ToGeometryPose(*a.attachment.offset),
+                          JointOf(a, std::move(values)), a.begin, follow);
+}
+
 absl::StatusOr<ontology::RelationAssertion> KnowledgeBase::Attach(ontology::RelationAssertion a,
                                                                   Joint::Kind kind) {
   absl::MutexLock lock(&monitor_mutex_);
   if (auto s = PrepareAttachment(a, kind); !s.ok()) return s;
-  auto stored = store_->AssertRelation(a, {});
-  if (!stored.ok()) return stored.status();
-  AttachmentInfo info{stored->id,          stored->subject_id, stored->object_id,
-                      *stored->attachment, kind,               stored->record.record_time};
-  {
-    absl::MutexLock attachments(&attachments_mutex_);
-    attachments_[stored->subject_id] = info;
+  // The monitor first: the child's pairs followed past the attachment's begin are followed
+  // again, and what that derives is written with the assertion.
+  AttachmentInfo info{a.id, a.subject_id, a.object_id, *a.attachment, kind, a.valid.begin, 0};
+  ontology::DerivedFacts derived;
+  bool moved = false;
+  if (options_.monitor && monitor_->Contains(a.subject_id) && monitor_->Contains(a.object_id)) {
+    auto update = AttachInMonitor(info, /*follow=*/true);
+    if (!update.ok()) return update.status();
+    moved = true;
+    AddDerived(*update, &derived);
   }
-  if (options_.monitor && monitor_->Contains(stored->subject_id)) {
-    // From the pairs' frontiers on, the child moves with its parent.
-    auto s = monitor_->Attach(stored->subject_id, stored->object_id,
-                              ToGeometryPose(*info.attachment.offset), JointOf(info, {}));
-    if (!s.ok()) {
-      if (auto reload = LoadMonitor(); !reload.ok()) return reload;
-    }
-  }
-  return stored;
+  std::optional<ontology::RelationAssertion> stored;
+  auto record_time = Commit(moved, derived, [&]() -> absl::StatusOr<TimeNs> {
+    auto s = store_->AssertRelation(a, derived);
+    if (!s.ok()) return s.status();
+    stored = *std::move(s);
+    return stored->record.record_time;
+  });
+  if (!record_time.ok()) return record_time.status();
+  info.record_time = *record_time;
+  absl::MutexLock attachments(&attachments_mutex_);
+  attachments_[stored->subject_id] = std::move(info);
+  return *std::move(stored);
 }
 
 absl::StatusOr<KnowledgeBase::Motion> KnowledgeBase::MotionOf(const std::string& entity_id,
@@ -238,12 +264,15 @@ absl::StatusOr<KnowledgeBase::Motion> KnowledgeBase::MotionOf(const std::string&
     up.push_back(*std::move(a));
   }
   Motion motion;
+  motion.root = root;
   // The root's samples in [begin, end], with the one before and the one after.
   std::vector<std::pair<geometry::Instant, geometry::Pose>> samples;
+  std::optional<ontology::PoseSample> other_frame;
   auto add = [&](const ontology::PoseSample& s) {
     if (!samples.empty() && s.valid_time <= samples.back().first) return;
+    if (samples.empty()) motion.frame_id = s.frame_id;
+    if (s.frame_id != motion.frame_id && !other_frame) other_frame = s;
     samples.push_back({s.valid_time, ToGeometryPose(s.pose)});
-    if (motion.frame_id.empty()) motion.frame_id = s.frame_id;
     motion.record_time = std::max(motion.record_time, s.record_time);
   };
   auto around = store_->GetPoseNeighbours(root, begin, read);
@@ -268,6 +297,12 @@ absl::StatusOr<KnowledgeBase::Motion> KnowledgeBase::MotionOf(const std::string&
     if (after->at_or_before) add(*after->at_or_before);
     if (after->after) add(*after->after);
   }
+  if (other_frame) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "entity '", root, "': its samples around ", FormatTime(begin), " .. ", FormatTime(end),
+        " are in different frames ('", motion.frame_id, "', then '", other_frame->frame_id,
+        "' at ", FormatTime(other_frame->valid_time), "); there is no motion to interpolate"));
+  }
   if (samples.empty()) {
     motion.chain.push_back(std::make_unique<geometry::Trajectory>());
   } else {
@@ -285,20 +320,25 @@ absl::StatusOr<KnowledgeBase::Motion> KnowledgeBase::MotionOf(const std::string&
       q.begin = begin;
       q.end = end;
       q.read = read;
-      q.limit = 100000;
+      q.limit = 10000;
       q.with_neighbours = true;
-      auto values = store_->ListJointValues(q);
-      if (!values.ok()) return values.status();
-      for (const ontology::JointValue& v : values->values) {
-        if (!joint.values.empty() && v.valid_time <= joint.values.back().first) continue;
-        joint.values.push_back({v.valid_time, v.value});
-        motion.record_time = std::max(motion.record_time, v.record_time);
+      while (true) {
+        auto values = store_->ListJointValues(q);
+        if (!values.ok()) return values.status();
+        for (const ontology::JointValue& v : values->values) {
+          if (!joint.values.empty() && v.valid_time <= joint.values.back().first) continue;
+          joint.values.push_back({v.valid_time, v.value});
+          motion.record_time = std::max(motion.record_time, v.record_time);
+        }
+        if (!values->next_begin) break;
+        q.begin = *values->next_begin;
       }
     }
     motion.record_time = std::max(motion.record_time, it->record_time);
+    // At rest (its shape as given) before the attachment began.
     auto t = geometry::Trajectory::Attached(motion.chain.back().get(),
                                             ToGeometryPose(*it->attachment.offset),
-                                            std::move(joint));
+                                            std::move(joint), it->begin);
     if (!t.ok()) return t.status();
     motion.chain.push_back(std::make_unique<geometry::Trajectory>(*std::move(t)));
   }

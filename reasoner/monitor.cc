@@ -37,9 +37,12 @@ struct Monitor::Entity {
   Entity* parent = nullptr;
   std::vector<Entity*> children;
   Pose offset;
-  geometry::Joint joint;
+  geometry::Joint::Kind joint = geometry::Joint::Kind::kFixed;
   std::uint64_t handle = 0;
   bool indexed = false;
+  // The entities it has a pair with, and the latest frontier of those pairs.
+  absl::flat_hash_set<std::string> partners;
+  Instant followed_to = kAlways;
 };
 
 struct Monitor::Pair {
@@ -123,14 +126,17 @@ absl::Status Monitor::Remove(const std::string& id) {
   }
   by_handle_[e.handle] = nullptr;
   moving_.erase(&e);
-  absl::erase_if(pairs_,
-                 [&](const auto& p) { return p.first.first == id || p.first.second == id; });
+  for (const std::string& other : e.partners) {
+    entities_.at(other)->partners.erase(id);
+    pairs_.erase(id < other ? std::make_pair(id, other) : std::make_pair(other, id));
+  }
   entities_.erase(it);
   return absl::OkStatus();
 }
 
-absl::Status Monitor::Attach(const std::string& child, const std::string& parent, Pose offset,
-                             geometry::Joint joint) {
+absl::StatusOr<MonitorUpdate> Monitor::Attach(const std::string& child,
+                                              const std::string& parent, Pose offset,
+                                              geometry::Joint joint, Instant since, bool follow) {
   auto c = entities_.find(child);
   auto p = entities_.find(parent);
   if (c == entities_.end() || p == entities_.end()) {
@@ -148,26 +154,37 @@ absl::Status Monitor::Attach(const std::string& child, const std::string& parent
                                                         "' would close a cycle of attachments"));
     }
   }
-  auto motion = geometry::Trajectory::Attached(&p->second->motion, offset, joint);
+  const geometry::Joint::Kind kind = joint.kind;
+  auto motion =
+      geometry::Trajectory::Attached(&p->second->motion, offset, std::move(joint), since, ce.rest);
   if (!motion.ok()) return motion.status();
   ce.parent = p->second.get();
   ce.offset = offset;
-  ce.joint = std::move(joint);
-  ce.motion = *std::move(motion);
+  ce.joint = kind;
+  ce.motion = *std::move(motion);  // in place: its children's pointer stays valid
   p->second->children.push_back(&ce);
   if (ce.indexed) {
     if (auto s = static_index_.Remove(ce.handle); !s.ok()) return s;
     ce.indexed = false;
     moving_.insert(&ce);
   }
-  return absl::OkStatus();
+  if (!follow) return MonitorUpdate{};
+  // From `since` on the child (and what hangs on it) moves otherwise: its pairs go back there.
+  absl::flat_hash_map<const Entity*, Instant> changed;
+  std::vector<Entity*> order;
+  for (Entity* m : Subtree(ce)) {
+    changed[m] = since;
+    order.push_back(m);
+  }
+  return Refollow(changed, order);
 }
 
 Instant Monitor::Newest(const Entity& e) const {
   if (e.parent != nullptr) {
     Instant n = Newest(*e.parent);
-    if (e.joint.kind != geometry::Joint::Kind::kFixed && !e.joint.values.empty()) {
-      n = std::min(n, e.joint.values.back().first);
+    const auto& values = e.motion.joint().values;
+    if (e.joint != geometry::Joint::Kind::kFixed && !values.empty()) {
+      n = std::min(n, values.back().first);
     }
     return n;
   }
@@ -177,13 +194,6 @@ Instant Monitor::Newest(const Entity& e) const {
 Instant Monitor::Start(const Entity& e) const {
   if (e.parent != nullptr) return Start(*e.parent);
   return e.motion.sampled() ? e.motion.samples().front().first : kAlways;
-}
-
-absl::Status Monitor::Rebuild(Entity& e) {
-  auto m = geometry::Trajectory::Attached(&e.parent->motion, e.offset, e.joint);
-  if (!m.ok()) return m.status();
-  e.motion = *std::move(m);  // same address: its own children's pointer stays valid
-  return absl::OkStatus();
 }
 
 absl::Status Monitor::CheckSamples(const std::string& id,
@@ -211,22 +221,46 @@ absl::Status Monitor::CheckSamples(const std::string& id,
 
 absl::StatusOr<MonitorUpdate> Monitor::AppendSamples(
     const std::string& id, const std::vector<std::pair<Instant, Pose>>& samples) {
-  if (auto s = CheckSamples(id, samples); !s.ok()) return s;
-  if (samples.empty()) return MonitorUpdate{};
-  Entity& e = *entities_.at(id);
+  return Append({{id, samples}});
+}
+
+absl::StatusOr<MonitorUpdate> Monitor::Append(const PoseCorrections& batch) {
+  absl::flat_hash_set<std::string> named;
+  for (const auto& [id, samples] : batch) {
+    if (!named.insert(id).second) {
+      return absl::InvalidArgumentError(absl::StrCat("'", id, "' is named twice"));
+    }
+    if (auto s = CheckSamples(id, samples); !s.ok()) return s;
+  }
+  // An entity at rest whose pairs were followed past its first sample moved otherwise than the
+  // monitor assumed: the samples correct the past.
+  for (const auto& [id, samples] : batch) {
+    const Entity& e = *entities_.at(id);
+    if (!samples.empty() && !e.motion.sampled() && e.followed_to > samples.front().first) {
+      return Correct(batch);
+    }
+  }
   std::vector<std::pair<Entity*, Instant>> moved;
-  for (Entity* m : Subtree(e)) {
-    // An entity that starts moving now has been followed up to its first sample.
-    const Instant prev = Newest(*m);
-    moved.push_back({m, prev == kForever ? samples.front().first : prev});
+  for (const auto& [id, samples] : batch) {
+    if (samples.empty()) continue;
+    Entity& e = *entities_.at(id);
+    for (Entity* m : Subtree(e)) {
+      // An entity that starts moving now has been followed up to its first sample.
+      const Instant prev = Newest(*m);
+      moved.push_back({m, prev == kForever ? samples.front().first : prev});
+    }
   }
-  if (auto s = e.motion.Append(samples); !s.ok()) return s;
-  if (e.indexed) {
-    if (auto s = static_index_.Remove(e.handle); !s.ok()) return s;
-    e.indexed = false;
-    moving_.insert(&e);
+  for (const auto& [id, samples] : batch) {
+    if (samples.empty()) continue;
+    Entity& e = *entities_.at(id);
+    if (auto s = e.motion.Append(samples); !s.ok()) return s;
+    if (e.indexed) {
+      if (auto s = static_index_.Remove(e.handle); !s.ok()) return s;
+      e.indexed = false;
+      moving_.insert(&e);
+    }
   }
-  return FollowMoved(moved);
+  return FollowMoved(moved, {});
 }
 
 absl::Status Monitor::CheckJointValues(const std::string& id,
@@ -236,10 +270,11 @@ absl::Status Monitor::CheckJointValues(const std::string& id,
     return absl::NotFoundError(absl::StrCat("the monitor does not follow '", id, "'"));
   }
   const Entity& e = *it->second;
-  if (e.parent == nullptr || e.joint.kind == geometry::Joint::Kind::kFixed) {
+  if (e.parent == nullptr || e.joint == geometry::Joint::Kind::kFixed) {
     return absl::FailedPreconditionError(absl::StrCat("'", id, "' has no hinge or slider to move"));
   }
-  const Instant newest = e.joint.values.empty() ? kAlways : e.joint.values.back().first;
+  const auto& own = e.motion.joint().values;
+  const Instant newest = own.empty() ? kAlways : own.back().first;
   for (std::size_t i = 0; i < values.size(); ++i) {
     const Instant before = i == 0 ? newest : values[i - 1].first;
     if (values[i].first <= before) {
@@ -261,9 +296,8 @@ absl::StatusOr<MonitorUpdate> Monitor::AppendJointValues(
     const Instant prev = Newest(*m);
     moved.push_back({m, prev == kForever ? values.front().first : prev});
   }
-  e.joint.values.insert(e.joint.values.end(), values.begin(), values.end());
-  if (auto s = Rebuild(e); !s.ok()) return s;  // the motion holds a copy of the joint
-  return FollowMoved(moved);
+  if (auto s = e.motion.AppendJointValues(values); !s.ok()) return s;
+  return FollowMoved(moved, {});
 }
 
 std::vector<Monitor::Entity*> Monitor::Subtree(Entity& root) {
@@ -280,7 +314,7 @@ geometry::Aabb Monitor::Reach(const Entity& e, Instant from, Instant to) const {
 }
 
 absl::StatusOr<MonitorUpdate> Monitor::FollowMoved(
-    const std::vector<std::pair<Entity*, Instant>>& moved) {
+    const std::vector<std::pair<Entity*, Instant>>& moved, const Restarts& restarts) {
   MonitorUpdate update;
   absl::flat_hash_set<std::pair<Entity*, Entity*>> done;
   absl::flat_hash_map<Entity*, Instant> before;  // newest before this update
@@ -312,9 +346,14 @@ absl::StatusOr<MonitorUpdate> Monitor::FollowMoved(
       Entity* b = a == m ? other : m;
       if (!done.insert({a, b}).second) continue;
       auto p = pairs_.find(std::make_pair(a->id, b->id));
-      // A pair never followed was DC up to where both its entities had been followed.
-      const Instant from =
-          p != pairs_.end() ? p->second->frontier : std::min(previous(a), previous(b));
+      // A pair never followed was DC up to where both its entities had been followed; one
+      // taken back to before it was first followed begins again where it began.
+      Instant from = p != pairs_.end() ? p->second->frontier : std::min(previous(a), previous(b));
+      if (p == pairs_.end()) {
+        if (auto r = restarts.find(std::make_pair(a, b)); r != restarts.end()) {
+          from = from == kAlways ? r->second : std::min(from, r->second);
+        }
+      }
       const Instant to = std::min(Newest(*a), Newest(*b));
       if (to == kForever || from == kAlways || from >= to) continue;
       // Apart at the start and too far for the motion of either to close the gap: DC all along.
@@ -322,7 +361,11 @@ absl::StatusOr<MonitorUpdate> Monitor::FollowMoved(
         if (!Reach(*a, from, to)
                  .Inflated(options_.track.tolerance)
                  .Intersects(Reach(*b, from, to))) {
-          if (p != pairs_.end()) p->second->frontier = to;
+          if (p != pairs_.end()) {
+            p->second->frontier = to;
+            a->followed_to = std::max(a->followed_to, to);
+            b->followed_to = std::max(b->followed_to, to);
+          }
           continue;
         }
       }
@@ -344,6 +387,8 @@ absl::Status Monitor::Follow(Entity& a, Entity& b, Instant from, Instant to,
   ++update->pairs_tracked;
   auto [it, added] = pairs_.try_emplace(std::make_pair(a.id, b.id));
   if (added) {
+    a.partners.insert(b.id);
+    b.partners.insert(a.id);
     it->second = std::make_unique<Pair>();
     it->second->forward = PairHistory(track->initial);
     it->second->backward = PairHistory(geometry::Converse(track->initial));
@@ -378,6 +423,8 @@ absl::Status Monitor::Follow(Entity& a, Entity& b, Instant from, Instant to,
   else
     pair.current = track->initial;
   pair.frontier = to;
+  a.followed_to = std::max(a.followed_to, to);
+  b.followed_to = std::max(b.followed_to, to);
   return absl::OkStatus();
 }
 
@@ -409,19 +456,18 @@ bool Monitor::RewindPair(Pair& pair, const Entity& a, const Entity& b, Instant t
 
 absl::StatusOr<MonitorUpdate> Monitor::Correct(const PoseCorrections& corrections) {
   // Checked first, applied after: nothing changes on error.
-  struct Plan {
-    Entity* entity;
-    geometry::Trajectory motion;
-    Instant since;  // the newest unchanged sample before the first corrected one
-  };
-  std::vector<Plan> plans;
+  if (auto s = CheckCorrections(corrections); !s.ok()) return s;
+  return CorrectChecked(corrections);
+}
+
+absl::Status Monitor::CheckCorrections(const PoseCorrections& corrections) const {
   absl::flat_hash_set<const Entity*> named;
   for (const auto& [id, samples] : corrections) {
     auto it = entities_.find(id);
     if (it == entities_.end()) {
       return absl::NotFoundError(absl::StrCat("the monitor does not follow '", id, "'"));
     }
-    Entity& e = *it->second;
+    const Entity& e = *it->second;
     if (!named.insert(&e).second) {
       return absl::InvalidArgumentError(absl::StrCat("'", id, "' is corrected twice"));
     }
@@ -429,7 +475,6 @@ absl::StatusOr<MonitorUpdate> Monitor::Correct(const PoseCorrections& correction
       return absl::FailedPreconditionError(
           absl::StrCat("'", id, "' is attached to '", e.parent->id, "': it moves with it"));
     }
-    if (samples.empty()) continue;
     for (std::size_t i = 1; i < samples.size(); ++i) {
       if (samples[i].first <= samples[i - 1].first) {
         return absl::InvalidArgumentError(absl::StrCat("samples[", i, "] of '", id, "' at ",
@@ -437,80 +482,82 @@ absl::StatusOr<MonitorUpdate> Monitor::Correct(const PoseCorrections& correction
                                                        samples[i - 1].first, " ns"));
       }
     }
-    // The stored samples and the corrections, merged by instant (a correction wins).
-    std::vector<std::pair<Instant, Pose>> merged;
+  }
+  return absl::OkStatus();
+}
+
+// The new motions, and since when each entity's motion changed (its descendants' too): from its
+// newest unchanged sample before the first corrected one (always, when none is before).
+absl::StatusOr<MonitorUpdate> Monitor::CorrectChecked(const PoseCorrections& corrections) {
+  absl::flat_hash_map<const Entity*, Instant> changed;
+  std::vector<Entity*> order;  // parent first
+  for (const auto& [id, samples] : corrections) {
+    if (samples.empty()) continue;
+    Entity& e = *entities_.at(id);
     Instant since = kAlways;
     if (e.motion.sampled()) {
       const auto& old = e.motion.samples();
-      merged.reserve(old.size() + samples.size());
-      std::size_t j = 0;
-      for (const auto& s : old) {
-        while (j < samples.size() && samples[j].first < s.first) merged.push_back(samples[j++]);
-        if (j < samples.size() && samples[j].first == s.first) {
-          merged.push_back(samples[j++]);
-        } else {
-          merged.push_back(s);
-        }
-        if (s.first < samples.front().first) since = s.first;
-      }
-      merged.insert(merged.end(), samples.begin() + j, samples.end());
-    } else {
-      merged = samples;
+      auto before = std::lower_bound(old.begin(), old.end(), samples.front().first,
+                                     [](const auto& s, Instant x) { return s.first < x; });
+      if (before != old.begin()) since = (before - 1)->first;
     }
-    auto motion = geometry::Trajectory::FromSamples(std::move(merged));
-    if (!motion.ok()) return motion.status();
-    plans.push_back({&e, *std::move(motion), since});
-  }
-  // The new motions, and since when each entity's motion changed (its descendants' too).
-  absl::flat_hash_map<const Entity*, Instant> changed;
-  std::vector<Entity*> order;  // parent first
-  for (Plan& plan : plans) {
-    Entity& e = *plan.entity;
-    e.motion = std::move(plan.motion);  // in place: its children's pointer stays valid
+    if (auto s = e.motion.Splice(samples); !s.ok()) return s;  // checked above: cannot fail
     if (e.indexed) {
       if (auto s = static_index_.Remove(e.handle); !s.ok()) return s;
       e.indexed = false;
       moving_.insert(&e);
     }
     for (Entity* m : Subtree(e)) {
-      auto [it, added] = changed.try_emplace(m, plan.since);
+      auto [it, added] = changed.try_emplace(m, since);
       if (added) {
         order.push_back(m);
       } else {
-        it->second = std::min(it->second, plan.since);
+        it->second = std::min(it->second, since);
       }
     }
   }
-  MonitorUpdate rewound;
-  for (auto it = pairs_.begin(); it != pairs_.end();) {
-    const Entity& a = *entities_.at(it->first.first);
-    const Entity& b = *entities_.at(it->first.second);
-    Instant t = kForever;
-    if (auto c = changed.find(&a); c != changed.end()) t = std::min(t, c->second);
-    if (auto c = changed.find(&b); c != changed.end()) t = std::min(t, c->second);
-    if (t == kForever || it->second->frontier <= t) {
-      ++it;
-      continue;
-    }
-    rewound.rewound.push_back({a.id, b.id, t});
-    if (RewindPair(*it->second, a, b, t)) {
-      ++it;
-    } else {
-      pairs_.erase(it++);
+  return Refollow(changed, order);
+}
+
+absl::StatusOr<MonitorUpdate> Monitor::Refollow(
+    const absl::flat_hash_map<const Entity*, Instant>& changed, const std::vector<Entity*>& order) {
+  std::vector<Rewind> rewound;
+  Restarts restarts;
+  absl::flat_hash_set<std::pair<std::string, std::string>> seen;
+  for (Entity* m : order) {
+    for (const std::string& other : std::vector<std::string>(m->partners.begin(),
+                                                             m->partners.end())) {
+      auto key = m->id < other ? std::make_pair(m->id, other) : std::make_pair(other, m->id);
+      if (!seen.insert(key).second) continue;
+      Entity& a = *entities_.at(key.first);
+      Entity& b = *entities_.at(key.second);
+      Instant t = kForever;
+      if (auto c = changed.find(&a); c != changed.end()) t = std::min(t, c->second);
+      if (auto c = changed.find(&b); c != changed.end()) t = std::min(t, c->second);
+      auto it = pairs_.find(key);
+      if (it == pairs_.end() || it->second->frontier <= t) continue;
+      rewound.push_back({a.id, b.id, t});
+      const Instant began = it->second->log.front().first;
+      if (!RewindPair(*it->second, a, b, t)) {
+        // Taken back to before it was first followed: it begins again where it began.
+        restarts[std::make_pair(&a, &b)] = began;
+        pairs_.erase(it);
+        a.partners.erase(b.id);
+        b.partners.erase(a.id);
+      }
     }
   }
-  std::sort(rewound.rewound.begin(), rewound.rewound.end(),
-            [](const Rewind& x, const Rewind& y) {
-              return std::tie(x.subject, x.object) < std::tie(y.subject, y.object);
-            });
+  std::sort(rewound.begin(), rewound.end(), [](const Rewind& x, const Rewind& y) {
+    return std::tie(x.subject, x.object) < std::tie(y.subject, y.object);
+  });
   std::vector<std::pair<Entity*, Instant>> moved;
   for (Entity* m : order) {
     const Instant since = changed.at(m);
     moved.push_back({m, since == kAlways ? Start(*m) : since});
   }
-  auto update = FollowMoved(moved);
+  auto update = FollowMoved(moved, restarts);
   if (!update.ok()) return update.status();
-  update->rewound = std::move(rewound.rewound);
+  update->rewound = std::move(rewound);
   return update;
 }
 

@@ -11,6 +11,7 @@
 #ifndef QSTRR_REASONER_MONITOR_H_
 #define QSTRR_REASONER_MONITOR_H_
 
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -91,12 +92,17 @@ class Monitor {
   // it stay where they are at their newest instant, at rest. NOT_FOUND for an unknown id.
   absl::Status Remove(const std::string& id);
 
-  // Attaches `child` to `parent` at `offset` through `joint`: from then on the child moves
-  // with its parent and has no samples of its own. NOT_FOUND for an unknown id;
+  // Attaches `child` to `parent` at `offset` through `joint` from instant `since` on (before
+  // it, the child stays at rest where it is): it moves with its parent and has no samples of
+  // its own. With `follow`, the child's pairs followed past `since` go back there and are
+  // followed again (`rewound` names them); without, they go on from their frontiers (loading,
+  // or a child the monitor has just been given). NOT_FOUND for an unknown id;
   // FAILED_PRECONDITION when the child has samples, is attached already, or the attachment
   // would close a cycle; INVALID_ARGUMENT for a bad joint.
-  absl::Status Attach(const std::string& child, const std::string& parent, geometry::Pose offset,
-                      geometry::Joint joint);
+  absl::StatusOr<MonitorUpdate> Attach(const std::string& child, const std::string& parent,
+                                       geometry::Pose offset, geometry::Joint joint,
+                                       Instant since = std::numeric_limits<Instant>::min(),
+                                       bool follow = false);
 
   // Appends pose samples of `id` (increasing instants, after its newest) and follows every pair
   // whose frontier moves: that entity's (and its attached descendants') pairs with every other
@@ -104,6 +110,10 @@ class Monitor {
   // attached entity); nothing changes on error.
   absl::StatusOr<MonitorUpdate> AppendSamples(
       const std::string& id, const std::vector<std::pair<Instant, geometry::Pose>>& samples);
+  // AppendSamples of several entities at once: every motion is updated before any pair is
+  // followed, so the order of the entities does not matter. Samples of an entity at rest that
+  // reach back before where its pairs were followed correct the past (as Correct).
+  absl::StatusOr<MonitorUpdate> Append(const PoseCorrections& batch);
   // The checks of AppendSamples alone: OK when it would take the samples.
   absl::Status CheckSamples(const std::string& id,
                             const std::vector<std::pair<Instant, geometry::Pose>>& samples) const;
@@ -116,6 +126,8 @@ class Monitor {
   // INVALID_ARGUMENT (instants, an entity named twice), FAILED_PRECONDITION (an attached
   // entity); nothing changes on error.
   absl::StatusOr<MonitorUpdate> Correct(const PoseCorrections& corrections);
+  // The checks of Correct alone.
+  absl::Status CheckCorrections(const PoseCorrections& corrections) const;
 
   // Appends joint values (angle or distance, increasing instants after the newest) of an
   // attached entity with a hinge or a slider, and follows its pairs as AppendSamples does.
@@ -136,15 +148,21 @@ class Monitor {
   struct Pair;
   Instant Newest(const Entity& e) const;
   Instant Start(const Entity& e) const;
-  // Makes an attached entity's motion again (its joint changed).
-  absl::Status Rebuild(Entity& e);
   static std::vector<Entity*> Subtree(Entity& root);
   // Where the entity's solid can be during [from, to]: its box at `from` grown by how far its
   // points can move.
   geometry::Aabb Reach(const Entity& e, Instant from, Instant to) const;
   // Rebuilds the motions of `moved` (entities with their newest instant before the update, in
   // parent-first order) and follows every pair of theirs whose frontier moves.
-  absl::StatusOr<MonitorUpdate> FollowMoved(const std::vector<std::pair<Entity*, Instant>>& moved);
+  absl::StatusOr<MonitorUpdate> CorrectChecked(const PoseCorrections& corrections);
+  // Where pairs taken back to before they were first followed begin again.
+  using Restarts = absl::flat_hash_map<std::pair<Entity*, Entity*>, Instant>;
+  absl::StatusOr<MonitorUpdate> FollowMoved(const std::vector<std::pair<Entity*, Instant>>& moved,
+                                            const Restarts& restarts);
+  // Takes the pairs of the `changed` entities (since when each moved otherwise; `order` lists
+  // them parent first) back to then and follows them again.
+  absl::StatusOr<MonitorUpdate> Refollow(const absl::flat_hash_map<const Entity*, Instant>& changed,
+                                         const std::vector<Entity*>& order);
   absl::Status Follow(Entity& a, Entity& b, Instant from, Instant to, MonitorUpdate* update);
   // Takes a pair back to instant t (< its frontier): its state then, from its log. False when
   // it was not followed at t (it is to be dropped).

@@ -176,14 +176,14 @@ TEST_F(MonitorTest, BadUpdatesChangeNothing) {
   EXPECT_EQ(monitor_.AddEntity("car", "Car", *geometry::MakeBox({0, 0, 0}, {1, 1, 1})).code(),
             absl::StatusCode::kAlreadyExists);
   // Attachments: the car has samples; cycles are refused.
-  EXPECT_EQ(monitor_.Attach("car", "garage", Pose::Identity(), {}).code(),
+  EXPECT_EQ(monitor_.Attach("car", "garage", Pose::Identity(), {}).status().code(),
             absl::StatusCode::kFailedPrecondition);
   ASSERT_TRUE(monitor_.AddEntity("a", "Box", *geometry::MakeBox({0, 0, 0}, {1, 1, 1})).ok());
   ASSERT_TRUE(monitor_.AddEntity("b", "Box", *geometry::MakeBox({0, 0, 0}, {1, 1, 1})).ok());
   ASSERT_TRUE(monitor_.Attach("a", "b", Pose::Identity(), {}).ok());
   auto cycle = monitor_.Attach("b", "a", Pose::Identity(), {});
-  EXPECT_EQ(cycle.code(), absl::StatusCode::kFailedPrecondition);
-  EXPECT_NE(cycle.message().find("cycle"), std::string::npos);
+  EXPECT_EQ(cycle.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_NE(cycle.status().message().find("cycle"), std::string::npos);
   EXPECT_EQ(monitor_.AppendSamples("a", {{0, At(0)}}).status().code(),
             absl::StatusCode::kFailedPrecondition);
 }
@@ -283,6 +283,60 @@ TEST_F(MonitorTest, BadCorrectionsChangeNothing) {
                 .code(),
             absl::StatusCode::kNotFound);
   EXPECT_EQ(monitor_.Current("car", "garage")->first, Rcc8::kNTPP);
+}
+
+TEST_F(MonitorTest, SamplesOfSeveralEntitiesGiveTheSameWhateverTheirOrder) {
+  // A truck stands at x = 0 on the car's lane from 0 s; the car's front reaches its back
+  // (x = -2) when the car is at -4: 1.2 s.
+  std::vector<Rcc8> seen[3];
+  for (int order = 0; order < 3; ++order) {
+    Monitor m(&ontology_, {});
+    ASSERT_TRUE(m.AddEntity("car", "Car", *geometry::MakeBox({-2, -1, 0}, {2, 1, 1.5})).ok());
+    ASSERT_TRUE(m.AddEntity("truck", "Car", *geometry::MakeBox({-2, -1, 0}, {2, 1, 1.5})).ok());
+    PoseCorrections car = {{"car", Drive(0, 4 * kSecond, 2 * kSecond)}};
+    PoseCorrections truck = {{"truck", {{0, At(0, 5, 0.1)}, {2 * kSecond, At(0, 5, 0.1)}}}};
+    std::vector<RelationChange> changes;
+    auto take = [&](const PoseCorrections& batch) {
+      auto u = m.Append(batch);
+      ASSERT_TRUE(u.ok()) << u.status();
+      changes.insert(changes.end(), u->changes.begin(), u->changes.end());
+    };
+    if (order == 0) {
+      take(car);
+      take(truck);
+    } else if (order == 1) {
+      take(truck);
+      take(car);
+    } else {
+      take({car[0], truck[0]});
+    }
+    ASSERT_FALSE(changes.empty()) << order;
+    EXPECT_NEAR(changes[0].time, 1.2 * kSecond, kMs) << order;
+    for (const auto& c : changes) seen[order].push_back(c.relation);
+  }
+  EXPECT_EQ(seen[0], seen[1]);
+  EXPECT_EQ(seen[0], seen[2]);
+}
+
+TEST_F(MonitorTest, AnAttachmentFromAnInstantTakesTheChildsPairsBack) {
+  // A view stands over the garage's door while the car drives in (0..4 s); at 2 s it is
+  // attached to a robot far away: from then on it is there, so the car never overlaps it after.
+  ASSERT_TRUE(monitor_.AddEntity("view", "RangeSpace", *geometry::MakeBox({-1, 4, 0}, {1, 6, 3}))
+                  .ok());
+  ASSERT_TRUE(monitor_.AddEntity("robot", "Robot", *geometry::MakeBox({-0.3, -0.3, 0}, {0.3, 0.3, 1}))
+                  .ok());
+  ASSERT_TRUE(monitor_.AppendSamples("robot", {{0, At(100)}, {4 * kSecond, At(100)}}).ok());
+  ASSERT_TRUE(monitor_.AppendSamples("car", Drive(0, 4 * kSecond, kSecond)).ok());
+  ASSERT_EQ(monitor_.Current("car", "view")->first, Rcc8::kDC);  // passed through it already
+  // The offset keeps it where it is at 2 s: the robot at x = 100 is 100 m behind it.
+  auto update = monitor_.Attach("view", "robot", At(-100), {}, 2 * kSecond, /*follow=*/true);
+  ASSERT_TRUE(update.ok()) << update.status();
+  ASSERT_FALSE(update->rewound.empty());
+  EXPECT_EQ(update->rewound[0].after, 2 * kSecond);
+  // Before 2 s the car entered it (its front at x = -1 at 1.4 s); the rest is replaced: the
+  // view is at x = 0 all along (the robot does not move), so the car leaves it as before.
+  std::vector<std::string> names = Names(update->events);
+  EXPECT_EQ(names, (std::vector<std::string>{"onLeave car view"}));
 }
 
 }  // namespace

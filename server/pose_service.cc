@@ -7,6 +7,37 @@
 
 namespace qstrr::server {
 
+namespace {
+
+// The read options, the window [begin, end), the page size and the page token of a listing of
+// timed values (ListPoses, ListJointValues) into its query; tokens of `kind` hold the next
+// valid time.
+template <typename Request, typename Query>
+absl::Status ReadWindowPage(const Request& r, absl::string_view kind, Query* query) {
+  auto read = FromProto(r.read(), r.has_read());
+  if (!read.ok()) return read.status();
+  query->read = *read;
+  auto window = FromProto(r.window(), r.has_window(), /*begin_required=*/false, "window");
+  if (!window.ok()) return window.status();
+  query->begin = window->begin;
+  query->end = window->EndOrMax();
+  auto limit = PageSize(r.page_size(), 1000, 100000);
+  if (!limit.ok()) return limit.status();
+  query->limit = *limit;
+  if (!r.page_token().empty()) {
+    auto position = DecodePageToken(kind, r.page_token());
+    int64_t begin = 0;
+    if (position.ok() && !absl::SimpleAtoi(*position, &begin)) {
+      position = absl::InvalidArgumentError("page_token: malformed");
+    }
+    if (!position.ok()) return position.status();
+    query->begin = std::max(query->begin, begin);
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
 absl::Status PoseService::Append(const v1::AppendPosesRequest& request,
                                  v1::AppendPosesResponse* out) {
   if (request.samples_size() > kMaxSamplesPerBatch) {
@@ -74,25 +105,7 @@ grpc::Status PoseService::ListPoses(grpc::ServerContext*, const v1::ListPosesReq
                                     v1::ListPosesResponse* out) {
   ontology::PoseQuery query;
   query.entity_id = r->entity_id();
-  auto read = FromProto(r->read(), r->has_read());
-  if (!read.ok()) return ToGrpcStatus(read.status());
-  query.read = *read;
-  auto window = FromProto(r->window(), r->has_window(), /*begin_required=*/false, "window");
-  if (!window.ok()) return ToGrpcStatus(window.status());
-  query.begin = window->begin;
-  query.end = window->EndOrMax();
-  auto limit = PageSize(r->page_size(), 1000, 100000);
-  if (!limit.ok()) return ToGrpcStatus(limit.status());
-  query.limit = *limit;
-  if (!r->page_token().empty()) {
-    auto position = DecodePageToken("poses", r->page_token());
-    int64_t begin = 0;
-    if (position.ok() && !absl::SimpleAtoi(*position, &begin)) {
-      position = absl::InvalidArgumentError("page_token: malformed");
-    }
-    if (!position.ok()) return ToGrpcStatus(position.status());
-    query.begin = std::max(query.begin, begin);
-  }
+  if (auto st = ReadWindowPage(*r, "poses", &query); !st.ok()) return ToGrpcStatus(st);
   auto page = kb_->ListPoses(query);
   if (!page.ok()) return ToGrpcStatus(page.status());
   for (const auto& s : page->samples) ToProto(s, out->add_samples());
@@ -147,25 +160,7 @@ grpc::Status PoseService::ListJointValues(grpc::ServerContext*,
                                           v1::ListJointValuesResponse* out) {
   ontology::JointQuery query;
   query.entity_id = r->entity_id();
-  auto read = FromProto(r->read(), r->has_read());
-  if (!read.ok()) return ToGrpcStatus(read.status());
-  query.read = *read;
-  auto window = FromProto(r->window(), r->has_window(), /*begin_required=*/false, "window");
-  if (!window.ok()) return ToGrpcStatus(window.status());
-  query.begin = window->begin;
-  query.end = window->EndOrMax();
-  auto limit = PageSize(r->page_size(), 1000, 100000);
-  if (!limit.ok()) return ToGrpcStatus(limit.status());
-  query.limit = *limit;
-  if (!r->page_token().empty()) {
-    auto position = DecodePageToken("joints", r->page_token());
-    int64_t begin = 0;
-    if (position.ok() && !absl::SimpleAtoi(*position, &begin)) {
-      position = absl::InvalidArgumentError("page_token: malformed");
-    }
-    if (!position.ok()) return ToGrpcStatus(position.status());
-    query.begin = std::max(query.begin, begin);
-  }
+  if (auto st = ReadWindowPage(*r, "joints", &query); !st.ok()) return ToGrpcStatus(st);
   auto page = kb_->ListJointValues(query);
   if (!page.ok()) return ToGrpcStatus(page.status());
   for (const auto& v : page->values) ToProto(v, out->add_values());

@@ -194,3 +194,104 @@ def test_the_command_line(qstrrd, qstrr_bin):
     assert "FAILED_PRECONDITION" in err and "cycle" in err
     err = cli.error("pose", "joint", "robot", "--time", "2026-12-12T03:00:09Z", "--value", "1")
     assert "FAILED_PRECONDITION" in err and "hinge" in err
+
+
+def robot_view_car(kb, view=((-1, 0.5, 0), (1, 4.5, 2))):
+    kb.create_entity("Car", id="car", shape=qstrr.box((-2, -1, 0), (2, 1, 1.5)), valid_time=BEFORE)
+    kb.create_entity("Robot", id="robot", shape=qstrr.box((-0.3, -0.3, 0), (0.3, 0.3, 1)),
+                     valid_time=BEFORE)
+    kb.create_entity("CameraRangeSpace", id="view", shape=qstrr.box(*view), valid_time=BEFORE)
+
+
+def view_events(kb, view="view"):
+    return [(e.type, e.subject, e.object) for e in kb.events(entity=view)]
+
+
+@pytest.mark.parametrize("restart", [False, True])
+def test_a_chain_of_attachments(qstrrd_factory, restart):
+    # robot -> cam -> view, the child attached before its parent is; the view sees the car.
+    a = qstrrd_factory()
+    with qstrr.Client(a.address) as kb:
+        robot_view_car(kb)
+        kb.create_entity("Camera", id="cam", shape=qstrr.box((-0.1, -0.1, 1), (0.1, 0.1, 1.2)),
+                         valid_time=BEFORE)
+        kb.attach("view", "cam", begin=BEFORE)
+        kb.attach("cam", "robot", begin=BEFORE)
+        kb.append_poses([qstrr.PoseSample("robot", at(0), (-20, -4, 0))])
+    if restart:
+        a.kill()
+        a = qstrrd_factory(db_path=a.db_path)
+    with qstrr.Client(a.address) as kb:
+        kb.append_poses([qstrr.PoseSample("robot", at(10), (20, -4, 0))])
+        assert view_events(kb) == [("onEnter", "car", "view"), ("onLeave", "car", "view")]
+        assert kb.pose_at("view", at(5)).position == pytest.approx((0, -4, 0))
+
+
+@pytest.mark.parametrize("restart", [False, True])
+def test_a_child_given_its_shape_after_it_was_attached(qstrrd_factory, restart):
+    a = qstrrd_factory()
+    with qstrr.Client(a.address) as kb:
+        robot_view_car(kb)
+        kb.create_entity("CameraRangeSpace", id="view2", valid_time=BEFORE)  # no shape yet
+        kb.attach("view2", "robot", begin=BEFORE)
+        kb.update_entity("view2", shape=qstrr.box((-1, 0.5, 0), (1, 4.5, 2)),
+                         valid_time=BEFORE + (T0 - BEFORE) / 2)
+    if restart:
+        a.kill()
+        a = qstrrd_factory(db_path=a.db_path)
+    with qstrr.Client(a.address) as kb:
+        kb.append_poses([qstrr.PoseSample("robot", at(s), (-20 + 4 * s, -4, 0)) for s in (0, 10)])
+        assert view_events(kb, "view2") == [("onEnter", "car", "view2"),
+                                            ("onLeave", "car", "view2")]
+
+
+def test_an_attached_view_on_a_parent_at_rest(kb):
+    robot_view_car(kb, view=((-3, -3, 0), (3, 3, 2)))
+    kb.attach("view", "robot", begin=BEFORE)
+    kb.create_entity("Person", id="walker", shape=qstrr.box((-0.3, -0.3, 0), (0.3, 0.3, 1.8)),
+                     valid_time=BEFORE)
+    kb.append_poses([qstrr.PoseSample("walker", at(s), (x, 0, 0)) for s, x in ((0, -10), (10, 10))])
+    # The view stays where its shape is: the walker (0.6 m) is in it from x = -3.3 to 3.3.
+    (begin, end), = kb.coverage("walker", T0, at(10), range_spaces=["view"]).visible["view"]
+    assert near(begin, (10 - 3.3) / 2) and near(end, (10 + 3.3) / 2)
+    p = kb.pose_at("view", at(5))
+    assert p.position == (0, 0, 0) and p.frame == ""  # no samples anywhere up the chain
+
+
+def test_no_pose_before_the_parents_first_sample(kb):
+    robot_view_car(kb)
+    kb.attach("view", "robot", begin=BEFORE)
+    kb.append_poses([qstrr.PoseSample("robot", at(s), (-20 + 4 * s, -4, 0)) for s in (0, 10)])
+    with pytest.raises(qstrr.QstrrError) as e:
+        kb.pose_at("view", at(-1))
+    assert e.value.code == grpc.StatusCode.OUT_OF_RANGE and "robot" in e.value.message
+
+
+def test_an_attachment_begins_when_it_begins(kb):
+    # The view stands still while a car drives through it (0..10 s) and the robot drives far
+    # away; at 10 s the view is attached to the robot where it is. Before 10 s it stood still:
+    # a correction of the robot's past does not move it back then.
+    kb.create_entity("Car", id="car", shape=qstrr.box((-2, -1, 0), (2, 1, 1.5)), valid_time=BEFORE)
+    kb.create_entity("Robot", id="robot", shape=qstrr.box((-0.3, -0.3, 0), (0.3, 0.3, 1)),
+                     valid_time=BEFORE)
+    kb.create_entity("CameraRangeSpace", id="view", shape=qstrr.box((-3, -3, 0), (3, 3, 2)),
+                     valid_time=BEFORE)
+    kb.append_poses([qstrr.PoseSample("robot", at(s), (80 + 2 * s, 100, 0)) for s in (0, 10)])
+    kb.append_poses([qstrr.PoseSample("car", at(s), (-20 + 4 * s, 0, 0)) for s in (0, 10)])
+    before = list(kb.events(entity="view"))
+    assert [e.type for e in before] == ["onEnter", "onLeave"]
+    kb.attach("view", "robot", begin=at(10))
+    assert kb.pose_at("view", at(10)).position == pytest.approx((0, 0, 0))
+    assert kb.pose_at("view", at(5)).position == pytest.approx((0, 0, 0))
+    kb.append_poses([qstrr.PoseSample("robot", at(5), (90, 100, 0))], correction=True)
+    assert [(e.type, e.time) for e in kb.events(entity="view")] == [
+        (e.type, e.time) for e in before]
+    # After it, the view goes with the robot: away from the car it was over at 10 s.
+    kb.append_poses([qstrr.PoseSample("robot", at(20), (120, 100, 0))])
+    assert kb.pose_at("view", at(20)).position == pytest.approx((20, 0, 0))
+
+
+def test_joint_values_of_an_unknown_entity(kb):
+    with pytest.raises(qstrr.QstrrError) as e:
+        kb.append_joint_values([("nobody", at(0), 1.0)])
+    assert e.value.code == grpc.StatusCode.NOT_FOUND and "nobody" in e.value.message
