@@ -179,6 +179,86 @@ struct RelationPage {
   std::string next_after_id;
 };
 
+// Ingest (ingest/): mapping workers' sessions and the maps they upload in chunks.
+struct WorkerSession {
+  std::string id;
+  std::string worker_id;
+  std::string robot_id;
+  std::string map_frame;
+  int64_t last_seq = 0;  // the last sequence number applied (0 before the first)
+  TimeNs registered = 0;
+};
+
+struct MapHeader {
+  std::string frame_id;
+  Pose sensor_pose;
+  TimeNs acquisition_time = 0;
+  int64_t point_count = 0;
+  int32_t chunk_count = 0;
+  bool has_normals = false;
+  bool has_intensity = false;
+  bool has_labels = false;
+  uint32_t crc32 = 0;
+  std::string label;
+};
+
+// A chunk as stored: the arrays as they came (packed little-endian), and what the upload holds
+// with it (checked by ingest/).
+struct MapChunkRecord {
+  std::string session_id;
+  int64_t seq = 0;
+  std::string upload_id;
+  int32_t index = 0;
+  std::optional<MapHeader> header;  // chunk 0
+  std::string xyz, normals, intensity, labels;
+  int64_t points = 0;
+  int64_t points_so_far = 0;   // with this chunk
+  uint32_t crc_so_far = 0;     // CRC-32 of the upload's arrays up to this chunk
+  std::string commit_map_id;   // set on the last chunk: the map it commits
+};
+
+// What a chunk did (also for a duplicate, which writes nothing).
+struct ChunkResult {
+  int64_t seq = 0;
+  std::string upload_id;
+  int32_t index = 0;
+  int64_t points_received = 0;
+  std::string map_id;  // set when the chunk committed the map
+  TimeNs record_time = 0;
+  bool duplicate = false;
+};
+
+struct UploadStatus {
+  std::string upload_id;
+  MapHeader header;
+  int32_t chunks_received = 0;
+  int64_t points_received = 0;
+  uint32_t crc_so_far = 0;
+  std::string map_id;  // set once committed
+};
+
+struct MapInfo {
+  std::string id;
+  std::string session_id;
+  std::string worker_id;
+  std::string robot_id;
+  MapHeader header;
+  TimeNs record_time = 0;
+  std::vector<std::string> reference_of;  // areas it is the reference map of now
+};
+
+struct MapQuery {
+  std::string session_id;  // empty: any
+  ReadOptions read;
+  int64_t after_key = 0;   // page after this (maps are listed in commit order)
+  int limit = 100;
+};
+
+struct MapPage {
+  std::vector<MapInfo> maps;
+  int64_t next_after_key = 0;  // 0 on the last page
+};
+
 class Store {
  public:
   virtual ~Store() = default;
@@ -266,6 +346,37 @@ class Store {
   virtual absl::StatusOr<TimeNs> RetractRelation(const std::string& id) = 0;
 
   virtual absl::StatusOr<RelationPage> ListRelations(const RelationQuery& query) = 0;
+
+  // Ingest. The open session of `worker_id` when `robot_id` and `map_frame` are the same, else
+  // a new one (the record time stamps it).
+  virtual absl::StatusOr<WorkerSession> RegisterWorker(const std::string& worker_id,
+                                                       const std::string& robot_id,
+                                                       const std::string& map_frame) = 0;
+  // NOT_FOUND for an unknown session.
+  virtual absl::StatusOr<WorkerSession> GetSession(const std::string& session_id) = 0;
+  // Stores a chunk (and, with commit_map_id, commits its map) atomically with its session's
+  // sequence number. A seq the session applied already writes nothing and returns what that
+  // message did (duplicate set; FAILED_PRECONDITION when it was not a chunk of this upload).
+  // NOT_FOUND for an unknown session or upload; FAILED_PRECONDITION for a gap in the sequence
+  // (naming the expected number), a chunk out of order (naming the expected index), an upload
+  // committed already; ALREADY_EXISTS for chunk 0 of an upload id the session used.
+  virtual absl::StatusOr<ChunkResult> AppendMapChunk(const MapChunkRecord& chunk) = 0;
+  // NOT_FOUND for an unknown session or upload.
+  virtual absl::StatusOr<UploadStatus> GetUpload(const std::string& session_id,
+                                                 const std::string& upload_id) = 0;
+  // NOT_FOUND for an unknown map.
+  virtual absl::StatusOr<MapInfo> GetMap(const std::string& map_id, ReadOptions read) = 0;
+  // The map's chunks in order, each to `chunk`; stops at the first error `chunk` returns.
+  virtual absl::Status ReadMapChunks(
+      const std::string& map_id,
+      const std::function<absl::Status(const MapChunkRecord&)>& chunk) = 0;
+  virtual absl::StatusOr<MapPage> ListMaps(const MapQuery& query) = 0;
+  // Marks the map as the reference of the area (an entity). NOT_FOUND for either.
+  virtual absl::StatusOr<MapInfo> SetReferenceMap(const std::string& map_id,
+                                                  const std::string& area_id) = 0;
+  // The area's reference map as of `read`. NOT_FOUND for an unknown area or one without.
+  virtual absl::StatusOr<MapInfo> GetReferenceMap(const std::string& area_id,
+                                                  ReadOptions read) = 0;
 };
 
 }  // namespace qstrr::ontology

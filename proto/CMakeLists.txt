@@ -1,7 +1,7 @@
 # The gRPC API (package qstrr.v1): C++ messages and stubs for server/, storage/ and clients/.
 # clients/python generates the Python modules from the same files.
 
-set(QSTRR_PROTOS common ontology shape entity pose relation reasoning event CACHE INTERNAL "")
+set(QSTRR_PROTOS common ontology shape entity pose relation reasoning event ingest CACHE INTERNAL "")
 set(QSTRR_PROTO_DIR ${CMAKE_CURRENT_SOURCE_DIR} CACHE INTERNAL "")
 set(PROTO_CPP_DIR ${CMAKE_CURRENT_BINARY_DIR}/cpp)
 file(MAKE_DIRECTORY ${PROTO_CPP_DIR})

@@ -9,6 +9,7 @@ add_library(qstrr_server STATIC
   convert.cc
   entity_service.cc
   event_service.cc
+  ingest_service.cc
   ontology_service.cc
   pose_service.cc
   reasoning_service.cc
@@ -18,7 +19,7 @@ add_library(qstrr_server STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/default_ontology.cc)
 target_include_directories(qstrr_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qstrr_server
-  PUBLIC qstrr_proto qstrr_reasoner qstrr_storage qstrr_ontology absl::time
+  PUBLIC qstrr_proto qstrr_reasoner qstrr_ingest qstrr_storage qstrr_ontology absl::time
   PRIVATE gRPC::grpc++_reflection absl::strings)
 
 add_executable(qstrrd main.cc)

@@ -18,6 +18,8 @@ ABSL_FLAG(std::string, listen, "127.0.0.1:50051", "HOST:PORT to serve on (port 0
 ABSL_FLAG(std::string, db, "var/qstrr.db", "the SQLite database file (created if missing)");
 ABSL_FLAG(std::string, ontology, "",
           "an ontology file (docs/ontology-format.md); default: the built-in default ontology");
+ABSL_FLAG(int64_t, max_map_points, 500'000'000,
+          "the most points a map upload may hold (more is RESOURCE_EXHAUSTED)");
 ABSL_FLAG(int, shutdown_grace_ms, 5000,
           "on SIGTERM/SIGINT, how long calls in flight may take to finish");
 
@@ -38,6 +40,7 @@ int main(int argc, char** argv) {
   options.listen = absl::GetFlag(FLAGS_listen);
   options.db_path = absl::GetFlag(FLAGS_db);
   options.ontology_path = absl::GetFlag(FLAGS_ontology);
+  options.max_map_points = absl::GetFlag(FLAGS_max_map_points);
   auto server = qstrr::server::Server::Start(options);
   if (!server.ok()) {
     std::fprintf(stderr, "qstrrd: %s\n", std::string(server.status().message()).c_str());

@@ -12,6 +12,7 @@
 #include "reasoner/spatial_reasoner.h"
 #include "server/entity_service.h"
 #include "server/event_service.h"
+#include "server/ingest_service.h"
 #include "server/ontology_service.h"
 #include "server/pose_service.h"
 #include "server/reasoning_service.h"
@@ -31,6 +32,8 @@ struct Server::State {
   std::unique_ptr<reasoner::SpatialReasoner> reasoner;
   std::unique_ptr<ReasoningService> reasoning_service;
   std::unique_ptr<EventService> event_service;
+  std::unique_ptr<ingest::MapIngest> map_ingest;
+  std::unique_ptr<IngestService> ingest_service;
   std::unique_ptr<grpc::Server> grpc_server;
   int port = 0;
 };
@@ -67,6 +70,10 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerOptions& optio
   state->reasoner = std::make_unique<reasoner::SpatialReasoner>(state->kb.get());
   state->reasoning_service = std::make_unique<ReasoningService>(state->reasoner.get());
   state->event_service = std::make_unique<EventService>(state->kb.get(), state->reasoner.get());
+  state->map_ingest = std::make_unique<ingest::MapIngest>(
+      state->store.get(), ingest::MapIngestOptions{options.max_map_points});
+  state->ingest_service =
+      std::make_unique<IngestService>(state->map_ingest.get(), state->store.get());
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -82,6 +89,7 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerOptions& optio
   builder.RegisterService(state->relation_service.get());
   builder.RegisterService(state->reasoning_service.get());
   builder.RegisterService(state->event_service.get());
+  builder.RegisterService(state->ingest_service.get());
   state->grpc_server = builder.BuildAndStart();
   if (state->grpc_server == nullptr || state->port == 0) {
     return absl::UnavailableError(

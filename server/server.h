@@ -21,6 +21,8 @@ struct ServerOptions {
   std::string ontology_path;
   // Derive relation changes and events as things move (off only for benchmarks' baselines).
   bool monitor = true;
+  // The largest map an upload may hold (RESOURCE_EXHAUSTED above it).
+  int64_t max_map_points = 500'000'000;
 };
 
 class Server {

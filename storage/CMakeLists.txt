@@ -5,6 +5,7 @@ add_library(qstrr_storage STATIC
   sqlite_connection.cc
   sqlite_entities.cc
   sqlite_events.cc
+  sqlite_ingest.cc
   sqlite_poses.cc
   sqlite_relations.cc
   sqlite_store.cc)

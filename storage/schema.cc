@@ -121,6 +121,71 @@ CREATE TABLE joint_values(
   value REAL NOT NULL,
   PRIMARY KEY(entity_key, valid_time, record_time)) WITHOUT ROWID;
 )sql",
+    // 5 -> 6: ingest from mapping workers: sessions and the messages they applied (by per-session
+    // sequence number), map uploads with their chunks (points as packed blobs), committed maps
+    // and the reference maps of areas.
+    R"sql(
+CREATE TABLE worker_sessions(
+  key INTEGER PRIMARY KEY,
+  id TEXT NOT NULL UNIQUE,
+  worker_id TEXT NOT NULL,
+  robot_id TEXT NOT NULL,
+  map_frame TEXT NOT NULL,
+  record_time INTEGER NOT NULL);
+CREATE INDEX worker_sessions_by_worker ON worker_sessions(worker_id, key);
+
+CREATE TABLE session_messages(
+  session_key INTEGER NOT NULL REFERENCES worker_sessions(key),
+  seq INTEGER NOT NULL,
+  kind TEXT NOT NULL,
+  ref_key INTEGER NOT NULL,
+  record_time INTEGER NOT NULL,
+  PRIMARY KEY(session_key, seq)) WITHOUT ROWID;
+
+CREATE TABLE map_uploads(
+  key INTEGER PRIMARY KEY,
+  session_key INTEGER NOT NULL REFERENCES worker_sessions(key),
+  upload_id TEXT NOT NULL,
+  frame_id TEXT NOT NULL,
+  px REAL NOT NULL, py REAL NOT NULL, pz REAL NOT NULL,
+  qw REAL NOT NULL, qx REAL NOT NULL, qy REAL NOT NULL, qz REAL NOT NULL,
+  acquisition_time INTEGER NOT NULL,
+  point_count INTEGER NOT NULL,
+  chunk_count INTEGER NOT NULL,
+  flags INTEGER NOT NULL,
+  crc32 INTEGER NOT NULL,
+  label TEXT NOT NULL,
+  record_time INTEGER NOT NULL,
+  UNIQUE(session_key, upload_id));
+
+CREATE TABLE map_chunks(
+  upload_key INTEGER NOT NULL REFERENCES map_uploads(key),
+  idx INTEGER NOT NULL,
+  points INTEGER NOT NULL,
+  points_so_far INTEGER NOT NULL,
+  crc_so_far INTEGER NOT NULL,
+  xyz BLOB NOT NULL,
+  normals BLOB NOT NULL,
+  intensity BLOB NOT NULL,
+  labels BLOB NOT NULL,
+  record_time INTEGER NOT NULL,
+  UNIQUE(upload_key, idx));
+
+CREATE TABLE maps(
+  key INTEGER PRIMARY KEY,
+  id TEXT NOT NULL UNIQUE,
+  upload_key INTEGER NOT NULL UNIQUE REFERENCES map_uploads(key),
+  last_chunk INTEGER NOT NULL,
+  record_time INTEGER NOT NULL);
+
+CREATE TABLE map_references(
+  seq INTEGER PRIMARY KEY,
+  map_key INTEGER NOT NULL REFERENCES maps(key),
+  area_key INTEGER NOT NULL REFERENCES entities(key),
+  record_time INTEGER NOT NULL);
+CREATE INDEX map_references_by_area ON map_references(area_key, seq);
+CREATE INDEX map_references_by_map ON map_references(map_key);
+)sql",
 };
 
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kSchemaVersion);

@@ -37,9 +37,12 @@ absl::StatusOr<EntityState> LoadEntityState(Connection& db, const std::string& i
   if (!deleted.ok()) return deleted.status();
   state.deleted_from = *deleted;
   if (!correction) {
-    const std::string sql =
-        absl::StrCat("SELECT MAX(valid_time) FROM ", table, " WHERE entity_key = ?1");
-    auto stmt = db.Prepare(sql.c_str());
+    // Prepare caches by the text's address: one constant per table.
+    static constexpr const char* kPoses =
+        "SELECT MAX(valid_time) FROM pose_samples WHERE entity_key = ?1";
+    static constexpr const char* kJoints =
+        "SELECT MAX(valid_time) FROM joint_values WHERE entity_key = ?1";
+    auto stmt = db.Prepare(table == "joint_values" ? kJoints : kPoses);
     if (!stmt.ok()) return stmt.status();
     (*stmt)->Bind(1, state.key);
     auto row = (*stmt)->Step();

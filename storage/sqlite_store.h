@@ -84,6 +84,25 @@ class SqliteStore final : public ontology::Store {
   absl::StatusOr<ontology::RelationPage> ListRelations(
       const ontology::RelationQuery& query) override;
 
+  absl::StatusOr<ontology::WorkerSession> RegisterWorker(const std::string& worker_id,
+                                                         const std::string& robot_id,
+                                                         const std::string& map_frame) override;
+  absl::StatusOr<ontology::WorkerSession> GetSession(const std::string& session_id) override;
+  absl::StatusOr<ontology::ChunkResult> AppendMapChunk(
+      const ontology::MapChunkRecord& chunk) override;
+  absl::StatusOr<ontology::UploadStatus> GetUpload(const std::string& session_id,
+                                                   const std::string& upload_id) override;
+  absl::StatusOr<ontology::MapInfo> GetMap(const std::string& map_id,
+                                           ontology::ReadOptions read) override;
+  absl::Status ReadMapChunks(
+      const std::string& map_id,
+      const std::function<absl::Status(const ontology::MapChunkRecord&)>& chunk) override;
+  absl::StatusOr<ontology::MapPage> ListMaps(const ontology::MapQuery& query) override;
+  absl::StatusOr<ontology::MapInfo> SetReferenceMap(const std::string& map_id,
+                                                    const std::string& area_id) override;
+  absl::StatusOr<ontology::MapInfo> GetReferenceMap(const std::string& area_id,
+                                                    ontology::ReadOptions read) override;
+
  private:
   // One queued write: `apply` runs inside the group's transaction (in a savepoint of its own)
   // on the writer thread, with the group's record time.

@@ -40,10 +40,13 @@ add_library(qstrr_cli STATIC
   health_command.cc
   help.cc
   help.h
+  map_commands.cc
   off_mesh.cc
   ontology_commands.cc
   output.cc
   output.h
+  point_cloud_io.cc
+  point_cloud_io.h
   pose_commands.cc
   pose_csv.cc
   pose_csv.h
@@ -58,11 +61,12 @@ target_include_directories(qstrr_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qstrr_cli
   PUBLIC qstrr_proto gRPC::grpc++ protobuf::libprotobuf absl::status absl::statusor
          absl::strings absl::time
-  PRIVATE qstrr_cli_health_proto qstrr_geometry qstrr_reasoner absl::str_format Threads::Threads)
+  PRIVATE qstrr_cli_health_proto qstrr_geometry qstrr_reasoner absl::str_format Threads::Threads
+          ZLIB::ZLIB)
 
 add_executable(qstrr main.cc)
 target_link_libraries(qstrr PRIVATE qstrr_cli absl::strings)
 
 qstrr_add_test(NAME qstrr_cli_test
-  SOURCES command_line_test.cc shape_flags_test.cc values_test.cc
+  SOURCES command_line_test.cc point_cloud_io_test.cc shape_flags_test.cc values_test.cc
   LIBS qstrr_cli)

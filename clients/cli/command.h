@@ -137,6 +137,8 @@ std::vector<CommandSpec> EventCommands();
 std::vector<CommandSpec> CoverageCommands();
 // scenario run (scenario_command.cc, scenario.cc).
 std::vector<CommandSpec> ScenarioCommands();
+// clients/cli/map_commands.cc: map upload|get|list|reference (IngestService).
+std::vector<CommandSpec> MapCommands();
 // relate, shape check: computed in the client from mesh files, no server (geometry_commands.cc).
 std::vector<CommandSpec> GeometryCommands();
 std::vector<CommandSpec> ReasonCommands();

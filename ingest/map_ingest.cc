@@ -1,0 +1,203 @@
+#include "ingest/map_ingest.h"
+
+#include <zlib.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "ontology/validate.h"
+
+namespace qstrr::ingest {
+
+using ontology::WithField;
+
+namespace {
+
+uint32_t Crc(uint32_t crc, absl::string_view bytes) {
+  // zlib takes lengths as uInt: feed large arrays in pieces.
+  while (!bytes.empty()) {
+    const std::size_t n = std::min<std::size_t>(bytes.size(), 1u << 30);
+    crc = static_cast<uint32_t>(
+        crc32(crc, reinterpret_cast<const Bytef*>(bytes.data()), static_cast<uInt>(n)));
+    bytes.remove_prefix(n);
+  }
+  return crc;
+}
+
+std::string MapId() {
+  static thread_local std::mt19937_64 rng{std::random_device{}()};
+  return absl::StrFormat("map-%012x", rng() & 0xffffffffffffULL);
+}
+
+// The first float of `bytes` (packed little-endian, `per` a point) that is not finite: its
+// point and component.
+std::optional<std::pair<int64_t, int>> FirstNonFinite(absl::string_view bytes, int per) {
+  const std::size_t n = bytes.size() / 4;
+  for (std::size_t i = 0; i < n; ++i) {
+    float v;
+    std::memcpy(&v, bytes.data() + 4 * i, 4);  // little-endian hosts (x86-64, arm64)
+    if (!std::isfinite(v)) return std::make_pair(static_cast<int64_t>(i / per), int(i % per));
+  }
+  return std::nullopt;
+}
+
+}  // namespace
+
+uint32_t ChunkCrc32(absl::string_view xyz, absl::string_view normals,
+                    absl::string_view intensity, absl::string_view labels) {
+  uint32_t crc = 0;
+  for (absl::string_view part : {xyz, normals, intensity, labels}) crc = Crc(crc, part);
+  return crc;
+}
+
+absl::StatusOr<ontology::WorkerSession> MapIngest::RegisterWorker(const std::string& worker_id,
+                                                                  const std::string& robot_id,
+                                                                  const std::string& map_frame) {
+  if (auto s = ontology::ValidateId(worker_id); !s.ok()) return WithField("worker_id", s);
+  if (auto s = ontology::ValidateId(robot_id); !s.ok()) return WithField("robot_id", s);
+  if (auto s = ontology::ValidateFrameId(map_frame); !s.ok()) return WithField("map_frame", s);
+  return store_->RegisterWorker(worker_id, robot_id, map_frame);
+}
+
+absl::StatusOr<ontology::WorkerSession> MapIngest::GetSession(const std::string& session_id) {
+  if (auto s = ontology::ValidateId(session_id); !s.ok()) return WithField("session_id", s);
+  return store_->GetSession(session_id);
+}
+
+absl::Status MapIngest::CheckHeader(const ontology::MapHeader& h) const {
+  if (auto s = ontology::ValidateFrameId(h.frame_id); !s.ok()) {
+    return WithField("header.frame_id", s);
+  }
+  if (h.point_count < 1) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "header.point_count: a map needs at least one point (", h.point_count, " given)"));
+  }
+  if (h.point_count > options_.max_map_points) {
+    return absl::ResourceExhaustedError(
+        absl::StrCat("header.point_count: ", h.point_count, " points is over this server's limit of ",
+                     options_.max_map_points, " a map"));
+  }
+  if (h.chunk_count < 1 || h.chunk_count > h.point_count) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "header.chunk_count: ", h.chunk_count, " chunks for ", h.point_count,
+        " points (at least one, at most one a point)"));
+  }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<ontology::ChunkResult> MapIngest::AppendChunk(ontology::MapChunkRecord c,
+                                                             uint32_t crc32) {
+  if (auto s = ontology::ValidateId(c.session_id); !s.ok()) return WithField("session_id", s);
+  if (auto s = ontology::ValidateId(c.upload_id); !s.ok()) return WithField("upload_id", s);
+  if (c.seq < 1) {
+    return absl::InvalidArgumentError(absl::StrCat("seq: must be 1 or more, not ", c.seq));
+  }
+  if (c.index < 0) {
+    return absl::InvalidArgumentError(absl::StrCat("index: must be 0 or more, not ", c.index));
+  }
+  const std::string where = absl::StrCat("chunk ", c.index, " of upload '", c.upload_id, "'");
+  auto session = store_->GetSession(c.session_id);
+  if (!session.ok()) return session.status();
+  if (c.seq <= session->last_seq) return store_->AppendMapChunk(c);  // a retry: what it did
+  // What the upload holds so far.
+  ontology::MapHeader header;
+  int64_t points_before = 0;
+  uint32_t crc_before = 0;
+  if (c.index == 0) {
+    if (!c.header) return absl::InvalidArgumentError(absl::StrCat(where, ": needs the header"));
+    if (auto s = CheckHeader(*c.header); !s.ok()) {
+      return absl::Status(s.code(), absl::StrCat(where, ": ", s.message()));
+    }
+    header = *c.header;
+  } else {
+    if (c.header) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(where, ": only chunk 0 carries the header"));
+    }
+    auto upload = store_->GetUpload(c.session_id, c.upload_id);
+    if (!upload.ok()) return upload.status();
+    if (!upload->map_id.empty()) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          where, ": the upload is committed already (map '", upload->map_id, "')"));
+    }
+    if (c.index != upload->chunks_received) {
+      // The store checks it again in its transaction (two streams of one upload).
+      return absl::FailedPreconditionError(absl::StrCat(
+          where, " is out of order: expected chunk ", upload->chunks_received));
+    }
+    header = upload->header;
+    points_before = upload->points_received;
+    crc_before = upload->crc_so_far;
+  }
+  // The arrays.
+  if (c.xyz.size() % 12 != 0 || c.xyz.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        where, ": xyz holds ", c.xyz.size(), " bytes; it needs 12 (three float32) a point and "
+        "at least one point"));
+  }
+  const int64_t n = static_cast<int64_t>(c.xyz.size() / 12);
+  auto check_length = [&](absl::string_view name, const std::string& bytes, bool present,
+                          std::size_t per) -> absl::Status {
+    const std::size_t want = present ? per * n : 0;
+    if (bytes.size() == want) return absl::OkStatus();
+    return absl::InvalidArgumentError(absl::StrCat(
+        where, ": ", name, " holds ", bytes.size(), " bytes; ", n, " points ",
+        present ? absl::StrCat("need ", want) : std::string("need none (the header has none)")));
+  };
+  if (auto s = check_length("normals", c.normals, header.has_normals, 12); !s.ok()) return s;
+  if (auto s = check_length("intensity", c.intensity, header.has_intensity, 4); !s.ok()) return s;
+  if (auto s = check_length("labels", c.labels, header.has_labels, 4); !s.ok()) return s;
+  for (auto [name, bytes, per] : {std::tuple{"xyz", &c.xyz, 3}, std::tuple{"normals", &c.normals, 3},
+                                  std::tuple{"intensity", &c.intensity, 1}}) {
+    if (auto bad = FirstNonFinite(*bytes, per)) {
+      static constexpr const char* kAxis[] = {"x", "y", "z"};
+      return absl::InvalidArgumentError(absl::StrCat(
+          where, ": point ", bad->first, " (", points_before + bad->first, " of the map): ", name,
+          per == 3 ? absl::StrCat(" ", kAxis[bad->second]) : "", " is not a finite number"));
+    }
+  }
+  const uint32_t crc = ChunkCrc32(c.xyz, c.normals, c.intensity, c.labels);
+  if (crc != crc32) {
+    return absl::InvalidArgumentError(absl::StrFormat(
+        "%s: checksum 0x%08x does not match its arrays (0x%08x): the chunk was damaged", where,
+        crc32, crc));
+  }
+  c.points = n;
+  c.points_so_far = points_before + n;
+  const std::size_t length = c.xyz.size() + c.normals.size() + c.intensity.size() + c.labels.size();
+  c.crc_so_far = static_cast<uint32_t>(crc32_combine(crc_before, crc, static_cast<z_off_t>(length)));
+  if (c.points_so_far > header.point_count) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        where, ": the upload would hold ", c.points_so_far, " points, more than the header's ",
+        header.point_count));
+  }
+  if (c.index == header.chunk_count - 1) {
+    if (c.points_so_far != header.point_count) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          where, " is the last: the chunks hold ", c.points_so_far, " points, the header says ",
+          header.point_count));
+    }
+    if (c.crc_so_far != header.crc32) {
+      return absl::InvalidArgumentError(absl::StrFormat(
+          "%s is the last: the upload's checksum 0x%08x does not match the header's 0x%08x",
+          where, c.crc_so_far, header.crc32));
+    }
+    c.commit_map_id = MapId();
+  } else if (c.index >= header.chunk_count) {
+    return absl::InvalidArgumentError(
+        absl::StrCat(where, ": the header says ", header.chunk_count, " chunks"));
+  }
+  return store_->AppendMapChunk(c);
+}
+
+absl::StatusOr<ontology::UploadStatus> MapIngest::GetUpload(const std::string& session_id,
+                                                            const std::string& upload_id) {
+  if (auto s = ontology::ValidateId(session_id); !s.ok()) return WithField("session_id", s);
+  if (auto s = ontology::ValidateId(upload_id); !s.ok()) return WithField("upload_id", s);
+  return store_->GetUpload(session_id, upload_id);
+}
+
+}  // namespace qstrr::ingest

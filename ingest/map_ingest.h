@@ -1,0 +1,61 @@
+// Ingest of maps from mapping workers (../shared/DESIGN.md, "ingest/"): worker sessions with
+// per-session sequence numbers, and map uploads in chunks of packed little-endian arrays,
+// checked (array lengths, finite numbers, each chunk's CRC-32, the point count and the whole
+// upload's CRC-32 at its last chunk) before the store keeps them. docs/ingest.md.
+//
+// Thread safety: thread-safe (the store serialises what must be).
+#ifndef QSTRR_INGEST_MAP_INGEST_H_
+#define QSTRR_INGEST_MAP_INGEST_H_
+
+#include <cstdint>
+#include <string>
+
+#include "absl/status/statusor.h"
+#include "absl/strings/string_view.h"
+#include "ontology/store.h"
+
+namespace qstrr::ingest {
+
+struct MapIngestOptions {
+  // Larger maps are RESOURCE_EXHAUSTED at their first chunk, before anything is stored.
+  int64_t max_map_points = 500'000'000;
+};
+
+// CRC-32 (zlib's) of the chunk's arrays in order: xyz, normals, intensity, labels.
+uint32_t ChunkCrc32(absl::string_view xyz, absl::string_view normals,
+                    absl::string_view intensity, absl::string_view labels);
+
+class MapIngest {
+ public:
+  // `store` is borrowed and outlives the ingest.
+  MapIngest(ontology::Store* store, MapIngestOptions options) : store_(store), options_(options) {}
+
+  // INVALID_ARGUMENT for an empty or malformed id or frame.
+  absl::StatusOr<ontology::WorkerSession> RegisterWorker(const std::string& worker_id,
+                                                         const std::string& robot_id,
+                                                         const std::string& map_frame);
+  absl::StatusOr<ontology::WorkerSession> GetSession(const std::string& session_id);
+
+  // Checks and stores a chunk; `chunk.crc32` is the client's checksum of its arrays (points,
+  // points_so_far, crc_so_far and commit_map_id are filled here). A retried message (its seq
+  // applied already) gets what it got then. Errors name the chunk and, for bad numbers, the
+  // point: INVALID_ARGUMENT (lengths, NaN or infinite numbers, a checksum that does not
+  // match, an empty map, the last chunk with fewer points than the header says),
+  // RESOURCE_EXHAUSTED (over max_map_points), and the store's (unknown session, gaps, chunks
+  // out of order).
+  absl::StatusOr<ontology::ChunkResult> AppendChunk(ontology::MapChunkRecord chunk,
+                                                    uint32_t crc32);
+
+  absl::StatusOr<ontology::UploadStatus> GetUpload(const std::string& session_id,
+                                                   const std::string& upload_id);
+
+ private:
+  absl::Status CheckHeader(const ontology::MapHeader& header) const;
+
+  ontology::Store* const store_;
+  const MapIngestOptions options_;
+};
+
+}  // namespace qstrr::ingest
+
+#endif  // QSTRR_INGEST_MAP_INGEST_H_

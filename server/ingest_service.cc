@@ -1,0 +1,220 @@
+#include "server/ingest_service.h"
+
+#include "absl/strings/numbers.h"
+#include "absl/strings/str_cat.h"
+#include "ontology/validate.h"
+#include "server/convert.h"
+#include "server/status.h"
+
+namespace qstrr::server {
+
+namespace {
+
+void ToProto(const ontology::WorkerSession& s, v1::WorkerSession* out) {
+  out->set_session_id(s.id);
+  out->set_worker_id(s.worker_id);
+  out->set_robot_id(s.robot_id);
+  out->set_map_frame(s.map_frame);
+  out->set_last_seq(s.last_seq);
+  *out->mutable_registered() = server::ToProto(s.registered);
+}
+
+absl::StatusOr<ontology::MapHeader> FromProto(const v1::MapHeader& h) {
+  ontology::MapHeader out;
+  out.frame_id = h.frame_id();
+  out.sensor_pose = server::FromProto(h.sensor_pose());
+  if (auto s = ontology::ValidatePose(out.sensor_pose); !s.ok()) {
+    return ontology::WithField("header.sensor_pose", s);
+  }
+  if (!h.has_acquisition_time()) {
+    return absl::InvalidArgumentError("header.acquisition_time: required");
+  }
+  auto t = server::FromProto(h.acquisition_time(), "header.acquisition_time");
+  if (!t.ok()) return t.status();
+  out.acquisition_time = *t;
+  out.point_count = h.point_count();
+  out.chunk_count = h.chunk_count();
+  out.has_normals = h.has_normals();
+  out.has_intensity = h.has_intensity();
+  out.has_labels = h.has_labels();
+  out.crc32 = h.crc32();
+  out.label = h.label();
+  return out;
+}
+
+void ToProto(const ontology::MapHeader& h, v1::MapHeader* out) {
+  out->set_frame_id(h.frame_id);
+  server::ToProto(h.sensor_pose, out->mutable_sensor_pose());
+  *out->mutable_acquisition_time() = server::ToProto(h.acquisition_time);
+  out->set_point_count(h.point_count);
+  out->set_chunk_count(h.chunk_count);
+  out->set_has_normals(h.has_normals);
+  out->set_has_intensity(h.has_intensity);
+  out->set_has_labels(h.has_labels);
+  out->set_crc32(h.crc32);
+  out->set_label(h.label);
+}
+
+void ToProto(const ontology::MapInfo& m, v1::MapInfo* out) {
+  out->set_map_id(m.id);
+  out->set_session_id(m.session_id);
+  out->set_worker_id(m.worker_id);
+  out->set_robot_id(m.robot_id);
+  ToProto(m.header, out->mutable_header());
+  *out->mutable_record_time() = server::ToProto(m.record_time);
+  for (const std::string& a : m.reference_of) out->add_reference_of(a);
+}
+
+}  // namespace
+
+grpc::Status IngestService::RegisterWorker(grpc::ServerContext*,
+                                           const v1::RegisterWorkerRequest* r,
+                                           v1::WorkerSession* out) {
+  auto session = ingest_->RegisterWorker(r->worker_id(), r->robot_id(), r->map_frame());
+  if (!session.ok()) return ToGrpcStatus(session.status());
+  ToProto(*session, out);
+  return grpc::Status::OK;
+}
+
+grpc::Status IngestService::GetSession(grpc::ServerContext*, const v1::GetSessionRequest* r,
+                                       v1::WorkerSession* out) {
+  auto session = ingest_->GetSession(r->session_id());
+  if (!session.ok()) return ToGrpcStatus(session.status());
+  ToProto(*session, out);
+  return grpc::Status::OK;
+}
+
+grpc::Status IngestService::UploadMap(
+    grpc::ServerContext* context, grpc::ServerReaderWriter<v1::MapChunkAck, v1::MapChunk>* stream) {
+  v1::MapChunk chunk;
+  while (stream->Read(&chunk)) {
+    ontology::MapChunkRecord c;
+    c.session_id = chunk.session_id();
+    c.seq = chunk.seq();
+    c.upload_id = chunk.upload_id();
+    c.index = chunk.index();
+    if (chunk.has_header()) {
+      auto header = FromProto(chunk.header());
+      if (!header.ok()) {
+        return ToGrpcStatus(absl::Status(
+            header.status().code(),
+            absl::StrCat("chunk ", c.index, " (seq ", c.seq, "): ", header.status().message())));
+      }
+      c.header = *std::move(header);
+    }
+    c.xyz = std::move(*chunk.mutable_xyz());
+    c.normals = std::move(*chunk.mutable_normals());
+    c.intensity = std::move(*chunk.mutable_intensity());
+    c.labels = std::move(*chunk.mutable_labels());
+    auto result = ingest_->AppendChunk(std::move(c), chunk.crc32());
+    if (!result.ok()) return ToGrpcStatus(result.status());
+    v1::MapChunkAck ack;
+    ack.set_seq(result->seq);
+    ack.set_upload_id(result->upload_id);
+    ack.set_index(result->index);
+    ack.set_points_received(result->points_received);
+    ack.set_map_id(result->map_id);
+    *ack.mutable_record_time() = ToProto(result->record_time);
+    if (!stream->Write(ack)) {
+      // The client went away; what was committed stays, it just was not acknowledged.
+      return grpc::Status(grpc::StatusCode::CANCELLED, "the client closed the stream");
+    }
+  }
+  if (context->IsCancelled()) {
+    return grpc::Status(grpc::StatusCode::CANCELLED, "the stream was cancelled");
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status IngestService::GetUpload(grpc::ServerContext*, const v1::GetUploadRequest* r,
+                                      v1::UploadStatus* out) {
+  auto status = ingest_->GetUpload(r->session_id(), r->upload_id());
+  if (!status.ok()) return ToGrpcStatus(status.status());
+  out->set_upload_id(status->upload_id);
+  ToProto(status->header, out->mutable_header());
+  out->set_chunks_received(status->chunks_received);
+  out->set_points_received(status->points_received);
+  out->set_map_id(status->map_id);
+  return grpc::Status::OK;
+}
+
+grpc::Status IngestService::GetMap(grpc::ServerContext* context, const v1::GetMapRequest* r,
+                                   grpc::ServerWriter<v1::MapChunk>* writer) {
+  if (auto s = ontology::ValidateId(r->map_id()); !s.ok()) {
+    return ToGrpcStatus(ontology::WithField("map_id", s));
+  }
+  auto info = store_->GetMap(r->map_id(), {});
+  if (!info.ok()) return ToGrpcStatus(info.status());
+  absl::Status s = store_->ReadMapChunks(r->map_id(), [&](const ontology::MapChunkRecord& c) {
+    if (context->IsCancelled()) return absl::CancelledError("the client cancelled");
+    v1::MapChunk out;
+    out.set_upload_id(c.upload_id);
+    out.set_index(c.index);
+    if (c.index == 0) ToProto(info->header, out.mutable_header());
+    out.set_xyz(c.xyz);
+    out.set_normals(c.normals);
+    out.set_intensity(c.intensity);
+    out.set_labels(c.labels);
+    out.set_crc32(ingest::ChunkCrc32(c.xyz, c.normals, c.intensity, c.labels));
+    if (!writer->Write(out)) return absl::CancelledError("the client went away");
+    return absl::OkStatus();
+  });
+  return ToGrpcStatus(s);
+}
+
+grpc::Status IngestService::ListMaps(grpc::ServerContext*, const v1::ListMapsRequest* r,
+                                     v1::ListMapsResponse* out) {
+  ontology::MapQuery q;
+  q.session_id = r->session_id();
+  auto read = server::FromProto(r->read(), r->has_read());
+  if (!read.ok()) return ToGrpcStatus(read.status());
+  q.read = *read;
+  auto limit = PageSize(r->page_size(), 100, 1000);
+  if (!limit.ok()) return ToGrpcStatus(limit.status());
+  q.limit = *limit;
+  if (!r->page_token().empty()) {
+    auto after = DecodePageToken("maps", r->page_token());
+    if (after.ok() && !absl::SimpleAtoi(*after, &q.after_key)) {
+      after = absl::InvalidArgumentError("page_token: malformed");
+    }
+    if (!after.ok()) return ToGrpcStatus(after.status());
+  }
+  auto page = store_->ListMaps(q);
+  if (!page.ok()) return ToGrpcStatus(page.status());
+  for (const auto& m : page->maps) ToProto(m, out->add_maps());
+  if (page->next_after_key != 0) {
+    out->set_next_page_token(EncodePageToken("maps", absl::StrCat(page->next_after_key)));
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status IngestService::SetReferenceMap(grpc::ServerContext*,
+                                            const v1::SetReferenceMapRequest* r,
+                                            v1::MapInfo* out) {
+  for (const auto& [field, id] : {std::pair{"map_id", &r->map_id()},
+                                  std::pair{"area_id", &r->area_id()}}) {
+    if (auto s = ontology::ValidateId(*id); !s.ok()) {
+      return ToGrpcStatus(ontology::WithField(field, s));
+    }
+  }
+  auto info = store_->SetReferenceMap(r->map_id(), r->area_id());
+  if (!info.ok()) return ToGrpcStatus(info.status());
+  ToProto(*info, out);
+  return grpc::Status::OK;
+}
+
+grpc::Status IngestService::GetReferenceMap(grpc::ServerContext*,
+                                            const v1::GetReferenceMapRequest* r,
+                                            v1::MapInfo* out) {
+  if (auto s = ontology::ValidateId(r->area_id()); !s.ok()) {
+    return ToGrpcStatus(ontology::WithField("area_id", s));
+  }
+  auto read = server::FromProto(r->read(), r->has_read());
+  if (!read.ok()) return ToGrpcStatus(read.status());
+  auto info = store_->GetReferenceMap(r->area_id(), *read);
+  if (!info.ok()) return ToGrpcStatus(info.status());
+  ToProto(*info, out);
+  return grpc::Status::OK;
+}
+
+}  // namespace qstrr::server

@@ -1,0 +1,41 @@
+// IngestService: mapping workers' sessions and the maps they stream (docs/ingest.md).
+#ifndef QSTRR_SERVER_INGEST_SERVICE_H_
+#define QSTRR_SERVER_INGEST_SERVICE_H_
+
+#include "ingest/map_ingest.h"
+#include "ontology/store.h"
+#include "qstrr/v1/ingest.grpc.pb.h"
+
+namespace qstrr::server {
+
+class IngestService final : public v1::IngestService::Service {
+ public:
+  // Both borrowed; they outlive the service.
+  IngestService(ingest::MapIngest* ingest, ontology::Store* store)
+      : ingest_(ingest), store_(store) {}
+
+  grpc::Status RegisterWorker(grpc::ServerContext*, const v1::RegisterWorkerRequest*,
+                              v1::WorkerSession*) override;
+  grpc::Status GetSession(grpc::ServerContext*, const v1::GetSessionRequest*,
+                          v1::WorkerSession*) override;
+  grpc::Status UploadMap(grpc::ServerContext*,
+                         grpc::ServerReaderWriter<v1::MapChunkAck, v1::MapChunk>*) override;
+  grpc::Status GetUpload(grpc::ServerContext*, const v1::GetUploadRequest*,
+                         v1::UploadStatus*) override;
+  grpc::Status GetMap(grpc::ServerContext*, const v1::GetMapRequest*,
+                      grpc::ServerWriter<v1::MapChunk>*) override;
+  grpc::Status ListMaps(grpc::ServerContext*, const v1::ListMapsRequest*,
+                        v1::ListMapsResponse*) override;
+  grpc::Status SetReferenceMap(grpc::ServerContext*, const v1::SetReferenceMapRequest*,
+                               v1::MapInfo*) override;
+  grpc::Status GetReferenceMap(grpc::ServerContext*, const v1::GetReferenceMapRequest*,
+                               v1::MapInfo*) override;
+
+ private:
+  ingest::MapIngest* const ingest_;
+  ontology::Store* const store_;
+};
+
+}  // namespace qstrr::server
+
+#endif  // QSTRR_SERVER_INGEST_SERVICE_H_
