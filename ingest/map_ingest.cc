@@ -8,6 +8,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "geometry/shapes.h"
 #include "ontology/validate.h"
 
 namespace qstrr::ingest {
@@ -198,6 +199,109 @@ absl::StatusOr<ontology::UploadStatus> MapIngest::GetUpload(const std::string& s
   if (auto s = ontology::ValidateId(session_id); !s.ok()) return WithField("session_id", s);
   if (auto s = ontology::ValidateId(upload_id); !s.ok()) return WithField("upload_id", s);
   return store_->GetUpload(session_id, upload_id);
+}
+
+absl::StatusOr<std::vector<float>> MapIngest::Points(const std::string& map_id) {
+  std::vector<float> xyz;
+  absl::Status s = store_->ReadMapChunks(map_id, [&](const ontology::MapChunkRecord& c) {
+    const std::size_t at = xyz.size();
+    xyz.resize(at + c.xyz.size() / 4);
+    std::memcpy(xyz.data() + at, c.xyz.data(), c.xyz.size());
+    return absl::OkStatus();
+  });
+  if (!s.ok()) return s;
+  return xyz;
+}
+
+namespace {
+
+ChangeCandidate Candidate(const ChangeCluster& c, const std::vector<float>& xyz) {
+  ChangeCandidate out;
+  out.point_count = static_cast<int64_t>(c.points.size());
+  std::copy_n(c.min, 3, out.min);
+  std::copy_n(c.max, 3, out.max);
+  std::copy_n(c.centroid, 3, out.centroid);
+  std::vector<Eigen::Vector3d> points;
+  out.xyz.reserve(3 * c.points.size());
+  for (uint32_t i : c.points) {
+    out.xyz.insert(out.xyz.end(), &xyz[3 * i], &xyz[3 * i] + 3);
+    points.emplace_back(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
+  }
+  if (auto hull = geometry::MakeConvexHull(points); hull.ok()) {
+    for (const auto& v : hull->mesh().vertices) {
+      out.hull.insert(out.hull.end(), {float(v.x()), float(v.y()), float(v.z())});
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+absl::StatusOr<Changes> MapIngest::DetectChanges(const std::string& scan_map_id,
+                                                 const std::string& reference_map_id,
+                                                 const std::string& area_id,
+                                                 const ChangeOptions& options) {
+  if (auto s = ontology::ValidateId(scan_map_id); !s.ok()) return WithField("scan_map_id", s);
+  auto scan_info = store_->GetMap(scan_map_id, {});
+  if (!scan_info.ok()) return WithField("scan_map_id", scan_info.status());
+  std::string ref_id = reference_map_id;
+  if (ref_id.empty()) {
+    if (auto s = ontology::ValidateId(area_id); !s.ok()) {
+      return WithField("area_id (or reference_map_id)", s);
+    }
+    auto ref = store_->GetReferenceMap(area_id, {});
+    if (!ref.ok()) return WithField("area_id", ref.status());
+    ref_id = ref->id;
+  }
+  auto ref_info = store_->GetMap(ref_id, {});
+  if (!ref_info.ok()) return WithField("reference_map_id", ref_info.status());
+  if (ref_info->header.frame_id != scan_info->header.frame_id) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "the scan '", scan_map_id, "' is in frame '", scan_info->header.frame_id,
+        "', the reference '", ref_id, "' in '", ref_info->header.frame_id,
+        "': align the scan first"));
+  }
+  std::shared_ptr<const Reference> reference;
+  {
+    absl::MutexLock lock(&mutex_);
+    if (reference_ && reference_->map_id == ref_id && reference_->radius == options.radius) {
+      reference = reference_;
+    }
+  }
+  if (!reference) {
+    if (!(std::isfinite(options.radius) && options.radius > 0)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("radius: must be a positive number of metres, not ", options.radius));
+    }
+    auto built = std::make_shared<Reference>();
+    built->map_id = ref_id;
+    built->radius = options.radius;
+    auto xyz = Points(ref_id);
+    if (!xyz.ok()) return xyz.status();
+    built->xyz = *std::move(xyz);
+    built->grid = std::make_unique<PointGrid>(built->xyz, static_cast<float>(options.radius));
+    reference = built;
+    absl::MutexLock lock(&mutex_);
+    reference_ = reference;
+  }
+  auto scan = Points(scan_map_id);
+  if (!scan.ok()) return scan.status();
+  auto report = ingest::DetectChanges(*reference->grid, reference->xyz, *scan, options);
+  if (!report.ok()) return report.status();
+  if (report->opi_points + report->missing_points > kMaxChangedPoints) {
+    return absl::ResourceExhaustedError(absl::StrCat(
+        report->opi_points + report->missing_points, " changed points, more than ",
+        kMaxChangedPoints, ": is the scan aligned with the reference, and the radius right?"));
+  }
+  Changes out;
+  out.reference_map_id = ref_id;
+  out.opi_points = report->opi_points;
+  out.missing_points = report->missing_points;
+  for (const ChangeCluster& c : report->appeared) out.appeared.push_back(Candidate(c, *scan));
+  for (const ChangeCluster& c : report->disappeared) {
+    out.disappeared.push_back(Candidate(c, reference->xyz));
+  }
+  return out;
 }
 
 }  // namespace qstrr::ingest

@@ -8,10 +8,14 @@
 #define QSTRR_INGEST_MAP_INGEST_H_
 
 #include <cstdint>
+#include <memory>
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
+#include "absl/synchronization/mutex.h"
+#include "ingest/change_detection.h"
 #include "ontology/store.h"
 
 namespace qstrr::ingest {
@@ -24,6 +28,24 @@ struct MapIngestOptions {
 // CRC-32 (zlib's) of the chunk's arrays in order: xyz, normals, intensity, labels.
 uint32_t ChunkCrc32(absl::string_view xyz, absl::string_view normals,
                     absl::string_view intensity, absl::string_view labels);
+
+struct ChangeCandidate {
+  int64_t point_count = 0;
+  float min[3], max[3], centroid[3];
+  std::vector<float> hull;  // the convex hull's vertices, packed x, y, z (empty: flat or tiny)
+  std::vector<float> xyz;   // the points
+};
+
+struct Changes {
+  std::string reference_map_id;
+  std::vector<ChangeCandidate> appeared;
+  std::vector<ChangeCandidate> disappeared;
+  int64_t opi_points = 0;
+  int64_t missing_points = 0;
+};
+
+// The most changed points DetectChanges returns.
+inline constexpr int64_t kMaxChangedPoints = 2'000'000;
 
 class MapIngest {
  public:
@@ -49,11 +71,30 @@ class MapIngest {
   absl::StatusOr<ontology::UploadStatus> GetUpload(const std::string& session_id,
                                                    const std::string& upload_id);
 
+  // Change detection of a committed scan against a map (`reference_map_id`, or else the
+  // reference map of `area_id`). NOT_FOUND for unknown maps or an area without a reference;
+  // FAILED_PRECONDITION for different frames; INVALID_ARGUMENT for bad options;
+  // RESOURCE_EXHAUSTED past kMaxChangedPoints. The reference's index is kept for the next call.
+  absl::StatusOr<Changes> DetectChanges(const std::string& scan_map_id,
+                                        const std::string& reference_map_id,
+                                        const std::string& area_id, const ChangeOptions& options);
+
+  // A map's points, packed x, y, z.
+  absl::StatusOr<std::vector<float>> Points(const std::string& map_id);
+
  private:
+  struct Reference {
+    std::string map_id;
+    double radius = 0;
+    std::vector<float> xyz;
+    std::unique_ptr<PointGrid> grid;
+  };
   absl::Status CheckHeader(const ontology::MapHeader& header) const;
 
   ontology::Store* const store_;
   const MapIngestOptions options_;
+  absl::Mutex mutex_;
+  std::shared_ptr<const Reference> reference_ ABSL_GUARDED_BY(mutex_);  // the last one used
 };
 
 }  // namespace qstrr::ingest

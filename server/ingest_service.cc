@@ -217,4 +217,42 @@ grpc::Status IngestService::GetReferenceMap(grpc::ServerContext*,
   return grpc::Status::OK;
 }
 
+namespace {
+
+void ToProto(const ingest::ChangeCandidate& c, v1::ChangeCandidate* out) {
+  out->set_point_count(c.point_count);
+  auto vec = [](const float* v, v1::Vector3* o) {
+    o->set_x(v[0]);
+    o->set_y(v[1]);
+    o->set_z(v[2]);
+  };
+  vec(c.min, out->mutable_min());
+  vec(c.max, out->mutable_max());
+  vec(c.centroid, out->mutable_centroid());
+  for (std::size_t i = 0; i + 2 < c.hull.size(); i += 3) vec(&c.hull[i], out->add_hull());
+  out->set_xyz(std::string(reinterpret_cast<const char*>(c.xyz.data()), 4 * c.xyz.size()));
+}
+
+}  // namespace
+
+grpc::Status IngestService::DetectChanges(grpc::ServerContext*,
+                                          const v1::DetectChangesRequest* r,
+                                          v1::DetectChangesResponse* out) {
+  ingest::ChangeOptions options;
+  if (r->radius() != 0) options.radius = r->radius();
+  options.cluster_radius = r->cluster_radius() != 0 ? r->cluster_radius() : 2 * options.radius;
+  if (r->min_cluster_points() != 0) options.min_cluster_points = r->min_cluster_points();
+  options.detect_missing = r->detect_missing();
+  if (r->coverage_radius() != 0) options.coverage_radius = r->coverage_radius();
+  auto changes = ingest_->DetectChanges(r->scan_map_id(), r->reference_map_id(), r->area_id(),
+                                        options);
+  if (!changes.ok()) return ToGrpcStatus(changes.status());
+  out->set_reference_map_id(changes->reference_map_id);
+  out->set_opi_points(changes->opi_points);
+  out->set_missing_points(changes->missing_points);
+  for (const auto& c : changes->appeared) ToProto(c, out->add_appeared());
+  for (const auto& c : changes->disappeared) ToProto(c, out->add_disappeared());
+  return grpc::Status::OK;
+}
+
 }  // namespace qstrr::server

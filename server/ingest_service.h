@@ -30,6 +30,8 @@ class IngestService final : public v1::IngestService::Service {
                                v1::MapInfo*) override;
   grpc::Status GetReferenceMap(grpc::ServerContext*, const v1::GetReferenceMapRequest*,
                                v1::MapInfo*) override;
+  grpc::Status DetectChanges(grpc::ServerContext*, const v1::DetectChangesRequest*,
+                             v1::DetectChangesResponse*) override;
 
  private:
   ingest::MapIngest* const ingest_;

@@ -287,6 +287,76 @@ int RunReference(Context& ctx, const ParsedArgs& args) {
   return kExitOk;
 }
 
+int RunDiff(Context& ctx, const ParsedArgs& args) {
+  ArgReader r(&args);
+  qstrr::v1::DetectChangesRequest req;
+  req.set_scan_map_id(r.Positional(0));
+  req.set_reference_map_id(r.String("--reference"));
+  req.set_area_id(r.String("--area"));
+  if (auto v = r.Double("--radius")) req.set_radius(*v);
+  if (auto v = r.Double("--cluster-radius")) req.set_cluster_radius(*v);
+  if (auto v = r.Int("--min-points", 1, 1'000'000'000)) req.set_min_cluster_points(*v);
+  req.set_detect_missing(r.Has("--missing"));
+  if (auto v = r.Double("--coverage-radius")) req.set_coverage_radius(*v);
+  const std::string out_dir = r.String("--out-dir");
+  if (!r.ok()) return ctx.UsageError(r.status());
+  if (req.reference_map_id().empty() == req.area_id().empty()) {
+    return ctx.UsageError(absl::InvalidArgumentError("give --reference MAP or --area AREA"));
+  }
+  auto stub = Stub(ctx);
+  qstrr::v1::DetectChangesResponse resp;
+  if (auto s = Call(ctx, *stub, &IngestService::Stub::DetectChanges, req, &resp); !s.ok()) {
+    return ctx.RpcError(s);
+  }
+  // Each candidate's points as a PLY file, for a look or the classifier.
+  int written = 0;
+  auto save = [&](const qstrr::v1::ChangeCandidate& c, const std::string& kind, int i) -> bool {
+    if (out_dir.empty()) return true;
+    PointCloud cloud;
+    cloud.xyz.resize(c.xyz().size() / 4);
+    std::memcpy(cloud.xyz.data(), c.xyz().data(), 4 * cloud.xyz.size());
+    std::ofstream out(absl::StrCat(out_dir, "/", kind, "-", i, ".ply"), std::ios::binary);
+    out << WriteCloud(cloud, CloudFormat::kPly, false);
+    ++written;
+    return static_cast<bool>(out);
+  };
+  if (ctx.json()) {
+    for (auto* list : {resp.mutable_appeared(), resp.mutable_disappeared()}) {
+      int i = 0;
+      for (auto& c : *list) {
+        if (!save(c, list == resp.mutable_appeared() ? "appeared" : "disappeared", i++)) {
+          std::cerr << "qstrr: cannot write to " << out_dir << "\n";
+          return kExitUsage;
+        }
+        c.clear_xyz();  // the points go to files, not to the terminal
+      }
+    }
+    PrintJson(resp, std::cout);
+    return kExitOk;
+  }
+  std::cout << resp.opi_points() << " points of the scan have no reference point near (against "
+            << resp.reference_map_id() << ")";
+  if (req.detect_missing()) std::cout << ", " << resp.missing_points() << " reference points are gone";
+  std::cout << "\n";
+  Table table({"CHANGE", "POINTS", "MIN", "MAX", "CENTROID", "HULL"});
+  for (const auto* list : {&resp.appeared(), &resp.disappeared()}) {
+    const std::string kind = list == &resp.appeared() ? "appeared" : "disappeared";
+    int i = 0;
+    for (const qstrr::v1::ChangeCandidate& c : *list) {
+      if (!save(c, kind, i)) {
+        std::cerr << "qstrr: cannot write to " << out_dir << "\n";
+        return kExitUsage;
+      }
+      table.Add({absl::StrCat(kind, " ", i++), absl::StrCat(c.point_count()),
+                 FormatVector(c.min()), FormatVector(c.max()), FormatVector(c.centroid()),
+                 c.hull_size() ? absl::StrCat(c.hull_size(), " vertices") : "-"});
+    }
+  }
+  table.Print(std::cout);
+  if (written) std::cout << "wrote " << written << " PLY files to " << out_dir << "\n";
+  return kExitOk;
+}
+
 }  // namespace
 
 std::vector<CommandSpec> MapCommands() {
@@ -317,6 +387,18 @@ std::vector<CommandSpec> MapCommands() {
        {{"--session", "S", "only the maps of this session"}, AsOfFlag(), LimitFlag(),
         PageTokenFlag()},
        "list the maps, in the order they were committed", "", RunList},
+      {"map", "diff", "SCAN", 1, 1,
+       {{"--reference", "MAP", "the reference map"},
+        {"--area", "AREA", "or the reference map of this area"},
+        {"--radius", "M", "a scan point with a reference point this close is unchanged (0.1)"},
+        {"--cluster-radius", "M", "points this close belong to one object (2 x radius)"},
+        {"--min-points", "N", "smaller clusters are noise (10)"},
+        {"--missing", "", "also what was taken away (needs a scan as dense as the reference)"},
+        {"--coverage-radius", "M", "with --missing: reference points farther from the scan were "
+                                   "not seen (2)"},
+        {"--out-dir", "DIR", "write each candidate's points to DIR/appeared-N.ply"}},
+       "the objects of potential interest of an aligned scan: what the reference map lacks",
+       "", RunDiff},
       {"map", "reference", "AREA", 1, 1,
        {{"--set", "MAP", "make MAP the reference map of AREA"}},
        "print (or, with --set, mark) the reference map of an area",
