@@ -19,24 +19,26 @@ uint64_t PointGrid::Key(int64_t x, int64_t y, int64_t z) {
 
 PointGrid::PointGrid(const std::vector<float>& xyz, float cell) : cell_(cell) {
   const std::size_t n = xyz.size() / 3;
-  std::vector<uint64_t> keys(n);
+  // Counting sort by cell, one hash lookup a point: number the cells, count, place.
+  std::vector<uint32_t> cell_of(n);
+  std::vector<uint32_t> counts;
+  absl::flat_hash_map<uint64_t, uint32_t> numbers;
+  numbers.reserve(n / 8 + 16);
   for (std::size_t i = 0; i < n; ++i) {
-    keys[i] = Key(CellOf(xyz[3 * i]), CellOf(xyz[3 * i + 1]), CellOf(xyz[3 * i + 2]));
+    const uint64_t key = Key(CellOf(xyz[3 * i]), CellOf(xyz[3 * i + 1]), CellOf(xyz[3 * i + 2]));
+    auto [it, added] = numbers.try_emplace(key, static_cast<uint32_t>(counts.size()));
+    if (added) counts.push_back(0);
+    ++counts[it->second];
+    cell_of[i] = it->second;
   }
-  // Counting sort by cell: count, place.
-  cells_.reserve(n / 4 + 1);
-  for (uint64_t k : keys) ++cells_[k].second;
-  uint32_t at = 0;
-  for (auto& [key, range] : cells_) {
-    range.first = at;
-    at += range.second;
-    range.second = range.first;  // the fill position, the end once filled
-  }
+  starts_.resize(counts.size() + 1);
+  for (std::size_t c = 0; c < counts.size(); ++c) starts_[c + 1] = starts_[c] + counts[c];
+  std::vector<uint32_t> next(starts_.begin(), starts_.end() - 1);
+  cells_ = std::move(numbers);
   xyz_.resize(3 * n);
   index_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    auto& range = cells_[keys[i]];
-    const uint32_t slot = range.second++;
+    const uint32_t slot = next[cell_of[i]]++;
     std::copy_n(&xyz[3 * i], 3, &xyz_[3 * slot]);
     index_[slot] = static_cast<uint32_t>(i);
   }
@@ -48,7 +50,7 @@ bool PointGrid::AnyWithin(const float* p, float r) const {
   auto near = [&](uint64_t key) {
     auto it = cells_.find(key);
     if (it == cells_.end()) return false;
-    for (uint32_t i = it->second.first; i < it->second.second; ++i) {
+    for (uint32_t i = starts_[it->second]; i < starts_[it->second + 1]; ++i) {
       const float* q = &xyz_[3 * i];
       const float ex = q[0] - p[0], ey = q[1] - p[1], ez = q[2] - p[2];
       if (ex * ex + ey * ey + ez * ez <= r2) return true;

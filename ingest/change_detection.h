@@ -41,7 +41,8 @@ class PointGrid {
   float cell_;
   std::vector<float> xyz_;               // in cell order
   std::vector<uint32_t> index_;          // input position of each point, in cell order
-  absl::flat_hash_map<uint64_t, std::pair<uint32_t, uint32_t>> cells_;  // [begin, end)
+  absl::flat_hash_map<uint64_t, uint32_t> cells_;  // cell key -> its number
+  std::vector<uint32_t> starts_;                    // cell c holds [starts_[c], starts_[c + 1])
 };
 
 struct ChangeOptions {
@@ -86,7 +87,7 @@ void PointGrid::ForEachWithin(const float* p, float r, F&& f) const {
       for (int64_t dz = -1; dz <= 1; ++dz) {
         auto it = cells_.find(Key(cx + dx, cy + dy, cz + dz));
         if (it == cells_.end()) continue;
-        for (uint32_t i = it->second.first; i < it->second.second; ++i) {
+        for (uint32_t i = starts_[it->second]; i < starts_[it->second + 1]; ++i) {
           const float* q = &xyz_[3 * i];
           const float ex = q[0] - p[0], ey = q[1] - p[1], ez = q[2] - p[2];
           if (ex * ex + ey * ey + ez * ez <= r2) f(index_[i]);

@@ -28,6 +28,7 @@ int main(int argc, char** argv) {
       "the qstrr knowledge-base service.\n"
       "  qstrrd [--listen HOST:PORT] [--db PATH] [--ontology FILE]");
   absl::ParseCommandLine(argc, argv);
+  qstrr::server::TuneAllocator();
 
   // Block the stop signals in every thread; one thread waits for them below.
   sigset_t stop_signals;

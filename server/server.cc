@@ -1,5 +1,7 @@
 #include "server/server.h"
 
+#include <malloc.h>
+
 #include <filesystem>
 #include <system_error>
 
@@ -20,6 +22,12 @@
 #include "storage/sqlite_store.h"
 
 namespace qstrr::server {
+
+void TuneAllocator() {
+  // Blocks up to 256 MiB come from the heap and stay there for the next chunk.
+  ::mallopt(M_MMAP_THRESHOLD, 256 << 20);
+  ::mallopt(M_TRIM_THRESHOLD, 512 << 20);
+}
 
 // Destroyed in reverse order: the gRPC server first, the store last.
 struct Server::State {

@@ -25,6 +25,11 @@ struct ServerOptions {
   int64_t max_map_points = 500'000'000;
 };
 
+// Process-wide allocator settings for qstrrd (its main calls it; so do benchmarks that run
+// the server in process): map chunks are buffers of tens of MB, which glibc would otherwise map
+// and unmap (and the kernel zero) for every chunk.
+void TuneAllocator();
+
 class Server {
  public:
   // Opens the store (creating the database's folder if missing), loads the ontology, starts

@@ -122,8 +122,8 @@ CREATE TABLE joint_values(
   PRIMARY KEY(entity_key, valid_time, record_time)) WITHOUT ROWID;
 )sql",
     // 5 -> 6: ingest from mapping workers: sessions and the messages they applied (by per-session
-    // sequence number), map uploads with their chunks (points as packed blobs), committed maps
-    // and the reference maps of areas.
+    // sequence number), map uploads with their chunks (the points in the points file, see
+    // sqlite_ingest.cc), committed maps and the reference maps of areas.
     R"sql(
 CREATE TABLE worker_sessions(
   key INTEGER PRIMARY KEY,
@@ -164,10 +164,12 @@ CREATE TABLE map_chunks(
   points INTEGER NOT NULL,
   points_so_far INTEGER NOT NULL,
   crc_so_far INTEGER NOT NULL,
-  xyz BLOB NOT NULL,
-  normals BLOB NOT NULL,
-  intensity BLOB NOT NULL,
-  labels BLOB NOT NULL,
+  -- The arrays, one after the other, at blob_offset in the points file beside the database.
+  blob_offset INTEGER NOT NULL,
+  xyz_bytes INTEGER NOT NULL,
+  normals_bytes INTEGER NOT NULL,
+  intensity_bytes INTEGER NOT NULL,
+  labels_bytes INTEGER NOT NULL,
   record_time INTEGER NOT NULL,
   UNIQUE(upload_key, idx));
 

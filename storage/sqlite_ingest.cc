@@ -2,6 +2,10 @@
 // (schema v6). Every message a session applies is a row of session_messages, written in the
 // transaction of what it did: the session's last sequence number is the greatest there, and a
 // retried message finds what it did.
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 #include <random>
 
 #include "absl/strings/str_cat.h"
@@ -277,15 +281,20 @@ absl::StatusOr<ChunkResult> SqliteStore::AppendMapChunk(const ontology::MapChunk
       }
       upload_key = upload->key;
     }
+    // The points first, durable, then the row that refers to them.
+    auto offset = AppendPoints({&c.xyz, &c.normals, &c.intensity, &c.labels});
+    if (!offset.ok()) return offset.status();
     auto chunk = db.Prepare(
-        "INSERT INTO map_chunks(upload_key, idx, points, points_so_far, crc_so_far, xyz, "
-        "normals, intensity, labels, record_time) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, "
-        "?10)");
+        "INSERT INTO map_chunks(upload_key, idx, points, points_so_far, crc_so_far, blob_offset, "
+        "xyz_bytes, normals_bytes, intensity_bytes, labels_bytes, record_time) VALUES (?1, ?2, "
+        "?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
     if (!chunk.ok()) return chunk.status();
     Statement& row = **chunk;
     row.Bind(1, upload_key).Bind(2, int64_t{c.index}).Bind(3, c.points).Bind(4, c.points_so_far);
-    row.Bind(5, int64_t{c.crc_so_far}).BindBlob(6, c.xyz).BindBlob(7, c.normals);
-    row.BindBlob(8, c.intensity).BindBlob(9, c.labels).Bind(10, record_time);
+    row.Bind(5, int64_t{c.crc_so_far}).Bind(6, *offset);
+    row.Bind(7, static_cast<int64_t>(c.xyz.size())).Bind(8, static_cast<int64_t>(c.normals.size()));
+    row.Bind(9, static_cast<int64_t>(c.intensity.size()));
+    row.Bind(10, static_cast<int64_t>(c.labels.size())).Bind(11, record_time);
     if (auto r = row.Run(); !r.ok()) return r;
     const int64_t chunk_key = sqlite3_last_insert_rowid(db.raw());
     auto message = db.Prepare(
@@ -347,9 +356,10 @@ absl::Status SqliteStore::ReadMapChunks(
     const std::function<absl::Status(const ontology::MapChunkRecord&)>& chunk) {
   return Read([&](Connection& db) -> absl::Status {
     auto stmt = db.Prepare(
-        "SELECT c.idx, c.points, c.points_so_far, c.crc_so_far, c.xyz, c.normals, c.intensity, "
-        "c.labels, u.upload_id FROM maps m JOIN map_uploads u ON u.key = m.upload_key "
-        "JOIN map_chunks c ON c.upload_key = u.key WHERE m.id = ?1 ORDER BY c.idx");
+        "SELECT c.idx, c.points, c.points_so_far, c.crc_so_far, c.blob_offset, c.xyz_bytes, "
+        "c.normals_bytes, c.intensity_bytes, c.labels_bytes, u.upload_id FROM maps m "
+        "JOIN map_uploads u ON u.key = m.upload_key JOIN map_chunks c ON c.upload_key = u.key "
+        "WHERE m.id = ?1 ORDER BY c.idx");
     if (!stmt.ok()) return stmt.status();
     (*stmt)->Bind(1, map_id);
     bool any = false;
@@ -360,11 +370,24 @@ absl::Status SqliteStore::ReadMapChunks(
       c.points = row.Int(1);
       c.points_so_far = row.Int(2);
       c.crc_so_far = static_cast<uint32_t>(row.Int(3));
-      c.xyz = std::string(row.Blob(4));
-      c.normals = std::string(row.Blob(5));
-      c.intensity = std::string(row.Blob(6));
-      c.labels = std::string(row.Blob(7));
-      c.upload_id = row.Text(8);
+      int64_t at = row.Int(4);
+      for (auto [column, part] : {std::pair{5, &c.xyz}, std::pair{6, &c.normals},
+                                  std::pair{7, &c.intensity}, std::pair{8, &c.labels}}) {
+        part->resize(static_cast<std::size_t>(row.Int(column)));
+        std::size_t done = 0;
+        while (done < part->size()) {
+          const ssize_t n = ::pread(points_fd_, part->data() + done, part->size() - done, at);
+          if (n <= 0) {
+            if (n < 0 && errno == EINTR) continue;
+            return absl::DataLossError(absl::StrCat(
+                "map '", map_id, "' chunk ", c.index, ": the points file ends before byte ", at,
+                n < 0 ? absl::StrCat(" (", std::strerror(errno), ")") : ""));
+          }
+          done += static_cast<std::size_t>(n);
+          at += n;
+        }
+      }
+      c.upload_id = row.Text(9);
       if (auto r = chunk(c); !r.ok()) return r;
       return true;
     });

@@ -92,17 +92,27 @@ absl::StatusOr<std::unique_ptr<SqliteStore>> SqliteStore::Open(const std::string
     if (!row.ok()) return fail(row.status());
     if (*row) last_record_time = (*stmt)->Int(0);
   }
-  return std::unique_ptr<SqliteStore>(
-      new SqliteStore(path, options, *lock_fd, *std::move(writer), last_record_time));
+  const std::string points = path + "-points";
+  const int points_fd = ::open(points.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (points_fd < 0) {
+    return fail(absl::FailedPreconditionError(
+        absl::StrCat("cannot open the points file '", points, "': ", std::strerror(errno))));
+  }
+  const off_t points_end = ::lseek(points_fd, 0, SEEK_END);
+  return std::unique_ptr<SqliteStore>(new SqliteStore(path, options, *lock_fd, *std::move(writer),
+                                                      last_record_time, points_fd, points_end));
 }
 
 SqliteStore::SqliteStore(std::string path, SqliteOptions options, int lock_fd,
-                         std::unique_ptr<Connection> writer, TimeNs last_record_time)
+                         std::unique_ptr<Connection> writer, TimeNs last_record_time,
+                         int points_fd, int64_t points_end)
     : path_(std::move(path)),
       options_(options),
       lock_fd_(lock_fd),
       writer_(std::move(writer)),
-      last_record_time_(last_record_time) {
+      last_record_time_(last_record_time),
+      points_fd_(points_fd),
+      points_end_(points_end) {
   writer_thread_ = std::thread([this] { WriterLoop(); });
 }
 
@@ -117,7 +127,31 @@ SqliteStore::~SqliteStore() {
     idle_readers_.clear();
   }
   writer_.reset();
+  ::close(points_fd_);
   UnlockDatabase(lock_fd_);
+}
+
+absl::StatusOr<int64_t> SqliteStore::AppendPoints(
+    std::initializer_list<const std::string*> parts) {
+  const int64_t begin = points_end_;
+  int64_t at = begin;
+  for (const std::string* part : parts) {
+    std::size_t done = 0;
+    while (done < part->size()) {
+      const ssize_t n = ::pwrite(points_fd_, part->data() + done, part->size() - done, at);
+      if (n < 0) {
+        if (errno == EINTR) continue;
+        return absl::InternalError(absl::StrCat("writing the points file: ", std::strerror(errno)));
+      }
+      done += static_cast<std::size_t>(n);
+      at += n;
+    }
+  }
+  if (at > begin && ::fdatasync(points_fd_) != 0) {
+    return absl::InternalError(absl::StrCat("syncing the points file: ", std::strerror(errno)));
+  }
+  points_end_ = at;
+  return begin;
 }
 
 absl::Status SqliteStore::Write(WriteFn apply) {

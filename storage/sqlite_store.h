@@ -110,7 +110,12 @@ class SqliteStore final : public ontology::Store {
   using WriteFn = std::function<absl::Status(Connection&, ontology::TimeNs record_time)>;
 
   SqliteStore(std::string path, SqliteOptions options, int lock_fd,
-              std::unique_ptr<Connection> writer, ontology::TimeNs last_record_time);
+              std::unique_ptr<Connection> writer, ontology::TimeNs last_record_time,
+              int points_fd, int64_t points_end);
+
+  // Appends `parts` to the points file and makes them durable; returns where they begin.
+  // Writer thread only.
+  absl::StatusOr<int64_t> AppendPoints(std::initializer_list<const std::string*> parts);
 
   // Queues `apply` and waits until its group committed (or failed). On failure nothing of it
   // is kept.
@@ -131,6 +136,12 @@ class SqliteStore final : public ontology::Store {
   // Used only on the writer thread once it runs.
   std::unique_ptr<Connection> writer_;
   ontology::TimeNs last_record_time_;
+
+  // The points of map chunks: an append-only file beside the database (PATH-points), large
+  // arrays written at raw disk speed instead of through SQLite's pages; rows hold offsets.
+  // Bytes of a write that failed after being appended are never referenced.
+  const int points_fd_;
+  int64_t points_end_;  // writer thread only
 
   absl::Mutex queue_mutex_;
   std::deque<WriteOp*> queue_ ABSL_GUARDED_BY(queue_mutex_);

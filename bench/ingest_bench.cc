@@ -1,0 +1,224 @@
+// Ingest from mapping workers (issue 6), each beside its baseline in the same run:
+// - BM_UploadMap: points stored per second, durable, through qstrrd's UploadMap stream (gRPC on
+//   loopback, the checks and CRC-32 of every chunk, SQLite with synchronous=FULL), beside
+//   BM_RawDiskWrite: the same bytes written to a file in the same folder with an fsync per chunk.
+//   Target: at least 20 million points/s.
+// - BM_DetectChanges: a 1,000,000-point scan against a 10,000,000-point reference (a floor with
+//   objects), with the reference's index built (cold) and kept from the call before (warm),
+//   beside BM_BuildOnly, the index alone. Target: under 2 s.
+//
+//   build/bin/ingest_bench [--benchmark_filter=...]
+#include <fcntl.h>
+#include <unistd.h>
+#include <zlib.h>
+
+#include <cstring>
+#include <filesystem>
+#include <random>
+
+#include "benchmark/benchmark.h"
+#include "grpcpp/grpcpp.h"
+#include "ingest/change_detection.h"
+#include "qstrr/v1/ingest.grpc.pb.h"
+#include "server/server.h"
+
+namespace {
+
+constexpr int64_t kPoints = 20'000'000;
+
+std::filesystem::path FreshDir(const std::string& name) {
+  auto dir = std::filesystem::temp_directory_path() /
+             ("qstrr_bench_" + std::to_string(::getpid()) + "_" + name);
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+// A chunk of `n` points (packed float32 xyz) and its CRC-32.
+std::string ChunkBytes(int64_t n, int64_t first) {
+  std::vector<float> xyz(3 * n);
+  for (int64_t i = 0; i < n; ++i) {
+    xyz[3 * i] = static_cast<float>((first + i) % 10000) * 0.01f;
+    xyz[3 * i + 1] = static_cast<float>((first + i) / 10000) * 0.01f;
+    xyz[3 * i + 2] = static_cast<float>(i % 7) * 0.1f;
+  }
+  std::string bytes(12 * n, '\0');
+  std::memcpy(bytes.data(), xyz.data(), bytes.size());
+  return bytes;
+}
+
+uint32_t Crc(const std::string& bytes) {
+  return static_cast<uint32_t>(crc32(0, reinterpret_cast<const Bytef*>(bytes.data()),
+                                     static_cast<uInt>(bytes.size())));
+}
+
+void BM_RawDiskWrite(benchmark::State& state) {
+  const int64_t per = state.range(0);
+  const std::string chunk = ChunkBytes(per, 0);
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto dir = FreshDir("raw_disk");
+    const int fd = ::open((dir / "points.bin").c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    state.ResumeTiming();
+    for (int64_t done = 0; done < kPoints; done += per) {
+      if (::write(fd, chunk.data(), chunk.size()) != static_cast<ssize_t>(chunk.size())) {
+        state.SkipWithError("write failed");
+        break;
+      }
+      ::fsync(fd);
+    }
+    state.PauseTiming();
+    ::close(fd);
+    std::filesystem::remove_all(dir);
+    state.ResumeTiming();
+  }
+  state.counters["points_per_second"] =
+      benchmark::Counter(static_cast<double>(kPoints) * state.iterations(), benchmark::Counter::kIsRate);
+  state.counters["MB_per_second"] = benchmark::Counter(
+      12.0 * kPoints * state.iterations() / 1e6, benchmark::Counter::kIsRate);
+}
+
+void BM_UploadMap(benchmark::State& state) {
+  const int64_t per = state.range(0);
+  const int chunks = static_cast<int>(kPoints / per);
+  std::vector<std::string> bytes;
+  uint32_t total = 0;
+  for (int i = 0; i < chunks; ++i) {
+    bytes.push_back(ChunkBytes(per, i * per));
+    total = static_cast<uint32_t>(crc32_combine(total, Crc(bytes.back()),
+                                                static_cast<z_off_t>(bytes.back().size())));
+  }
+  int run = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto dir = FreshDir("upload");
+    qstrr::server::ServerOptions options;
+    options.listen = "127.0.0.1:0";
+    options.db_path = (dir / "kb.db").string();
+    auto server = qstrr::server::Server::Start(options);
+    if (!server.ok()) {
+      state.SkipWithError(std::string(server.status().message()).c_str());
+      return;
+    }
+    grpc::ChannelArguments args;
+    args.SetMaxSendMessageSize(64 << 20);
+    auto channel = grpc::CreateCustomChannel("127.0.0.1:" + std::to_string((*server)->port()),
+                                             grpc::InsecureChannelCredentials(), args);
+    auto stub = qstrr::v1::IngestService::NewStub(channel);
+    qstrr::v1::WorkerSession session;
+    {
+      grpc::ClientContext ctx;
+      qstrr::v1::RegisterWorkerRequest req;
+      req.set_worker_id("mapper");
+      req.set_robot_id("robot");
+      req.set_map_frame("map");
+      stub->RegisterWorker(&ctx, req, &session);
+    }
+    std::vector<qstrr::v1::MapChunk> messages(chunks);
+    for (int i = 0; i < chunks; ++i) {
+      qstrr::v1::MapChunk& c = messages[i];
+      c.set_session_id(session.session_id());
+      c.set_seq(i + 1);
+      c.set_upload_id("scan-" + std::to_string(run));
+      c.set_index(i);
+      c.set_xyz(bytes[i]);
+      c.set_crc32(Crc(bytes[i]));
+      if (i == 0) {
+        auto* h = c.mutable_header();
+        h->set_frame_id("map");
+        h->mutable_acquisition_time()->set_seconds(1'800'000'000);
+        h->set_point_count(kPoints);
+        h->set_chunk_count(chunks);
+        h->set_crc32(total);
+      }
+    }
+    state.ResumeTiming();
+    grpc::ClientContext ctx;
+    auto stream = stub->UploadMap(&ctx);
+    qstrr::v1::MapChunkAck ack;
+    for (const auto& c : messages) {
+      if (!stream->Write(c) || !stream->Read(&ack)) break;
+    }
+    stream->WritesDone();
+    grpc::Status status = stream->Finish();
+    state.PauseTiming();
+    if (!status.ok() || ack.map_id().empty()) {
+      state.SkipWithError(("upload: " + status.error_message()).c_str());
+    }
+    (*server)->Shutdown(absl::Seconds(5));
+    (*server)->Wait();
+    server->reset();
+    std::filesystem::remove_all(dir);
+    ++run;
+    state.ResumeTiming();
+  }
+  state.counters["points_per_second"] =
+      benchmark::Counter(static_cast<double>(kPoints) * state.iterations(), benchmark::Counter::kIsRate);
+}
+
+// A floor of `n` points over 100 x 100 m with 50 boxes standing on it; the scan has 5 more.
+std::vector<float> Scene(int64_t n, int boxes, std::mt19937& rng) {
+  std::uniform_real_distribution<float> u(0, 100), h(0, 1), side(0, 0.5);
+  std::vector<float> xyz;
+  xyz.reserve(3 * n);
+  const int64_t on_boxes = n / 20;
+  for (int64_t i = 0; i < n - on_boxes; ++i) xyz.insert(xyz.end(), {u(rng), u(rng), 0});
+  std::mt19937 placement(1);  // the same boxes in reference and scan
+  std::uniform_real_distribution<float> where(5, 95);
+  for (int b = 0; b < boxes; ++b) {
+    const float x = where(placement), y = where(placement);
+    for (int64_t i = 0; i < on_boxes / boxes; ++i) {
+      xyz.insert(xyz.end(), {x + side(rng), y + side(rng), h(rng) * 0.5f});
+    }
+  }
+  return xyz;
+}
+
+void BM_DetectChanges(benchmark::State& state) {
+  const bool warm = state.range(0) != 0;
+  std::mt19937 rng(3);
+  const std::vector<float> reference = Scene(10'000'000, 50, rng);
+  std::vector<float> scan = Scene(1'000'000, 50, rng);
+  std::uniform_real_distribution<float> u(0, 1);
+  for (int b = 0; b < 5; ++b) {  // five new 0.4 m objects
+    for (int i = 0; i < 2000; ++i) {
+      scan.insert(scan.end(), {10.0f + 15 * b + 0.4f * u(rng), 50 + 0.4f * u(rng), 0.2f + 0.4f * u(rng)});
+    }
+  }
+  qstrr::ingest::ChangeOptions options;
+  auto grid = std::make_unique<qstrr::ingest::PointGrid>(reference, 0.1f);
+  int64_t found = 0;
+  for (auto _ : state) {
+    if (!warm) grid = std::make_unique<qstrr::ingest::PointGrid>(reference, 0.1f);
+    auto report = qstrr::ingest::DetectChanges(*grid, reference, scan, options);
+    if (!report.ok()) {
+      state.SkipWithError(std::string(report.status().message()).c_str());
+      return;
+    }
+    found = static_cast<int64_t>(report->appeared.size());
+  }
+  state.counters["objects_found"] = static_cast<double>(found);
+}
+
+void BM_BuildOnly(benchmark::State& state) {
+  std::mt19937 rng(3);
+  const std::vector<float> reference = Scene(10'000'000, 50, rng);
+  for (auto _ : state) {
+    qstrr::ingest::PointGrid grid(reference, 0.1f);
+    benchmark::DoNotOptimize(grid.size());
+  }
+}
+
+BENCHMARK(BM_RawDiskWrite)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK(BM_UploadMap)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK(BM_DetectChanges)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_BuildOnly)->Unit(benchmark::kMillisecond)->Iterations(2);
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  qstrr::server::TuneAllocator();  // as qstrrd does
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  return 0;
+}
