@@ -162,6 +162,17 @@ grpc::Status IngestService::GetMap(grpc::ServerContext* context, const v1::GetMa
   return ToGrpcStatus(s);
 }
 
+grpc::Status IngestService::DescribeMap(grpc::ServerContext*, const v1::GetMapRequest* r,
+                                        v1::MapInfo* out) {
+  if (auto s = ontology::ValidateId(r->map_id()); !s.ok()) {
+    return ToGrpcStatus(ontology::WithField("map_id", s));
+  }
+  auto info = store_->GetMap(r->map_id(), {});
+  if (!info.ok()) return ToGrpcStatus(info.status());
+  ToProto(*info, out);
+  return grpc::Status::OK;
+}
+
 grpc::Status IngestService::ListMaps(grpc::ServerContext*, const v1::ListMapsRequest* r,
                                      v1::ListMapsResponse* out) {
   ontology::MapQuery q;

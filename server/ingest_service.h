@@ -24,6 +24,7 @@ class IngestService final : public v1::IngestService::Service {
                          v1::UploadStatus*) override;
   grpc::Status GetMap(grpc::ServerContext*, const v1::GetMapRequest*,
                       grpc::ServerWriter<v1::MapChunk>*) override;
+  grpc::Status DescribeMap(grpc::ServerContext*, const v1::GetMapRequest*, v1::MapInfo*) override;
   grpc::Status ListMaps(grpc::ServerContext*, const v1::ListMapsRequest*,
                         v1::ListMapsResponse*) override;
   grpc::Status SetReferenceMap(grpc::ServerContext*, const v1::SetReferenceMapRequest*,

@@ -264,3 +264,32 @@ def test_the_command_line(qstrrd, qstrr_bin, tmp_path):
     err = cli.error("map", "upload", str(bad), "--worker", "w", "--robot", "r", "--frame", "map",
                     rc=2)
     assert "bad.xyz:2: expected 'x y z'" in err
+
+
+def test_the_python_client(kb):
+    s = kb.register_worker("mapper-9", "robot-9", "map")
+    assert s.last_seq == 0
+    pts = points(2500)
+    info = kb.upload_map(s, "scan-py", pts, T0, chunk_points=1000, label="hall 2")
+    assert info.point_count == 2500 and info.frame == "map" and info.id.startswith("map-")
+    assert kb.session(s.id).last_seq == 3
+    # The same upload again: committed already, nothing sent.
+    assert kb.upload_map(s, "scan-py", pts, T0, chunk_points=1000).id == info.id
+    assert kb.session(s.id).last_seq == 3
+    assert kb.map_points(info.id)[1] == pytest.approx(pts[1])
+    assert [m.id for m in kb.maps()] == [info.id]
+    kb.create_entity("Hall", id="hall-2", shape=qstrr.box((0, 0, 0), (30, 20, 5)))
+    assert kb.set_reference_map(info.id, "hall-2").reference_of == ("hall-2",)
+    assert kb.reference_map("hall-2").id == info.id
+    # A crate put down: change detection finds it.
+    crate = [(10 + 0.05 * i, 5 + 0.05 * j, 1 + 0.05 * k) for i in range(6) for j in range(6)
+             for k in range(6)]
+    scan = kb.upload_map(s, "scan-2", pts + crate, T0, chunk_points=1000)
+    changes = kb.detect_changes(scan.id, area="hall-2")
+    assert changes.reference_map == info.id and len(changes.appeared) == 1
+    c = changes.appeared[0]
+    assert c.point_count == len(crate) and c.min == pytest.approx((10, 5, 1), abs=1e-5)
+    assert len(c.hull) == 8 and len(c.points) == len(crate)
+    with pytest.raises(qstrr.QstrrError) as e:
+        kb.map_info("map-nope")
+    assert e.value.code == grpc.StatusCode.NOT_FOUND

@@ -14,6 +14,7 @@ from qstrr._time import Time, now, to_ns, to_timestamp
 from qstrr.client import DEFAULT_ADDRESS, Client
 from qstrr.errors import QstrrError
 from qstrr.events import Coverage, Event, RelationAt
+from qstrr.ingest import Candidate, Changes, MapInfo, Session
 from qstrr.motion import HINGE, RIGID, SLIDER, JointValue
 from qstrr.reasoning import (AxiomViolation, Conflict, ConsistencyReport, Inference,
                              InferredRelation, Related, TopologicalRelation)
@@ -23,10 +24,11 @@ from qstrr.types import (Ack, Attributes, Batch, Concept, Entity, EventType, Exp
                          Ontology, OntologyChange, PoseSample, Record, Relation, RelationType)
 
 __all__ = [
-    "Ack", "Attributes", "AxiomViolation", "Batch", "Client", "Concept", "Conflict",
+    "Ack", "Attributes", "AxiomViolation", "Batch", "Candidate", "Changes", "Client", "Concept",
+    "Conflict",
     "ConsistencyReport", "Coverage", "DEFAULT_ADDRESS", "Entity", "Event", "EventType",
     "ExportedOntology", "HINGE", "Inference", "InferredRelation", "JointValue", "Ontology",
-    "OntologyChange", "RIGID", "SLIDER",
+    "MapInfo", "OntologyChange", "RIGID", "SLIDER", "Session",
     "PoseSample", "QstrrError", "Record", "Related", "Relation", "RelationAt", "RelationType",
     "Time", "TopologicalRelation", "box", "convex_hull", "extruded_polygon", "frustum", "mesh",
     "now", "oriented_box", "polygon", "pose", "shape_kind", "to_ns", "to_timestamp", "triangles",

@@ -23,11 +23,12 @@ from qstrr import _time, types
 from qstrr._std import health_pb2, health_pb2_grpc
 from qstrr.errors import QstrrError
 from qstrr.events import EventsMixin
+from qstrr.ingest import IngestMixin
 from qstrr.motion import MotionMixin
 from qstrr.reasoning import ReasoningMixin
-from qstrr.v1 import (entity_pb2, entity_pb2_grpc, event_pb2_grpc, ontology_pb2,
-                      ontology_pb2_grpc, pose_pb2, pose_pb2_grpc, reasoning_pb2_grpc,
-                      relation_pb2, relation_pb2_grpc)
+from qstrr.v1 import (entity_pb2, entity_pb2_grpc, event_pb2_grpc, ingest_pb2_grpc,
+                      ontology_pb2, ontology_pb2_grpc, pose_pb2, pose_pb2_grpc,
+                      reasoning_pb2_grpc, relation_pb2, relation_pb2_grpc)
 
 DEFAULT_ADDRESS = "127.0.0.1:50051"
 
@@ -53,7 +54,7 @@ def _read(request, as_of):
     return request
 
 
-class Client(ReasoningMixin, EventsMixin, MotionMixin):
+class Client(ReasoningMixin, EventsMixin, MotionMixin, IngestMixin):
     """A connection to a qstrrd. Cheap to create; use it as a context manager or call close().
 
     ``timeout`` is the deadline in seconds of each unary call (None: no deadline); streams have
@@ -61,7 +62,7 @@ class Client(ReasoningMixin, EventsMixin, MotionMixin):
 
     The raw stubs are there for what the wrapper does not cover: ``ontology_stub``,
     ``entity_stub``, ``pose_stub``, ``relation_stub``, ``reasoning_stub``, ``event_stub``,
-    ``health_stub``.
+    ``ingest_stub``, ``health_stub``.
     """
 
     def __init__(self, address=DEFAULT_ADDRESS, timeout=30.0, channel=None, options=()):
@@ -76,6 +77,7 @@ class Client(ReasoningMixin, EventsMixin, MotionMixin):
         self.relation_stub = relation_pb2_grpc.RelationServiceStub(self.channel)
         self.reasoning_stub = reasoning_pb2_grpc.ReasoningServiceStub(self.channel)
         self.event_stub = event_pb2_grpc.EventServiceStub(self.channel)
+        self.ingest_stub = ingest_pb2_grpc.IngestServiceStub(self.channel)
         self.health_stub = health_pb2_grpc.HealthStub(self.channel)
 
     def close(self):
