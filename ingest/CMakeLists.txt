@@ -2,7 +2,7 @@
 add_library(qstrr_ingest STATIC change_detection.cc map_ingest.cc)
 target_include_directories(qstrr_ingest PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qstrr_ingest
-  PUBLIC qstrr_ontology absl::status absl::statusor absl::synchronization absl::flat_hash_map
+  PUBLIC qstrr_ontology qstrr_reasoner absl::status absl::statusor absl::synchronization absl::flat_hash_map
   PRIVATE qstrr_geometry ZLIB::ZLIB absl::strings absl::str_format)
 
 qstrr_add_test(NAME ingest_map_ingest_test SOURCES map_ingest_test.cc change_detection_test.cc

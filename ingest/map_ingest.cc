@@ -28,11 +28,6 @@ uint32_t Crc(uint32_t crc, absl::string_view bytes) {
   return crc;
 }
 
-std::string MapId() {
-  static thread_local std::mt19937_64 rng{std::random_device{}()};
-  return absl::StrFormat("map-%012x", rng() & 0xffffffffffffULL);
-}
-
 // The first float of `bytes` (packed little-endian, `per` a point) that is not finite: its
 // point and component.
 std::optional<std::pair<int64_t, int>> FirstNonFinite(absl::string_view bytes, int per) {
@@ -186,7 +181,7 @@ absl::StatusOr<ontology::ChunkResult> MapIngest::AppendChunk(ontology::MapChunkR
           "%s is the last: the upload's checksum 0x%08x does not match the header's 0x%08x",
           where, c.crc_so_far, header.crc32));
     }
-    c.commit_map_id = MapId();
+    c.commit_map_id = ontology::GenerateId("map");
   } else if (c.index >= header.chunk_count) {
     return absl::InvalidArgumentError(
         absl::StrCat(where, ": the header says ", header.chunk_count, " chunks"));
@@ -302,6 +297,75 @@ absl::StatusOr<Changes> MapIngest::DetectChanges(const std::string& scan_map_id,
     out.disappeared.push_back(Candidate(c, reference->xyz));
   }
   return out;
+}
+
+absl::StatusOr<std::vector<reasoner::KnowledgeBase::OpiOutcome>> MapIngest::ReportOpis(
+    std::vector<OpiReport> reports) {
+  if (reports.empty()) return absl::InvalidArgumentError("reports is empty");
+  std::vector<ontology::OpiRecord> records;
+  for (std::size_t i = 0; i < reports.size(); ++i) {
+    OpiReport& in = reports[i];
+    const std::string where = absl::StrCat("reports[", i, "]");
+    auto field = [&](absl::string_view name, const absl::Status& s) {
+      return WithField(absl::StrCat(where, ".", name), s);
+    };
+    if (auto s = ontology::ValidateId(in.session_id); !s.ok()) return field("session_id", s);
+    if (in.seq < 1) {
+      return absl::InvalidArgumentError(absl::StrCat(where, ".seq: must be 1 or more"));
+    }
+    auto concept_name = kb_->ConceptOfLabel(in.label);
+    if (!concept_name.ok()) return WithField(where, concept_name.status());
+    if (!(in.confidence >= 0 && in.confidence <= 1)) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(where, ".confidence: ", in.confidence, " is not in [0, 1]"));
+    }
+    if (in.xyz.size() % 12 != 0) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          where, ".xyz: ", in.xyz.size(), " bytes; it needs 12 (three float32) a point"));
+    }
+    if (auto bad = FirstNonFinite(in.xyz, 3)) {
+      static constexpr const char* kAxis[] = {"x", "y", "z"};
+      return absl::InvalidArgumentError(absl::StrCat(where, ".xyz: point ", bad->first, " ",
+                                                     kAxis[bad->second], " is not a finite number"));
+    }
+    const std::size_t n = in.xyz.size() / 12;
+    std::vector<Eigen::Vector3d> points(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      float v[3];
+      std::memcpy(v, in.xyz.data() + 12 * k, 12);
+      points[k] = {v[0], v[1], v[2]};
+    }
+    auto hull = geometry::MakeConvexHull(points);
+    if (!hull.ok()) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          where, ".xyz: an OPI's shape is the convex hull of its points, which needs at least 4 "
+          "points not all in one plane (", n, " given): ", hull.status().message()));
+    }
+    if (auto s = ontology::ValidatePose(in.sensor_pose); !s.ok()) return field("sensor_pose", s);
+    if (!in.scan_map_id.empty()) {
+      if (auto scan = store_->GetMap(in.scan_map_id, {}); !scan.ok()) {
+        return field("scan_map_id", scan.status());
+      }
+    }
+    ontology::OpiRecord r;
+    r.session_id = in.session_id;
+    r.seq = in.seq;
+    r.entity.concept_name = *concept_name;
+    r.entity.label = in.label;
+    ontology::ConvexHullShape shape;
+    for (const auto& v : hull->mesh().vertices) {
+      shape.points.insert(shape.points.end(), {v.x(), v.y(), v.z()});
+    }
+    r.entity.shape = std::move(shape);
+    r.label = in.label;
+    r.confidence = in.confidence;
+    r.observed = in.observed;
+    r.sensor_pose = in.sensor_pose;
+    r.xyz = std::move(in.xyz);
+    r.scan_map_id = in.scan_map_id;
+    records.push_back(std::move(r));
+  }
+  return kb_->IngestOpis(std::move(records));
 }
 
 }  // namespace qstrr::ingest

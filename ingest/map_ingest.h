@@ -17,6 +17,7 @@
 #include "absl/synchronization/mutex.h"
 #include "ingest/change_detection.h"
 #include "ontology/store.h"
+#include "reasoner/knowledge_base.h"
 
 namespace qstrr::ingest {
 
@@ -49,8 +50,9 @@ inline constexpr int64_t kMaxChangedPoints = 2'000'000;
 
 class MapIngest {
  public:
-  // `store` is borrowed and outlives the ingest.
-  MapIngest(ontology::Store* store, MapIngestOptions options) : store_(store), options_(options) {}
+  // `store` and `kb` (over the same store) are borrowed and outlive the ingest.
+  MapIngest(ontology::Store* store, reasoner::KnowledgeBase* kb, MapIngestOptions options)
+      : store_(store), kb_(kb), options_(options) {}
 
   // INVALID_ARGUMENT for an empty or malformed id or frame.
   absl::StatusOr<ontology::WorkerSession> RegisterWorker(const std::string& worker_id,
@@ -79,6 +81,23 @@ class MapIngest {
                                         const std::string& reference_map_id,
                                         const std::string& area_id, const ChangeOptions& options);
 
+  // OPI reports (docs/ingest.md), applied atomically: the label names the concept, the
+  // points' convex hull is the shape. INVALID_ARGUMENT naming the report and field (unknown
+  // label, confidence outside [0, 1], fewer than 4 points or all in one plane, numbers that are
+  // not finite, a bad sensor pose); NOT_FOUND for an unknown scan; the session's errors.
+  struct OpiReport {
+    std::string session_id;
+    int64_t seq = 0;
+    std::string label;
+    float confidence = 0;
+    std::string xyz;
+    ontology::TimeNs observed = 0;
+    ontology::Pose sensor_pose;
+    std::string scan_map_id;
+  };
+  absl::StatusOr<std::vector<reasoner::KnowledgeBase::OpiOutcome>> ReportOpis(
+      std::vector<OpiReport> reports);
+
   // A map's points, packed x, y, z.
   absl::StatusOr<std::vector<float>> Points(const std::string& map_id);
 
@@ -92,6 +111,7 @@ class MapIngest {
   absl::Status CheckHeader(const ontology::MapHeader& header) const;
 
   ontology::Store* const store_;
+  reasoner::KnowledgeBase* const kb_;
   const MapIngestOptions options_;
   absl::Mutex mutex_;
   std::shared_ptr<const Reference> reference_ ABSL_GUARDED_BY(mutex_);  // the last one used

@@ -33,7 +33,7 @@ class MapIngestTest : public ::testing::Test {
     auto store = storage::SqliteStore::Open((dir_ / "kb.db").string());
     ASSERT_TRUE(store.ok()) << store.status();
     store_ = *std::move(store);
-    ingest_ = std::make_unique<MapIngest>(store_.get(), MapIngestOptions{1000});
+    ingest_ = std::make_unique<MapIngest>(store_.get(), nullptr, MapIngestOptions{1000});
     auto session = ingest_->RegisterWorker("mapper-1", "robot-1", "map");
     ASSERT_TRUE(session.ok()) << session.status();
     session_ = session->id;

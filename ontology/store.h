@@ -259,6 +259,43 @@ struct MapPage {
   int64_t next_after_key = 0;  // 0 on the last page
 };
 
+// An OPI report as the store keeps it: the entity it creates (or the new version of the one it
+// is merged into), the observation, and what the monitor derived from its arrival.
+struct OpiRecord {
+  std::string session_id;
+  int64_t seq = 0;
+  Entity entity;           // with its shape: the convex hull of the points
+  bool merged = false;     // entity.id exists: a new version valid from `observed`
+  std::string label;
+  float confidence = 0;
+  TimeNs observed = 0;
+  Pose sensor_pose;
+  std::string xyz;         // the points, packed float32 (into the points file)
+  std::string scan_map_id;
+  DerivedFacts derived;
+};
+
+struct OpiResult {
+  int64_t seq = 0;
+  std::string entity_id;
+  bool merged = false;
+  int32_t observations = 0;  // of the entity, with this one
+  TimeNs record_time = 0;
+  bool duplicate = false;    // applied before: nothing written
+};
+
+struct Observation {
+  std::string session_id;
+  int64_t seq = 0;
+  std::string label;
+  float confidence = 0;
+  TimeNs observed = 0;
+  Pose sensor_pose;
+  int64_t points = 0;
+  std::string scan_map_id;
+  TimeNs record_time = 0;
+};
+
 class Store {
  public:
   virtual ~Store() = default;
@@ -377,6 +414,14 @@ class Store {
   // The area's reference map as of `read`. NOT_FOUND for an unknown area or one without.
   virtual absl::StatusOr<MapInfo> GetReferenceMap(const std::string& area_id,
                                                   ReadOptions read) = 0;
+  // Applies OPI reports atomically, in order, each with its session's sequence number (as
+  // AppendMapChunk: a retry answers what it did, a gap is FAILED_PRECONDITION). ALREADY_EXISTS
+  // for a new entity's id in use, NOT_FOUND for a merge into an unknown one.
+  virtual absl::StatusOr<std::vector<OpiResult>> AppendOpiReports(
+      const std::vector<OpiRecord>& reports) = 0;
+  // The observations of an entity, oldest first. NOT_FOUND for an unknown entity.
+  virtual absl::StatusOr<std::vector<Observation>> ListObservations(
+      const std::string& entity_id) = 0;
 };
 
 }  // namespace qstrr::ontology

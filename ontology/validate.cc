@@ -2,9 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <variant>
 
 #include "absl/strings/escaping.h"
+#include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/string_view.h"
@@ -235,6 +237,11 @@ absl::Status ValidateAttributes(const PhysicalAttributes& a) {
 
 absl::Status WithField(absl::string_view field, const absl::Status& s) {
   return absl::Status(s.code(), absl::StrCat(field, ": ", s.message()));
+}
+
+std::string GenerateId(absl::string_view prefix) {
+  thread_local std::mt19937_64 random{std::random_device{}()};
+  return absl::StrFormat("%s-%012x", absl::AsciiStrToLower(prefix), random() & 0xffffffffffffULL);
 }
 
 }  // namespace qstrr::ontology

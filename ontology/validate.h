@@ -5,6 +5,8 @@
 #ifndef QSTRR_ONTOLOGY_VALIDATE_H_
 #define QSTRR_ONTOLOGY_VALIDATE_H_
 
+#include <string>
+
 #include "absl/status/status.h"
 #include "absl/strings/string_view.h"
 #include "ontology/instance.h"
@@ -13,6 +15,9 @@ namespace qstrr::ontology {
 
 // Entity and assertion ids: [A-Za-z0-9_.:-]{1,128}.
 absl::Status ValidateId(absl::string_view id);
+
+// A new id: the prefix (lowercased), '-', 12 random hex digits.
+std::string GenerateId(absl::string_view prefix);
 
 // `s` with "field: " before its message (the code kept): where in a request it went wrong.
 absl::Status WithField(absl::string_view field, const absl::Status& s);

@@ -61,11 +61,6 @@ absl::StatusOr<Ontology> Replay(const ontology::Definitions& base,
   return ontology;
 }
 
-std::string GenerateId(absl::string_view prefix) {
-  thread_local std::mt19937_64 random{std::random_device{}()};
-  return absl::StrFormat("%s-%012x", absl::AsciiStrToLower(prefix), random() & 0xffffffffffffULL);
-}
-
 absl::Status CheckEntityContent(const Ontology& ontology, const ontology::Entity& e,
                                 EntityFields fields) {
   if (fields.concept_name) {
@@ -181,7 +176,7 @@ absl::StatusOr<EntityVersion> KnowledgeBase::CreateEntity(ontology::Entity entit
     return Prefixed("entity.shape.", s);
   }
   if (entity.id.empty()) {
-    entity.id = GenerateId(entity.concept_name);
+    entity.id = ontology::GenerateId(entity.concept_name);
   } else if (auto s = ontology::ValidateId(entity.id); !s.ok()) {
     return Prefixed("entity.id: ", s);
   }
@@ -402,7 +397,7 @@ absl::StatusOr<ontology::RelationAssertion> KnowledgeBase::AssertRelation(
         "free_rotation_around_axis, sliding, or a subrelation of one of them)"));
   }
   if (a.id.empty()) {
-    a.id = GenerateId(a.relation);
+    a.id = ontology::GenerateId(a.relation);
   } else if (auto s = ontology::ValidateId(a.id); !s.ok()) {
     return Prefixed("id: ", s);
   }

@@ -118,6 +118,21 @@ class KnowledgeBase {
   absl::StatusOr<ontology::TimeNs> AppendJointValues(ontology::JointBatch batch);
   absl::StatusOr<ontology::JointPage> ListJointValues(const ontology::JointQuery& query);
 
+  // The concept a classifier's label names: a concept below PhysicalObject whose name equals it
+  // with case and separators (' ', '_', '-') aside. INVALID_ARGUMENT naming the label otherwise.
+  absl::StatusOr<std::string> ConceptOfLabel(const std::string& label) const;
+
+  // OPI reports (ingest/): each record's entity (shape set, id empty) is merged into the
+  // entity at rest of its concept it overlaps, or created with a generated id; its arrival is
+  // derived by the monitor; all is written atomically by Store::AppendOpiReports.
+  struct OpiOutcome {
+    ontology::OpiResult result;
+    std::string concept_name;
+    std::vector<std::pair<std::string, std::string>> relations;  // (entity, RCC-8 of the OPI)
+    std::vector<ontology::Event> events;
+  };
+  absl::StatusOr<std::vector<OpiOutcome>> IngestOpis(std::vector<ontology::OpiRecord> records);
+
   // The motion of an entity around [begin, end]: its samples there (with the one before and the
   // one after), at rest without samples, or, attached, its parent's motion through its joint.
   // `chain` owns the trajectories from the root down (an attached one reads its parent's).

@@ -7,6 +7,7 @@
 #include "absl/container/flat_hash_map.h"
 #include "absl/container/flat_hash_set.h"
 #include "absl/status/status.h"
+#include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "ontology/validate.h"
 #include "reasoner/knowledge_base.h"
@@ -75,6 +76,40 @@ absl::Status KnowledgeBase::LoadMonitor() {
   }
   // Attachments (a parent the monitor does not follow is gone: its child stays put), first
   // samples, joint values, the rest.
+  // OPIs as they were observed, in the order the observations were recorded: their pairs with
+  // what is at rest around them.
+  {
+    struct Seen {
+      ontology::TimeNs record_time;
+      std::string id;
+      ontology::TimeNs observed;
+    };
+    std::vector<Seen> seen;
+    for (const std::string& id : followed) {
+      auto observations = store_->ListObservations(id);
+      if (!observations.ok()) return observations.status();
+      for (const auto& o : *observations) seen.push_back({o.record_time, id, o.observed});
+    }
+    std::stable_sort(seen.begin(), seen.end(), [](const Seen& a, const Seen& b) {
+      return a.record_time < b.record_time;
+    });
+    absl::ReaderMutexLock lock(&mutex_);
+    for (const Seen& s : seen) {
+      auto version = store_->GetEntity(s.id, s.observed, {});
+      if (!version.ok()) continue;  // deleted since
+      auto solid = ToSolid(version->entity.shape);
+      if (!solid.ok() || !*solid) continue;
+      if (auto u = monitor_->UpdateSolid(s.id, **std::move(solid)); !u.ok()) return u;
+      if (auto a = monitor_->Arrive(s.id, s.observed); !a.ok()) return a.status();
+    }
+    // Each with its latest shape again.
+    for (const Seen& s : seen) {
+      auto latest = store_->GetEntity(s.id, ontology::kTimeMax, {});
+      if (!latest.ok()) continue;
+      auto solid = ToSolid(latest->entity.shape);
+      if (solid.ok() && *solid) (void)monitor_->UpdateSolid(s.id, **std::move(solid));
+    }
+  }
   // Attachments with their joints' values (a parent the monitor does not follow is gone: its
   // child stays put), then every entity's first sample, then the rest.
   for (const auto& [child, a] : attachments) {
@@ -269,6 +304,100 @@ absl::StatusOr<TimeNs> KnowledgeBase::AppendJointValues(ontology::JointBatch bat
     if (!derived.ok()) return derived;
     return store_->AppendJointValues(batch);
   });
+}
+
+absl::StatusOr<std::string> KnowledgeBase::ConceptOfLabel(const std::string& label) const {
+  auto plain = [](absl::string_view name) {
+    std::string out;
+    for (char c : name) {
+      if (c != ' ' && c != '_' && c != '-') out.push_back(absl::ascii_tolower(c));
+    }
+    return out;
+  };
+  const std::string want = plain(label);
+  absl::ReaderMutexLock lock(&mutex_);
+  std::vector<std::string> found;
+  for (const ontology::Concept& c : current_.concepts()) {
+    if (plain(c.name) == want && current_.IsA(c.name, "PhysicalObject")) found.push_back(c.name);
+  }
+  if (found.size() == 1 && !want.empty()) return found[0];
+  return absl::InvalidArgumentError(absl::StrCat(
+      "label: '", label, "' is no concept of the ontology below PhysicalObject",
+      found.size() > 1 ? " (it names several)" : "",
+      "; extend the ontology with it (a label is not guessed)"));
+}
+
+absl::StatusOr<std::vector<KnowledgeBase::OpiOutcome>> KnowledgeBase::IngestOpis(
+    std::vector<ontology::OpiRecord> records) {
+  absl::MutexLock lock(&monitor_mutex_);
+  std::vector<OpiOutcome> outcomes(records.size());
+  bool moved = false;
+  // What the store applied already (retries) needs no monitor.
+  absl::flat_hash_map<std::string, int64_t> last_seq;
+  for (const ontology::OpiRecord& r : records) {
+    if (last_seq.contains(r.session_id)) continue;
+    auto session = store_->GetSession(r.session_id);
+    if (!session.ok()) return session.status();
+    last_seq[r.session_id] = session->last_seq;
+  }
+  absl::Status derived = [&]() -> absl::Status {
+    for (std::size_t i = 0; i < records.size(); ++i) {
+      ontology::OpiRecord& r = records[i];
+      OpiOutcome& out = outcomes[i];
+      out.concept_name = r.entity.concept_name;
+      auto solid = ToSolid(r.entity.shape);
+      if (!solid.ok() || !*solid) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            "reports[", i, "]: its hull is no solid",
+            solid.ok() ? "" : absl::StrCat(": ", solid.status().message())));
+      }
+      if (r.seq <= last_seq[r.session_id] || !options_.monitor) {
+        if (r.entity.id.empty()) r.entity.id = ontology::GenerateId(r.entity.concept_name);
+        continue;
+      }
+      absl::ReaderMutexLock ontology_lock(&mutex_);
+      auto same = monitor_->Overlapping(**solid, r.entity.concept_name);
+      if (!same.ok()) return same.status();
+      moved = true;
+      if (!same->empty()) {
+        r.entity.id = same->front();  // the same object seen again
+        r.merged = true;
+        if (auto s = monitor_->UpdateSolid(r.entity.id, **solid); !s.ok()) return s;
+      } else {
+        r.entity.id = ontology::GenerateId(r.entity.concept_name);
+        if (auto s = monitor_->AddEntity(r.entity.id, r.entity.concept_name, **solid); !s.ok()) {
+          return s;
+        }
+      }
+      auto arrival = monitor_->Arrive(r.entity.id, r.observed);
+      if (!arrival.ok()) return arrival.status();
+      AddDerived(arrival->update, &r.derived);
+      for (const auto& [other, relation] : arrival->relations) {
+        out.relations.push_back({other, std::string(geometry::Rcc8Name(relation))});
+      }
+      out.events = r.derived.events;
+    }
+    return absl::OkStatus();
+  }();
+  std::vector<ontology::OpiResult> results;
+  ontology::DerivedFacts all;  // for waking the watchers
+  for (const auto& r : records) {
+    all.events.insert(all.events.end(), r.derived.events.begin(), r.derived.events.end());
+  }
+  auto record_time = Commit(moved, all, [&]() -> absl::StatusOr<TimeNs> {
+    if (!derived.ok()) return derived;
+    auto applied = store_->AppendOpiReports(records);
+    if (!applied.ok()) return applied.status();
+    results = *std::move(applied);
+    return results.empty() ? TimeNs{0} : results.back().record_time;
+  });
+  if (!record_time.ok()) return record_time.status();
+  for (std::size_t i = 0; i < results.size(); ++i) {
+    outcomes[i].result = results[i];
+    if (results[i].duplicate) outcomes[i].events.clear();  // told the first time
+    for (ontology::Event& e : outcomes[i].events) e.record_time = results[i].record_time;
+  }
+  return outcomes;
 }
 
 absl::StatusOr<ontology::EventPage> KnowledgeBase::ListEvents(ontology::EventQuery query,

@@ -7,6 +7,7 @@
 #include "absl/container/flat_hash_set.h"
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "geometry/relate.h"
 #include "reasoner/rcc8_algebra.h"
 
 namespace qstrr::reasoner {
@@ -559,6 +560,97 @@ absl::StatusOr<MonitorUpdate> Monitor::Refollow(
   if (!update.ok()) return update.status();
   update->rewound = std::move(rewound);
   return update;
+}
+
+absl::StatusOr<Monitor::Arrival> Monitor::Arrive(const std::string& id, Instant t) {
+  auto it = entities_.find(id);
+  if (it == entities_.end()) {
+    return absl::NotFoundError(absl::StrCat("the monitor does not follow '", id, "'"));
+  }
+  Entity& e = *it->second;
+  if (!e.indexed) {
+    return absl::FailedPreconditionError(absl::StrCat("'", id, "' moves: it does not arrive"));
+  }
+  const geometry::Aabb box =
+      geometry::Transformed(e.solid.bounds(), e.rest).Inflated(options_.track.tolerance);
+  std::vector<geometry::SpatialIndex::Handle> near;
+  static_index_.Query(box, &near);
+  // Static entities only: its pairs with moving ones are followed as they move, as any static
+  // entity's.
+  absl::flat_hash_set<Entity*> others;
+  for (auto h : near) others.insert(by_handle_[h]);
+  for (const std::string& p : e.partners) {
+    Entity* other = entities_.at(p).get();
+    if (other->indexed) others.insert(other);
+  }
+  others.erase(&e);
+  std::vector<Entity*> sorted(others.begin(), others.end());
+  std::sort(sorted.begin(), sorted.end(),
+            [](const Entity* x, const Entity* y) { return x->id < y->id; });
+  Arrival out;
+  for (Entity* other : sorted) {
+    Entity& a = e.id < other->id ? e : *other;
+    Entity& b = &a == &e ? *other : e;
+    auto r = geometry::Relate(a.solid, a.motion.At(t), b.solid, b.motion.At(t),
+                              {.tolerance = options_.track.tolerance});
+    if (!r.ok()) {
+      return absl::Status(r.status().code(), absl::StrCat("relating '", a.id, "' to '", b.id,
+                                                          "': ", r.status().message()));
+    }
+    const Rcc8 of_e = &a == &e ? *r : geometry::Converse(*r);
+    if (of_e != Rcc8::kDC) out.relations.push_back({other->id, of_e});
+    const auto key = std::make_pair(a.id, b.id);
+    auto p = pairs_.find(key);
+    if (p == pairs_.end()) {
+      if (*r == Rcc8::kDC) continue;  // nothing between them, as before
+      auto pair = std::make_unique<Pair>();
+      pair->frontier = t;
+      pair->log.push_back({t, Rcc8::kDC});
+      pair->forward = PairHistory(Rcc8::kDC);
+      pair->backward = PairHistory(Rcc8::kDC);
+      p = pairs_.emplace(key, std::move(pair)).first;
+      a.partners.insert(b.id);
+      b.partners.insert(a.id);
+    }
+    Pair& pair = *p->second;
+    pair.frontier = std::max(pair.frontier, t);
+    if (pair.current == *r) continue;
+    const std::vector<Rcc8> path = TransitionPath(pair.current, *r);
+    std::vector<Transition> forward, backward;
+    for (std::size_t i = 1; i < path.size(); ++i) {
+      forward.push_back({t, path[i - 1], path[i]});
+      backward.push_back({t, geometry::Converse(path[i - 1]), geometry::Converse(path[i])});
+      out.update.changes.push_back({a.id, b.id, t, path[i]});
+      pair.log.push_back({t, path[i]});
+    }
+    for (const DerivedEvent& ev : pair.forward.Advance(forward, Patterns(a.concept_name, b.concept_name))) {
+      out.update.events.push_back({ev.type, a.id, b.id, ev.time});
+    }
+    for (const DerivedEvent& ev :
+         pair.backward.Advance(backward, Patterns(b.concept_name, a.concept_name))) {
+      out.update.events.push_back({ev.type, b.id, a.id, ev.time});
+    }
+    pair.current = *r;
+    ++out.update.pairs_tracked;
+  }
+  return out;
+}
+
+absl::StatusOr<std::vector<std::string>> Monitor::Overlapping(
+    const geometry::Solid& solid, const std::string& concept_name) const {
+  std::vector<geometry::SpatialIndex::Handle> near;
+  static_index_.Query(solid.bounds(), &near);
+  std::vector<std::string> out;
+  for (auto h : near) {
+    const Entity* other = by_handle_[h];
+    if (other == nullptr || other->concept_name != concept_name) continue;
+    auto r = geometry::Relate(solid, Pose::Identity(), other->solid, other->rest,
+                              {.tolerance = options_.track.tolerance});
+    if (!r.ok()) return r.status();
+    if (*r != Rcc8::kDC && *r != Rcc8::kEC) out.push_back(other->id);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 const std::vector<EventPattern>& Monitor::Patterns(const std::string& subject,

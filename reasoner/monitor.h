@@ -138,6 +138,23 @@ class Monitor {
   absl::Status CheckJointValues(const std::string& id,
                                 const std::vector<std::pair<Instant, double>>& values) const;
 
+  // An entity at rest that is seen (first, or again with its new solid) at instant t: its
+  // relations to the entities at rest there (those its box meets, and those it was related to)
+  // go from what they were (DC for a new pair) to what they are, through the states skipped,
+  // at t; the events follow. (Its pairs with moving entities are followed as they move.) `relations` lists
+  // every relation of it that is not DC. NOT_FOUND for an unknown id; FAILED_PRECONDITION for
+  // one that moves.
+  struct Arrival {
+    MonitorUpdate update;
+    std::vector<std::pair<std::string, geometry::Rcc8>> relations;  // of it to each, by id
+  };
+  absl::StatusOr<Arrival> Arrive(const std::string& id, Instant t);
+
+  // The entities at rest of the concept `concept_name` whose solids overlap `solid` (placed
+  // as given): a relation of O (PO, EQ, TPP, TPPi, NTPP, NTPPi). By id.
+  absl::StatusOr<std::vector<std::string>> Overlapping(const geometry::Solid& solid,
+                                                       const std::string& concept_name) const;
+
   // The relation of a to b now known at its frontier, and that frontier; nullopt for unknown
   // ids or a pair not followed yet.
   std::optional<std::pair<geometry::Rcc8, Instant>> Current(const std::string& a,

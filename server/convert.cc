@@ -313,6 +313,16 @@ void ToProto(const RelationAssertion& a, v1::RelationAssertion* out) {
   }
 }
 
+void ToProto(const ontology::Event& e, v1::Event* p) {
+  p->set_seq(e.seq);
+  p->set_type(e.type);
+  p->set_subject_id(e.subject);
+  p->set_object_id(e.object);
+  *p->mutable_valid_time() = ToProto(e.valid_time);
+  *p->mutable_record_time() = ToProto(e.record_time);
+  p->set_supersedes_seq(e.supersedes);
+}
+
 absl::StatusOr<JointValue> FromProto(const v1::JointValue& v, absl::string_view field) {
   JointValue out;
   out.entity_id = v.entity_id();

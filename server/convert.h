@@ -13,6 +13,7 @@
 #include "ontology/store.h"
 #include "qstrr/v1/common.pb.h"
 #include "qstrr/v1/entity.pb.h"
+#include "qstrr/v1/event.pb.h"
 #include "qstrr/v1/ontology.pb.h"
 #include "qstrr/v1/pose.pb.h"
 #include "qstrr/v1/relation.pb.h"
@@ -49,6 +50,8 @@ void ToProto(const ontology::EntityVersion& version, std::optional<ontology::Qua
 absl::StatusOr<ontology::PoseSample> FromProto(const v1::PoseSample& sample,
                                                absl::string_view field);
 void ToProto(const ontology::PoseSample& sample, v1::PoseSample* out);
+
+void ToProto(const ontology::Event& event, v1::Event* out);
 
 absl::StatusOr<ontology::JointValue> FromProto(const v1::JointValue& value,
                                                absl::string_view field);

@@ -14,20 +14,6 @@
 
 namespace qstrr::server {
 
-namespace {
-
-void ToProto(const ontology::Event& e, v1::Event* p) {
-  p->set_seq(e.seq);
-  p->set_type(e.type);
-  p->set_subject_id(e.subject);
-  p->set_object_id(e.object);
-  *p->mutable_valid_time() = server::ToProto(e.valid_time);
-  *p->mutable_record_time() = server::ToProto(e.record_time);
-  p->set_supersedes_seq(e.supersedes);
-}
-
-}  // namespace
-
 grpc::Status EventService::ListEvents(grpc::ServerContext*, const v1::ListEventsRequest* r,
                                       v1::ListEventsResponse* out) {
   ontology::EventQuery query;

@@ -266,4 +266,73 @@ grpc::Status IngestService::DetectChanges(grpc::ServerContext*,
   return grpc::Status::OK;
 }
 
+grpc::Status IngestService::ReportOpis(grpc::ServerContext*, const v1::ReportOpisRequest* r,
+                                       v1::ReportOpisResponse* out) {
+  if (r->reports_size() > 10000) {
+    return ToGrpcStatus(absl::ResourceExhaustedError(
+        absl::StrCat("a batch of ", r->reports_size(), " reports; at most 10000")));
+  }
+  std::vector<ingest::MapIngest::OpiReport> reports;
+  for (int i = 0; i < r->reports_size(); ++i) {
+    const v1::OpiReport& p = r->reports(i);
+    ingest::MapIngest::OpiReport in;
+    in.session_id = p.session_id();
+    in.seq = p.seq();
+    in.label = p.label();
+    in.confidence = p.confidence();
+    in.xyz = p.xyz();
+    const std::string where = absl::StrCat("reports[", i, "].observed");
+    if (!p.has_observed()) {
+      return ToGrpcStatus(absl::InvalidArgumentError(absl::StrCat(where, ": required")));
+    }
+    auto t = server::FromProto(p.observed(), where);
+    if (!t.ok()) return ToGrpcStatus(t.status());
+    in.observed = *t;
+    in.sensor_pose = server::FromProto(p.sensor_pose());
+    in.scan_map_id = p.scan_map_id();
+    reports.push_back(std::move(in));
+  }
+  auto outcomes = ingest_->ReportOpis(std::move(reports));
+  if (!outcomes.ok()) return ToGrpcStatus(outcomes.status());
+  for (const auto& o : *outcomes) {
+    v1::OpiOutcome* p = out->add_outcomes();
+    p->set_seq(o.result.seq);
+    p->set_entity_id(o.result.entity_id);
+    p->set_concept_name(o.concept_name);
+    p->set_merged(o.result.merged);
+    p->set_observations(o.result.observations);
+    for (const auto& [entity, relation] : o.relations) {
+      v1::OpiRelation* rel = p->add_relations();
+      rel->set_entity_id(entity);
+      rel->set_relation(relation);
+    }
+    for (const ontology::Event& e : o.events) server::ToProto(e, p->add_events());
+    *p->mutable_record_time() = server::ToProto(o.result.record_time);
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status IngestService::ListObservations(grpc::ServerContext*,
+                                             const v1::ListObservationsRequest* r,
+                                             v1::ListObservationsResponse* out) {
+  if (auto s = ontology::ValidateId(r->entity_id()); !s.ok()) {
+    return ToGrpcStatus(ontology::WithField("entity_id", s));
+  }
+  auto observations = store_->ListObservations(r->entity_id());
+  if (!observations.ok()) return ToGrpcStatus(observations.status());
+  for (const ontology::Observation& o : *observations) {
+    v1::Observation* p = out->add_observations();
+    p->set_session_id(o.session_id);
+    p->set_seq(o.seq);
+    p->set_label(o.label);
+    p->set_confidence(o.confidence);
+    *p->mutable_observed() = server::ToProto(o.observed);
+    server::ToProto(o.sensor_pose, p->mutable_sensor_pose());
+    p->set_point_count(o.points);
+    p->set_scan_map_id(o.scan_map_id);
+    *p->mutable_record_time() = server::ToProto(o.record_time);
+  }
+  return grpc::Status::OK;
+}
+
 }  // namespace qstrr::server

@@ -33,6 +33,10 @@ class IngestService final : public v1::IngestService::Service {
                                v1::MapInfo*) override;
   grpc::Status DetectChanges(grpc::ServerContext*, const v1::DetectChangesRequest*,
                              v1::DetectChangesResponse*) override;
+  grpc::Status ReportOpis(grpc::ServerContext*, const v1::ReportOpisRequest*,
+                          v1::ReportOpisResponse*) override;
+  grpc::Status ListObservations(grpc::ServerContext*, const v1::ListObservationsRequest*,
+                                v1::ListObservationsResponse*) override;
 
  private:
   ingest::MapIngest* const ingest_;

@@ -79,7 +79,7 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerOptions& optio
   state->reasoning_service = std::make_unique<ReasoningService>(state->reasoner.get());
   state->event_service = std::make_unique<EventService>(state->kb.get(), state->reasoner.get());
   state->map_ingest = std::make_unique<ingest::MapIngest>(
-      state->store.get(), ingest::MapIngestOptions{options.max_map_points});
+      state->store.get(), state->kb.get(), ingest::MapIngestOptions{options.max_map_points});
   state->ingest_service =
       std::make_unique<IngestService>(state->map_ingest.get(), state->store.get());
 

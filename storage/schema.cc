@@ -187,6 +187,23 @@ CREATE TABLE map_references(
   record_time INTEGER NOT NULL);
 CREATE INDEX map_references_by_area ON map_references(area_key, seq);
 CREATE INDEX map_references_by_map ON map_references(map_key);
+
+CREATE TABLE opi_observations(
+  key INTEGER PRIMARY KEY,
+  entity_key INTEGER NOT NULL REFERENCES entities(key),
+  session_key INTEGER NOT NULL REFERENCES worker_sessions(key),
+  seq INTEGER NOT NULL,
+  label TEXT NOT NULL,
+  confidence REAL NOT NULL,
+  observed INTEGER NOT NULL,
+  px REAL NOT NULL, py REAL NOT NULL, pz REAL NOT NULL,
+  qw REAL NOT NULL, qx REAL NOT NULL, qy REAL NOT NULL, qz REAL NOT NULL,
+  points INTEGER NOT NULL,
+  blob_offset INTEGER NOT NULL,
+  scan_map_id TEXT NOT NULL,
+  merged INTEGER NOT NULL,
+  record_time INTEGER NOT NULL);
+CREATE INDEX opi_observations_by_entity ON opi_observations(entity_key, key);
 )sql",
 };
 

@@ -141,38 +141,34 @@ absl::StatusOr<EntityVersion> CurrentForChange(Connection& db, int64_t key, cons
 
 }  // namespace
 
-absl::StatusOr<EntityVersion> SqliteStore::CreateEntity(const Entity& entity, TimeNs valid_from) {
+namespace internal {
+
+absl::StatusOr<EntityVersion> InsertEntity(Connection& db, const Entity& entity,
+                                           TimeNs valid_from, TimeNs record_time) {
   EntityVersion created{entity, valid_from, {0, 1}, false};
-  absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {
-    auto existing = internal::EntityKey(db, entity.id, kTimeMax);
-    if (existing.ok()) {
-      return absl::AlreadyExistsError(absl::StrCat(
-          "entity '", entity.id, "' already exists (ids are never reused, also after a delete)"));
-    }
-    if (!absl::IsNotFound(existing.status())) return existing.status();
-    auto stmt = db.Prepare("INSERT INTO entities(id, record_time) VALUES (?1, ?2) RETURNING key");
-    if (!stmt.ok()) return stmt.status();
-    (*stmt)->Bind(1, entity.id).Bind(2, record_time);
-    auto row = (*stmt)->Step();
-    if (!row.ok()) return row.status();
-    int64_t key = (*stmt)->Int(0);
-    if (auto done = (*stmt)->Run(); !done.ok()) return done;
-    created.record.record_time = record_time;
-    if (valid_from == kTimeMax) created.valid_from = record_time;
-    return InsertVersion(db, key, created);
-  });
-  if (!s.ok()) return s;
+  auto existing = EntityKey(db, entity.id, kTimeMax);
+  if (existing.ok()) {
+    return absl::AlreadyExistsError(absl::StrCat(
+        "entity '", entity.id, "' already exists (ids are never reused, also after a delete)"));
+  }
+  if (!absl::IsNotFound(existing.status())) return existing.status();
+  auto stmt = db.Prepare("INSERT INTO entities(id, record_time) VALUES (?1, ?2) RETURNING key");
+  if (!stmt.ok()) return stmt.status();
+  (*stmt)->Bind(1, entity.id).Bind(2, record_time);
+  auto row = (*stmt)->Step();
+  if (!row.ok()) return row.status();
+  int64_t key = (*stmt)->Int(0);
+  if (auto done = (*stmt)->Run(); !done.ok()) return done;
+  created.record.record_time = record_time;
+  if (valid_from == kTimeMax) created.valid_from = record_time;
+  if (auto s = InsertVersion(db, key, created); !s.ok()) return s;
   return created;
 }
 
-namespace {
-
-// Appends the version that `change` makes of the one holding at `valid_from` (kTimeMax: the
-// record time), within the caller's write transaction.
 absl::StatusOr<EntityVersion> AppendVersion(
     Connection& db, const std::string& id, TimeNs valid_from, TimeNs record_time,
     const std::function<absl::Status(EntityVersion&)>& change) {
-  auto key = internal::EntityKey(db, id, kTimeMax);
+  auto key = EntityKey(db, id, kTimeMax);
   if (!key.ok()) return key.status();
   TimeNs from = valid_from == kTimeMax ? record_time : valid_from;
   int64_t version = 0;
@@ -186,14 +182,24 @@ absl::StatusOr<EntityVersion> AppendVersion(
   return next;
 }
 
-}  // namespace
+}  // namespace internal
+
+absl::StatusOr<EntityVersion> SqliteStore::CreateEntity(const Entity& entity, TimeNs valid_from) {
+  absl::StatusOr<EntityVersion> created;
+  absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {
+    created = internal::InsertEntity(db, entity, valid_from, record_time);
+    return created.status();
+  });
+  if (!s.ok()) return s;
+  return created;
+}
 
 absl::StatusOr<EntityVersion> SqliteStore::UpdateEntity(
     const std::string& id, TimeNs valid_from, const std::function<absl::Status(Entity&)>& update) {
   absl::StatusOr<EntityVersion> next;
   absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {
-    next = AppendVersion(db, id, valid_from, record_time,
-                         [&](EntityVersion& v) { return update(v.entity); });
+    next = internal::AppendVersion(db, id, valid_from, record_time,
+                                   [&](EntityVersion& v) { return update(v.entity); });
     return next.status();
   });
   if (!s.ok()) return s;
@@ -203,7 +209,7 @@ absl::StatusOr<EntityVersion> SqliteStore::UpdateEntity(
 absl::StatusOr<EntityVersion> SqliteStore::DeleteEntity(const std::string& id, TimeNs valid_from) {
   absl::StatusOr<EntityVersion> tombstone;
   absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {
-    tombstone = AppendVersion(db, id, valid_from, record_time, [](EntityVersion& v) {
+    tombstone = internal::AppendVersion(db, id, valid_from, record_time, [](EntityVersion& v) {
       v.deleted = true;
       return absl::OkStatus();
     });

@@ -10,6 +10,7 @@
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
+#include "ontology/validate.h"
 #include "storage/sqlite_connection.h"
 #include "storage/sqlite_internal.h"
 #include "storage/sqlite_store.h"
@@ -23,11 +24,6 @@ using ontology::TimeNs;
 using ontology::WorkerSession;
 
 namespace {
-
-std::string RandomId(absl::string_view prefix) {
-  static thread_local std::mt19937_64 rng{std::random_device{}()};
-  return absl::StrFormat("%s-%012x", prefix, rng() & 0xffffffffffffULL);
-}
 
 // Columns: key, id, worker_id, robot_id, map_frame, record_time, last seq.
 constexpr const char* kSessionColumns =
@@ -196,7 +192,7 @@ absl::StatusOr<WorkerSession> SqliteStore::RegisterWorker(const std::string& wor
         "INSERT INTO worker_sessions(id, worker_id, robot_id, map_frame, record_time) "
         "VALUES (?1, ?2, ?3, ?4, ?5)");
     if (!insert.ok()) return insert.status();
-    out = {RandomId("session"), worker_id, robot_id, map_frame, 0, record_time};
+    out = {ontology::GenerateId("session"), worker_id, robot_id, map_frame, 0, record_time};
     return (*insert)
         ->Bind(1, out.id)
         .Bind(2, worker_id)
@@ -469,6 +465,128 @@ absl::StatusOr<MapInfo> SqliteStore::GetReferenceMap(const std::string& area_id,
   });
   if (!s.ok()) return s;
   return GetMap(map_id, read);
+}
+
+absl::StatusOr<std::vector<ontology::OpiResult>> SqliteStore::AppendOpiReports(
+    const std::vector<ontology::OpiRecord>& reports) {
+  std::vector<ontology::OpiResult> out;
+  absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {
+    out.clear();
+    for (std::size_t i = 0; i < reports.size(); ++i) {
+      const ontology::OpiRecord& r = reports[i];
+      const std::string where = absl::StrCat("reports[", i, "]: ");
+      auto session = FindSession(db, r.session_id);
+      if (!session.ok()) {
+        return absl::Status(session.status().code(),
+                            absl::StrCat(where, session.status().message()));
+      }
+      const auto& [session_key, info] = *session;
+      if (r.seq <= info.last_seq) {
+        // A retry: what that message did.
+        auto stmt = db.Prepare(
+            "SELECT e.id, o.merged, o.record_time, (SELECT count(*) FROM opi_observations p "
+            "WHERE p.entity_key = o.entity_key AND p.key <= o.key) FROM session_messages m "
+            "JOIN opi_observations o ON o.key = m.ref_key JOIN entities e ON e.key = o.entity_key "
+            "WHERE m.session_key = ?1 AND m.seq = ?2 AND m.kind = 'opi'");
+        if (!stmt.ok()) return stmt.status();
+        (*stmt)->Bind(1, session_key).Bind(2, r.seq);
+        auto row = (*stmt)->Step();
+        if (!row.ok()) return row.status();
+        if (!*row) {
+          return absl::FailedPreconditionError(absl::StrCat(
+              where, "seq ", r.seq, " was applied already to something else than an OPI report"));
+        }
+        out.push_back({r.seq, (*stmt)->Text(0), (*stmt)->Int(1) != 0,
+                       static_cast<int32_t>((*stmt)->Int(3)), (*stmt)->Int(2), true});
+        continue;
+      }
+      if (r.seq != info.last_seq + 1) {
+        return absl::FailedPreconditionError(
+            absl::StrCat(where, "seq ", r.seq, " of session '", r.session_id,
+                         "' leaves a gap: expected ", info.last_seq + 1));
+      }
+      if (r.merged) {
+        auto v = internal::AppendVersion(db, r.entity.id, r.observed, record_time,
+                                         [&](ontology::EntityVersion& v) {
+                                           v.entity.shape = r.entity.shape;
+                                           return absl::OkStatus();
+                                         });
+        if (!v.ok()) return absl::Status(v.status().code(), absl::StrCat(where, v.status().message()));
+      } else {
+        auto v = internal::InsertEntity(db, r.entity, r.observed, record_time);
+        if (!v.ok()) return absl::Status(v.status().code(), absl::StrCat(where, v.status().message()));
+      }
+      auto entity_key = internal::EntityKey(db, r.entity.id, ontology::kTimeMax);
+      if (!entity_key.ok()) return entity_key.status();
+      auto offset = AppendPoints({&r.xyz});
+      if (!offset.ok()) return offset.status();
+      auto insert = db.Prepare(
+          "INSERT INTO opi_observations(entity_key, session_key, seq, label, confidence, "
+          "observed, px, py, pz, qw, qx, qy, qz, points, blob_offset, scan_map_id, merged, "
+          "record_time) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, "
+          "?15, ?16, ?17, ?18)");
+      if (!insert.ok()) return insert.status();
+      const auto& p = r.sensor_pose.position;
+      const auto& q = r.sensor_pose.orientation;
+      Statement& row = **insert;
+      row.Bind(1, *entity_key).Bind(2, session_key).Bind(3, r.seq).Bind(4, r.label);
+      row.Bind(5, double{r.confidence}).Bind(6, r.observed).Bind(7, p.x).Bind(8, p.y);
+      row.Bind(9, p.z).Bind(10, q.w).Bind(11, q.x).Bind(12, q.y).Bind(13, q.z);
+      row.Bind(14, static_cast<int64_t>(r.xyz.size() / 12)).Bind(15, *offset);
+      row.Bind(16, r.scan_map_id).Bind(17, int64_t{r.merged}).Bind(18, record_time);
+      if (auto e = row.Run(); !e.ok()) return e;
+      const int64_t observation = sqlite3_last_insert_rowid(db.raw());
+      auto message = db.Prepare(
+          "INSERT INTO session_messages(session_key, seq, kind, ref_key, record_time) "
+          "VALUES (?1, ?2, 'opi', ?3, ?4)");
+      if (!message.ok()) return message.status();
+      (*message)->Bind(1, session_key).Bind(2, r.seq).Bind(3, observation).Bind(4, record_time);
+      if (auto e = (*message)->Run(); !e.ok()) return e;
+      if (auto d = internal::WriteDerived(db, r.derived, record_time); !d.ok()) return d;
+      auto count = db.Prepare("SELECT count(*) FROM opi_observations WHERE entity_key = ?1");
+      if (!count.ok()) return count.status();
+      (*count)->Bind(1, *entity_key);
+      auto c = (*count)->Step();
+      if (!c.ok()) return c.status();
+      out.push_back({r.seq, r.entity.id, r.merged, static_cast<int32_t>((*count)->Int(0)),
+                     record_time, false});
+    }
+    return absl::OkStatus();
+  });
+  if (!s.ok()) return s;
+  return out;
+}
+
+absl::StatusOr<std::vector<ontology::Observation>> SqliteStore::ListObservations(
+    const std::string& entity_id) {
+  std::vector<ontology::Observation> out;
+  absl::Status s = Read([&](Connection& db) -> absl::Status {
+    auto key = internal::EntityKey(db, entity_id, ontology::kTimeMax);
+    if (!key.ok()) return key.status();
+    auto stmt = db.Prepare(
+        "SELECT s.id, o.seq, o.label, o.confidence, o.observed, o.px, o.py, o.pz, o.qw, o.qx, "
+        "o.qy, o.qz, o.points, o.scan_map_id, o.record_time FROM opi_observations o "
+        "JOIN worker_sessions s ON s.key = o.session_key WHERE o.entity_key = ?1 ORDER BY o.key");
+    if (!stmt.ok()) return stmt.status();
+    (*stmt)->Bind(1, *key);
+    return internal::ForEachRow(**stmt, [&](Statement& row) -> absl::StatusOr<bool> {
+      ontology::Observation o;
+      o.session_id = row.Text(0);
+      o.seq = row.Int(1);
+      o.label = row.Text(2);
+      o.confidence = static_cast<float>(row.Double(3));
+      o.observed = row.Int(4);
+      o.sensor_pose.position = {row.Double(5), row.Double(6), row.Double(7)};
+      o.sensor_pose.orientation = {row.Double(8), row.Double(9), row.Double(10), row.Double(11)};
+      o.points = row.Int(12);
+      o.scan_map_id = row.Text(13);
+      o.record_time = row.Int(14);
+      out.push_back(std::move(o));
+      return true;
+    });
+  });
+  if (!s.ok()) return s;
+  return out;
 }
 
 }  // namespace qstrr::storage

@@ -2,6 +2,7 @@
 #ifndef QSTRR_STORAGE_SQLITE_INTERNAL_H_
 #define QSTRR_STORAGE_SQLITE_INTERNAL_H_
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -21,6 +22,19 @@ absl::StatusOr<int64_t> EntityKey(Connection& db, const std::string& id, ontolog
 // transaction. NOT_FOUND for an entity that does not exist.
 absl::Status WriteDerived(Connection& db, const ontology::DerivedFacts& derived,
                           ontology::TimeNs record_time);
+
+// Creates an entity within the caller's write transaction (sqlite_entities.cc): ALREADY_EXISTS
+// for an id ever used.
+absl::StatusOr<ontology::EntityVersion> InsertEntity(Connection& db,
+                                                     const ontology::Entity& entity,
+                                                     ontology::TimeNs valid_from,
+                                                     ontology::TimeNs record_time);
+// Appends the version `change` makes of the one holding at `valid_from` (kTimeMax: the record
+// time), within the caller's write transaction.
+absl::StatusOr<ontology::EntityVersion> AppendVersion(
+    Connection& db, const std::string& id, ontology::TimeNs valid_from,
+    ontology::TimeNs record_time,
+    const std::function<absl::Status(ontology::EntityVersion&)>& change);
 
 // The valid time from which the entity is deleted (its newest tombstone as of `as_of`), if any.
 absl::StatusOr<std::optional<ontology::TimeNs>> DeletedFrom(Connection& db, int64_t key,

@@ -102,6 +102,10 @@ class SqliteStore final : public ontology::Store {
                                                     const std::string& area_id) override;
   absl::StatusOr<ontology::MapInfo> GetReferenceMap(const std::string& area_id,
                                                     ontology::ReadOptions read) override;
+  absl::StatusOr<std::vector<ontology::OpiResult>> AppendOpiReports(
+      const std::vector<ontology::OpiRecord>& reports) override;
+  absl::StatusOr<std::vector<ontology::Observation>> ListObservations(
+      const std::string& entity_id) override;
 
  private:
   // One queued write: `apply` runs inside the group's transaction (in a savepoint of its own)

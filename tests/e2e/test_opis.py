@@ -1,0 +1,121 @@
+"""Objects of potential interest reported by mapping workers: an entity whose shape is the
+convex hull of the points, or merged with the object already there; its relations and events
+derived on arrival; retries applied once; bad reports refused; a restarted qstrrd goes on."""
+
+import datetime
+import struct
+
+import grpc
+import pytest
+
+import qstrr
+from qstrr.v1 import ingest_pb2, ingest_pb2_grpc
+
+T1 = datetime.datetime(2026, 12, 12, 14, 3, 0)
+BEFORE = T1 - datetime.timedelta(days=1)
+
+
+def stub(kb):
+    return ingest_pb2_grpc.IngestServiceStub(kb.channel)
+
+
+def cube(x, y, side=0.4, z=0.05, n=5):
+    pts = [(x + side * i / (n - 1), y + side * j / (n - 1), z + side * k / (n - 1))
+           for i in range(n) for j in range(n) for k in range(n)]
+    return b"".join(struct.pack("<3f", *p) for p in pts)
+
+
+def building(kb):
+    kb.create_entity("Hall", id="hall-2", shape=qstrr.box((0, 0, 0), (30, 20, 5)),
+                     valid_time=BEFORE)
+    kb.create_entity("CameraRangeSpace", id="cam-7-view", shape=qstrr.box((5, 5, 0), (15, 15, 3)),
+                     valid_time=BEFORE)
+    return kb.register_worker("mapper-1", "robot-1", "map")
+
+
+def report(session, seq, label, xyz, at=T1, confidence=0.9):
+    r = ingest_pb2.OpiReport(session_id=session.id, seq=seq, label=label, confidence=confidence,
+                             xyz=xyz)
+    r.observed.FromDatetime(at)
+    return r
+
+
+def send(kb, *reports):
+    return list(stub(kb).ReportOpis(ingest_pb2.ReportOpisRequest(reports=reports)).outcomes)
+
+
+def test_a_backpack_appears_in_hall_2(kb):
+    s = building(kb)
+    out, = send(kb, report(s, 1, "backpack", cube(10, 10)))
+    assert out.concept_name == "Backpack" and not out.merged and out.observations == 1
+    assert {(r.entity_id, r.relation) for r in out.relations} == {("hall-2", "NTPP"),
+                                                                 ("cam-7-view", "NTPP")}
+    backpack = out.entity_id
+    got = sorted((e.type, e.object_id) for e in out.events)
+    assert got == [("onEnter", "cam-7-view"), ("onEnter", "hall-2"),
+                   ("onStartInside", "cam-7-view"), ("onStartInside", "hall-2")]
+    events = list(kb.events(entity=backpack))
+    assert {e.time.ns for e in events} == {qstrr.to_ns(T1)}  # "at 14:03"
+    r = kb.relation_at(backpack, "hall-2", at=T1 + datetime.timedelta(minutes=1))
+    assert r.relation == "NTPP" and r.since.ns == qstrr.to_ns(T1)
+    e = kb.get_entity(backpack)
+    assert e.concept == "Backpack" and e.shape.WhichOneof("kind") == "convex_hull"
+    # Seen again a little further on: the same backpack, two observations, nothing new happened.
+    again, = send(kb, report(s, 2, "Backpack", cube(10.1, 10), at=T1 + datetime.timedelta(hours=1)))
+    assert again.merged and again.entity_id == backpack and again.observations == 2
+    assert list(again.events) == []
+    # A suitcase in the same place is another object.
+    other, = send(kb, report(s, 3, "suitcase", cube(10, 10)))
+    assert not other.merged and other.entity_id != backpack
+    observations = stub(kb).ListObservations(
+        ingest_pb2.ListObservationsRequest(entity_id=backpack)).observations
+    assert [o.seq for o in observations] == [1, 2] and observations[0].point_count == 125
+
+
+def test_retries_apply_once_and_bad_reports_change_nothing(kb):
+    s = building(kb)
+    first, = send(kb, report(s, 1, "trash_bin", cube(2, 2)))
+    retry, = send(kb, report(s, 1, "trash_bin", cube(2, 2)))
+    assert retry.entity_id == first.entity_id and list(retry.events) == []
+    assert len(list(kb.list_entities(concept="TrashBin"))) == 1
+
+    def refused(r, code, words):
+        with pytest.raises(grpc.RpcError) as e:
+            send(kb, r)
+        assert e.value.code() == code and words in e.value.details(), e.value.details()
+
+    refused(report(s, 5, "backpack", cube(3, 3)), grpc.StatusCode.FAILED_PRECONDITION,
+            "expected 2")
+    refused(report(s, 2, "gizmo", cube(3, 3)), grpc.StatusCode.INVALID_ARGUMENT, "'gizmo'")
+    three = b"".join(struct.pack("<3f", *p) for p in ((0, 0, 0), (1, 0, 0), (0, 1, 0)))
+    refused(report(s, 2, "backpack", three), grpc.StatusCode.INVALID_ARGUMENT,
+            "at least 4 points")
+    flat = b"".join(struct.pack("<3f", i, j, 0) for i in range(3) for j in range(3))
+    refused(report(s, 2, "backpack", flat), grpc.StatusCode.INVALID_ARGUMENT, "one plane")
+    nan = cube(3, 3)[:4] + struct.pack("<f", float("nan")) + cube(3, 3)[8:]
+    refused(report(s, 2, "backpack", nan), grpc.StatusCode.INVALID_ARGUMENT, "finite")
+    refused(report(s, 2, "backpack", cube(3, 3), confidence=1.5),
+            grpc.StatusCode.INVALID_ARGUMENT, "confidence")
+    # A batch is all or nothing: the second report is bad, the first is not applied either.
+    refused(ingest_pb2.OpiReport(), grpc.StatusCode.INVALID_ARGUMENT, "observed: required")
+    with pytest.raises(grpc.RpcError):
+        send(kb, report(s, 2, "backpack", cube(3, 3)), report(s, 3, "gizmo", cube(4, 4)))
+    assert kb.session(s.id).last_seq == 1
+    assert list(kb.list_entities(concept="Backpack")) == []
+
+
+def test_a_restarted_qstrrd_knows_where_the_objects_are(qstrrd_factory):
+    first = qstrrd_factory()
+    with qstrr.Client(first.address) as kb:
+        s = building(kb)
+        backpack = send(kb, report(s, 1, "backpack", cube(10, 10)))[0].entity_id
+    first.kill()
+    second = qstrrd_factory(db_path=first.db_path)
+    with qstrr.Client(second.address) as kb:
+        s = kb.register_worker("mapper-1", "robot-1", "map")
+        assert s.last_seq == 1
+        again, = send(kb, report(s, 2, "backpack", cube(10.05, 10),
+                                 at=T1 + datetime.timedelta(hours=2)))
+        # Merged, and no second onEnter: the restarted monitor knows it is in the hall already.
+        assert again.merged and again.entity_id == backpack and list(again.events) == []
+        assert len(list(kb.events(entity=backpack))) == 4
