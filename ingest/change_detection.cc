@@ -156,6 +156,14 @@ absl::StatusOr<ChangeReport> DetectChanges(const PointGrid& reference,
     if (!reference.AnyWithin(&scan[3 * i], r)) appeared.push_back(static_cast<uint32_t>(i));
   }
   report.opi_points = static_cast<int64_t>(appeared.size());
+  auto too_many = [&](int64_t n) {
+    return absl::ResourceExhaustedError(absl::StrCat(
+        n, " changed points, more than ", o.max_changed_points,
+        ": is the scan aligned with the reference, and the radius right?"));
+  };
+  if (o.max_changed_points > 0 && report.opi_points > o.max_changed_points) {
+    return too_many(report.opi_points);
+  }
   report.appeared = Cluster(scan, appeared, static_cast<float>(o.cluster_radius),
                             o.min_cluster_points);
   if (!o.detect_missing) return report;
@@ -170,6 +178,10 @@ absl::StatusOr<ChangeReport> DetectChanges(const PointGrid& reference,
     if (!close.AnyWithin(p, r)) missing.push_back(static_cast<uint32_t>(i));
   }
   report.missing_points = static_cast<int64_t>(missing.size());
+  if (o.max_changed_points > 0 &&
+      report.opi_points + report.missing_points > o.max_changed_points) {
+    return too_many(report.opi_points + report.missing_points);
+  }
   report.disappeared = Cluster(reference_xyz, missing, static_cast<float>(o.cluster_radius),
                                o.min_cluster_points);
   return report;

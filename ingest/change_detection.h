@@ -50,6 +50,8 @@ struct ChangeOptions {
   double cluster_radius = 0.2;     // m
   int min_cluster_points = 10;
   bool detect_missing = false;
+  // More changed points than this are RESOURCE_EXHAUSTED, before any clustering (0: no limit).
+  int64_t max_changed_points = 0;
   double coverage_radius = 2.0;    // m: reference points farther from every scan point were not seen
 };
 

@@ -97,6 +97,7 @@ absl::StatusOr<ontology::ChunkResult> MapIngest::AppendChunk(ontology::MapChunkR
   const std::string where = absl::StrCat("chunk ", c.index, " of upload '", c.upload_id, "'");
   auto session = store_->GetSession(c.session_id);
   if (!session.ok()) return session.status();
+  c.crc32 = crc32;  // a retry must carry the same arrays
   if (c.seq <= session->last_seq) return store_->AppendMapChunk(c);  // a retry: what it did
   // What the upload holds so far.
   ontology::MapHeader header;
@@ -165,6 +166,11 @@ absl::StatusOr<ontology::ChunkResult> MapIngest::AppendChunk(ontology::MapChunkR
   c.points_so_far = points_before + n;
   const std::size_t length = c.xyz.size() + c.normals.size() + c.intensity.size() + c.labels.size();
   c.crc_so_far = static_cast<uint32_t>(crc32_combine(crc_before, crc, static_cast<z_off_t>(length)));
+  if (c.index < header.chunk_count - 1 && c.points_so_far >= header.point_count) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        where, ": the upload would hold all ", header.point_count, " points before its last ",
+        "chunk (", header.chunk_count, " chunks)"));
+  }
   if (c.points_so_far > header.point_count) {
     return absl::InvalidArgumentError(absl::StrCat(
         where, ": the upload would hold ", c.points_so_far, " points, more than the header's ",
@@ -281,13 +287,10 @@ absl::StatusOr<Changes> MapIngest::DetectChanges(const std::string& scan_map_id,
   }
   auto scan = Points(scan_map_id);
   if (!scan.ok()) return scan.status();
-  auto report = ingest::DetectChanges(*reference->grid, reference->xyz, *scan, options);
+  ChangeOptions limited = options;
+  limited.max_changed_points = kMaxChangedPoints;
+  auto report = ingest::DetectChanges(*reference->grid, reference->xyz, *scan, limited);
   if (!report.ok()) return report.status();
-  if (report->opi_points + report->missing_points > kMaxChangedPoints) {
-    return absl::ResourceExhaustedError(absl::StrCat(
-        report->opi_points + report->missing_points, " changed points, more than ",
-        kMaxChangedPoints, ": is the scan aligned with the reference, and the radius right?"));
-  }
   Changes out;
   out.reference_map_id = ref_id;
   out.opi_points = report->opi_points;

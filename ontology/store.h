@@ -212,6 +212,7 @@ struct MapChunkRecord {
   std::optional<MapHeader> header;  // chunk 0
   std::string xyz, normals, intensity, labels;
   int64_t points = 0;
+  uint32_t crc32 = 0;          // of this chunk's arrays
   int64_t points_so_far = 0;   // with this chunk
   uint32_t crc_so_far = 0;     // CRC-32 of the upload's arrays up to this chunk
   std::string commit_map_id;   // set on the last chunk: the map it commits

@@ -12,7 +12,7 @@ add_library(qstrr_storage STATIC
 target_include_directories(qstrr_storage PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qstrr_storage
   PUBLIC qstrr_ontology absl::synchronization
-  PRIVATE SQLite::SQLite3 absl::strings absl::flat_hash_map)
+  PRIVATE SQLite::SQLite3 ZLIB::ZLIB absl::strings absl::flat_hash_map)
 
 
 qstrr_add_test(NAME storage_sqlite_store_test SOURCES sqlite_store_test.cc

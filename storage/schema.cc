@@ -163,6 +163,7 @@ CREATE TABLE map_chunks(
   idx INTEGER NOT NULL,
   points INTEGER NOT NULL,
   points_so_far INTEGER NOT NULL,
+  crc32 INTEGER NOT NULL,
   crc_so_far INTEGER NOT NULL,
   -- The arrays, one after the other, at blob_offset in the points file beside the database.
   blob_offset INTEGER NOT NULL,

@@ -3,6 +3,7 @@
 // transaction of what it did: the session's last sequence number is the greatest there, and a
 // retried message finds what it did.
 #include <unistd.h>
+#include <zlib.h>
 
 #include <cerrno>
 #include <cstring>
@@ -24,6 +25,15 @@ using ontology::TimeNs;
 using ontology::WorkerSession;
 
 namespace {
+
+uint32_t ChunkCrc(const ontology::MapChunkRecord& c) {
+  uLong crc = crc32(0L, Z_NULL, 0);
+  for (const std::string* part : {&c.xyz, &c.normals, &c.intensity, &c.labels}) {
+    crc = crc32(crc, reinterpret_cast<const Bytef*>(part->data()),
+                static_cast<uInt>(part->size()));
+  }
+  return static_cast<uint32_t>(crc);
+}
 
 // Columns: key, id, worker_id, robot_id, map_frame, record_time, last seq.
 constexpr const char* kSessionColumns =
@@ -81,7 +91,7 @@ absl::StatusOr<Upload> FindUpload(Connection& db, int64_t session_key,
                                   const std::string& upload_id) {
   static const std::string sql = absl::StrCat(
       "SELECT u.key, ", kHeaderColumns,
-      ", (SELECT count(*) FROM map_chunks c WHERE c.upload_key = u.key), "
+      ", (SELECT coalesce(max(c.idx) + 1, 0) FROM map_chunks c WHERE c.upload_key = u.key), "
       "(SELECT c.points_so_far FROM map_chunks c WHERE c.upload_key = u.key ORDER BY c.idx DESC "
       "LIMIT 1), (SELECT c.crc_so_far FROM map_chunks c WHERE c.upload_key = u.key ORDER BY "
       "c.idx DESC LIMIT 1), (SELECT m.id FROM maps m WHERE m.upload_key = u.key) "
@@ -105,9 +115,9 @@ absl::StatusOr<Upload> FindUpload(Connection& db, int64_t session_key,
 
 // What the session's message `seq` did, when it was a chunk of `upload_id`.
 absl::StatusOr<ChunkResult> Replay(Connection& db, int64_t session_key, int64_t seq,
-                                   const std::string& upload_id, int32_t index) {
+                                   const std::string& upload_id, int32_t index, uint32_t crc) {
   auto stmt = db.Prepare(
-      "SELECT u.upload_id, c.idx, c.points_so_far, c.record_time, m.id "
+      "SELECT u.upload_id, c.idx, c.points_so_far, c.record_time, m.id, c.crc32 "
       "FROM session_messages s JOIN map_chunks c ON c.rowid = s.ref_key "
       "JOIN map_uploads u ON u.key = c.upload_key LEFT JOIN maps m ON m.upload_key = u.key "
       "AND m.last_chunk = c.rowid WHERE s.session_key = ?1 AND s.seq = ?2 AND s.kind = 'chunk'");
@@ -115,7 +125,8 @@ absl::StatusOr<ChunkResult> Replay(Connection& db, int64_t session_key, int64_t 
   (*stmt)->Bind(1, session_key).Bind(2, seq);
   auto row = (*stmt)->Step();
   if (!row.ok()) return row.status();
-  if (!*row || (*stmt)->Text(0) != upload_id || (*stmt)->Int(1) != index) {
+  if (!*row || (*stmt)->Text(0) != upload_id || (*stmt)->Int(1) != index ||
+      static_cast<uint32_t>((*stmt)->Int(5)) != crc) {
     return absl::FailedPreconditionError(absl::StrCat(
         "seq ", seq, " was applied already to something else than chunk ", index,
         " of upload '", upload_id, "' (a retry must repeat the message)"));
@@ -173,20 +184,19 @@ absl::StatusOr<WorkerSession> SqliteStore::RegisterWorker(const std::string& wor
                                                           const std::string& map_frame) {
   WorkerSession out;
   absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {
+    // The worker's session on this robot in this frame (also after one on another robot).
     static const std::string latest = absl::StrCat(
         "SELECT ", kSessionColumns,
-        " FROM worker_sessions s WHERE s.worker_id = ?1 ORDER BY s.key DESC LIMIT 1");
+        " FROM worker_sessions s WHERE s.worker_id = ?1 AND s.robot_id = ?2 AND "
+        "s.map_frame = ?3 ORDER BY s.key DESC LIMIT 1");
     auto find = db.Prepare(latest.c_str());
     if (!find.ok()) return find.status();
-    (*find)->Bind(1, worker_id);
+    (*find)->Bind(1, worker_id).Bind(2, robot_id).Bind(3, map_frame);
     auto row = (*find)->Step();
     if (!row.ok()) return row.status();
     if (*row) {
-      WorkerSession open = ReadSession(**find);
-      if (open.robot_id == robot_id && open.map_frame == map_frame) {
-        out = std::move(open);  // resumed: nothing written
-        return absl::OkStatus();
-      }
+      out = ReadSession(**find);  // resumed: nothing written
+      return absl::OkStatus();
     }
     auto insert = db.Prepare(
         "INSERT INTO worker_sessions(id, worker_id, robot_id, map_frame, record_time) "
@@ -224,7 +234,7 @@ absl::StatusOr<ChunkResult> SqliteStore::AppendMapChunk(const ontology::MapChunk
     if (!session.ok()) return session.status();
     const auto& [session_key, info] = *session;
     if (c.seq <= info.last_seq) {
-      auto replay = Replay(db, session_key, c.seq, c.upload_id, c.index);
+      auto replay = Replay(db, session_key, c.seq, c.upload_id, c.index, c.crc32);
       if (!replay.ok()) return replay.status();
       out = *replay;
       return absl::OkStatus();
@@ -282,8 +292,8 @@ absl::StatusOr<ChunkResult> SqliteStore::AppendMapChunk(const ontology::MapChunk
     if (!offset.ok()) return offset.status();
     auto chunk = db.Prepare(
         "INSERT INTO map_chunks(upload_key, idx, points, points_so_far, crc_so_far, blob_offset, "
-        "xyz_bytes, normals_bytes, intensity_bytes, labels_bytes, record_time) VALUES (?1, ?2, "
-        "?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
+        "xyz_bytes, normals_bytes, intensity_bytes, labels_bytes, record_time, crc32) VALUES "
+        "(?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12)");
     if (!chunk.ok()) return chunk.status();
     Statement& row = **chunk;
     row.Bind(1, upload_key).Bind(2, int64_t{c.index}).Bind(3, c.points).Bind(4, c.points_so_far);
@@ -291,6 +301,7 @@ absl::StatusOr<ChunkResult> SqliteStore::AppendMapChunk(const ontology::MapChunk
     row.Bind(7, static_cast<int64_t>(c.xyz.size())).Bind(8, static_cast<int64_t>(c.normals.size()));
     row.Bind(9, static_cast<int64_t>(c.intensity.size()));
     row.Bind(10, static_cast<int64_t>(c.labels.size())).Bind(11, record_time);
+    row.Bind(12, int64_t{c.crc32});
     if (auto r = row.Run(); !r.ok()) return r;
     const int64_t chunk_key = sqlite3_last_insert_rowid(db.raw());
     auto message = db.Prepare(
@@ -353,7 +364,7 @@ absl::Status SqliteStore::ReadMapChunks(
   return Read([&](Connection& db) -> absl::Status {
     auto stmt = db.Prepare(
         "SELECT c.idx, c.points, c.points_so_far, c.crc_so_far, c.blob_offset, c.xyz_bytes, "
-        "c.normals_bytes, c.intensity_bytes, c.labels_bytes, u.upload_id FROM maps m "
+        "c.normals_bytes, c.intensity_bytes, c.labels_bytes, u.upload_id, c.crc32 FROM maps m "
         "JOIN map_uploads u ON u.key = m.upload_key JOIN map_chunks c ON c.upload_key = u.key "
         "WHERE m.id = ?1 ORDER BY c.idx");
     if (!stmt.ok()) return stmt.status();
@@ -384,6 +395,12 @@ absl::Status SqliteStore::ReadMapChunks(
         }
       }
       c.upload_id = row.Text(9);
+      c.crc32 = static_cast<uint32_t>(row.Int(10));
+      if (ChunkCrc(c) != c.crc32) {
+        return absl::DataLossError(absl::StrCat(
+            "map '", map_id, "' chunk ", c.index, ": its points in the points file do not match "
+            "their checksum (the file was damaged or replaced)"));
+      }
       if (auto r = chunk(c); !r.ok()) return r;
       return true;
     });

@@ -99,6 +99,23 @@ absl::StatusOr<std::unique_ptr<SqliteStore>> SqliteStore::Open(const std::string
         absl::StrCat("cannot open the points file '", points, "': ", std::strerror(errno))));
   }
   const off_t points_end = ::lseek(points_fd, 0, SEEK_END);
+  {
+    // The rows' points must be in the file: one restored without it, or cut short, would have
+    // new chunks written over points old rows refer to.
+    auto stmt = (*writer)->Prepare(
+        "SELECT max(e) FROM (SELECT max(blob_offset + xyz_bytes + normals_bytes + "
+        "intensity_bytes + labels_bytes) AS e FROM map_chunks UNION ALL SELECT "
+        "max(blob_offset + 12 * points) FROM opi_observations)");
+    if (!stmt.ok()) return fail(stmt.status());
+    auto row = (*stmt)->Step();
+    if (!row.ok()) return fail(row.status());
+    if (*row && !(*stmt)->IsNull(0) && (*stmt)->Int(0) > points_end) {
+      ::close(points_fd);
+      return fail(absl::DataLossError(absl::StrCat(
+          "the points file '", points, "' holds ", points_end, " bytes, the database refers to ",
+          (*stmt)->Int(0), ": restore it together with the database")));
+    }
+  }
   return std::unique_ptr<SqliteStore>(new SqliteStore(path, options, *lock_fd, *std::move(writer),
                                                       last_record_time, points_fd, points_end));
 }

@@ -73,7 +73,7 @@ int RunUpload(Context& ctx, const ParsedArgs& args) {
   const std::string robot = r.NonEmpty("--robot").value_or("");
   const std::string frame = r.NonEmpty("--frame").value_or("");
   std::string upload_id = r.String("--upload-id");
-  const int64_t per = r.Int("--chunk-points", 1, 4'000'000).value_or(1'000'000);
+  int64_t per = r.Int("--chunk-points", 1, 4'000'000).value_or(1'000'000);
   std::optional<google::protobuf::Timestamp> time = r.Time("--time");
   std::vector<double> position = r.Numbers("--sensor-position", 3);
   std::vector<double> orientation = r.Numbers("--sensor-orientation", 4);
@@ -86,6 +86,20 @@ int RunUpload(Context& ctx, const ParsedArgs& args) {
   auto cloud = ReadCloud(*bytes, *format, path);
   if (!cloud.ok()) {
     std::cerr << "qstrr: " << cloud.status().message() << "\n";
+    return kExitUsage;
+  }
+  if (cloud->size() == 0) {
+    std::cerr << "qstrr: " << path << " holds no points\n";
+    return kExitUsage;
+  }
+  // A chunk is one message: its arrays stay under 60 MiB.
+  const int64_t bytes_per_point = 12 + (cloud->normals.empty() ? 0 : 12) +
+                                  (cloud->intensity.empty() ? 0 : 4) +
+                                  (cloud->labels.empty() ? 0 : 4);
+  const int64_t most = (int64_t{60} << 20) / bytes_per_point;
+  if (per > most) {
+    std::cerr << "qstrr: --chunk-points " << per << ": this file's chunks hold " << bytes_per_point
+              << " bytes a point and must stay under 60 MiB: at most " << most << "\n";
     return kExitUsage;
   }
   if (upload_id.empty()) {
@@ -106,8 +120,8 @@ int RunUpload(Context& ctx, const ParsedArgs& args) {
   if (auto s = Call(ctx, *stub, &IngestService::Stub::RegisterWorker, reg, &session); !s.ok()) {
     return ctx.RpcError(s);
   }
-  const int chunks = static_cast<int>((static_cast<int64_t>(cloud->size()) + per - 1) / per);
-  // Where an earlier, interrupted upload of the same id stopped.
+  // Where an earlier, interrupted upload of the same id stopped: it goes on in its chunks
+  // (all of one size but the last, as the chunks received say).
   int next = 0;
   std::string map_id;
   {
@@ -119,10 +133,12 @@ int RunUpload(Context& ctx, const ParsedArgs& args) {
     if (s.ok()) {
       next = status.chunks_received();
       map_id = status.map_id();
+      if (map_id.empty() && next > 0) per = status.points_received() / next;
     } else if (s.error_code() != grpc::StatusCode::NOT_FOUND) {
       return ctx.RpcError(s);
     }
   }
+  const int chunks = static_cast<int>((static_cast<int64_t>(cloud->size()) + per - 1) / per);
   int64_t seq = session.last_seq();
   int sent = 0;
   if (map_id.empty()) {

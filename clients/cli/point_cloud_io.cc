@@ -4,6 +4,7 @@
 #include <bit>
 #include <charconv>
 #include <limits>
+#include <cmath>
 #include <cstring>
 #include <optional>
 
@@ -235,8 +236,18 @@ absl::StatusOr<PointCloud> ReadPly(absl::string_view bytes, absl::string_view na
         for (const PlyProperty& p : e.properties) {
           std::size_t n = 1;
           if (p.list_count) {
-            if (offset + p.list_count->size > bytes.size()) break;
-            n = static_cast<std::size_t>(Decode(bytes.data() + offset, *p.list_count, format == kBig));
+            if (offset + p.list_count->size > bytes.size()) {
+              return absl::InvalidArgumentError(
+                  absl::StrCat(name, ": the file ends at byte ", bytes.size(), " in element '",
+                               e.name, "' ", i, " of ", e.count));
+            }
+            const double count = Decode(bytes.data() + offset, *p.list_count, format == kBig);
+            if (count < 0) {
+              return absl::InvalidArgumentError(absl::StrCat(
+                  name, ": byte ", offset, ": a list of ", count, " items in element '", e.name,
+                  "' ", i));
+            }
+            n = static_cast<std::size_t>(count);
             offset += p.list_count->size;
           }
           if (offset + n * p.type.size > bytes.size()) {
@@ -251,6 +262,18 @@ absl::StatusOr<PointCloud> ReadPly(absl::string_view bytes, absl::string_view na
         }
       }
       if (&e == vertex) builder.Add(v);
+    }
+  }
+  // What the header said is all there is: more means it lied about the counts.
+  if (format != kAscii && offset != bytes.size()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        name, ": ", bytes.size() - offset, " bytes after the elements the header declares"));
+  }
+  if (format == kAscii) {
+    while (lines.Next(&line)) {
+      if (!absl::StripAsciiWhitespace(line).empty()) {
+        return LineError(name, lines.number, "more lines than the header's element counts");
+      }
     }
   }
   return std::move(builder.cloud);
@@ -359,7 +382,20 @@ absl::StatusOr<PointCloud> ReadPcd(absl::string_view bytes, absl::string_view na
         offset += n;
       }
     }
+    // Organised clouds mark missing points with NaN: they are no points.
+    if (std::isnan(v[kX]) || std::isnan(v[kY]) || std::isnan(v[kZ])) continue;
     builder.Add(v);
+  }
+  if (data == "binary" && offset != bytes.size()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        name, ": ", bytes.size() - offset, " bytes after the POINTS the header declares"));
+  }
+  if (data == "ascii") {
+    while (lines.Next(&line)) {
+      if (!absl::StripAsciiWhitespace(line).empty()) {
+        return LineError(name, lines.number, "more points than the header's POINTS");
+      }
+    }
   }
   return std::move(builder.cloud);
 }

@@ -93,11 +93,20 @@ TEST(PointCloudIo, BadFilesNameTheLine) {
       CloudFormat::kPcd, "as many fields");
   EXPECT_EQ(CloudFormatOf("scan.bin", "").status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_EQ(*CloudFormatOf("scan.PLY", ""), CloudFormat::kPly);
-  // NaN in a PCD (an organised cloud's missing points) reads as NaN: the server refuses it.
-  auto nan = ReadCloud("FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 1\nDATA ascii\nnan 1 2\n",
-                       CloudFormat::kPcd, "f");
+  // NaN in a PCD (an organised cloud's missing points): no point.
+  auto nan = ReadCloud(
+      "FIELDS x y z\nSIZE 4 4 4\nTYPE F F F\nPOINTS 2\nDATA ascii\nnan 1 2\n1 2 3\n",
+      CloudFormat::kPcd, "f");
   ASSERT_TRUE(nan.ok()) << nan.status();
-  EXPECT_TRUE(std::isnan(nan->xyz[0]));
+  EXPECT_EQ(nan->xyz, (std::vector<float>{1, 2, 3}));
+  // Headers that say less than the file holds.
+  bad("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\n"
+      "property float z\nend_header\n1 2 3\n4 5 6\n", CloudFormat::kPly,
+      "more lines than the header's");
+  bad(WriteCloud(Sample(false), CloudFormat::kPly, false) + "xx", CloudFormat::kPly,
+      "2 bytes after the elements");
+  bad(WriteCloud(Sample(false), CloudFormat::kPcd, false) + "x", CloudFormat::kPcd,
+      "1 bytes after the POINTS");
 }
 
 }  // namespace

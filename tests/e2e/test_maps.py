@@ -293,3 +293,33 @@ def test_the_python_client(kb):
     with pytest.raises(qstrr.QstrrError) as e:
         kb.map_info("map-nope")
     assert e.value.code == grpc.StatusCode.NOT_FOUND
+
+
+def test_a_retry_must_repeat_the_message_and_sessions_are_per_robot(kb):
+    s = register(kb)
+    up = Upload(s.session_id, "scan-1", points(20), 10)
+    send(kb, [up.chunk(0, 1)])
+    other = Upload(s.session_id, "scan-1", points(20, offset=5.0), 10)
+    with pytest.raises(grpc.RpcError) as e:
+        send(kb, [other.chunk(0, 1)])  # seq 1 again, other points
+    assert e.value.code() == grpc.StatusCode.FAILED_PRECONDITION
+    assert "retry must repeat" in e.value.details()
+    # The worker on another robot, then back: its first session again.
+    assert register(kb, robot="robot-2").session_id != s.session_id
+    back = register(kb)
+    assert back.session_id == s.session_id and back.last_seq == 1
+
+
+def test_a_store_without_its_points_file_does_not_start(qstrrd_factory):
+    server = qstrrd_factory()
+    with qstrr.Client(server.address) as kb:
+        s = register(kb)
+        up = Upload(s.session_id, "scan-1", points(10), 10)
+        send(kb, [up.chunk(0, 1)])
+    server.stop()
+    points_file = server.db_path.parent / (server.db_path.name + "-points")
+    points_file.write_bytes(b"")  # a restore that forgot it
+    again = qstrrd_factory(db_path=server.db_path, start=False)
+    with pytest.raises(AssertionError) as e:
+        again.start()
+    assert "restore it together with the database" in str(e.value)
