@@ -14,4 +14,5 @@ target_link_libraries(monitor_bench PRIVATE qstrr_reasoner qstrr_geometry benchm
 target_compile_definitions(monitor_bench PRIVATE QSTRR_DEFAULT_ONTOLOGY="${QSTRR_DEFAULT_ONTOLOGY}")  # reasoner/test_ontology.h
 
 add_executable(ingest_bench ingest_bench.cc)
-target_link_libraries(ingest_bench PRIVATE qstrr_server qstrr_ingest ZLIB::ZLIB benchmark::benchmark)
+target_link_libraries(ingest_bench PRIVATE qstrr_server qstrr_ingest qstrr_geometry ZLIB::ZLIB
+                      benchmark::benchmark)

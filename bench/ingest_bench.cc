@@ -18,7 +18,9 @@
 
 #include "benchmark/benchmark.h"
 #include "grpcpp/grpcpp.h"
+#include "geometry/shapes.h"
 #include "ingest/change_detection.h"
+#include "qstrr/v1/entity.grpc.pb.h"
 #include "qstrr/v1/ingest.grpc.pb.h"
 #include "server/server.h"
 
@@ -209,10 +211,126 @@ void BM_BuildOnly(benchmark::State& state) {
   }
 }
 
+// OPI reports of 2,000 points each, in batches of 100, among 10,000 entities (rooms and
+// furniture, 1 m boxes on a 4 m grid), with their relations and events derived on arrival,
+// beside the convex hulls of the same points alone (the least an OPI costs).
+std::vector<std::string> OpiPoints(int count) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> u(0, 0.4f), where(0, 396);
+  std::vector<std::string> out;
+  for (int i = 0; i < count; ++i) {
+    const float x = where(rng), y = where(rng);
+    std::vector<float> xyz;
+    for (int k = 0; k < 2000; ++k) xyz.insert(xyz.end(), {x + u(rng), y + u(rng), 0.05f + u(rng)});
+    std::string bytes(xyz.size() * 4, '\0');
+    std::memcpy(bytes.data(), xyz.data(), bytes.size());
+    out.push_back(std::move(bytes));
+  }
+  return out;
+}
+
+constexpr int kOpis = 2000;
+
+void BM_ReportOpis(benchmark::State& state) {
+  const std::vector<std::string> opis = OpiPoints(kOpis);
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto dir = FreshDir("opis");
+    qstrr::server::ServerOptions options;
+    options.listen = "127.0.0.1:0";
+    options.db_path = (dir / "kb.db").string();
+    auto server = qstrr::server::Server::Start(options);
+    if (!server.ok()) {
+      state.SkipWithError(std::string(server.status().message()).c_str());
+      return;
+    }
+    auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string((*server)->port()),
+                                       grpc::InsecureChannelCredentials());
+    auto entities = qstrr::v1::EntityService::NewStub(channel);
+    for (int i = 0; i < 10000; ++i) {
+      grpc::ClientContext ctx;
+      qstrr::v1::CreateEntityRequest req;
+      req.mutable_entity()->set_id("thing-" + std::to_string(i));
+      req.mutable_entity()->set_concept_name(i % 2 ? "Room" : "Cabinet");
+      auto* box = req.mutable_entity()->mutable_shape()->mutable_box();
+      box->mutable_min()->set_x((i % 100) * 4.0);
+      box->mutable_min()->set_y((i / 100) * 4.0);
+      box->mutable_max()->set_x((i % 100) * 4.0 + 1);
+      box->mutable_max()->set_y((i / 100) * 4.0 + 1);
+      box->mutable_max()->set_z(1);
+      qstrr::v1::Entity out;
+      entities->CreateEntity(&ctx, req, &out);
+    }
+    auto stub = qstrr::v1::IngestService::NewStub(channel);
+    qstrr::v1::WorkerSession session;
+    {
+      grpc::ClientContext ctx;
+      qstrr::v1::RegisterWorkerRequest req;
+      req.set_worker_id("mapper");
+      req.set_robot_id("robot");
+      req.set_map_frame("map");
+      stub->RegisterWorker(&ctx, req, &session);
+    }
+    std::vector<qstrr::v1::ReportOpisRequest> batches;
+    for (int i = 0; i < kOpis; i += 100) {
+      qstrr::v1::ReportOpisRequest req;
+      for (int k = i; k < i + 100; ++k) {
+        auto* r = req.add_reports();
+        r->set_session_id(session.session_id());
+        r->set_seq(k + 1);
+        r->set_label(k % 2 ? "backpack" : "suitcase");
+        r->set_confidence(0.9f);
+        r->set_xyz(opis[k]);
+        r->mutable_observed()->set_seconds(1'800'000'000 + k);
+      }
+      batches.push_back(std::move(req));
+    }
+    int64_t events = 0;
+    state.ResumeTiming();
+    for (const auto& req : batches) {
+      grpc::ClientContext ctx;
+      qstrr::v1::ReportOpisResponse resp;
+      if (auto st = stub->ReportOpis(&ctx, req, &resp); !st.ok()) {
+        state.SkipWithError(st.error_message().c_str());
+        break;
+      }
+      for (const auto& o : resp.outcomes()) events += o.events_size();
+    }
+    state.PauseTiming();
+    state.counters["events"] = static_cast<double>(events);
+    (*server)->Shutdown(absl::Seconds(5));
+    (*server)->Wait();
+    server->reset();
+    std::filesystem::remove_all(dir);
+    state.ResumeTiming();
+  }
+  state.counters["opis_per_second"] =
+      benchmark::Counter(double{kOpis} * state.iterations(), benchmark::Counter::kIsRate);
+}
+
+void BM_HullsOnly(benchmark::State& state) {
+  const std::vector<std::string> opis = OpiPoints(kOpis);
+  for (auto _ : state) {
+    for (const std::string& bytes : opis) {
+      std::vector<Eigen::Vector3d> points(bytes.size() / 12);
+      for (std::size_t k = 0; k < points.size(); ++k) {
+        float v[3];
+        std::memcpy(v, bytes.data() + 12 * k, 12);
+        points[k] = {v[0], v[1], v[2]};
+      }
+      benchmark::DoNotOptimize(qstrr::geometry::MakeConvexHull(points));
+    }
+  }
+  state.counters["opis_per_second"] =
+      benchmark::Counter(double{kOpis} * state.iterations(), benchmark::Counter::kIsRate);
+}
+
 BENCHMARK(BM_RawDiskWrite)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 BENCHMARK(BM_UploadMap)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 BENCHMARK(BM_DetectChanges)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_BuildOnly)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_ReportOpis)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK(BM_HullsOnly)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 }  // namespace
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 #include <random>
+#include <thread>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -305,8 +306,9 @@ absl::StatusOr<Changes> MapIngest::DetectChanges(const std::string& scan_map_id,
 absl::StatusOr<std::vector<reasoner::KnowledgeBase::OpiOutcome>> MapIngest::ReportOpis(
     std::vector<OpiReport> reports) {
   if (reports.empty()) return absl::InvalidArgumentError("reports is empty");
-  std::vector<ontology::OpiRecord> records;
-  for (std::size_t i = 0; i < reports.size(); ++i) {
+  std::vector<ontology::OpiRecord> records(reports.size());
+  // Each report on its own (the hulls are most of the work): on two threads for a batch.
+  auto one = [&](std::size_t i) -> absl::Status {
     OpiReport& in = reports[i];
     const std::string where = absl::StrCat("reports[", i, "]");
     auto field = [&](absl::string_view name, const absl::Status& s) {
@@ -338,7 +340,7 @@ absl::StatusOr<std::vector<reasoner::KnowledgeBase::OpiOutcome>> MapIngest::Repo
       std::memcpy(v, in.xyz.data() + 12 * k, 12);
       points[k] = {v[0], v[1], v[2]};
     }
-    auto hull = geometry::MakeConvexHull(points);
+    auto hull = geometry::ConvexHullVertices(points);
     if (!hull.ok()) {
       return absl::InvalidArgumentError(absl::StrCat(
           where, ".xyz: an OPI's shape is the convex hull of its points, which needs at least 4 "
@@ -350,15 +352,13 @@ absl::StatusOr<std::vector<reasoner::KnowledgeBase::OpiOutcome>> MapIngest::Repo
         return field("scan_map_id", scan.status());
       }
     }
-    ontology::OpiRecord r;
+    ontology::OpiRecord& r = records[i];
     r.session_id = in.session_id;
     r.seq = in.seq;
     r.entity.concept_name = *concept_name;
     r.entity.label = in.label;
     ontology::ConvexHullShape shape;
-    for (const auto& v : hull->mesh().vertices) {
-      shape.points.insert(shape.points.end(), {v.x(), v.y(), v.z()});
-    }
+    for (const auto& v : *hull) shape.points.insert(shape.points.end(), {v.x(), v.y(), v.z()});
     r.entity.shape = std::move(shape);
     r.label = in.label;
     r.confidence = in.confidence;
@@ -366,7 +366,21 @@ absl::StatusOr<std::vector<reasoner::KnowledgeBase::OpiOutcome>> MapIngest::Repo
     r.sensor_pose = in.sensor_pose;
     r.xyz = std::move(in.xyz);
     r.scan_map_id = in.scan_map_id;
-    records.push_back(std::move(r));
+    return absl::OkStatus();
+  };
+  std::vector<absl::Status> status(reports.size());
+  auto run = [&](std::size_t first, std::size_t step) {
+    for (std::size_t i = first; i < reports.size(); i += step) status[i] = one(i);
+  };
+  if (reports.size() >= 8) {
+    std::thread other(run, 1, 2);
+    run(0, 2);
+    other.join();
+  } else {
+    run(0, 1);
+  }
+  for (const absl::Status& s : status) {
+    if (!s.ok()) return s;  // the first report refused, in order
   }
   return kb_->IngestOpis(std::move(records));
 }

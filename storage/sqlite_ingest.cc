@@ -535,7 +535,7 @@ absl::StatusOr<std::vector<ontology::OpiResult>> SqliteStore::AppendOpiReports(
       }
       auto entity_key = internal::EntityKey(db, r.entity.id, ontology::kTimeMax);
       if (!entity_key.ok()) return entity_key.status();
-      auto offset = AppendPoints({&r.xyz});
+      auto offset = AppendPoints({&r.xyz}, /*sync=*/false);  // synced once, below
       if (!offset.ok()) return offset.status();
       auto insert = db.Prepare(
           "INSERT INTO opi_observations(entity_key, session_key, seq, label, confidence, "
@@ -568,7 +568,7 @@ absl::StatusOr<std::vector<ontology::OpiResult>> SqliteStore::AppendOpiReports(
       out.push_back({r.seq, r.entity.id, r.merged, static_cast<int32_t>((*count)->Int(0)),
                      record_time, false});
     }
-    return absl::OkStatus();
+    return SyncPoints();  // the points are durable before the rows that refer to them
   });
   if (!s.ok()) return s;
   return out;

@@ -148,8 +148,15 @@ SqliteStore::~SqliteStore() {
   UnlockDatabase(lock_fd_);
 }
 
+absl::Status SqliteStore::SyncPoints() {
+  if (::fdatasync(points_fd_) != 0) {
+    return absl::InternalError(absl::StrCat("syncing the points file: ", std::strerror(errno)));
+  }
+  return absl::OkStatus();
+}
+
 absl::StatusOr<int64_t> SqliteStore::AppendPoints(
-    std::initializer_list<const std::string*> parts) {
+    std::initializer_list<const std::string*> parts, bool sync) {
   const int64_t begin = points_end_;
   int64_t at = begin;
   for (const std::string* part : parts) {
@@ -164,10 +171,10 @@ absl::StatusOr<int64_t> SqliteStore::AppendPoints(
       at += n;
     }
   }
-  if (at > begin && ::fdatasync(points_fd_) != 0) {
-    return absl::InternalError(absl::StrCat("syncing the points file: ", std::strerror(errno)));
-  }
   points_end_ = at;
+  if (sync && at > begin) {
+    if (auto s = SyncPoints(); !s.ok()) return s;
+  }
   return begin;
 }
 

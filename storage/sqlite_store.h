@@ -117,9 +117,12 @@ class SqliteStore final : public ontology::Store {
               std::unique_ptr<Connection> writer, ontology::TimeNs last_record_time,
               int points_fd, int64_t points_end);
 
-  // Appends `parts` to the points file and makes them durable; returns where they begin.
-  // Writer thread only.
-  absl::StatusOr<int64_t> AppendPoints(std::initializer_list<const std::string*> parts);
+  // Appends `parts` to the points file and (with `sync`) makes them durable; returns where
+  // they begin. Writer thread only.
+  absl::StatusOr<int64_t> AppendPoints(std::initializer_list<const std::string*> parts,
+                                       bool sync = true);
+  // Makes what AppendPoints wrote durable.
+  absl::Status SyncPoints();
 
   // Queues `apply` and waits until its group committed (or failed). On failure nothing of it
   // is kept.

@@ -119,3 +119,16 @@ def test_a_restarted_qstrrd_knows_where_the_objects_are(qstrrd_factory):
         # Merged, and no second onEnter: the restarted monitor knows it is in the hall already.
         assert again.merged and again.entity_id == backpack and list(again.events) == []
         assert len(list(kb.events(entity=backpack))) == 4
+
+
+def test_the_python_client(kb):
+    s = building(kb)
+    points = [struct.unpack_from("<3f", cube(20, 12), 12 * i) for i in range(125)]
+    out, = kb.report_opis(s, [{"label": "Suitcase", "points": points, "observed": T1,
+                               "confidence": 0.8}])
+    assert out.concept == "Suitcase" and not out.merged
+    assert out.relations == (("hall-2", "NTPP"),)
+    assert sorted(e.type for e in out.events) == ["onEnter", "onStartInside"]
+    with pytest.raises(qstrr.QstrrError) as e:
+        kb.report_opis(s, [{"label": "unicorn", "points": points, "observed": T1}])
+    assert e.value.code == grpc.StatusCode.INVALID_ARGUMENT and "unicorn" in e.value.message

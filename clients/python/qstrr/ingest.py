@@ -68,6 +68,26 @@ class Candidate:
 
 
 @dataclass(frozen=True)
+class OpiOutcome:
+    """What an OPI report became: its entity (new or merged into), its relations (entity id,
+    RCC-8 of the OPI to it) and the events of its arrival."""
+    seq: int
+    entity: str
+    concept: str
+    merged: bool
+    observations: int
+    relations: Tuple[Tuple[str, str], ...]
+    events: Tuple[Any, ...]
+
+    @classmethod
+    def from_proto(cls, m):
+        from qstrr.events import Event
+        return cls(m.seq, m.entity_id, m.concept_name, m.merged, m.observations,
+                   tuple((r.entity_id, r.relation) for r in m.relations),
+                   tuple(Event.from_proto(e) for e in m.events))
+
+
+@dataclass(frozen=True)
 class Changes:
     reference_map: str
     appeared: Tuple[Candidate, ...]
@@ -191,6 +211,25 @@ class IngestMixin:
         return MapInfo.from_proto(self._call(self.ingest_stub.GetReferenceMap, req,
                                              "GetReferenceMap"))
 
+    def report_opis(self, session, reports):
+        """Reports objects of potential interest atomically: ``reports`` are dicts with
+        ``label``, ``points`` ((x, y, z) triples or packed float32), ``observed`` and optionally
+        ``confidence`` (default 1), ``sensor_pose``, ``scan_map``. Their sequence numbers follow
+        the session's. Returns an OpiOutcome each."""
+        session = session if isinstance(session, Session) else self.session(session)
+        seq = self.session(session.id).last_seq
+        req = ingest_pb2.ReportOpisRequest()
+        for i, r in enumerate(reports):
+            m = req.reports.add(session_id=session.id, seq=seq + 1 + i, label=r["label"],
+                                confidence=r.get("confidence", 1.0), xyz=_pack(r["points"]),
+                                scan_map_id=r.get("scan_map", ""))
+            _time.set_time(m, "observed", r["observed"])
+            if r.get("sensor_pose") is not None:
+                from qstrr.shapes import pose
+                pose(r["sensor_pose"], out=m.sensor_pose)
+        out = self._call(self.ingest_stub.ReportOpis, req, "ReportOpis")
+        return [OpiOutcome.from_proto(o) for o in out.outcomes]
+
     def detect_changes(self, scan_map, reference_map=None, area=None, radius=0.0,
                        cluster_radius=0.0, min_cluster_points=0, detect_missing=False,
                        coverage_radius=0.0):
@@ -205,4 +244,4 @@ class IngestMixin:
                        r.missing_points)
 
 
-__all__ = ["Candidate", "Changes", "IngestMixin", "MapInfo", "Session"]
+__all__ = ["Candidate", "Changes", "IngestMixin", "MapInfo", "OpiOutcome", "Session"]
