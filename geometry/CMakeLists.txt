@@ -18,6 +18,7 @@ find_package(CGAL REQUIRED)
 add_library(qstrr_geometry STATIC
   mesh_cgal.cc
   pinched_prism.cc
+  plane_detection.cc
   relate.cc
   relate_convex.cc
   relate_corefine.cc

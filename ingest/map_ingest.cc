@@ -7,6 +7,7 @@
 #include <random>
 #include <thread>
 
+#include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "geometry/shapes.h"
@@ -203,12 +204,17 @@ absl::StatusOr<ontology::UploadStatus> MapIngest::GetUpload(const std::string& s
   return store_->GetUpload(session_id, upload_id);
 }
 
-absl::StatusOr<std::vector<float>> MapIngest::Points(const std::string& map_id) {
+absl::StatusOr<std::vector<float>> MapIngest::Points(const std::string& map_id,
+                                                     std::vector<float>* normals) {
   std::vector<float> xyz;
+  auto append = [](const std::string& bytes, std::vector<float>* to) {
+    const std::size_t at = to->size();
+    to->resize(at + bytes.size() / 4);
+    std::memcpy(to->data() + at, bytes.data(), bytes.size());
+  };
   absl::Status s = store_->ReadMapChunks(map_id, [&](const ontology::MapChunkRecord& c) {
-    const std::size_t at = xyz.size();
-    xyz.resize(at + c.xyz.size() / 4);
-    std::memcpy(xyz.data() + at, c.xyz.data(), c.xyz.size());
+    append(c.xyz, &xyz);
+    if (normals != nullptr) append(c.normals, normals);
     return absl::OkStatus();
   });
   if (!s.ok()) return s;
@@ -383,6 +389,47 @@ absl::StatusOr<std::vector<reasoner::KnowledgeBase::OpiOutcome>> MapIngest::Repo
     if (!s.ok()) return s;  // the first report refused, in order
   }
   return kb_->IngestOpis(std::move(records));
+}
+
+absl::StatusOr<MapIngest::SegmentResult> MapIngest::SegmentMap(const std::string& map_id,
+                                                                const SegmentOptions& options,
+                                                                bool commit) {
+  if (auto s = ontology::ValidateId(map_id); !s.ok()) return WithField("map_id", s);
+  auto info = store_->GetMap(map_id, {});
+  if (!info.ok()) return info.status();
+  std::vector<float> normals;
+  auto xyz = Points(map_id, &normals);
+  if (!xyz.ok()) return xyz.status();
+  const auto& p = info->header.sensor_pose.position;
+  auto segmentation = SegmentCloud(*xyz, normals, {p.x, p.y, p.z}, options);
+  if (!segmentation.ok()) return segmentation.status();
+  SegmentResult out;
+  out.segmentation = *std::move(segmentation);
+  if (!commit) return out;
+  const ontology::TimeNs from = info->header.acquisition_time;
+  for (const Segment& seg : out.segmentation.segments) {
+    ontology::Entity e;
+    e.concept_name = seg.concept_name;
+    e.label = absl::StrCat(absl::AsciiStrToLower(seg.concept_name), " of map ", map_id);
+    ontology::ConvexHullShape shape;
+    for (const auto& v : seg.hull) shape.points.insert(shape.points.end(), {v.x(), v.y(), v.z()});
+    e.shape = std::move(shape);
+    auto created = kb_->CreateEntity(std::move(e), from);
+    if (!created.ok()) return created.status();
+    out.entity_ids.push_back(created->entity.id);
+  }
+  for (const SegmentRelation& r : out.segmentation.relations) {
+    ontology::RelationAssertion a;
+    a.subject_id = out.entity_ids[r.a];
+    a.relation = r.relation;
+    a.object_id = out.entity_ids[r.b];
+    a.valid.begin = from;
+    a.source = absl::StrCat("map segment ", map_id);
+    auto asserted = kb_->AssertRelation(std::move(a));
+    if (!asserted.ok()) return asserted.status();
+    out.assertion_ids.push_back(asserted->id);
+  }
+  return out;
 }
 
 }  // namespace qstrr::ingest

@@ -16,6 +16,7 @@
 #include "absl/strings/string_view.h"
 #include "absl/synchronization/mutex.h"
 #include "ingest/change_detection.h"
+#include "ingest/segment.h"
 #include "ontology/store.h"
 #include "reasoner/knowledge_base.h"
 
@@ -98,8 +99,20 @@ class MapIngest {
   absl::StatusOr<std::vector<reasoner::KnowledgeBase::OpiOutcome>> ReportOpis(
       std::vector<OpiReport> reports);
 
-  // A map's points, packed x, y, z.
-  absl::StatusOr<std::vector<float>> Points(const std::string& map_id);
+  // A map's points, packed x, y, z (and its normals, when `normals` is given and it has them).
+  absl::StatusOr<std::vector<float>> Points(const std::string& map_id,
+                                            std::vector<float>* normals = nullptr);
+
+  // The planes of a map, labelled (ingest/segment.h); with `commit`, created as entities valid
+  // from the map's acquisition time (`entity_ids`, one a segment) with their relations asserted
+  // (`assertion_ids`, one a relation). NOT_FOUND for an unknown map.
+  struct SegmentResult {
+    Segmentation segmentation;
+    std::vector<std::string> entity_ids;
+    std::vector<std::string> assertion_ids;
+  };
+  absl::StatusOr<SegmentResult> SegmentMap(const std::string& map_id,
+                                           const SegmentOptions& options, bool commit);
 
  private:
   struct Reference {

@@ -335,4 +335,40 @@ grpc::Status IngestService::ListObservations(grpc::ServerContext*,
   return grpc::Status::OK;
 }
 
+grpc::Status IngestService::SegmentMap(grpc::ServerContext*, const v1::SegmentMapRequest* r,
+                                       v1::SegmentMapResponse* out) {
+  ingest::SegmentOptions options;
+  if (r->max_distance() != 0) options.planes.max_distance = r->max_distance();
+  if (r->max_angle() != 0) options.planes.max_angle = r->max_angle();
+  if (r->min_region_points() != 0) options.planes.min_region_points = r->min_region_points();
+  if (r->neighbours() != 0) options.planes.neighbours = r->neighbours();
+  auto result = ingest_->SegmentMap(r->map_id(), options, r->commit());
+  if (!result.ok()) return ToGrpcStatus(result.status());
+  auto vec = [](const Eigen::Vector3d& v, v1::Vector3* o) {
+    o->set_x(v.x());
+    o->set_y(v.y());
+    o->set_z(v.z());
+  };
+  const auto& segments = result->segmentation.segments;
+  for (std::size_t i = 0; i < segments.size(); ++i) {
+    v1::MapSegment* s = out->add_segments();
+    s->set_concept_name(segments[i].concept_name);
+    if (i < result->entity_ids.size()) s->set_entity_id(result->entity_ids[i]);
+    s->set_point_count(segments[i].point_count);
+    vec(segments[i].normal, s->mutable_normal());
+    vec(segments[i].centroid, s->mutable_centroid());
+    for (const auto& v : segments[i].hull) vec(v, s->add_hull());
+  }
+  const auto& relations = result->segmentation.relations;
+  for (std::size_t i = 0; i < relations.size(); ++i) {
+    v1::SegmentRelation* x = out->add_relations();
+    x->set_subject(relations[i].a);
+    x->set_relation(relations[i].relation);
+    x->set_object(relations[i].b);
+    if (i < result->assertion_ids.size()) x->set_assertion_id(result->assertion_ids[i]);
+  }
+  out->set_planes(result->segmentation.planes);
+  return grpc::Status::OK;
+}
+
 }  // namespace qstrr::server

@@ -35,6 +35,8 @@ class IngestService final : public v1::IngestService::Service {
                              v1::DetectChangesResponse*) override;
   grpc::Status ReportOpis(grpc::ServerContext*, const v1::ReportOpisRequest*,
                           v1::ReportOpisResponse*) override;
+  grpc::Status SegmentMap(grpc::ServerContext*, const v1::SegmentMapRequest*,
+                          v1::SegmentMapResponse*) override;
   grpc::Status ListObservations(grpc::ServerContext*, const v1::ListObservationsRequest*,
                                 v1::ListObservationsResponse*) override;
 

@@ -373,6 +373,45 @@ int RunDiff(Context& ctx, const ParsedArgs& args) {
   return kExitOk;
 }
 
+int RunSegment(Context& ctx, const ParsedArgs& args) {
+  ArgReader r(&args);
+  qstrr::v1::SegmentMapRequest req;
+  req.set_map_id(r.Positional(0));
+  if (auto v = r.Double("--max-distance")) req.set_max_distance(*v);
+  if (auto v = r.Double("--max-angle")) req.set_max_angle(*v);
+  if (auto v = r.Int("--min-points", 3, 1'000'000'000)) req.set_min_region_points(*v);
+  if (auto v = r.Int("--neighbours", 3, 1000)) req.set_neighbours(*v);
+  req.set_commit(r.Has("--commit"));
+  if (!r.ok()) return ctx.UsageError(r.status());
+  auto stub = Stub(ctx);
+  qstrr::v1::SegmentMapResponse resp;
+  if (auto s = Call(ctx, *stub, &IngestService::Stub::SegmentMap, req, &resp); !s.ok()) {
+    return ctx.RpcError(s);
+  }
+  if (ctx.json()) {
+    PrintJson(resp, std::cout);
+    return kExitOk;
+  }
+  std::cout << resp.planes() << " planes, " << resp.segments_size()
+            << " of them a floor, a ceiling or a wall\n";
+  Table table({"#", "CONCEPT", "ENTITY", "POINTS", "NORMAL", "CENTROID"});
+  for (int i = 0; i < resp.segments_size(); ++i) {
+    const qstrr::v1::MapSegment& s = resp.segments(i);
+    table.Add({absl::StrCat(i), s.concept_name(), s.entity_id().empty() ? "-" : s.entity_id(),
+               absl::StrCat(s.point_count()), FormatVector(s.normal()), FormatVector(s.centroid())});
+  }
+  table.Print(std::cout);
+  if (resp.relations_size() > 0) {
+    Table relations({"SUBJECT", "RELATION", "OBJECT"});
+    for (const auto& x : resp.relations()) {
+      relations.Add({absl::StrCat(x.subject()), x.relation(), absl::StrCat(x.object())});
+    }
+    std::cout << "\n";
+    relations.Print(std::cout);
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 std::vector<CommandSpec> MapCommands() {
@@ -415,6 +454,15 @@ std::vector<CommandSpec> MapCommands() {
         {"--out-dir", "DIR", "write each candidate's points to DIR/appeared-N.ply"}},
        "the objects of potential interest of an aligned scan: what the reference map lacks",
        "", RunDiff},
+      {"map", "segment", "MAP", 1, 1,
+       {{"--max-distance", "M", "a plane's points are this close to it (0.05)"},
+        {"--max-angle", "DEG", "their normals this close to its (20)"},
+        {"--min-points", "N", "smaller planes are left out (200)"},
+        {"--neighbours", "K", "the neighbourhoods of region growing (12)"},
+        {"--commit", "", "create the planes as Floor, Ceiling and Wall entities with their "
+                         "relations"}},
+       "the floor, ceiling and walls of a map: its planes, labelled, with the relations between "
+       "them", "", RunSegment},
       {"map", "reference", "AREA", 1, 1,
        {{"--set", "MAP", "make MAP the reference map of AREA"}},
        "print (or, with --set, mark) the reference map of an area",

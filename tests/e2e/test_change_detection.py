@@ -135,3 +135,19 @@ def test_bad_change_requests(qstrrd, qstrr_bin, tmp_path):
     assert "NOT_FOUND" in err
     err = cli.error("map", "diff", "map-nope", "--reference", a)
     assert "NOT_FOUND" in err and "map-nope" in err
+
+
+def test_the_walls_of_a_real_building(qstrrd, qstrr_bin, scans):
+    # building.ply: a building's facades and roofs, with normals; the sensor on the ground
+    # beside it, so its roofs are above it (labelled ceilings) and its facades walls.
+    from test_cli import Cli
+
+    cli = Cli(qstrr_bin, qstrrd.address)
+    out = cli.out("map", "upload", str(scans / "building.ply"), "--worker", "mapper-1", "--robot",
+                  "robot-1", "--frame", "map", "--sensor-position", "0,0,-10")
+    map_id = out.split()[1].rstrip(":")
+    doc = cli.json("map", "segment", map_id)
+    kinds = [s["conceptName"] for s in doc["segments"]]
+    assert kinds.count("Wall") >= 4 and doc["planes"] >= len(kinds), kinds
+    walls = [s for s in doc["segments"] if s["conceptName"] == "Wall"]
+    assert all(abs(s["normal"].get("z", 0.0)) < 0.2 for s in walls)

@@ -323,3 +323,48 @@ def test_a_store_without_its_points_file_does_not_start(qstrrd_factory):
     with pytest.raises(AssertionError) as e:
         again.start()
     assert "restore it together with the database" in str(e.value)
+
+
+def room_points():
+    """A 6 x 4 x 3 m room sampled every 10 cm on its floor, ceiling and four walls."""
+    pts = []
+    steps = lambda a, b: [a + 0.1 * i for i in range(int(round((b - a) / 0.1)) + 1)]
+    for x in steps(0, 6):
+        for y in steps(0, 4):
+            pts += [(x, y, 0), (x, y, 3)]
+        for z in steps(0.1, 2.9):
+            pts += [(x, 0, z), (x, 4, z)]
+    for y in steps(0.1, 3.9):
+        for z in steps(0.1, 2.9):
+            pts += [(0, y, z), (6, y, z)]
+    return pts
+
+
+def test_a_map_segmented_into_floor_ceiling_and_walls(qstrrd, qstrr_bin, tmp_path):
+    from test_cli import Cli
+
+    cli = Cli(qstrr_bin, qstrrd.address)
+    (tmp_path / "room.xyz").write_text("".join(f"{x:.3f} {y:.3f} {z:.3f}\n"
+                                               for x, y, z in room_points()))
+    out = cli.out("map", "upload", str(tmp_path / "room.xyz"), "--worker", "mapper-1", "--robot",
+                  "robot-1", "--frame", "map", "--sensor-position", "3,2,1.5", "--time",
+                  "2026-12-12T05:00:00Z")
+    map_id = out.split()[1].rstrip(":")
+    doc = cli.json("map", "segment", map_id, "--min-points", "50", "--commit")
+    kinds = [s["conceptName"] for s in doc["segments"]]
+    assert kinds == ["Floor", "Ceiling", "Wall", "Wall", "Wall", "Wall"], kinds
+    assert doc["segments"][0]["normal"]["z"] == pytest.approx(1, abs=0.01)
+    assert doc["segments"][1]["normal"]["z"] == pytest.approx(-1, abs=0.01)
+    relations = {(r.get("subject", 0), r["relation"], r.get("object", 0)) for r in doc["relations"]}
+    assert (1, "above", 0) in relations and (0, "parallel", 1) in relations
+    assert sum(1 for r in relations if r[1] == "orthogonal") == 4 * 2 + 4  # walls to slabs, walls
+    with qstrr.Client(qstrrd.address) as kb:
+        floor = doc["segments"][0]["entityId"]
+        assert kb.get_entity(floor).concept == "Floor"
+        ceiling = doc["segments"][1]["entityId"]
+        assert [r.object for r in kb.relations(entity=ceiling, relation="above")] == [floor]
+        assert kb.reference_map  # the client knows the map API
+    text = cli.out("map", "segment", map_id, "--min-points", "50")
+    assert text.startswith("6 planes, 6 of them a floor, a ceiling or a wall")
+    err = cli.error("map", "segment", "map-nope")
+    assert "NOT_FOUND" in err
