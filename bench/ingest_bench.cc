@@ -36,6 +36,15 @@ std::filesystem::path FreshDir(const std::string& name) {
   return dir;
 }
 
+// qstrrd in process on a free loopback port with a fresh database in `dir`.
+absl::StatusOr<std::unique_ptr<qstrr::server::Server>> StartServer(
+    const std::filesystem::path& dir) {
+  qstrr::server::ServerOptions options;
+  options.listen = "127.0.0.1:0";
+  options.db_path = (dir / "kb.db").string();
+  return qstrr::server::Server::Start(options);
+}
+
 // A chunk of `n` points (packed float32 xyz) and its CRC-32.
 std::string ChunkBytes(int64_t n, int64_t first) {
   std::vector<float> xyz(3 * n);
@@ -94,10 +103,7 @@ void BM_UploadMap(benchmark::State& state) {
   for (auto _ : state) {
     state.PauseTiming();
     auto dir = FreshDir("upload");
-    qstrr::server::ServerOptions options;
-    options.listen = "127.0.0.1:0";
-    options.db_path = (dir / "kb.db").string();
-    auto server = qstrr::server::Server::Start(options);
+    auto server = StartServer(dir);
     if (!server.ok()) {
       state.SkipWithError(std::string(server.status().message()).c_str());
       return;
@@ -236,10 +242,7 @@ void BM_ReportOpis(benchmark::State& state) {
   for (auto _ : state) {
     state.PauseTiming();
     auto dir = FreshDir("opis");
-    qstrr::server::ServerOptions options;
-    options.listen = "127.0.0.1:0";
-    options.db_path = (dir / "kb.db").string();
-    auto server = qstrr::server::Server::Start(options);
+    auto server = StartServer(dir);
     if (!server.ok()) {
       state.SkipWithError(std::string(server.status().message()).c_str());
       return;

@@ -58,6 +58,22 @@ absl::StatusOr<std::pair<int64_t, WorkerSession>> FindSession(Connection& db,
   return std::make_pair((*stmt)->Int(0), ReadSession(**stmt));
 }
 
+// Records that the session applied message `seq`, which wrote row `ref` (of kind's table).
+absl::Status RecordMessage(Connection& db, int64_t session_key, int64_t seq, const char* kind,
+                           int64_t ref, TimeNs record_time) {
+  auto stmt = db.Prepare(
+      "INSERT INTO session_messages(session_key, seq, kind, ref_key, record_time) "
+      "VALUES (?1, ?2, ?3, ?4, ?5)");
+  if (!stmt.ok()) return stmt.status();
+  return (*stmt)
+      ->Bind(1, session_key)
+      .Bind(2, seq)
+      .Bind(3, absl::string_view(kind))
+      .Bind(4, ref)
+      .Bind(5, record_time)
+      .Run();
+}
+
 // Columns of map_uploads' header, from index `at`: frame_id, the pose (7), acquisition_time,
 // point_count, chunk_count, flags, crc32, label.
 constexpr const char* kHeaderColumns =
@@ -304,12 +320,9 @@ absl::StatusOr<ChunkResult> SqliteStore::AppendMapChunk(const ontology::MapChunk
     row.Bind(12, int64_t{c.crc32});
     if (auto r = row.Run(); !r.ok()) return r;
     const int64_t chunk_key = sqlite3_last_insert_rowid(db.raw());
-    auto message = db.Prepare(
-        "INSERT INTO session_messages(session_key, seq, kind, ref_key, record_time) "
-        "VALUES (?1, ?2, 'chunk', ?3, ?4)");
-    if (!message.ok()) return message.status();
-    (*message)->Bind(1, session_key).Bind(2, c.seq).Bind(3, chunk_key).Bind(4, record_time);
-    if (auto r = (*message)->Run(); !r.ok()) return r;
+    if (auto r = RecordMessage(db, session_key, c.seq, "chunk", chunk_key, record_time); !r.ok()) {
+      return r;
+    }
     if (!c.commit_map_id.empty()) {
       auto map = db.Prepare(
           "INSERT INTO maps(id, upload_key, last_chunk, record_time) VALUES (?1, ?2, ?3, ?4)");
@@ -553,12 +566,10 @@ absl::StatusOr<std::vector<ontology::OpiResult>> SqliteStore::AppendOpiReports(
       row.Bind(16, r.scan_map_id).Bind(17, int64_t{r.merged}).Bind(18, record_time);
       if (auto e = row.Run(); !e.ok()) return e;
       const int64_t observation = sqlite3_last_insert_rowid(db.raw());
-      auto message = db.Prepare(
-          "INSERT INTO session_messages(session_key, seq, kind, ref_key, record_time) "
-          "VALUES (?1, ?2, 'opi', ?3, ?4)");
-      if (!message.ok()) return message.status();
-      (*message)->Bind(1, session_key).Bind(2, r.seq).Bind(3, observation).Bind(4, record_time);
-      if (auto e = (*message)->Run(); !e.ok()) return e;
+      if (auto e = RecordMessage(db, session_key, r.seq, "opi", observation, record_time);
+          !e.ok()) {
+        return e;
+      }
       if (auto d = internal::WriteDerived(db, r.derived, record_time); !d.ok()) return d;
       auto count = db.Prepare("SELECT count(*) FROM opi_observations WHERE entity_key = ?1");
       if (!count.ok()) return count.status();
