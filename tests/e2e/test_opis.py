@@ -132,3 +132,51 @@ def test_the_python_client(kb):
     with pytest.raises(qstrr.QstrrError) as e:
         kb.report_opis(s, [{"label": "unicorn", "points": points, "observed": T1}])
     assert e.value.code == grpc.StatusCode.INVALID_ARGUMENT and "unicorn" in e.value.message
+
+
+def test_acknowledged_opis_survive_a_sigkill_once(qstrrd_factory):
+    import threading
+
+    server = qstrrd_factory()
+    with qstrr.Client(server.address) as kb:
+        s = building(kb)
+    acked = []
+    stop = threading.Event()
+
+    def worker():
+        try:
+            with qstrr.Client(server.address) as kb:
+                for b in range(1000):
+                    if stop.is_set():
+                        return
+                    batch = [report(s, 10 * b + k + 1, "backpack", cube(1 + 2.5 * k, 1 + 1.5 * b % 18))
+                             for k in range(10)]
+                    out = send(kb, *batch)
+                    acked.extend(o.entity_id for o in out)
+        except grpc.RpcError:
+            pass  # killed under it
+
+    thread = threading.Thread(target=worker)
+    thread.start()
+    while len(acked) < 50:
+        pass
+    server.kill()
+    stop.set()
+    thread.join()
+    server = qstrrd_factory(db_path=server.db_path)
+    with qstrr.Client(server.address) as kb:
+        session = kb.register_worker("mapper-1", "robot-1", "map")
+        assert session.last_seq % 10 == 0  # whole batches only
+        assert session.last_seq >= len(acked)
+        stored = {e.id for e in kb.list_entities(concept="Backpack")}
+        assert set(acked) <= stored  # every acknowledged OPI is there
+        observations = sum(len(stub(kb).ListObservations(
+            ingest_pb2.ListObservationsRequest(entity_id=e)).observations) for e in stored)
+        assert observations == session.last_seq  # each report once
+        # The worker resumes where the store says it stopped: a retry of the last batch is
+        # answered as before and applies nothing.
+        last = session.last_seq // 10 - 1
+        again = send(kb, *[report(s, 10 * last + k + 1, "backpack",
+                                  cube(1 + 2.5 * k, 1 + 1.5 * last % 18)) for k in range(10)])
+        assert kb.session(s.id).last_seq == session.last_seq
+        assert all(o.entity_id in stored for o in again)
