@@ -6,12 +6,14 @@
 #include <cstring>
 #include <random>
 #include <thread>
+#include <variant>
 
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "geometry/shapes.h"
 #include "ontology/validate.h"
+#include "reasoner/shape_solid.h"
 
 namespace qstrr::ingest {
 
@@ -330,27 +332,46 @@ absl::StatusOr<std::vector<reasoner::KnowledgeBase::OpiOutcome>> MapIngest::Repo
       return absl::InvalidArgumentError(
           absl::StrCat(where, ".confidence: ", in.confidence, " is not in [0, 1]"));
     }
-    if (in.xyz.size() % 12 != 0) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          where, ".xyz: ", in.xyz.size(), " bytes; it needs 12 (three float32) a point"));
-    }
-    if (auto bad = FirstNonFinite(in.xyz, 3)) {
-      static constexpr const char* kAxis[] = {"x", "y", "z"};
-      return absl::InvalidArgumentError(absl::StrCat(where, ".xyz: point ", bad->first, " ",
-                                                     kAxis[bad->second], " is not a finite number"));
-    }
-    const std::size_t n = in.xyz.size() / 12;
-    std::vector<Eigen::Vector3d> points(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      float v[3];
-      std::memcpy(v, in.xyz.data() + 12 * k, 12);
-      points[k] = {v[0], v[1], v[2]};
-    }
-    auto hull = geometry::ConvexHullVertices(points);
-    if (!hull.ok()) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          where, ".xyz: an OPI's shape is the convex hull of its points, which needs at least 4 "
-          "points not all in one plane (", n, " given): ", hull.status().message()));
+    ontology::ConvexHullShape shape;
+    if (in.mesh) {
+      if (!in.xyz.empty()) {
+        return absl::InvalidArgumentError(absl::StrCat(where, ": give xyz or mesh, not both"));
+      }
+      if (!std::holds_alternative<ontology::MeshShape>(*in.mesh)) {
+        return absl::InvalidArgumentError(absl::StrCat(where, ".mesh: must be a mesh"));
+      }
+      if (auto solid = reasoner::ToSolid(*in.mesh); !solid.ok()) {
+        return WithField(absl::StrCat(where, ".mesh"), solid.status());
+      }
+      // The observation keeps the mesh's vertices as its points.
+      const auto& m = std::get<ontology::MeshShape>(*in.mesh);
+      std::vector<float> v(m.vertices.begin(), m.vertices.end());
+      in.xyz.assign(reinterpret_cast<const char*>(v.data()), 4 * v.size());
+    } else {
+      if (in.xyz.size() % 12 != 0) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            where, ".xyz: ", in.xyz.size(), " bytes; it needs 12 (three float32) a point"));
+      }
+      if (auto bad = FirstNonFinite(in.xyz, 3)) {
+        static constexpr const char* kAxis[] = {"x", "y", "z"};
+        return absl::InvalidArgumentError(
+            absl::StrCat(where, ".xyz: point ", bad->first, " ", kAxis[bad->second],
+                         " is not a finite number"));
+      }
+      const std::size_t n = in.xyz.size() / 12;
+      std::vector<Eigen::Vector3d> points(n);
+      for (std::size_t k = 0; k < n; ++k) {
+        float v[3];
+        std::memcpy(v, in.xyz.data() + 12 * k, 12);
+        points[k] = {v[0], v[1], v[2]};
+      }
+      auto hull = geometry::ConvexHullVertices(points);
+      if (!hull.ok()) {
+        return absl::InvalidArgumentError(absl::StrCat(
+            where, ".xyz: an OPI's shape is the convex hull of its points, which needs at least 4 "
+            "points not all in one plane (", n, " given): ", hull.status().message()));
+      }
+      for (const auto& v : *hull) shape.points.insert(shape.points.end(), {v.x(), v.y(), v.z()});
     }
     if (auto s = ontology::ValidatePose(in.sensor_pose); !s.ok()) return field("sensor_pose", s);
     if (!in.scan_map_id.empty()) {
@@ -363,9 +384,11 @@ absl::StatusOr<std::vector<reasoner::KnowledgeBase::OpiOutcome>> MapIngest::Repo
     r.seq = in.seq;
     r.entity.concept_name = *concept_name;
     r.entity.label = in.label;
-    ontology::ConvexHullShape shape;
-    for (const auto& v : *hull) shape.points.insert(shape.points.end(), {v.x(), v.y(), v.z()});
-    r.entity.shape = std::move(shape);
+    if (in.mesh) {
+      r.entity.shape = *std::move(in.mesh);
+    } else {
+      r.entity.shape = std::move(shape);
+    }
     r.label = in.label;
     r.confidence = in.confidence;
     r.observed = in.observed;

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -95,6 +96,7 @@ class MapIngest {
     ontology::TimeNs observed = 0;
     ontology::Pose sensor_pose;
     std::string scan_map_id;
+    std::optional<ontology::Shape> mesh;  // instead of xyz: a mesh, its shape as given
   };
   absl::StatusOr<std::vector<reasoner::KnowledgeBase::OpiOutcome>> ReportOpis(
       std::vector<OpiReport> reports);

@@ -290,6 +290,11 @@ grpc::Status IngestService::ReportOpis(grpc::ServerContext*, const v1::ReportOpi
     in.observed = *t;
     in.sensor_pose = server::FromProto(p.sensor_pose());
     in.scan_map_id = p.scan_map_id();
+    if (p.has_mesh()) {
+      auto shape = server::FromProto(p.mesh(), absl::StrCat("reports[", i, "].mesh"));
+      if (!shape.ok()) return ToGrpcStatus(shape.status());
+      in.mesh = *std::move(shape);
+    }
     reports.push_back(std::move(in));
   }
   auto outcomes = ingest_->ReportOpis(std::move(reports));

@@ -180,3 +180,26 @@ def test_acknowledged_opis_survive_a_sigkill_once(qstrrd_factory):
                                   cube(1 + 2.5 * k, 1 + 1.5 * last % 18)) for k in range(10)])
         assert kb.session(s.id).last_seq == session.last_seq
         assert all(o.entity_id in stored for o in again)
+
+
+def box_mesh(lo, hi):
+    """A box as a closed mesh, its triangles counter-clockwise seen from outside."""
+    v = [(x, y, z) for z in (lo[2], hi[2]) for y in (lo[1], hi[1]) for x in (lo[0], hi[0])]
+    t = [(0, 2, 1), (1, 2, 3), (4, 5, 6), (5, 7, 6), (0, 1, 4), (1, 5, 4),
+         (2, 6, 3), (3, 6, 7), (0, 4, 2), (2, 4, 6), (1, 3, 5), (3, 7, 5)]
+    return qstrr.mesh(v, t)
+
+
+def test_an_opi_given_as_a_mesh(kb):
+    s = building(kb)
+    r = report(s, 1, "Box", b"")
+    r.mesh.CopyFrom(box_mesh((12, 12, 0.1), (12.5, 12.5, 0.6)))
+    out, = send(kb, r)
+    assert out.concept_name == "Box" and ("hall-2", "NTPP") in {(x.entity_id, x.relation)
+                                                               for x in out.relations}
+    assert kb.get_entity(out.entity_id).shape.WhichOneof("kind") == "mesh"
+    both = report(s, 2, "Box", cube(3, 3))
+    both.mesh.CopyFrom(box_mesh((0, 0, 0), (1, 1, 1)))
+    with pytest.raises(grpc.RpcError) as e:
+        send(kb, both)
+    assert e.value.code() == grpc.StatusCode.INVALID_ARGUMENT and "not both" in e.value.details()
