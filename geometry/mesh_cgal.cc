@@ -16,8 +16,10 @@
 #include <algorithm>
 #include <deque>
 #include <iterator>
+#include <limits>
 #include <map>
 
+#include "Eigen/Geometry"
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "geometry/internal/cgal_mesh.h"
@@ -118,10 +120,89 @@ bool AllCoplanar(const std::vector<Eigen::Vector3d>& points) {
   return true;
 }
 
+namespace {
+
+// The points less those strictly inside the hull of their extremes along 13 directions
+// (Akl-Toussaint): none of those can be a vertex of the whole hull, and most of a dense cloud's
+// points are. The points as they are when the extremes' hull is flat.
+std::vector<Point> WithoutInterior(const std::vector<Point>& pts) {
+  static constexpr int kDirections[13][3] = {{1, 0, 0},  {0, 1, 0},  {0, 0, 1},  {1, 1, 0},
+                                             {1, -1, 0}, {1, 0, 1},  {1, 0, -1}, {0, 1, 1},
+                                             {0, 1, -1}, {1, 1, 1},  {1, 1, -1}, {1, -1, 1},
+                                             {1, -1, -1}};
+  std::vector<std::size_t> extremes;
+  for (const auto& d : kDirections) {
+    std::size_t lo = 0, hi = 0;
+    double lo_v = std::numeric_limits<double>::max(), hi_v = std::numeric_limits<double>::lowest();
+    for (std::size_t i = 0; i < pts.size(); ++i) {
+      const double v = d[0] * pts[i].x() + d[1] * pts[i].y() + d[2] * pts[i].z();
+      if (v < lo_v) lo_v = v, lo = i;
+      if (v > hi_v) hi_v = v, hi = i;
+    }
+    extremes.push_back(lo);
+    extremes.push_back(hi);
+  }
+  std::sort(extremes.begin(), extremes.end());
+  extremes.erase(std::unique(extremes.begin(), extremes.end()), extremes.end());
+  std::vector<Point> corner;
+  for (std::size_t i : extremes) corner.push_back(pts[i]);
+  Mesh inner;
+  CGAL::convex_hull_3(corner.begin(), corner.end(), inner);
+  if (inner.number_of_faces() < 4) return pts;
+  double cx = 0, cy = 0, cz = 0;
+  for (const Point& p : corner) cx += p.x(), cy += p.y(), cz += p.z();
+  const Eigen::Vector3d centre(cx / corner.size(), cy / corner.size(), cz / corner.size());
+  // Each face's plane in doubles, facing out, with a margin far above the rounding of the
+  // products: only points inside by more than it are dropped, so no hull vertex can be.
+  struct Plane {
+    Eigen::Vector3d normal;
+    double offset;
+    double margin;
+  };
+  std::vector<Plane> planes;
+  double scale = 0;
+  for (const Point& p : corner) {
+    scale = std::max({scale, std::abs(p.x()), std::abs(p.y()), std::abs(p.z())});
+  }
+  for (Mesh::Face_index f : inner.faces()) {
+    std::vector<Eigen::Vector3d> v;
+    for (Mesh::Vertex_index x : CGAL::vertices_around_face(inner.halfedge(f), inner)) {
+      const Point& q = inner.point(x);
+      v.emplace_back(q.x(), q.y(), q.z());
+    }
+    Eigen::Vector3d n = (v[1] - v[0]).cross(v[2] - v[0]);
+    double offset = n.dot(v[0]);
+    const double margin = 1e-9 * n.norm() * (scale + 1);
+    const double side = n.dot(centre) - offset;
+    if (std::abs(side) <= margin) return pts;  // flat: no interior to speak of
+    if (side > 0) {
+      n = -n;
+      offset = -offset;
+    }
+    planes.push_back({n, offset, margin});
+  }
+  std::vector<Point> out;
+  for (const Point& p : pts) {
+    const Eigen::Vector3d v(p.x(), p.y(), p.z());
+    bool inside = true;
+    for (const Plane& plane : planes) {
+      if (plane.normal.dot(v) - plane.offset >= -plane.margin) {
+        inside = false;
+        break;
+      }
+    }
+    if (!inside) out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace
+
 TriangleMesh ConvexHullMesh(const std::vector<Eigen::Vector3d>& points) {
   std::vector<Point> pts;
   pts.reserve(points.size());
   for (const auto& p : points) pts.push_back(ToCgal(p));
+  if (pts.size() > 64) pts = WithoutInterior(pts);  // the same hull, for less
   Mesh hull;
   CGAL::convex_hull_3(pts.begin(), pts.end(), hull);
   TriangleMesh out;
