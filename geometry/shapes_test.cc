@@ -1,6 +1,7 @@
 #include "geometry/shapes.h"
 
 #include <cmath>
+#include <random>
 #include <map>
 #include <tuple>
 
@@ -207,6 +208,28 @@ TEST(MakeConvexHull, HullOfACubeAndInnerPoints) {
   EXPECT_EQ(h->mesh().vertices.size(), 8u);
   EXPECT_EQ(h->mesh().triangles.size(), 12u);
   EXPECT_TRUE(SolidFromMesh(h->mesh()).ok());
+}
+
+TEST(MakeConvexHull, ManyPointsKeepEveryHullVertex) {
+  // Thousands of points inside a cube and on its faces, and its corners: the hull is the cube,
+  // whatever is dropped before the hull is computed. A sphere's points are all on its hull.
+  std::mt19937 rng(9);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i < 5000; ++i) pts.emplace_back(u(rng), u(rng), u(rng));
+  for (int i = 0; i < 500; ++i) pts.emplace_back(u(rng), u(rng), 1);  // on the top face
+  for (int i = 0; i < 8; ++i) pts.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
+  auto cube = MakeConvexHull(pts);
+  ASSERT_TRUE(cube.ok()) << cube.status();
+  EXPECT_EQ(cube->mesh().vertices.size(), 8u);
+  std::vector<Eigen::Vector3d> sphere;
+  for (int i = 0; i < 400; ++i) {
+    const Eigen::Vector3d d(u(rng) - 0.5, u(rng) - 0.5, u(rng) - 0.5);
+    sphere.push_back(d.normalized());
+  }
+  auto ball = MakeConvexHull(sphere);
+  ASSERT_TRUE(ball.ok()) << ball.status();
+  EXPECT_EQ(ball->mesh().vertices.size(), 400u);
 }
 
 Polygon2 Square(double x0, double y0, double x1, double y1) {
