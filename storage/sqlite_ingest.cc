@@ -374,7 +374,15 @@ absl::StatusOr<MapInfo> SqliteStore::GetMap(const std::string& map_id,
 absl::Status SqliteStore::ReadMapChunks(
     const std::string& map_id,
     const std::function<absl::Status(const ontology::MapChunkRecord&)>& chunk) {
-  return Read([&](Connection& db) -> absl::Status {
+  // Where the chunks are, in one short read transaction; then their points, outside it (a
+  // committed chunk's bytes never change), so a slow reader holds no snapshot open.
+  struct Where {
+    ontology::MapChunkRecord record;
+    int64_t offset = 0;
+    int64_t sizes[4] = {0, 0, 0, 0};
+  };
+  std::vector<Where> chunks;
+  absl::Status s = Read([&](Connection& db) -> absl::Status {
     auto stmt = db.Prepare(
         "SELECT c.idx, c.points, c.points_so_far, c.crc_so_far, c.blob_offset, c.xyz_bytes, "
         "c.normals_bytes, c.intensity_bytes, c.labels_bytes, u.upload_id, c.crc32 FROM maps m "
@@ -382,45 +390,50 @@ absl::Status SqliteStore::ReadMapChunks(
         "WHERE m.id = ?1 ORDER BY c.idx");
     if (!stmt.ok()) return stmt.status();
     (*stmt)->Bind(1, map_id);
-    bool any = false;
-    auto s = internal::ForEachRow(**stmt, [&](Statement& row) -> absl::StatusOr<bool> {
-      any = true;
-      ontology::MapChunkRecord c;
-      c.index = static_cast<int32_t>(row.Int(0));
-      c.points = row.Int(1);
-      c.points_so_far = row.Int(2);
-      c.crc_so_far = static_cast<uint32_t>(row.Int(3));
-      int64_t at = row.Int(4);
-      for (auto [column, part] : {std::pair{5, &c.xyz}, std::pair{6, &c.normals},
-                                  std::pair{7, &c.intensity}, std::pair{8, &c.labels}}) {
-        part->resize(static_cast<std::size_t>(row.Int(column)));
-        std::size_t done = 0;
-        while (done < part->size()) {
-          const ssize_t n = ::pread(points_fd_, part->data() + done, part->size() - done, at);
-          if (n <= 0) {
-            if (n < 0 && errno == EINTR) continue;
-            return absl::DataLossError(absl::StrCat(
-                "map '", map_id, "' chunk ", c.index, ": the points file ends before byte ", at,
-                n < 0 ? absl::StrCat(" (", std::strerror(errno), ")") : ""));
-          }
-          done += static_cast<std::size_t>(n);
-          at += n;
-        }
-      }
-      c.upload_id = row.Text(9);
-      c.crc32 = static_cast<uint32_t>(row.Int(10));
-      if (ChunkCrc(c) != c.crc32) {
-        return absl::DataLossError(absl::StrCat(
-            "map '", map_id, "' chunk ", c.index, ": its points in the points file do not match "
-            "their checksum (the file was damaged or replaced)"));
-      }
-      if (auto r = chunk(c); !r.ok()) return r;
+    return internal::ForEachRow(**stmt, [&](Statement& row) -> absl::StatusOr<bool> {
+      Where w;
+      w.record.index = static_cast<int32_t>(row.Int(0));
+      w.record.points = row.Int(1);
+      w.record.points_so_far = row.Int(2);
+      w.record.crc_so_far = static_cast<uint32_t>(row.Int(3));
+      w.offset = row.Int(4);
+      for (int k = 0; k < 4; ++k) w.sizes[k] = row.Int(5 + k);
+      w.record.upload_id = row.Text(9);
+      w.record.crc32 = static_cast<uint32_t>(row.Int(10));
+      chunks.push_back(std::move(w));
       return true;
     });
-    if (!s.ok()) return s;
-    if (!any) return absl::NotFoundError(absl::StrCat("unknown map '", map_id, "'"));
-    return absl::OkStatus();
   });
+  if (!s.ok()) return s;
+  if (chunks.empty()) return absl::NotFoundError(absl::StrCat("unknown map '", map_id, "'"));
+  for (Where& w : chunks) {
+    ontology::MapChunkRecord& c = w.record;
+    int64_t at = w.offset;
+    std::string* parts[4] = {&c.xyz, &c.normals, &c.intensity, &c.labels};
+    for (int k = 0; k < 4; ++k) {
+      std::string& part = *parts[k];
+      part.resize(static_cast<std::size_t>(w.sizes[k]));
+      std::size_t done = 0;
+      while (done < part.size()) {
+        const ssize_t n = ::pread(points_fd_, part.data() + done, part.size() - done, at);
+        if (n <= 0) {
+          if (n < 0 && errno == EINTR) continue;
+          return absl::DataLossError(absl::StrCat(
+              "map '", map_id, "' chunk ", c.index, ": the points file ends before byte ", at,
+              n < 0 ? absl::StrCat(" (", std::strerror(errno), ")") : ""));
+        }
+        done += static_cast<std::size_t>(n);
+        at += n;
+      }
+    }
+    if (ChunkCrc(c) != c.crc32) {
+      return absl::DataLossError(absl::StrCat(
+          "map '", map_id, "' chunk ", c.index, ": its points in the points file do not match "
+          "their checksum (the file was damaged or replaced)"));
+    }
+    if (auto r = chunk(c); !r.ok()) return r;
+  }
+  return absl::OkStatus();
 }
 
 absl::StatusOr<ontology::MapPage> SqliteStore::ListMaps(const ontology::MapQuery& q) {
