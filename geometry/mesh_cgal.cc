@@ -170,9 +170,12 @@ std::vector<Point> WithoutInterior(const std::vector<Point>& pts) {
       const Point& q = inner.point(x);
       v.emplace_back(q.x(), q.y(), q.z());
     }
-    Eigen::Vector3d n = (v[1] - v[0]).cross(v[2] - v[0]);
+    const Eigen::Vector3d e1 = v[1] - v[0], e2 = v[2] - v[0];
+    Eigen::Vector3d n = e1.cross(e2);
     double offset = n.dot(v[0]);
-    const double margin = 1e-9 * n.norm() * (scale + 1);
+    // The rounding of n grows with |e1| |e2| (not with |n|, small for a sliver facet), that of
+    // n . p with the coordinates' scale.
+    const double margin = 1e-9 * e1.norm() * e2.norm() * (scale + 1);
     const double side = n.dot(centre) - offset;
     if (std::abs(side) <= margin) return pts;  // flat: no interior to speak of
     if (side > 0) {

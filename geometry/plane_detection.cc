@@ -44,15 +44,23 @@ absl::StatusOr<std::vector<PlaneRegion>> DetectPlanes(const std::vector<float>& 
   if (!normals.empty() && normals.size() != xyz.size()) {
     return absl::InvalidArgumentError("plane detection: the normals do not match the points");
   }
+  // Normals of (nearly) zero length say nothing: estimate them all then.
+  bool given = !normals.empty();
+  for (std::size_t i = 0; given && i < n; ++i) {
+    const double len2 = double{normals[3 * i]} * normals[3 * i] +
+                        double{normals[3 * i + 1]} * normals[3 * i + 1] +
+                        double{normals[3 * i + 2]} * normals[3 * i + 2];
+    if (!(len2 > 1e-12)) given = false;
+  }
   PointSet points(/*with_normal_map=*/true);
   points.reserve(n);
   for (std::size_t i = 0; i < n; ++i) {
     auto it = points.insert(Point(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]));
-    if (!normals.empty()) {
+    if (given) {
       points.normal(*it) = Vector(normals[3 * i], normals[3 * i + 1], normals[3 * i + 2]);
     }
   }
-  if (normals.empty()) {
+  if (!given) {
     CGAL::pca_estimate_normals<CGAL::Sequential_tag>(
         points, o.neighbours,
         points.parameters().point_map(points.point_map()).normal_map(points.normal_map()));

@@ -1,6 +1,6 @@
 // Planes in point clouds by region growing (CGAL's Shape_detection): what a scan's floor,
 // ceiling and walls are made of (ingest/segment.h labels them). Normals are estimated (PCA over
-// each point's k nearest neighbours) when the cloud has none.
+// each point's k nearest neighbours) when the cloud has none, or some of zero length.
 #ifndef QSTRR_GEOMETRY_PLANE_DETECTION_H_
 #define QSTRR_GEOMETRY_PLANE_DETECTION_H_
 

@@ -8,6 +8,7 @@
 #include <thread>
 #include <variant>
 
+#include "absl/container/flat_hash_map.h"
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -395,8 +396,22 @@ absl::StatusOr<std::vector<reasoner::KnowledgeBase::OpiOutcome>> MapIngest::Repo
     r.sensor_pose = in.sensor_pose;
     r.xyz = std::move(in.xyz);
     r.scan_map_id = in.scan_map_id;
+    // What a retry must repeat: the label, the time, the points.
+    r.content_crc = Crc(Crc(Crc(0, r.label), absl::string_view(reinterpret_cast<const char*>(
+                                                              &r.observed), sizeof r.observed)),
+                        r.xyz);
     return absl::OkStatus();
   };
+  absl::flat_hash_map<std::string, int64_t> previous;
+  for (std::size_t i = 0; i < reports.size(); ++i) {
+    auto [it, added] = previous.try_emplace(reports[i].session_id, reports[i].seq);
+    if (!added && reports[i].seq <= it->second) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "reports[", i, "].seq: ", reports[i].seq, " is not after the batch's previous report "
+          "of its session (", it->second, ")"));
+    }
+    it->second = reports[i].seq;
+  }
   std::vector<absl::Status> status(reports.size());
   auto run = [&](std::size_t first, std::size_t step) {
     for (std::size_t i = first; i < reports.size(); i += step) status[i] = one(i);
@@ -423,8 +438,18 @@ absl::StatusOr<MapIngest::SegmentResult> MapIngest::SegmentMap(const std::string
   std::vector<float> normals;
   auto xyz = Points(map_id, &normals);
   if (!xyz.ok()) return xyz.status();
+  // Where the sensor was; a header without a sensor pose (the identity) means the middle of the
+  // cloud, which is inside the room it scanned.
   const auto& p = info->header.sensor_pose.position;
-  auto segmentation = SegmentCloud(*xyz, normals, {p.x, p.y, p.z}, options);
+  Eigen::Vector3d sensor(p.x, p.y, p.z);
+  if (info->header.sensor_pose == ontology::Pose{} && !xyz->empty()) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (std::size_t i = 0; i + 2 < xyz->size(); i += 3) {
+      sum += Eigen::Vector3d((*xyz)[i], (*xyz)[i + 1], (*xyz)[i + 2]);
+    }
+    sensor = sum / static_cast<double>(xyz->size() / 3);
+  }
+  auto segmentation = SegmentCloud(*xyz, normals, sensor, options);
   if (!segmentation.ok()) return segmentation.status();
   SegmentResult out;
   out.segmentation = *std::move(segmentation);

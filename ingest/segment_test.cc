@@ -59,6 +59,14 @@ TEST(Segment, ARoomHasItsFloorCeilingAndFourWalls) {
   }
 }
 
+TEST(Segment, NormalsOfZeroLengthAreEstimated) {
+  const std::vector<float> xyz = Room();
+  const std::vector<float> zero(xyz.size(), 0.0f);
+  auto seg = SegmentCloud(xyz, zero, {3, 2, 1.5}, {});
+  ASSERT_TRUE(seg.ok()) << seg.status();
+  EXPECT_EQ(seg->segments.size(), 6u);
+}
+
 TEST(Segment, BadOptionsAreRefused) {
   SegmentOptions o;
   o.planes.max_distance = 0;

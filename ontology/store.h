@@ -273,6 +273,7 @@ struct OpiRecord {
   Pose sensor_pose;
   std::string xyz;         // the points, packed float32 (into the points file)
   std::string scan_map_id;
+  uint32_t content_crc = 0;  // of label, observed and points: a retry must match it
   DerivedFacts derived;
 };
 

@@ -356,11 +356,26 @@ absl::StatusOr<std::vector<KnowledgeBase::OpiOutcome>> KnowledgeBase::IngestOpis
         continue;
       }
       absl::ReaderMutexLock ontology_lock(&mutex_);
-      auto same = monitor_->Overlapping(**solid, r.entity.concept_name);
-      if (!same.ok()) return same.status();
+      auto overlapping = monitor_->Overlapping(**solid, r.entity.concept_name);
+      if (!overlapping.ok()) return overlapping.status();
+      // Only an object reported before is seen again (not a wall or a floor an OPI's label
+      // happens to name): the first in id order, observed before this.
+      std::optional<std::string> same;
+      for (const std::string& id : *overlapping) {
+        auto seen = store_->ListObservations(id);
+        if (!seen.ok() || seen->empty()) continue;
+        if (seen->back().observed > r.observed) {
+          return absl::FailedPreconditionError(absl::StrCat(
+              "reports[", i, "]: observed at ", ontology::FormatTime(r.observed),
+              ", before the newest observation of '", id, "' it is merged into (",
+              ontology::FormatTime(seen->back().observed), "): report in time order"));
+        }
+        same = id;
+        break;
+      }
       moved = true;
-      if (!same->empty()) {
-        r.entity.id = same->front();  // the same object seen again
+      if (same) {
+        r.entity.id = *same;  // the same object seen again
         r.merged = true;
         if (auto s = monitor_->UpdateSolid(r.entity.id, **solid); !s.ok()) return s;
       } else {

@@ -202,6 +202,7 @@ CREATE TABLE opi_observations(
   points INTEGER NOT NULL,
   blob_offset INTEGER NOT NULL,
   scan_map_id TEXT NOT NULL,
+  content_crc INTEGER NOT NULL,
   merged INTEGER NOT NULL,
   record_time INTEGER NOT NULL);
 CREATE INDEX opi_observations_by_entity ON opi_observations(entity_key, key);

@@ -528,16 +528,18 @@ absl::StatusOr<std::vector<ontology::OpiResult>> SqliteStore::AppendOpiReports(
         // A retry: what that message did.
         auto stmt = db.Prepare(
             "SELECT e.id, o.merged, o.record_time, (SELECT count(*) FROM opi_observations p "
-            "WHERE p.entity_key = o.entity_key AND p.key <= o.key) FROM session_messages m "
+            "WHERE p.entity_key = o.entity_key AND p.key <= o.key), o.content_crc "
+            "FROM session_messages m "
             "JOIN opi_observations o ON o.key = m.ref_key JOIN entities e ON e.key = o.entity_key "
             "WHERE m.session_key = ?1 AND m.seq = ?2 AND m.kind = 'opi'");
         if (!stmt.ok()) return stmt.status();
         (*stmt)->Bind(1, session_key).Bind(2, r.seq);
         auto row = (*stmt)->Step();
         if (!row.ok()) return row.status();
-        if (!*row) {
+        if (!*row || static_cast<uint32_t>((*stmt)->Int(4)) != r.content_crc) {
           return absl::FailedPreconditionError(absl::StrCat(
-              where, "seq ", r.seq, " was applied already to something else than an OPI report"));
+              where, "seq ", r.seq, " was applied already to another message (a retry must ",
+              "repeat the message)"));
         }
         out.push_back({r.seq, (*stmt)->Text(0), (*stmt)->Int(1) != 0,
                        static_cast<int32_t>((*stmt)->Int(3)), (*stmt)->Int(2), true});
@@ -566,8 +568,8 @@ absl::StatusOr<std::vector<ontology::OpiResult>> SqliteStore::AppendOpiReports(
       auto insert = db.Prepare(
           "INSERT INTO opi_observations(entity_key, session_key, seq, label, confidence, "
           "observed, px, py, pz, qw, qx, qy, qz, points, blob_offset, scan_map_id, merged, "
-          "record_time) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, ?13, ?14, "
-          "?15, ?16, ?17, ?18)");
+          "record_time, content_crc) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, "
+          "?13, ?14, ?15, ?16, ?17, ?18, ?19)");
       if (!insert.ok()) return insert.status();
       const auto& p = r.sensor_pose.position;
       const auto& q = r.sensor_pose.orientation;
@@ -577,6 +579,7 @@ absl::StatusOr<std::vector<ontology::OpiResult>> SqliteStore::AppendOpiReports(
       row.Bind(9, p.z).Bind(10, q.w).Bind(11, q.x).Bind(12, q.y).Bind(13, q.z);
       row.Bind(14, static_cast<int64_t>(r.xyz.size() / 12)).Bind(15, *offset);
       row.Bind(16, r.scan_map_id).Bind(17, int64_t{r.merged}).Bind(18, record_time);
+      row.Bind(19, int64_t{r.content_crc});
       if (auto e = row.Run(); !e.ok()) return e;
       const int64_t observation = sqlite3_last_insert_rowid(db.raw());
       if (auto e = RecordMessage(db, session_key, r.seq, "opi", observation, record_time);

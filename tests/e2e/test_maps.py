@@ -366,5 +366,10 @@ def test_a_map_segmented_into_floor_ceiling_and_walls(qstrrd, qstrr_bin, tmp_pat
         assert kb.reference_map  # the client knows the map API
     text = cli.out("map", "segment", map_id, "--min-points", "50")
     assert text.startswith("6 planes, 6 of them a floor, a ceiling or a wall")
+    # Without a sensor pose the middle of the cloud stands for the sensor.
+    out = cli.out("map", "upload", str(tmp_path / "room.xyz"), "--worker", "mapper-1", "--robot",
+                  "robot-1", "--frame", "map", "--upload-id", "room-no-pose")
+    doc = cli.json("map", "segment", out.split()[1].rstrip(":"), "--min-points", "50")
+    assert [s["conceptName"] for s in doc["segments"]][:2] == ["Floor", "Ceiling"]
     err = cli.error("map", "segment", "map-nope")
     assert "NOT_FOUND" in err

@@ -203,3 +203,30 @@ def test_an_opi_given_as_a_mesh(kb):
     with pytest.raises(grpc.RpcError) as e:
         send(kb, both)
     assert e.value.code() == grpc.StatusCode.INVALID_ARGUMENT and "not both" in e.value.details()
+
+
+def test_reports_out_of_order_or_changed_are_refused(kb):
+    s = building(kb)
+    with pytest.raises(grpc.RpcError) as e:  # one seq twice in a batch
+        send(kb, report(s, 1, "backpack", cube(3, 3)), report(s, 1, "suitcase", cube(6, 3)))
+    assert e.value.code() == grpc.StatusCode.INVALID_ARGUMENT and "not after" in e.value.details()
+    send(kb, report(s, 1, "backpack", cube(3, 3)))
+    with pytest.raises(grpc.RpcError) as e:  # a "retry" that is another report
+        send(kb, report(s, 1, "suitcase", cube(8, 8)))
+    assert e.value.code() == grpc.StatusCode.FAILED_PRECONDITION
+    assert "retry must repeat" in e.value.details()
+    later = T1 + datetime.timedelta(hours=2)
+    send(kb, report(s, 2, "backpack", cube(3.05, 3), at=later))
+    with pytest.raises(grpc.RpcError) as e:  # seen again, but before the newest observation
+        send(kb, report(s, 3, "backpack", cube(3.1, 3), at=T1 + datetime.timedelta(hours=1)))
+    assert e.value.code() == grpc.StatusCode.FAILED_PRECONDITION and "time order" in e.value.details()
+    assert kb.session(s.id).last_seq == 2
+
+
+def test_an_opi_is_not_merged_into_a_building_part(kb):
+    s = building(kb)
+    kb.create_entity("Wall", id="wall-north", shape=qstrr.box((0, 19.8, 0), (30, 20, 5)),
+                     valid_time=BEFORE)
+    out, = send(kb, report(s, 1, "wall", cube(10, 19.7)))
+    assert not out.merged and out.entity_id != "wall-north"
+    assert kb.get_entity("wall-north").shape.WhichOneof("kind") == "box"
