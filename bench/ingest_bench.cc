@@ -22,28 +22,15 @@
 #include "ingest/change_detection.h"
 #include "qstrr/v1/entity.grpc.pb.h"
 #include "qstrr/v1/ingest.grpc.pb.h"
+#include "bench/bench_util.h"
 #include "server/server.h"
 
 namespace {
 
 constexpr int64_t kPoints = 20'000'000;
 
-std::filesystem::path FreshDir(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() /
-             ("qstrr_bench_" + std::to_string(::getpid()) + "_" + name);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
-// qstrrd in process on a free loopback port with a fresh database in `dir`.
-absl::StatusOr<std::unique_ptr<qstrr::server::Server>> StartServer(
-    const std::filesystem::path& dir) {
-  qstrr::server::ServerOptions options;
-  options.listen = "127.0.0.1:0";
-  options.db_path = (dir / "kb.db").string();
-  return qstrr::server::Server::Start(options);
-}
+using qstrr::bench::FreshDir;
+using qstrr::bench::StartServer;
 
 // A chunk of `n` points (packed float32 xyz) and its CRC-32.
 std::string ChunkBytes(int64_t n, int64_t first) {
@@ -108,10 +95,7 @@ void BM_UploadMap(benchmark::State& state) {
       state.SkipWithError(std::string(server.status().message()).c_str());
       return;
     }
-    grpc::ChannelArguments args;
-    args.SetMaxSendMessageSize(64 << 20);
-    auto channel = grpc::CreateCustomChannel("127.0.0.1:" + std::to_string((*server)->port()),
-                                             grpc::InsecureChannelCredentials(), args);
+    auto channel = server->channel;
     auto stub = qstrr::v1::IngestService::NewStub(channel);
     qstrr::v1::WorkerSession session;
     {
@@ -153,10 +137,7 @@ void BM_UploadMap(benchmark::State& state) {
     if (!status.ok() || ack.map_id().empty()) {
       state.SkipWithError(("upload: " + status.error_message()).c_str());
     }
-    (*server)->Shutdown(absl::Seconds(5));
-    (*server)->Wait();
-    server->reset();
-    std::filesystem::remove_all(dir);
+    server->Stop(dir);
     ++run;
     state.ResumeTiming();
   }
@@ -247,8 +228,7 @@ void BM_ReportOpis(benchmark::State& state) {
       state.SkipWithError(std::string(server.status().message()).c_str());
       return;
     }
-    auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string((*server)->port()),
-                                       grpc::InsecureChannelCredentials());
+    auto channel = server->channel;
     auto entities = qstrr::v1::EntityService::NewStub(channel);
     for (int i = 0; i < 10000; ++i) {
       grpc::ClientContext ctx;
@@ -301,10 +281,7 @@ void BM_ReportOpis(benchmark::State& state) {
     }
     state.PauseTiming();
     state.counters["events"] = static_cast<double>(events);
-    (*server)->Shutdown(absl::Seconds(5));
-    (*server)->Wait();
-    server->reset();
-    std::filesystem::remove_all(dir);
+    server->Stop(dir);
     state.ResumeTiming();
   }
   state.counters["opis_per_second"] =

@@ -17,6 +17,7 @@
 #include "qstrr/v1/entity.grpc.pb.h"
 #include "qstrr/v1/event.grpc.pb.h"
 #include "qstrr/v1/pose.grpc.pb.h"
+#include "bench/bench_util.h"
 #include "server/server.h"
 
 namespace {
@@ -25,42 +26,8 @@ constexpr int kEntities = 100;
 constexpr int64_t kSamplesPerRun = 400000;
 constexpr int64_t kStart = 1'700'000'000'000'000'000;  // ns
 
-std::filesystem::path FreshDir(const std::string& name) {
-  auto dir = std::filesystem::temp_directory_path() /
-             ("qstrr_bench_" + std::to_string(::getpid()) + "_" + name);
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  return dir;
-}
-
-// qstrrd in process on a free loopback port with a fresh database in `dir`, and a channel to it.
-struct InProcess {
-  std::unique_ptr<qstrr::server::Server> server;
-  std::shared_ptr<grpc::Channel> channel;
-
-  // Stops the server and removes its folder.
-  void Stop(const std::filesystem::path& dir) {
-    Shutdown();
-    std::filesystem::remove_all(dir);
-  }
-  void Shutdown() {
-    server->Shutdown(absl::Seconds(5));
-    server->Wait();
-    server.reset();
-  }
-};
-
-absl::StatusOr<InProcess> StartServer(const std::filesystem::path& dir, bool monitor = true) {
-  qstrr::server::ServerOptions options;
-  options.listen = "127.0.0.1:0";
-  options.db_path = (dir / "kb.db").string();
-  options.monitor = monitor;
-  auto server = qstrr::server::Server::Start(options);
-  if (!server.ok()) return server.status();
-  auto channel = grpc::CreateChannel("127.0.0.1:" + std::to_string((*server)->port()),
-                                     grpc::InsecureChannelCredentials());
-  return InProcess{*std::move(server), std::move(channel)};
-}
+using qstrr::bench::FreshDir;
+using qstrr::bench::StartServer;
 
 void Check(int rc, sqlite3* db) {
   if (rc != SQLITE_OK && rc != SQLITE_DONE && rc != SQLITE_ROW) {
