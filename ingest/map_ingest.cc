@@ -460,7 +460,9 @@ absl::StatusOr<MapIngest::SegmentResult> MapIngest::SegmentMap(const std::string
     e.concept_name = seg.concept_name;
     e.label = absl::StrCat(absl::AsciiStrToLower(seg.concept_name), " of map ", map_id);
     ontology::ConvexHullShape shape;
-    for (const auto& v : seg.hull) shape.points.insert(shape.points.end(), {v.x(), v.y(), v.z()});
+    for (const auto& v : seg.mesh.vertices) {
+      shape.points.insert(shape.points.end(), {v.x(), v.y(), v.z()});
+    }
     e.shape = std::move(shape);
     auto created = kb_->CreateEntity(std::move(e), from);
     if (!created.ok()) return created.status();

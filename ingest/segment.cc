@@ -46,7 +46,6 @@ absl::StatusOr<Segmentation> SegmentCloud(const std::vector<float>& xyz,
     auto solid = geometry::MakeConvexHull(thick);
     if (!solid.ok()) continue;  // a degenerate region (all points on one line)
     s.mesh = solid->mesh();
-    s.hull = s.mesh.vertices;
     (s.concept_name == "Floor" ? floors : s.concept_name == "Ceiling" ? ceilings : walls)
         .push_back(std::move(s));
   }

@@ -28,8 +28,7 @@ struct Segment {
   Eigen::Vector3d normal;    // oriented as above
   Eigen::Vector3d centroid;
   int64_t point_count = 0;
-  std::vector<Eigen::Vector3d> hull;  // the vertices of its (thickened) hull
-  geometry::TriangleMesh mesh;
+  geometry::TriangleMesh mesh;  // its points' hull, `thickness` thick
 };
 
 struct SegmentRelation {

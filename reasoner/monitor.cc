@@ -38,7 +38,6 @@ struct Monitor::Entity {
   Entity* parent = nullptr;
   std::vector<Entity*> children;
   Pose offset;
-  geometry::Joint::Kind joint = geometry::Joint::Kind::kFixed;
   std::uint64_t handle = 0;
   bool indexed = false;
   // The entities it has a pair with, and the latest frontier of those pairs.
@@ -155,13 +154,11 @@ absl::StatusOr<MonitorUpdate> Monitor::Attach(const std::string& child,
                                                         "' would close a cycle of attachments"));
     }
   }
-  const geometry::Joint::Kind kind = joint.kind;
   auto motion =
       geometry::Trajectory::Attached(&p->second->motion, offset, std::move(joint), since, ce.rest);
   if (!motion.ok()) return motion.status();
   ce.parent = p->second.get();
   ce.offset = offset;
-  ce.joint = kind;
   ce.motion = *std::move(motion);  // in place: its children's pointer stays valid
   p->second->children.push_back(&ce);
   if (ce.indexed) {
@@ -184,7 +181,7 @@ Instant Monitor::Newest(const Entity& e) const {
   if (e.parent != nullptr) {
     Instant n = Newest(*e.parent);
     const auto& values = e.motion.joint().values;
-    if (e.joint != geometry::Joint::Kind::kFixed && !values.empty()) {
+    if (e.motion.joint().kind != geometry::Joint::Kind::kFixed && !values.empty()) {
       n = std::min(n, values.back().first);
     }
     return n;
@@ -271,7 +268,7 @@ absl::Status Monitor::CheckJointValues(const std::string& id,
     return absl::NotFoundError(absl::StrCat("the monitor does not follow '", id, "'"));
   }
   const Entity& e = *it->second;
-  if (e.parent == nullptr || e.joint == geometry::Joint::Kind::kFixed) {
+  if (e.parent == nullptr || e.motion.joint().kind == geometry::Joint::Kind::kFixed) {
     return absl::FailedPreconditionError(absl::StrCat("'", id, "' has no hinge or slider to move"));
   }
   const auto& own = e.motion.joint().values;
@@ -404,29 +401,32 @@ absl::Status Monitor::Follow(Entity& a, Entity& b, Instant from, Instant to,
                               Transition{from, it->second->current, track->initial});
   }
   Pair& pair = *it->second;
+  Apply(a, b, track->transitions, pair, update);
+  if (track->transitions.empty()) pair.current = track->initial;
+  pair.frontier = to;
+  a.followed_to = std::max(a.followed_to, to);
+  b.followed_to = std::max(b.followed_to, to);
+  return absl::OkStatus();
+}
+
+void Monitor::Apply(const Entity& a, const Entity& b, const std::vector<Transition>& transitions,
+                    Pair& pair, MonitorUpdate* update) {
   std::vector<Transition> converse;
-  for (const Transition& t : track->transitions) {
+  for (const Transition& t : transitions) {
     update->changes.push_back({a.id, b.id, t.time, t.to});
     pair.log.push_back({t.time, t.to});
     converse.push_back({t.time, geometry::Converse(t.from), geometry::Converse(t.to)});
   }
   // One pattern list at a time: the cache may move its entries when it grows.
   for (const DerivedEvent& e :
-       pair.forward.Advance(track->transitions, Patterns(a.concept_name, b.concept_name))) {
+       pair.forward.Advance(transitions, Patterns(a.concept_name, b.concept_name))) {
     update->events.push_back({e.type, a.id, b.id, e.time});
   }
   for (const DerivedEvent& e :
        pair.backward.Advance(converse, Patterns(b.concept_name, a.concept_name))) {
     update->events.push_back({e.type, b.id, a.id, e.time});
   }
-  if (!track->transitions.empty())
-    pair.current = track->transitions.back().to;
-  else
-    pair.current = track->initial;
-  pair.frontier = to;
-  a.followed_to = std::max(a.followed_to, to);
-  b.followed_to = std::max(b.followed_to, to);
-  return absl::OkStatus();
+  if (!transitions.empty()) pair.current = transitions.back().to;
 }
 
 bool Monitor::RewindPair(Pair& pair, const Entity& a, const Entity& b, Instant t) {
@@ -615,22 +615,9 @@ absl::StatusOr<Monitor::Arrival> Monitor::Arrive(const std::string& id, Instant 
     Pair& pair = *p->second;
     pair.frontier = std::max(pair.frontier, t);
     if (pair.current == *r) continue;
-    const std::vector<Rcc8> path = TransitionPath(pair.current, *r);
-    std::vector<Transition> forward, backward;
-    for (std::size_t i = 1; i < path.size(); ++i) {
-      forward.push_back({t, path[i - 1], path[i]});
-      backward.push_back({t, geometry::Converse(path[i - 1]), geometry::Converse(path[i])});
-      out.update.changes.push_back({a.id, b.id, t, path[i]});
-      pair.log.push_back({t, path[i]});
-    }
-    for (const DerivedEvent& ev : pair.forward.Advance(forward, Patterns(a.concept_name, b.concept_name))) {
-      out.update.events.push_back({ev.type, a.id, b.id, ev.time});
-    }
-    for (const DerivedEvent& ev :
-         pair.backward.Advance(backward, Patterns(b.concept_name, a.concept_name))) {
-      out.update.events.push_back({ev.type, b.id, a.id, ev.time});
-    }
-    pair.current = *r;
+    std::vector<Transition> transitions;
+    RecordChange(pair.current, *r, t, &transitions);
+    Apply(a, b, transitions, pair, &out.update);
     ++out.update.pairs_tracked;
   }
   return out;

@@ -181,6 +181,10 @@ class Monitor {
   absl::StatusOr<MonitorUpdate> Refollow(const absl::flat_hash_map<const Entity*, Instant>& changed,
                                          const std::vector<Entity*>& order);
   absl::Status Follow(Entity& a, Entity& b, Instant from, Instant to, MonitorUpdate* update);
+  // Records the pair's transitions (a's relation to b, in time order): its changes, its log,
+  // its states, the events they complete (both ways round), its current relation.
+  void Apply(const Entity& a, const Entity& b, const std::vector<Transition>& transitions,
+             Pair& pair, MonitorUpdate* update);
   // Takes a pair back to instant t (< its frontier): its state then, from its log. False when
   // it was not followed at t (it is to be dropped).
   bool RewindPair(Pair& pair, const Entity& a, const Entity& b, Instant t);

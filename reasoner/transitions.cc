@@ -39,13 +39,12 @@ class Prober {
   int probes_ = 0;
 };
 
-// Records the change from `from` to `to` at `t`, through the states it skipped.
-void Record(Rcc8 from, Rcc8 to, Instant t, std::vector<Transition>* out) {
+}  // namespace
+
+void RecordChange(Rcc8 from, Rcc8 to, Instant t, std::vector<Transition>* out) {
   const std::vector<Rcc8> path = TransitionPath(from, to);
   for (std::size_t i = 1; i < path.size(); ++i) out->push_back({t, path[i - 1], path[i]});
 }
-
-}  // namespace
 
 absl::StatusOr<RelationTrack> TrackRelation(const geometry::Solid& a,
                                             const geometry::Trajectory& ta,
@@ -105,7 +104,7 @@ absl::StatusOr<RelationTrack> TrackRelation(const geometry::Solid& a,
             r_hi = *r_mid;
           }
         }
-        Record(r_lo, r_hi, hi, &track.transitions);
+        RecordChange(r_lo, r_hi, hi, &track.transitions);
         lo = hi;
         r_lo = r_hi;
         hi = next;

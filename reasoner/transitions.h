@@ -33,6 +33,11 @@ struct RelationTrack {
   int probes = 0;                                // how many times the relation was computed
 };
 
+// Appends the change from `from` to `to` at `t` through the states it skips (the shortest path
+// of the conceptual neighbourhood), each a transition at `t`.
+void RecordChange(geometry::Rcc8 from, geometry::Rcc8 to, Instant t,
+                  std::vector<Transition>* out);
+
 // The relation of `a` moving along `ta` to `b` moving along `tb` over [t0, t1].
 // - Probes: t0, t1, every sample instant of either trajectory between them, and enough instants
 //   in between that no point of either solid moves more than half the smallest extent of the

@@ -155,7 +155,7 @@ grpc::Status IngestService::GetMap(grpc::ServerContext* context, const v1::GetMa
     out.set_normals(c.normals);
     out.set_intensity(c.intensity);
     out.set_labels(c.labels);
-    out.set_crc32(ingest::ChunkCrc32(c.xyz, c.normals, c.intensity, c.labels));
+    out.set_crc32(c.crc32);  // checked against the points as the store read them
     if (!writer->Write(out)) return absl::CancelledError("the client went away");
     return absl::OkStatus();
   });
@@ -362,7 +362,7 @@ grpc::Status IngestService::SegmentMap(grpc::ServerContext*, const v1::SegmentMa
     s->set_point_count(segments[i].point_count);
     vec(segments[i].normal, s->mutable_normal());
     vec(segments[i].centroid, s->mutable_centroid());
-    for (const auto& v : segments[i].hull) vec(v, s->add_hull());
+    for (const auto& v : segments[i].mesh.vertices) vec(v, s->add_hull());
   }
   const auto& relations = result->segmentation.relations;
   for (std::size_t i = 0; i < relations.size(); ++i) {
