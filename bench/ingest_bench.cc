@@ -6,18 +6,26 @@
 // - BM_DetectChanges: a 1,000,000-point scan against a 10,000,000-point reference (a floor with
 //   objects), with the reference's index built (cold) and kept from the call before (warm),
 //   beside BM_BuildOnly, the index alone. Target: under 2 s.
+// - BM_ReportOpis/W: OPIs of 2,000 points reported per second among 10,000 entities, with their
+//   relations and events derived and stored durably, by W workers at once (each its session,
+//   batches of 100), beside BM_HullsOnly, the OPIs' solids alone (the least an OPI costs), and
+//   BM_HullsCgal, the same solids by CGAL's convex_hull_3 (the hull before Quickhull).
+//   Target: at least 5,000/s.
 //
 //   build/bin/ingest_bench [--benchmark_filter=...]
 #include <fcntl.h>
 #include <unistd.h>
 #include <zlib.h>
 
+#include <atomic>
 #include <cstring>
 #include <filesystem>
 #include <random>
+#include <thread>
 
 #include "benchmark/benchmark.h"
 #include "grpcpp/grpcpp.h"
+#include "geometry/internal/cgal_ops.h"
 #include "geometry/shapes.h"
 #include "ingest/change_detection.h"
 #include "qstrr/v1/entity.grpc.pb.h"
@@ -219,6 +227,7 @@ std::vector<std::string> OpiPoints(int count) {
 constexpr int kOpis = 2000;
 
 void BM_ReportOpis(benchmark::State& state) {
+  const int workers = static_cast<int>(state.range(0));
   const std::vector<std::string> opis = OpiPoints(kOpis);
   for (auto _ : state) {
     state.PauseTiming();
@@ -245,42 +254,52 @@ void BM_ReportOpis(benchmark::State& state) {
       entities->CreateEntity(&ctx, req, &out);
     }
     auto stub = qstrr::v1::IngestService::NewStub(channel);
-    qstrr::v1::WorkerSession session;
-    {
+    // Each worker its session and its share of the OPIs (every workers-th), in batches of 100.
+    std::vector<std::vector<qstrr::v1::ReportOpisRequest>> batches(workers);
+    for (int w = 0; w < workers; ++w) {
+      qstrr::v1::WorkerSession session;
       grpc::ClientContext ctx;
       qstrr::v1::RegisterWorkerRequest req;
-      req.set_worker_id("mapper");
-      req.set_robot_id("robot");
+      req.set_worker_id("mapper-" + std::to_string(w));
+      req.set_robot_id("robot-" + std::to_string(w));
       req.set_map_frame("map");
       stub->RegisterWorker(&ctx, req, &session);
-    }
-    std::vector<qstrr::v1::ReportOpisRequest> batches;
-    for (int i = 0; i < kOpis; i += 100) {
-      qstrr::v1::ReportOpisRequest req;
-      for (int k = i; k < i + 100; ++k) {
-        auto* r = req.add_reports();
+      int64_t seq = 0;
+      for (int k = w; k < kOpis; k += workers) {
+        if (seq % 100 == 0) batches[w].emplace_back();
+        auto* r = batches[w].back().add_reports();
         r->set_session_id(session.session_id());
-        r->set_seq(k + 1);
+        r->set_seq(++seq);
         r->set_label(k % 2 ? "backpack" : "suitcase");
         r->set_confidence(0.9f);
         r->set_xyz(opis[k]);
         r->mutable_observed()->set_seconds(1'800'000'000 + k);
       }
-      batches.push_back(std::move(req));
     }
-    int64_t events = 0;
+    std::atomic<int64_t> events = 0;
+    std::atomic<bool> failed = false;
     state.ResumeTiming();
-    for (const auto& req : batches) {
-      grpc::ClientContext ctx;
-      qstrr::v1::ReportOpisResponse resp;
-      if (auto st = stub->ReportOpis(&ctx, req, &resp); !st.ok()) {
-        state.SkipWithError(st.error_message().c_str());
-        break;
-      }
-      for (const auto& o : resp.outcomes()) events += o.events_size();
+    std::vector<std::thread> threads;
+    for (int w = 0; w < workers; ++w) {
+      threads.emplace_back([&, w] {
+        for (const auto& req : batches[w]) {
+          grpc::ClientContext ctx;
+          qstrr::v1::ReportOpisResponse resp;
+          if (auto st = stub->ReportOpis(&ctx, req, &resp); !st.ok()) {
+            failed = true;
+            return;
+          }
+          for (const auto& o : resp.outcomes()) events += o.events_size();
+        }
+      });
+    }
+    for (auto& t : threads) t.join();
+    if (failed) {
+      state.SkipWithError("a ReportOpis call failed");
+      break;
     }
     state.PauseTiming();
-    state.counters["events"] = static_cast<double>(events);
+    state.counters["events"] = static_cast<double>(events.load());
     server->Stop(dir);
     state.ResumeTiming();
   }
@@ -288,17 +307,37 @@ void BM_ReportOpis(benchmark::State& state) {
       benchmark::Counter(double{kOpis} * state.iterations(), benchmark::Counter::kIsRate);
 }
 
+// The points of an OPI as doubles, as ReportOpis reads them.
+std::vector<Eigen::Vector3d> Points(const std::string& bytes) {
+  std::vector<Eigen::Vector3d> points(bytes.size() / 12);
+  for (std::size_t k = 0; k < points.size(); ++k) {
+    float v[3];
+    std::memcpy(v, bytes.data() + 12 * k, 12);
+    points[k] = {v[0], v[1], v[2]};
+  }
+  return points;
+}
+
+// The solids alone: Quickhull (what ReportOpis uses) beside CGAL's convex_hull_3 (what it used
+// before), each with the Solid (its SAT features) built.
 void BM_HullsOnly(benchmark::State& state) {
   const std::vector<std::string> opis = OpiPoints(kOpis);
   for (auto _ : state) {
     for (const std::string& bytes : opis) {
-      std::vector<Eigen::Vector3d> points(bytes.size() / 12);
-      for (std::size_t k = 0; k < points.size(); ++k) {
-        float v[3];
-        std::memcpy(v, bytes.data() + 12 * k, 12);
-        points[k] = {v[0], v[1], v[2]};
-      }
-      benchmark::DoNotOptimize(qstrr::geometry::MakeConvexHull(points));
+      benchmark::DoNotOptimize(qstrr::geometry::MakeConvexHull(Points(bytes)));
+    }
+  }
+  state.counters["opis_per_second"] =
+      benchmark::Counter(double{kOpis} * state.iterations(), benchmark::Counter::kIsRate);
+}
+
+void BM_HullsCgal(benchmark::State& state) {
+  const std::vector<std::string> opis = OpiPoints(kOpis);
+  for (auto _ : state) {
+    for (const std::string& bytes : opis) {
+      benchmark::DoNotOptimize(qstrr::geometry::Solid(
+          qstrr::geometry::Solid::Kind::kConvex,
+          qstrr::geometry::internal::CgalConvexHullMesh(Points(bytes))));
     }
   }
   state.counters["opis_per_second"] =
@@ -309,8 +348,9 @@ BENCHMARK(BM_RawDiskWrite)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRe
 BENCHMARK(BM_UploadMap)->Arg(1'000'000)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 BENCHMARK(BM_DetectChanges)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(2);
 BENCHMARK(BM_BuildOnly)->Unit(benchmark::kMillisecond)->Iterations(2);
-BENCHMARK(BM_ReportOpis)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
+BENCHMARK(BM_ReportOpis)->Arg(1)->Arg(2)->Arg(4)->Unit(benchmark::kMillisecond)->UseRealTime()->Iterations(2);
 BENCHMARK(BM_HullsOnly)->Unit(benchmark::kMillisecond)->Iterations(2);
+BENCHMARK(BM_HullsCgal)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 }  // namespace
 

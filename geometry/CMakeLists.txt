@@ -19,6 +19,7 @@ add_library(qstrr_geometry STATIC
   mesh_cgal.cc
   pinched_prism.cc
   plane_detection.cc
+  quickhull.cc
   relate.cc
   relate_convex.cc
   relate_corefine.cc
@@ -36,5 +37,5 @@ target_link_libraries(qstrr_geometry
   PRIVATE CGAL::CGAL absl::flat_hash_map absl::str_format)
 
 qstrr_add_test(NAME geometry_pose_test SOURCES pose_test.cc motion_test.cc LIBS qstrr_geometry_core)
-qstrr_add_test(NAME geometry_shapes_test SOURCES shapes_test.cc LIBS qstrr_geometry)
+qstrr_add_test(NAME geometry_shapes_test SOURCES shapes_test.cc quickhull_test.cc LIBS qstrr_geometry)
 qstrr_add_test(NAME geometry_relate_test SOURCES relate_test.cc LIBS qstrr_geometry)

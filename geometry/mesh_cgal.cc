@@ -201,7 +201,7 @@ std::vector<Point> WithoutInterior(const std::vector<Point>& pts) {
 
 }  // namespace
 
-TriangleMesh ConvexHullMesh(const std::vector<Eigen::Vector3d>& points) {
+TriangleMesh CgalConvexHullMesh(const std::vector<Eigen::Vector3d>& points) {
   std::vector<Point> pts;
   pts.reserve(points.size());
   for (const auto& p : points) pts.push_back(ToCgal(p));

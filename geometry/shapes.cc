@@ -214,9 +214,7 @@ absl::StatusOr<Solid> MakeOrientedBox(const Pose& center, const Eigen::Vector3d&
   return Solid(Solid::Kind::kConvex, internal::ConvexHullMesh(corners));
 }
 
-namespace {
-
-absl::Status CheckHullPoints(const std::vector<Eigen::Vector3d>& points) {
+absl::StatusOr<Solid> MakeConvexHull(const std::vector<Eigen::Vector3d>& points) {
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (!points[i].allFinite()) {
       return Invalid("not finite", absl::StrCat("point ", i, " is ", VertexText(points[i])));
@@ -226,24 +224,15 @@ absl::Status CheckHullPoints(const std::vector<Eigen::Vector3d>& points) {
     return Invalid("degenerate hull",
                    absl::StrCat(points.size(), " points (a hull needs 4 not in one plane)"));
   }
+  if (auto mesh = internal::QuickhullMesh(points)) {
+    return Solid(Solid::Kind::kConvex, *std::move(mesh));
+  }
+  // No volume, as Quickhull judged (or, should it ever be, its faces inconsistent): exactly.
   if (internal::AllCoplanar(points)) {
     return Invalid("degenerate hull",
                    absl::StrCat("all ", points.size(), " points lie in one plane (no volume)"));
   }
-  return absl::OkStatus();
-}
-
-}  // namespace
-
-absl::StatusOr<Solid> MakeConvexHull(const std::vector<Eigen::Vector3d>& points) {
-  if (auto s = CheckHullPoints(points); !s.ok()) return s;
-  return Solid(Solid::Kind::kConvex, internal::ConvexHullMesh(points));
-}
-
-absl::StatusOr<std::vector<Eigen::Vector3d>> ConvexHullVertices(
-    const std::vector<Eigen::Vector3d>& points) {
-  if (auto s = CheckHullPoints(points); !s.ok()) return s;
-  return internal::ConvexHullMesh(points).vertices;
+  return Solid(Solid::Kind::kConvex, internal::CgalConvexHullMesh(points));
 }
 
 absl::StatusOr<Solid> MakeExtrudedPolygon(std::vector<Polygon2> polygons, double z_min,

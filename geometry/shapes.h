@@ -42,9 +42,6 @@ absl::StatusOr<Solid> MakeOrientedBox(const Pose& center, const Eigen::Vector3d&
 // The convex hull of `points` (how a scanned object becomes a shape). Refused when there are
 // fewer than 4 points or when they all lie in one plane (the hull would bound no volume).
 absl::StatusOr<Solid> MakeConvexHull(const std::vector<Eigen::Vector3d>& points);
-// The vertices of that hull alone (the same checks; no Solid is built): a convex_hull shape.
-absl::StatusOr<std::vector<Eigen::Vector3d>> ConvexHullVertices(
-    const std::vector<Eigen::Vector3d>& points);
 
 // Polygons with holes in the xy plane extruded from z_min to z_max (rooms from floor plans).
 // Rings need 3 points, must be simple, holes must lie inside their outer ring and not touch each

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <random>
 #include <thread>
 #include <variant>
@@ -316,7 +317,9 @@ absl::StatusOr<std::vector<reasoner::KnowledgeBase::OpiOutcome>> MapIngest::Repo
     std::vector<OpiReport> reports) {
   if (reports.empty()) return absl::InvalidArgumentError("reports is empty");
   std::vector<ontology::OpiRecord> records(reports.size());
-  // Each report on its own (the hulls are most of the work): on two threads for a batch.
+  // The solids too, outside the monitor's lock: each report on its own (the hulls are most of
+  // the work), on two threads for a batch.
+  std::vector<std::optional<geometry::Solid>> solids(reports.size());
   auto one = [&](std::size_t i) -> absl::Status {
     OpiReport& in = reports[i];
     const std::string where = absl::StrCat("reports[", i, "]");
@@ -341,9 +344,10 @@ absl::StatusOr<std::vector<reasoner::KnowledgeBase::OpiOutcome>> MapIngest::Repo
       if (!std::holds_alternative<ontology::MeshShape>(*in.mesh)) {
         return absl::InvalidArgumentError(absl::StrCat(where, ".mesh: must be a mesh"));
       }
-      if (auto solid = reasoner::ToSolid(*in.mesh); !solid.ok()) {
-        return WithField(absl::StrCat(where, ".mesh"), solid.status());
-      }
+      auto solid = reasoner::ToSolid(*in.mesh);
+      if (!solid.ok()) return WithField(absl::StrCat(where, ".mesh"), solid.status());
+      if (!*solid) return absl::InvalidArgumentError(absl::StrCat(where, ".mesh: no solid"));
+      solids[i] = **std::move(solid);
       // The observation keeps the mesh's vertices as its points.
       const auto& m = std::get<ontology::MeshShape>(*in.mesh);
       std::vector<float> v(m.vertices.begin(), m.vertices.end());
@@ -355,9 +359,8 @@ absl::StatusOr<std::vector<reasoner::KnowledgeBase::OpiOutcome>> MapIngest::Repo
       }
       if (auto bad = FirstNonFinite(in.xyz, 3)) {
         static constexpr const char* kAxis[] = {"x", "y", "z"};
-        return absl::InvalidArgumentError(
-            absl::StrCat(where, ".xyz: point ", bad->first, " ", kAxis[bad->second],
-                         " is not a finite number"));
+        return absl::InvalidArgumentError(absl::StrCat(
+            where, ".xyz: point ", bad->first, " ", kAxis[bad->second], " is not a finite number"));
       }
       const std::size_t n = in.xyz.size() / 12;
       std::vector<Eigen::Vector3d> points(n);
@@ -366,13 +369,18 @@ absl::StatusOr<std::vector<reasoner::KnowledgeBase::OpiOutcome>> MapIngest::Repo
         std::memcpy(v, in.xyz.data() + 12 * k, 12);
         points[k] = {v[0], v[1], v[2]};
       }
-      auto hull = geometry::ConvexHullVertices(points);
+      auto hull = geometry::MakeConvexHull(points);
       if (!hull.ok()) {
         return absl::InvalidArgumentError(absl::StrCat(
-            where, ".xyz: an OPI's shape is the convex hull of its points, which needs at least 4 "
-            "points not all in one plane (", n, " given): ", hull.status().message()));
+            where,
+            ".xyz: an OPI's shape is the convex hull of its points, which needs at least 4 "
+            "points not all in one plane (",
+            n, " given): ", hull.status().message()));
       }
-      for (const auto& v : *hull) shape.points.insert(shape.points.end(), {v.x(), v.y(), v.z()});
+      for (const auto& v : hull->mesh().vertices) {
+        shape.points.insert(shape.points.end(), {v.x(), v.y(), v.z()});
+      }
+      solids[i] = *std::move(hull);
     }
     if (auto s = ontology::ValidatePose(in.sensor_pose); !s.ok()) return field("sensor_pose", s);
     if (!in.scan_map_id.empty()) {
@@ -397,18 +405,20 @@ absl::StatusOr<std::vector<reasoner::KnowledgeBase::OpiOutcome>> MapIngest::Repo
     r.xyz = std::move(in.xyz);
     r.scan_map_id = in.scan_map_id;
     // What a retry must repeat: the label, the time, the points.
-    r.content_crc = Crc(Crc(Crc(0, r.label), absl::string_view(reinterpret_cast<const char*>(
-                                                              &r.observed), sizeof r.observed)),
-                        r.xyz);
+    r.content_crc =
+        Crc(Crc(Crc(0, r.label),
+                absl::string_view(reinterpret_cast<const char*>(&r.observed), sizeof r.observed)),
+            r.xyz);
     return absl::OkStatus();
   };
   absl::flat_hash_map<std::string, int64_t> previous;
   for (std::size_t i = 0; i < reports.size(); ++i) {
     auto [it, added] = previous.try_emplace(reports[i].session_id, reports[i].seq);
     if (!added && reports[i].seq <= it->second) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "reports[", i, "].seq: ", reports[i].seq, " is not after the batch's previous report "
-          "of its session (", it->second, ")"));
+      return absl::InvalidArgumentError(absl::StrCat("reports[", i, "].seq: ", reports[i].seq,
+                                                     " is not after the batch's previous report "
+                                                     "of its session (",
+                                                     it->second, ")"));
     }
     it->second = reports[i].seq;
   }
@@ -426,12 +436,15 @@ absl::StatusOr<std::vector<reasoner::KnowledgeBase::OpiOutcome>> MapIngest::Repo
   for (const absl::Status& s : status) {
     if (!s.ok()) return s;  // the first report refused, in order
   }
-  return kb_->IngestOpis(std::move(records));
+  std::vector<geometry::Solid> built;
+  built.reserve(solids.size());
+  for (auto& solid : solids) built.push_back(*std::move(solid));
+  return kb_->IngestOpis(std::move(records), std::move(built));
 }
 
 absl::StatusOr<MapIngest::SegmentResult> MapIngest::SegmentMap(const std::string& map_id,
-                                                                const SegmentOptions& options,
-                                                                bool commit) {
+                                                               const SegmentOptions& options,
+                                                               bool commit) {
   if (auto s = ontology::ValidateId(map_id); !s.ok()) return WithField("map_id", s);
   auto info = store_->GetMap(map_id, {});
   if (!info.ok()) return info.status();

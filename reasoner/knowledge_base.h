@@ -125,13 +125,16 @@ class KnowledgeBase {
   // OPI reports (ingest/): each record's entity (shape set, id empty) is merged into the
   // entity at rest of its concept it overlaps, or created with a generated id; its arrival is
   // derived by the monitor; all is written atomically by Store::AppendOpiReports.
+  // \pre solids[i] is the solid of records[i].entity.shape (ToSolid), built by the caller
+  // outside the monitor's lock.
   struct OpiOutcome {
     ontology::OpiResult result;
     std::string concept_name;
     std::vector<std::pair<std::string, std::string>> relations;  // (entity, RCC-8 of the OPI)
     std::vector<ontology::Event> events;
   };
-  absl::StatusOr<std::vector<OpiOutcome>> IngestOpis(std::vector<ontology::OpiRecord> records);
+  absl::StatusOr<std::vector<OpiOutcome>> IngestOpis(std::vector<ontology::OpiRecord> records,
+                                                     std::vector<geometry::Solid> solids);
 
   // The motion of an entity around [begin, end]: its samples there (with the one before and the
   // one after), at rest without samples, or, attached, its parent's motion through its joint.

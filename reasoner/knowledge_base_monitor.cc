@@ -328,7 +328,11 @@ absl::StatusOr<std::string> KnowledgeBase::ConceptOfLabel(const std::string& lab
 }
 
 absl::StatusOr<std::vector<KnowledgeBase::OpiOutcome>> KnowledgeBase::IngestOpis(
-    std::vector<ontology::OpiRecord> records) {
+    std::vector<ontology::OpiRecord> records, std::vector<geometry::Solid> solids) {
+  if (solids.size() != records.size()) {
+    return absl::InternalError(
+        absl::StrCat(records.size(), " OPI records with ", solids.size(), " solids"));
+  }
   absl::MutexLock lock(&monitor_mutex_);
   std::vector<OpiOutcome> outcomes(records.size());
   bool moved = false;
@@ -345,18 +349,13 @@ absl::StatusOr<std::vector<KnowledgeBase::OpiOutcome>> KnowledgeBase::IngestOpis
       ontology::OpiRecord& r = records[i];
       OpiOutcome& out = outcomes[i];
       out.concept_name = r.entity.concept_name;
-      auto solid = ToSolid(r.entity.shape);
-      if (!solid.ok() || !*solid) {
-        return absl::InvalidArgumentError(absl::StrCat(
-            "reports[", i, "]: its hull is no solid",
-            solid.ok() ? "" : absl::StrCat(": ", solid.status().message())));
-      }
+      geometry::Solid& solid = solids[i];
       if (r.seq <= last_seq[r.session_id] || !options_.monitor) {
         if (r.entity.id.empty()) r.entity.id = ontology::GenerateId(r.entity.concept_name);
         continue;
       }
       absl::ReaderMutexLock ontology_lock(&mutex_);
-      auto overlapping = monitor_->Overlapping(**solid, r.entity.concept_name);
+      auto overlapping = monitor_->Overlapping(solid, r.entity.concept_name);
       if (!overlapping.ok()) return overlapping.status();
       // Only an object reported before is seen again (not a wall or a floor an OPI's label
       // happens to name): the first in id order, observed before this.
@@ -365,10 +364,10 @@ absl::StatusOr<std::vector<KnowledgeBase::OpiOutcome>> KnowledgeBase::IngestOpis
         auto seen = store_->ListObservations(id);
         if (!seen.ok() || seen->empty()) continue;
         if (seen->back().observed > r.observed) {
-          return absl::FailedPreconditionError(absl::StrCat(
-              "reports[", i, "]: observed at ", ontology::FormatTime(r.observed),
-              ", before the newest observation of '", id, "' it is merged into (",
-              ontology::FormatTime(seen->back().observed), "): report in time order"));
+          return absl::FailedPreconditionError(
+              absl::StrCat("reports[", i, "]: observed at ", ontology::FormatTime(r.observed),
+                           ", before the newest observation of '", id, "' it is merged into (",
+                           ontology::FormatTime(seen->back().observed), "): report in time order"));
         }
         same = id;
         break;
@@ -377,10 +376,11 @@ absl::StatusOr<std::vector<KnowledgeBase::OpiOutcome>> KnowledgeBase::IngestOpis
       if (same) {
         r.entity.id = *same;  // the same object seen again
         r.merged = true;
-        if (auto s = monitor_->UpdateSolid(r.entity.id, **solid); !s.ok()) return s;
+        if (auto s = monitor_->UpdateSolid(r.entity.id, std::move(solid)); !s.ok()) return s;
       } else {
         r.entity.id = ontology::GenerateId(r.entity.concept_name);
-        if (auto s = monitor_->AddEntity(r.entity.id, r.entity.concept_name, **solid); !s.ok()) {
+        if (auto s = monitor_->AddEntity(r.entity.id, r.entity.concept_name, std::move(solid));
+            !s.ok()) {
           return s;
         }
       }

@@ -26,8 +26,17 @@ std::optional<std::pair<std::uint32_t, std::uint32_t>> FindSelfIntersection(
 // \pre closed, 2-manifold, consistently oriented, not self-intersecting.
 bool OrientToBoundVolume(TriangleMesh* mesh);
 
-// The convex hull of points that do not all lie in one plane, as an outward triangle mesh.
+// The convex hull of points that do not all lie in one plane, as an outward triangle mesh over
+// points of the cloud: all its extreme points and, where many lie in one plane, perhaps some
+// from the middle of a face or an edge. Quickhull, with CGAL's convex_hull_3 should it ever find
+// its faces inconsistent (quickhull.cc).
 TriangleMesh ConvexHullMesh(const std::vector<Eigen::Vector3d>& points);
+
+// The two ways ConvexHullMesh has: Quickhull over flat arrays, nullopt when the points span no
+// volume or its faces do not close into a sphere (which exact predicates should rule out), and
+// CGAL's convex_hull_3 (mesh_cgal.cc).
+std::optional<TriangleMesh> QuickhullMesh(const std::vector<Eigen::Vector3d>& points);
+TriangleMesh CgalConvexHullMesh(const std::vector<Eigen::Vector3d>& points);
 
 // Whether all points lie in one plane (exactly, for the coordinates as given).
 bool AllCoplanar(const std::vector<Eigen::Vector3d>& points);

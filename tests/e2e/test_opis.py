@@ -4,6 +4,7 @@ derived on arrival; retries applied once; bad reports refused; a restarted qstrr
 
 import datetime
 import struct
+from pathlib import Path
 
 import grpc
 import pytest
@@ -102,6 +103,22 @@ def test_retries_apply_once_and_bad_reports_change_nothing(kb):
         send(kb, report(s, 2, "backpack", cube(3, 3)), report(s, 3, "gizmo", cube(4, 4)))
     assert kb.session(s.id).last_seq == 1
     assert list(kb.list_entities(concept="Backpack")) == []
+
+
+def test_a_retried_batch_writes_no_points_again(kb, qstrrd):
+    s = building(kb)
+    batch = [report(s, 1, "backpack", cube(2, 2)), report(s, 2, "suitcase", cube(6, 6))]
+    first = send(kb, *batch)
+    points = Path(str(qstrrd.db_path) + "-points")
+    size = points.stat().st_size
+    assert size >= 2 * 125 * 12
+    again = send(kb, *batch)
+    assert [o.entity_id for o in again] == [o.entity_id for o in first]
+    assert points.stat().st_size == size
+    # A retry and a new report in one batch: only the new one's points are written.
+    mixed = send(kb, batch[1], report(s, 3, "backpack", cube(9, 9)))
+    assert mixed[0].entity_id == first[1].entity_id and mixed[1].observations == 1
+    assert points.stat().st_size == size + 125 * 12
 
 
 def test_a_restarted_qstrrd_knows_where_the_objects_are(qstrrd_factory):
