@@ -467,9 +467,14 @@ absl::StatusOr<MapIngest::SegmentResult> MapIngest::SegmentMap(const std::string
   SegmentResult out;
   out.segmentation = *std::move(segmentation);
   if (!commit) return out;
+  // All of it or nothing, under ids made from the map's (a map's segmentation is committed
+  // once: again, its first entity's id exists and nothing is written).
   const ontology::TimeNs from = info->header.acquisition_time;
-  for (const Segment& seg : out.segmentation.segments) {
+  std::vector<ontology::Entity> entities;
+  for (std::size_t k = 0; k < out.segmentation.segments.size(); ++k) {
+    const Segment& seg = out.segmentation.segments[k];
     ontology::Entity e;
+    e.id = absl::StrCat(map_id, ":", absl::AsciiStrToLower(seg.concept_name), "-", k);
     e.concept_name = seg.concept_name;
     e.label = absl::StrCat(absl::AsciiStrToLower(seg.concept_name), " of map ", map_id);
     ontology::ConvexHullShape shape;
@@ -477,21 +482,29 @@ absl::StatusOr<MapIngest::SegmentResult> MapIngest::SegmentMap(const std::string
       shape.points.insert(shape.points.end(), {v.x(), v.y(), v.z()});
     }
     e.shape = std::move(shape);
-    auto created = kb_->CreateEntity(std::move(e), from);
-    if (!created.ok()) return created.status();
-    out.entity_ids.push_back(created->entity.id);
+    entities.push_back(std::move(e));
   }
-  for (const SegmentRelation& r : out.segmentation.relations) {
+  std::vector<ontology::RelationAssertion> relations;
+  for (std::size_t k = 0; k < out.segmentation.relations.size(); ++k) {
+    const SegmentRelation& r = out.segmentation.relations[k];
     ontology::RelationAssertion a;
-    a.subject_id = out.entity_ids[r.a];
+    a.id = absl::StrCat(map_id, ":relation-", k);
+    a.subject_id = entities[r.a].id;
     a.relation = r.relation;
-    a.object_id = out.entity_ids[r.b];
+    a.object_id = entities[r.b].id;
     a.valid.begin = from;
     a.source = absl::StrCat("map segment ", map_id);
-    auto asserted = kb_->AssertRelation(std::move(a));
-    if (!asserted.ok()) return asserted.status();
-    out.assertion_ids.push_back(asserted->id);
+    relations.push_back(std::move(a));
   }
+  auto done = kb_->CreateEntitiesAndRelations(std::move(entities), from, std::move(relations));
+  if (absl::IsAlreadyExists(done.status())) {
+    return absl::AlreadyExistsError(absl::StrCat("map '", map_id,
+                                                 "' was segmented and committed already (",
+                                                 done.status().message(), ")"));
+  }
+  if (!done.ok()) return done.status();
+  for (const auto& v : done->entities) out.entity_ids.push_back(v.entity.id);
+  for (const auto& a : done->relations) out.assertion_ids.push_back(a.id);
   return out;
 }
 

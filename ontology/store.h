@@ -286,6 +286,12 @@ struct OpiResult {
   bool duplicate = false;    // applied before: nothing written
 };
 
+// What CreateEntitiesAndRelations wrote, in the order given.
+struct EntitiesAndRelations {
+  std::vector<EntityVersion> entities;
+  std::vector<RelationAssertion> relations;
+};
+
 struct Observation {
   std::string session_id;
   int64_t seq = 0;
@@ -379,6 +385,13 @@ class Store {
   // subject or object; FAILED_PRECONDITION for one deleted before the interval begins.
   virtual absl::StatusOr<RelationAssertion> AssertRelation(const RelationAssertion& assertion,
                                                            const DerivedFacts& derived) = 0;
+
+  // Creates entities (valid from `valid_from`, as CreateEntity) and asserts relations among
+  // them or others (as AssertRelation, none an attachment), all in one transaction: all or
+  // nothing. Errors name the entity or relation by its index.
+  virtual absl::StatusOr<EntitiesAndRelations> CreateEntitiesAndRelations(
+      const std::vector<Entity>& entities, TimeNs valid_from,
+      const std::vector<RelationAssertion>& relations) = 0;
 
   // Retracts an assertion (a tombstone; history keeps it). NOT_FOUND for an unknown id,
   // FAILED_PRECONDITION for one already retracted. Returns the record time.

@@ -166,23 +166,52 @@ absl::StatusOr<OntologyChange> KnowledgeBase::AddEventType(ontology::EventType e
   return Extend(line, [&](Ontology& o) { return o.AddEventType(e); });
 }
 
-absl::StatusOr<EntityVersion> KnowledgeBase::CreateEntity(ontology::Entity entity,
-                                                          TimeNs valid_from) {
+absl::Status KnowledgeBase::PrepareNewEntity(ontology::Entity* entity) const {
   {
     absl::ReaderMutexLock lock(&mutex_);
-    if (auto s = CheckEntityContent(current_, entity, EntityFields::All()); !s.ok()) return s;
+    if (auto s = CheckEntityContent(current_, *entity, EntityFields::All()); !s.ok()) return s;
   }
-  if (auto s = ValidateAndRepairShape(&entity.shape, &entity.attributes); !s.ok()) {
+  if (auto s = ValidateAndRepairShape(&entity->shape, &entity->attributes); !s.ok()) {
     return Prefixed("entity.shape.", s);
   }
-  if (entity.id.empty()) {
-    entity.id = ontology::GenerateId(entity.concept_name);
-  } else if (auto s = ontology::ValidateId(entity.id); !s.ok()) {
+  if (entity->id.empty()) {
+    entity->id = ontology::GenerateId(entity->concept_name);
+  } else if (auto s = ontology::ValidateId(entity->id); !s.ok()) {
     return Prefixed("entity.id: ", s);
   }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<EntityVersion> KnowledgeBase::CreateEntity(ontology::Entity entity,
+                                                          TimeNs valid_from) {
+  if (auto s = PrepareNewEntity(&entity); !s.ok()) return s;
   auto created = store_->CreateEntity(entity, valid_from);
   if (created.ok()) MonitorEntity(*created);
   return created;
+}
+
+absl::StatusOr<ontology::EntitiesAndRelations> KnowledgeBase::CreateEntitiesAndRelations(
+    std::vector<ontology::Entity> entities, TimeNs valid_from,
+    std::vector<ontology::RelationAssertion> relations) {
+  for (std::size_t i = 0; i < entities.size(); ++i) {
+    if (auto s = PrepareNewEntity(&entities[i]); !s.ok()) {
+      return Prefixed(absl::StrCat("entities[", i, "]: "), s);
+    }
+  }
+  for (std::size_t i = 0; i < relations.size(); ++i) {
+    auto kind = PrepareAssertion(&relations[i]);
+    if (!kind.ok()) return Prefixed(absl::StrCat("relations[", i, "]: "), kind.status());
+    if (*kind) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "relations[", i, "]: '", relations[i].relation,
+          "' attaches its subject; attachments are asserted one at a time"));
+    }
+  }
+  auto done = store_->CreateEntitiesAndRelations(entities, valid_from, relations);
+  if (done.ok()) {
+    for (const EntityVersion& v : done->entities) MonitorEntity(v);
+  }
+  return done;
 }
 
 absl::StatusOr<EntityVersion> KnowledgeBase::UpdateEntity(ontology::Entity entity,
@@ -367,8 +396,9 @@ absl::StatusOr<ontology::PosePage> KnowledgeBase::ListPoses(const ontology::Pose
   return store_->ListPoses(query);
 }
 
-absl::StatusOr<ontology::RelationAssertion> KnowledgeBase::AssertRelation(
-    ontology::RelationAssertion a) {
+absl::StatusOr<std::optional<geometry::Joint::Kind>> KnowledgeBase::PrepareAssertion(
+    ontology::RelationAssertion* assertion) const {
+  ontology::RelationAssertion& a = *assertion;
   if (auto s = ontology::ValidateId(a.subject_id); !s.ok()) return Prefixed("subject_id: ", s);
   if (auto s = ontology::ValidateId(a.object_id); !s.ok()) return Prefixed("object_id: ", s);
   if (a.valid.end && *a.valid.end <= a.valid.begin) {
@@ -401,7 +431,14 @@ absl::StatusOr<ontology::RelationAssertion> KnowledgeBase::AssertRelation(
   } else if (auto s = ontology::ValidateId(a.id); !s.ok()) {
     return Prefixed("id: ", s);
   }
-  if (kind) return Attach(std::move(a), *kind);
+  return kind;
+}
+
+absl::StatusOr<ontology::RelationAssertion> KnowledgeBase::AssertRelation(
+    ontology::RelationAssertion a) {
+  auto kind = PrepareAssertion(&a);
+  if (!kind.ok()) return kind.status();
+  if (*kind) return Attach(std::move(a), **kind);
   return store_->AssertRelation(a, {});
 }
 

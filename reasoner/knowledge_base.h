@@ -76,6 +76,12 @@ class KnowledgeBase {
   // valid_from kTimeMax means the record time.
   absl::StatusOr<ontology::EntityVersion> CreateEntity(ontology::Entity entity,
                                                        ontology::TimeNs valid_from);
+  // Creates entities and asserts relations (none an attachment) in one transaction: all or
+  // nothing, each checked as CreateEntity and AssertRelation check it; errors name the entity
+  // or relation by its index (a map's segmentation, MapIngest::SegmentMap).
+  absl::StatusOr<ontology::EntitiesAndRelations> CreateEntitiesAndRelations(
+      std::vector<ontology::Entity> entities, ontology::TimeNs valid_from,
+      std::vector<ontology::RelationAssertion> relations);
   // Replaces `fields` of the entity `entity.id` with those of `entity`.
   absl::StatusOr<ontology::EntityVersion> UpdateEntity(ontology::Entity entity, EntityFields fields,
                                                        ontology::TimeNs valid_from);
@@ -241,6 +247,12 @@ class KnowledgeBase {
   // by AppendPoses, told of entities created, reshaped and deleted (knowledge_base_monitor.cc).
   absl::Status LoadMonitor() ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
   void MonitorEntity(const ontology::EntityVersion& version);
+  // CreateEntity's checks, and its id when none is given.
+  absl::Status PrepareNewEntity(ontology::Entity* entity) const;
+  // AssertRelation's checks, and its id when none is given; the kind of joint when the relation
+  // attaches its subject.
+  absl::StatusOr<std::optional<geometry::Joint::Kind>> PrepareAssertion(
+      ontology::RelationAssertion* assertion) const;
   void ForgetEntity(const std::string& id);
   // The monitor's update as facts for the store.
   static void AddDerived(const MonitorUpdate& update, ontology::DerivedFacts* derived);

@@ -29,6 +29,12 @@ absl::StatusOr<ontology::EntityVersion> InsertEntity(Connection& db,
                                                      const ontology::Entity& entity,
                                                      ontology::TimeNs valid_from,
                                                      ontology::TimeNs record_time);
+// Records an assertion (and its attachment) within the caller's write transaction
+// (sqlite_relations.cc): ALREADY_EXISTS for a used id, NOT_FOUND for an unknown subject or
+// object, FAILED_PRECONDITION for one deleted before the assertion begins. `out` is the
+// assertion as recorded.
+absl::Status InsertAssertion(Connection& db, const ontology::RelationAssertion& a,
+                             ontology::TimeNs record_time, ontology::RelationAssertion* out);
 // Appends the version `change` makes of the one holding at `valid_from` (kTimeMax: the record
 // time), within the caller's write transaction.
 absl::StatusOr<ontology::EntityVersion> AppendVersion(

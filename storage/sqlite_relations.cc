@@ -10,76 +10,115 @@ namespace qstrr::storage {
 using ontology::FormatTime;
 using ontology::kTimeMax;
 using ontology::RelationAssertion;
+using ontology::Entity;
 using ontology::TimeNs;
+
+namespace internal {
+
+absl::Status InsertAssertion(Connection& db, const RelationAssertion& a, TimeNs record_time,
+                             RelationAssertion* out) {
+  *out = a;
+  auto find = db.Prepare("SELECT 1 FROM relation_assertions WHERE id = ?1");
+  if (!find.ok()) return find.status();
+  (*find)->Bind(1, a.id);
+  auto row = (*find)->Step();
+  if (!row.ok()) return row.status();
+  if (*row) {
+    return absl::AlreadyExistsError(
+        absl::StrCat("relation assertion '", a.id, "' already exists"));
+  }
+  int64_t keys[2];
+  const std::string* ids[2] = {&a.subject_id, &a.object_id};
+  for (int i = 0; i < 2; ++i) {
+    auto key = internal::EntityKey(db, *ids[i], kTimeMax);
+    if (!key.ok()) {
+      return absl::NotFoundError(
+          absl::StrCat(i == 0 ? "subject: " : "object: ", key.status().message()));
+    }
+    auto deleted = internal::DeletedFrom(db, *key, kTimeMax);
+    if (!deleted.ok()) return deleted.status();
+    if (*deleted && **deleted <= a.valid.begin) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          i == 0 ? "subject" : "object", " '", *ids[i], "' was deleted at ",
+          FormatTime(**deleted), ", before the relation begins at ", FormatTime(a.valid.begin)));
+    }
+    keys[i] = *key;
+  }
+  auto insert = db.Prepare(
+      "INSERT INTO relation_assertions(id, subject_key, relation, object_key, valid_begin, "
+      "valid_end, source, record_time) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
+  if (!insert.ok()) return insert.status();
+  out->record = {record_time, 1};
+  out->retracted_at.reset();
+  if (auto r = (*insert)
+                   ->Bind(1, a.id)
+                   .Bind(2, keys[0])
+                   .Bind(3, a.relation)
+                   .Bind(4, keys[1])
+                   .Bind(5, a.valid.begin)
+                   .Bind(6, a.valid.end)
+                   .Bind(7, a.source)
+                   .Bind(8, record_time)
+                   .Run();
+      !r.ok()) {
+    return r;
+  }
+  if (a.attachment) {
+    auto attach = db.Prepare(
+        "INSERT INTO attachments(assertion_key, px, py, pz, qw, qx, qy, qz, ax, ay, az) "
+        "VALUES (last_insert_rowid(), ?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
+    if (!attach.ok()) return attach.status();
+    if (!a.attachment->offset) return absl::InvalidArgumentError("attachment: no offset");
+    const ontology::Pose& o = *a.attachment->offset;
+    Statement& row = **attach;
+    row.Bind(1, o.position.x).Bind(2, o.position.y).Bind(3, o.position.z);
+    row.Bind(4, o.orientation.w).Bind(5, o.orientation.x).Bind(6, o.orientation.y);
+    row.Bind(7, o.orientation.z);
+    if (const auto& axis = a.attachment->axis) {
+      row.Bind(8, axis->x).Bind(9, axis->y).Bind(10, axis->z);
+    } else {
+      row.BindNull(8).BindNull(9).BindNull(10);
+    }
+    if (auto r = row.Run(); !r.ok()) return r;
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace internal
 
 absl::StatusOr<RelationAssertion> SqliteStore::AssertRelation(
     const RelationAssertion& a, const ontology::DerivedFacts& derived) {
-  RelationAssertion out = a;
+  RelationAssertion out;
   absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {
-    auto find = db.Prepare("SELECT 1 FROM relation_assertions WHERE id = ?1");
-    if (!find.ok()) return find.status();
-    (*find)->Bind(1, a.id);
-    auto row = (*find)->Step();
-    if (!row.ok()) return row.status();
-    if (*row) {
-      return absl::AlreadyExistsError(
-          absl::StrCat("relation assertion '", a.id, "' already exists"));
-    }
-    int64_t keys[2];
-    const std::string* ids[2] = {&a.subject_id, &a.object_id};
-    for (int i = 0; i < 2; ++i) {
-      auto key = internal::EntityKey(db, *ids[i], kTimeMax);
-      if (!key.ok()) {
-        return absl::NotFoundError(
-            absl::StrCat(i == 0 ? "subject: " : "object: ", key.status().message()));
-      }
-      auto deleted = internal::DeletedFrom(db, *key, kTimeMax);
-      if (!deleted.ok()) return deleted.status();
-      if (*deleted && **deleted <= a.valid.begin) {
-        return absl::FailedPreconditionError(absl::StrCat(
-            i == 0 ? "subject" : "object", " '", *ids[i], "' was deleted at ",
-            FormatTime(**deleted), ", before the relation begins at ", FormatTime(a.valid.begin)));
-      }
-      keys[i] = *key;
-    }
-    auto insert = db.Prepare(
-        "INSERT INTO relation_assertions(id, subject_key, relation, object_key, valid_begin, "
-        "valid_end, source, record_time) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8)");
-    if (!insert.ok()) return insert.status();
-    out.record = {record_time, 1};
-    out.retracted_at.reset();
-    if (auto r = (*insert)
-                     ->Bind(1, a.id)
-                     .Bind(2, keys[0])
-                     .Bind(3, a.relation)
-                     .Bind(4, keys[1])
-                     .Bind(5, a.valid.begin)
-                     .Bind(6, a.valid.end)
-                     .Bind(7, a.source)
-                     .Bind(8, record_time)
-                     .Run();
-        !r.ok()) {
-      return r;
-    }
-    if (a.attachment) {
-      auto attach = db.Prepare(
-          "INSERT INTO attachments(assertion_key, px, py, pz, qw, qx, qy, qz, ax, ay, az) "
-          "VALUES (last_insert_rowid(), ?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
-      if (!attach.ok()) return attach.status();
-      if (!a.attachment->offset) return absl::InvalidArgumentError("attachment: no offset");
-      const ontology::Pose& o = *a.attachment->offset;
-      Statement& row = **attach;
-      row.Bind(1, o.position.x).Bind(2, o.position.y).Bind(3, o.position.z);
-      row.Bind(4, o.orientation.w).Bind(5, o.orientation.x).Bind(6, o.orientation.y);
-      row.Bind(7, o.orientation.z);
-      if (const auto& axis = a.attachment->axis) {
-        row.Bind(8, axis->x).Bind(9, axis->y).Bind(10, axis->z);
-      } else {
-        row.BindNull(8).BindNull(9).BindNull(10);
-      }
-      if (auto r = row.Run(); !r.ok()) return r;
-    }
+    if (auto r = internal::InsertAssertion(db, a, record_time, &out); !r.ok()) return r;
     return internal::WriteDerived(db, derived, record_time);
+  });
+  if (!s.ok()) return s;
+  return out;
+}
+
+absl::StatusOr<ontology::EntitiesAndRelations> SqliteStore::CreateEntitiesAndRelations(
+    const std::vector<Entity>& entities, TimeNs valid_from,
+    const std::vector<RelationAssertion>& relations) {
+  ontology::EntitiesAndRelations out;
+  absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {
+    out = {};
+    for (std::size_t i = 0; i < entities.size(); ++i) {
+      auto created = internal::InsertEntity(db, entities[i], valid_from, record_time);
+      if (!created.ok()) {
+        return absl::Status(created.status().code(),
+                            absl::StrCat("entities[", i, "]: ", created.status().message()));
+      }
+      out.entities.push_back(*std::move(created));
+    }
+    for (std::size_t i = 0; i < relations.size(); ++i) {
+      RelationAssertion asserted;
+      if (auto r = internal::InsertAssertion(db, relations[i], record_time, &asserted); !r.ok()) {
+        return absl::Status(r.code(), absl::StrCat("relations[", i, "]: ", r.message()));
+      }
+      out.relations.push_back(std::move(asserted));
+    }
+    return absl::OkStatus();
   });
   if (!s.ok()) return s;
   return out;

@@ -422,6 +422,42 @@ TEST_F(SqliteStoreTest, AttachmentsAndJointValues) {
   EXPECT_EQ(page->next_begin, 20);
 }
 
+TEST_F(SqliteStoreTest, EntitiesAndRelationsAreCreatedTogetherOrNotAtAll) {
+  ASSERT_TRUE(store_->CreateEntity(MakeEntity("room", "Room"), 0).ok());
+  RelationAssertion in_room;
+  in_room.id = "chair-in-room";
+  in_room.subject_id = "chair";
+  in_room.relation = "NTPP";
+  in_room.object_id = "room";
+  in_room.valid = {10, std::nullopt};
+  RelationAssertion bad = in_room;
+  bad.id = "table-in-nowhere";
+  bad.subject_id = "table";
+  bad.object_id = "nowhere";
+  auto refused = store_->CreateEntitiesAndRelations({MakeEntity("chair"), MakeEntity("table")},
+                                                    10, {in_room, bad});
+  EXPECT_EQ(refused.status().code(), absl::StatusCode::kNotFound);
+  EXPECT_THAT(refused.status().message(), ::testing::HasSubstr("relations[1]: object"));
+  EXPECT_EQ(store_->GetEntity("chair", kTimeMax, {}).status().code(),
+            absl::StatusCode::kNotFound);
+  // A used id: the second entity is refused, the first is not written either.
+  refused = store_->CreateEntitiesAndRelations({MakeEntity("chair"), MakeEntity("room")}, 10, {});
+  EXPECT_EQ(refused.status().code(), absl::StatusCode::kAlreadyExists);
+  EXPECT_THAT(refused.status().message(), ::testing::HasSubstr("entities[1]"));
+  EXPECT_FALSE(store_->GetEntity("chair", kTimeMax, {}).ok());
+
+  auto done = store_->CreateEntitiesAndRelations({MakeEntity("chair"), MakeEntity("table")}, 10,
+                                                 {in_room});
+  ASSERT_TRUE(done.ok()) << done.status();
+  ASSERT_EQ(done->entities.size(), 2u);
+  ASSERT_EQ(done->relations.size(), 1u);
+  EXPECT_EQ(done->entities[1].entity.id, "table");
+  EXPECT_EQ(done->relations[0].record.record_time, done->entities[0].record.record_time);
+  ontology::RelationQuery q;
+  q.entity_id = "room";
+  EXPECT_EQ(store_->ListRelations(q)->assertions.size(), 1u);
+}
+
 TEST_F(SqliteStoreTest, RelationsAssertRetractAndAsOf) {
   ASSERT_TRUE(store_->CreateEntity(MakeEntity("room", "Room"), 0).ok());
   ASSERT_TRUE(store_->CreateEntity(MakeEntity("chair"), 0).ok());

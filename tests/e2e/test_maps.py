@@ -366,6 +366,13 @@ def test_a_map_segmented_into_floor_ceiling_and_walls(qstrrd, qstrr_bin, tmp_pat
         assert kb.reference_map  # the client knows the map API
     text = cli.out("map", "segment", map_id, "--min-points", "50")
     assert text.startswith("6 planes, 6 of them a floor, a ceiling or a wall")
+    # A map's segmentation is committed once, all of it: again, nothing is written.
+    assert floor == f"{map_id}:floor-0"
+    err = cli.error("map", "segment", map_id, "--min-points", "50", "--commit")
+    assert "ALREADY_EXISTS" in err and "committed already" in err, err
+    with qstrr.Client(qstrrd.address) as kb:
+        assert len(list(kb.list_entities(concept="Floor"))) == 1
+        assert len(list(kb.relations(entity=ceiling, relation="above"))) == 1
     # Without a sensor pose the middle of the cloud stands for the sensor.
     out = cli.out("map", "upload", str(tmp_path / "room.xyz"), "--worker", "mapper-1", "--robot",
                   "robot-1", "--frame", "map", "--upload-id", "room-no-pose")
