@@ -164,6 +164,8 @@ std::vector<Point> WithoutInterior(const std::vector<Point>& pts) {
   for (const Point& p : corner) {
     scale = std::max({scale, std::abs(p.x()), std::abs(p.y()), std::abs(p.z())});
   }
+  // Far from 1 the products below could overflow or underflow: no filter there.
+  if (!(scale > 1e-100 && scale < 1e100)) return pts;
   for (Mesh::Face_index f : inner.faces()) {
     std::vector<Eigen::Vector3d> v;
     for (Mesh::Vertex_index x : CGAL::vertices_around_face(inner.halfedge(f), inner)) {

@@ -131,7 +131,23 @@ TEST(QuickhullTest, PointsOnTheSurfaceOfABoxAndRepeated) {
   auto hull = QuickhullMesh(cloud);
   ASSERT_TRUE(hull.has_value());
   ExpectHullOf(*hull, cloud, 0.6 * 0.4 * 0.3);
-  EXPECT_EQ(ConvexHullMesh(cloud).triangles.size(), hull->triangles.size());
+  EXPECT_EQ(VertexSet(CgalConvexHullMesh(cloud)).size(), 8u);  // the corners
+  for (const auto& c : VertexSet(CgalConvexHullMesh(cloud))) {
+    EXPECT_TRUE(VertexSet(*hull).count(c));
+  }
+}
+
+TEST(QuickhullTest, HugeAndTinyCoordinates) {
+  std::mt19937 rng(5);
+  for (double scale : {1e150, 1e-150}) {
+    Cloud cloud = Uniform(rng, 300, {0, 0, 0}, 1);
+    for (auto& p : cloud) p *= scale;
+    const TriangleMesh cgal = CgalConvexHullMesh(cloud);
+    EXPECT_FALSE(cgal.triangles.empty()) << scale;
+    auto quick = QuickhullMesh(cloud);
+    ASSERT_TRUE(quick.has_value()) << scale;
+    EXPECT_EQ(VertexSet(*quick), VertexSet(cgal)) << scale;
+  }
 }
 
 TEST(QuickhullTest, NoVolumeGivesNothing) {

@@ -468,13 +468,13 @@ absl::StatusOr<MapIngest::SegmentResult> MapIngest::SegmentMap(const std::string
   out.segmentation = *std::move(segmentation);
   if (!commit) return out;
   // All of it or nothing, under ids made from the map's (a map's segmentation is committed
-  // once: again, its first entity's id exists and nothing is written).
+  // once: again, whatever the options, its first segment's id exists and nothing is written).
   const ontology::TimeNs from = info->header.acquisition_time;
   std::vector<ontology::Entity> entities;
   for (std::size_t k = 0; k < out.segmentation.segments.size(); ++k) {
     const Segment& seg = out.segmentation.segments[k];
     ontology::Entity e;
-    e.id = absl::StrCat(map_id, ":", absl::AsciiStrToLower(seg.concept_name), "-", k);
+    e.id = absl::StrCat(map_id, ":segment-", k);
     e.concept_name = seg.concept_name;
     e.label = absl::StrCat(absl::AsciiStrToLower(seg.concept_name), " of map ", map_id);
     ontology::ConvexHullShape shape;

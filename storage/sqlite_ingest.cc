@@ -10,6 +10,7 @@
 #include <random>
 #include <thread>
 
+#include "absl/container/flat_hash_map.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "ontology/validate.h"
@@ -516,13 +517,23 @@ absl::StatusOr<std::vector<ontology::OpiResult>> SqliteStore::AppendOpiReports(
   std::vector<ontology::OpiResult> out;
   absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {
     out.clear();
-    // The points of the new reports first (not of retries: their points are there), then the
-    // rows while another thread makes the points durable; the rows commit only after that.
+    // The points of the new reports first (not of retries: their points are there; not past a
+    // gap, which refuses the batch), then the rows while another thread makes the points
+    // durable; the rows commit only after that.
     std::vector<int64_t> offsets(reports.size(), -1);
+    absl::flat_hash_map<std::string, int64_t> next_seq;
     for (std::size_t i = 0; i < reports.size(); ++i) {
-      auto session = FindSession(db, reports[i].session_id);
-      if (!session.ok() || reports[i].seq <= session->second.last_seq) continue;
-      auto offset = AppendPoints({&reports[i].xyz}, /*sync=*/false);
+      const ontology::OpiRecord& r = reports[i];
+      auto next = next_seq.find(r.session_id);
+      if (next == next_seq.end()) {
+        auto session = FindSession(db, r.session_id);
+        if (!session.ok()) break;  // refused below
+        next = next_seq.emplace(r.session_id, session->second.last_seq + 1).first;
+      }
+      if (r.seq < next->second) continue;   // a retry
+      if (r.seq > next->second) break;      // a gap: refused below
+      ++next->second;
+      auto offset = AppendPoints({&r.xyz}, /*sync=*/false);
       if (!offset.ok()) return offset.status();
       offsets[i] = *offset;
     }

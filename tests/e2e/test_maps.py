@@ -367,7 +367,7 @@ def test_a_map_segmented_into_floor_ceiling_and_walls(qstrrd, qstrr_bin, tmp_pat
     text = cli.out("map", "segment", map_id, "--min-points", "50")
     assert text.startswith("6 planes, 6 of them a floor, a ceiling or a wall")
     # A map's segmentation is committed once, all of it: again, nothing is written.
-    assert floor == f"{map_id}:floor-0"
+    assert floor == f"{map_id}:segment-0"
     err = cli.error("map", "segment", map_id, "--min-points", "50", "--commit")
     assert "ALREADY_EXISTS" in err and "committed already" in err, err
     with qstrr.Client(qstrrd.address) as kb:
