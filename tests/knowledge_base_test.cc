@@ -191,5 +191,36 @@ TEST_F(KnowledgeBaseTest, RelationsUseTheRelationHierarchyAndAxioms) {
   EXPECT_EQ(kb_->AssertRelation(a).status().code(), absl::StatusCode::kInvalidArgument);
 }
 
+TEST_F(KnowledgeBaseTest, EntitiesAndRelationsAreCheckedWholeAndWrittenTogether) {
+  ontology::RelationAssertion in_room;
+  in_room.subject_id = "chair";
+  in_room.relation = "NTPP";
+  in_room.object_id = "room";
+  in_room.valid = {100, std::nullopt};
+  // An unknown concept at index 1: named, and nothing written.
+  auto refused = kb_->CreateEntitiesAndRelations(
+      {Entity("room", "Room"), Entity("chair", "Unicorn")}, 100, {in_room});
+  EXPECT_EQ(refused.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(refused.status().message(), HasSubstr("entities[1]: "));
+  // An attachment is asserted on its own (AssertRelation), not in a batch.
+  ontology::RelationAssertion locked = in_room;
+  locked.relation = "origins_locked";
+  refused = kb_->CreateEntitiesAndRelations({Entity("room", "Room"), Entity("chair", "Chair")},
+                                            100, {in_room, locked});
+  EXPECT_EQ(refused.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(refused.status().message(), HasSubstr("relations[1]: 'origins_locked' attaches"));
+  EXPECT_EQ(kb_->ListEntities({})->entities.size(), 0u);
+
+  auto done = kb_->CreateEntitiesAndRelations(
+      {Entity("room", "Room"), Entity("chair", "Chair")}, 100, {in_room});
+  ASSERT_TRUE(done.ok()) << done.status();
+  ASSERT_EQ(done->relations.size(), 1u);
+  EXPECT_THAT(done->relations[0].id, ::testing::StartsWith("ntpp-"));  // generated
+  EXPECT_EQ(kb_->ListEntities({})->entities.size(), 2u);
+  ontology::RelationQuery q;
+  q.relations = {"P"};
+  EXPECT_EQ(kb_->ListRelations(q)->assertions.size(), 1u);
+}
+
 }  // namespace
 }  // namespace qstrr
