@@ -530,104 +530,101 @@ absl::StatusOr<std::vector<ontology::OpiResult>> SqliteStore::AppendOpiReports(
         if (!session.ok()) break;  // refused below
         next = next_seq.emplace(r.session_id, session->second.last_seq + 1).first;
       }
-      if (r.seq < next->second) continue;   // a retry
-      if (r.seq > next->second) break;      // a gap: refused below
+      if (r.seq < next->second) continue;  // a retry
+      if (r.seq > next->second) break;     // a gap: refused below
       ++next->second;
       auto offset = AppendPoints({&r.xyz}, /*sync=*/false);
       if (!offset.ok()) return offset.status();
       offsets[i] = *offset;
     }
+    // The sync is joined on every return (the jthread), before a refused row returns too.
     absl::Status synced;
     std::jthread sync([&] { synced = SyncPoints(); });
-    absl::Status rows = [&]() -> absl::Status {
-      for (std::size_t i = 0; i < reports.size(); ++i) {
-        const ontology::OpiRecord& r = reports[i];
-        const std::string where = absl::StrCat("reports[", i, "]: ");
-        auto session = FindSession(db, r.session_id);
-        if (!session.ok()) {
-          return absl::Status(session.status().code(),
-                              absl::StrCat(where, session.status().message()));
-        }
-        const auto& [session_key, info] = *session;
-        if (r.seq <= info.last_seq) {
-          // A retry: what that message did.
-          auto stmt = db.Prepare(
-              "SELECT e.id, o.merged, o.record_time, (SELECT count(*) FROM opi_observations p "
-              "WHERE p.entity_key = o.entity_key AND p.key <= o.key), o.content_crc "
-              "FROM session_messages m "
-              "JOIN opi_observations o ON o.key = m.ref_key JOIN entities e ON e.key = "
-              "o.entity_key "
-              "WHERE m.session_key = ?1 AND m.seq = ?2 AND m.kind = 'opi'");
-          if (!stmt.ok()) return stmt.status();
-          (*stmt)->Bind(1, session_key).Bind(2, r.seq);
-          auto row = (*stmt)->Step();
-          if (!row.ok()) return row.status();
-          if (!*row || static_cast<uint32_t>((*stmt)->Int(4)) != r.content_crc) {
-            return absl::FailedPreconditionError(absl::StrCat(
-                where, "seq ", r.seq, " was applied already to another message (a retry must ",
-                "repeat the message)"));
-          }
-          out.push_back({r.seq, (*stmt)->Text(0), (*stmt)->Int(1) != 0,
-                         static_cast<int32_t>((*stmt)->Int(3)), (*stmt)->Int(2), true});
-          continue;
-        }
-        if (r.seq != info.last_seq + 1) {
-          return absl::FailedPreconditionError(
-              absl::StrCat(where, "seq ", r.seq, " of session '", r.session_id,
-                           "' leaves a gap: expected ", info.last_seq + 1));
-        }
-        if (r.merged) {
-          auto v = internal::AppendVersion(db, r.entity.id, r.observed, record_time,
-                                           [&](ontology::EntityVersion& v) {
-                                             v.entity.shape = r.entity.shape;
-                                             return absl::OkStatus();
-                                           });
-          if (!v.ok()) {
-            return absl::Status(v.status().code(), absl::StrCat(where, v.status().message()));
-          }
-        } else {
-          auto v = internal::InsertEntity(db, r.entity, r.observed, record_time);
-          if (!v.ok()) {
-            return absl::Status(v.status().code(), absl::StrCat(where, v.status().message()));
-          }
-        }
-        auto entity_key = internal::EntityKey(db, r.entity.id, ontology::kTimeMax);
-        if (!entity_key.ok()) return entity_key.status();
-        if (offsets[i] < 0) return absl::InternalError(absl::StrCat(where, "its points unwritten"));
-        auto insert = db.Prepare(
-            "INSERT INTO opi_observations(entity_key, session_key, seq, label, confidence, "
-            "observed, px, py, pz, qw, qx, qy, qz, points, blob_offset, scan_map_id, merged, "
-            "record_time, content_crc) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, "
-            "?13, ?14, ?15, ?16, ?17, ?18, ?19)");
-        if (!insert.ok()) return insert.status();
-        const auto& p = r.sensor_pose.position;
-        const auto& q = r.sensor_pose.orientation;
-        Statement& row = **insert;
-        row.Bind(1, *entity_key).Bind(2, session_key).Bind(3, r.seq).Bind(4, r.label);
-        row.Bind(5, double{r.confidence}).Bind(6, r.observed).Bind(7, p.x).Bind(8, p.y);
-        row.Bind(9, p.z).Bind(10, q.w).Bind(11, q.x).Bind(12, q.y).Bind(13, q.z);
-        row.Bind(14, static_cast<int64_t>(r.xyz.size() / 12)).Bind(15, offsets[i]);
-        row.Bind(16, r.scan_map_id).Bind(17, int64_t{r.merged}).Bind(18, record_time);
-        row.Bind(19, int64_t{r.content_crc});
-        if (auto e = row.Run(); !e.ok()) return e;
-        const int64_t observation = sqlite3_last_insert_rowid(db.raw());
-        if (auto e = RecordMessage(db, session_key, r.seq, "opi", observation, record_time);
-            !e.ok()) {
-          return e;
-        }
-        if (auto d = internal::WriteDerived(db, r.derived, record_time); !d.ok()) return d;
-        auto count = db.Prepare("SELECT count(*) FROM opi_observations WHERE entity_key = ?1");
-        if (!count.ok()) return count.status();
-        (*count)->Bind(1, *entity_key);
-        auto c = (*count)->Step();
-        if (!c.ok()) return c.status();
-        out.push_back({r.seq, r.entity.id, r.merged, static_cast<int32_t>((*count)->Int(0)),
-                       record_time, false});
+    for (std::size_t i = 0; i < reports.size(); ++i) {
+      const ontology::OpiRecord& r = reports[i];
+      const std::string where = absl::StrCat("reports[", i, "]: ");
+      auto session = FindSession(db, r.session_id);
+      if (!session.ok()) {
+        return absl::Status(session.status().code(),
+                            absl::StrCat(where, session.status().message()));
       }
-      return absl::OkStatus();
-    }();
+      const auto& [session_key, info] = *session;
+      if (r.seq <= info.last_seq) {
+        // A retry: what that message did.
+        auto stmt = db.Prepare(
+            "SELECT e.id, o.merged, o.record_time, (SELECT count(*) FROM opi_observations p "
+            "WHERE p.entity_key = o.entity_key AND p.key <= o.key), o.content_crc "
+            "FROM session_messages m "
+            "JOIN opi_observations o ON o.key = m.ref_key JOIN entities e ON e.key = o.entity_key "
+            "WHERE m.session_key = ?1 AND m.seq = ?2 AND m.kind = 'opi'");
+        if (!stmt.ok()) return stmt.status();
+        (*stmt)->Bind(1, session_key).Bind(2, r.seq);
+        auto row = (*stmt)->Step();
+        if (!row.ok()) return row.status();
+        if (!*row || static_cast<uint32_t>((*stmt)->Int(4)) != r.content_crc) {
+          return absl::FailedPreconditionError(absl::StrCat(
+              where, "seq ", r.seq, " was applied already to another message (a retry must ",
+              "repeat the message)"));
+        }
+        out.push_back({r.seq, (*stmt)->Text(0), (*stmt)->Int(1) != 0,
+                       static_cast<int32_t>((*stmt)->Int(3)), (*stmt)->Int(2), true});
+        continue;
+      }
+      if (r.seq != info.last_seq + 1) {
+        return absl::FailedPreconditionError(
+            absl::StrCat(where, "seq ", r.seq, " of session '", r.session_id,
+                         "' leaves a gap: expected ", info.last_seq + 1));
+      }
+      if (r.merged) {
+        auto v = internal::AppendVersion(db, r.entity.id, r.observed, record_time,
+                                         [&](ontology::EntityVersion& v) {
+                                           v.entity.shape = r.entity.shape;
+                                           return absl::OkStatus();
+                                         });
+        if (!v.ok()) {
+          return absl::Status(v.status().code(), absl::StrCat(where, v.status().message()));
+        }
+      } else {
+        auto v = internal::InsertEntity(db, r.entity, r.observed, record_time);
+        if (!v.ok()) {
+          return absl::Status(v.status().code(), absl::StrCat(where, v.status().message()));
+        }
+      }
+      auto entity_key = internal::EntityKey(db, r.entity.id, ontology::kTimeMax);
+      if (!entity_key.ok()) return entity_key.status();
+      if (offsets[i] < 0) return absl::InternalError(absl::StrCat(where, "its points unwritten"));
+      auto insert = db.Prepare(
+          "INSERT INTO opi_observations(entity_key, session_key, seq, label, confidence, "
+          "observed, px, py, pz, qw, qx, qy, qz, points, blob_offset, scan_map_id, merged, "
+          "record_time, content_crc) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11, ?12, "
+          "?13, ?14, ?15, ?16, ?17, ?18, ?19)");
+      if (!insert.ok()) return insert.status();
+      const auto& p = r.sensor_pose.position;
+      const auto& q = r.sensor_pose.orientation;
+      Statement& row = **insert;
+      row.Bind(1, *entity_key).Bind(2, session_key).Bind(3, r.seq).Bind(4, r.label);
+      row.Bind(5, double{r.confidence}).Bind(6, r.observed).Bind(7, p.x).Bind(8, p.y);
+      row.Bind(9, p.z).Bind(10, q.w).Bind(11, q.x).Bind(12, q.y).Bind(13, q.z);
+      row.Bind(14, static_cast<int64_t>(r.xyz.size() / 12)).Bind(15, offsets[i]);
+      row.Bind(16, r.scan_map_id).Bind(17, int64_t{r.merged}).Bind(18, record_time);
+      row.Bind(19, int64_t{r.content_crc});
+      if (auto e = row.Run(); !e.ok()) return e;
+      const int64_t observation = sqlite3_last_insert_rowid(db.raw());
+      if (auto e = RecordMessage(db, session_key, r.seq, "opi", observation, record_time);
+          !e.ok()) {
+        return e;
+      }
+      if (auto d = internal::WriteDerived(db, r.derived, record_time); !d.ok()) return d;
+      auto count = db.Prepare("SELECT count(*) FROM opi_observations WHERE entity_key = ?1");
+      if (!count.ok()) return count.status();
+      (*count)->Bind(1, *entity_key);
+      auto c = (*count)->Step();
+      if (!c.ok()) return c.status();
+      out.push_back({r.seq, r.entity.id, r.merged, static_cast<int32_t>((*count)->Int(0)),
+                     record_time, false});
+    }
     sync.join();  // the points are durable before the rows that refer to them
-    return rows.ok() ? synced : rows;
+    return synced;
   });
   if (!s.ok()) return s;
   return out;
