@@ -2,7 +2,7 @@
 # RCC-8 algebra, the temporal monitor and coverage).
 add_library(qstrr_reasoner STATIC axioms.cc constraint_network.cc knowledge_base.cc
   knowledge_base_history.cc knowledge_base_monitor.cc knowledge_base_motion.cc rcc8_algebra.cc
-  coverage.cc events.cc monitor.cc transitions.cc
+  coverage.cc event_hub.cc events.cc monitor.cc transitions.cc
   scene.cc spatial_reasoner.cc
   network_closure.cc rcc8_horn.cc shape_solid.cc)
 target_include_directories(qstrr_reasoner PUBLIC ${PROJECT_SOURCE_DIR})
@@ -10,6 +10,7 @@ target_link_libraries(qstrr_reasoner
   PUBLIC qstrr_ontology qstrr_geometry absl::synchronization
   PRIVATE Boost::headers absl::strings absl::str_format absl::flat_hash_map)
 
+qstrr_add_test(NAME reasoner_event_hub_test SOURCES event_hub_test.cc LIBS qstrr_reasoner)
 qstrr_add_test(NAME reasoner_constraint_network_test SOURCES constraint_network_test.cc
   LIBS qstrr_reasoner)
 # Tests that read the default ontology file (reasoner/test_ontology.h).

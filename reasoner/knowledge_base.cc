@@ -97,7 +97,7 @@ absl::StatusOr<std::unique_ptr<KnowledgeBase>> KnowledgeBase::Open(ontology::Def
   kb->options_ = options;
   auto latest = store->LatestEventSeq();
   if (!latest.ok()) return latest.status();
-  kb->latest_event_seq_ = *latest;
+  kb->events_ = std::make_unique<EventHub>(*latest, options.watchers);
   absl::MutexLock lock(&kb->monitor_mutex_);
   if (auto s = kb->LoadMonitor(); !s.ok()) {
     return absl::Status(s.code(), absl::StrCat("loading the monitor: ", s.message()));

@@ -25,6 +25,7 @@
 #include "ontology/instance.h"
 #include "ontology/ontology.h"
 #include "ontology/store.h"
+#include "reasoner/event_hub.h"
 #include "reasoner/monitor.h"
 
 namespace qstrr::reasoner {
@@ -47,6 +48,7 @@ struct PoseAt {
 struct KnowledgeBaseOptions {
   // Derive relation changes and events from pose samples (off only to measure what it costs).
   bool monitor = true;
+  EventHubOptions watchers;
 };
 
 class KnowledgeBase {
@@ -206,11 +208,11 @@ class KnowledgeBase {
       const std::string& entity, const std::string& relation, const std::string& concept_name,
       ontology::Interval window, Allen allen, ontology::ReadOptions read);
 
-  // The greatest event sequence number stored (advanced after each batch that derived events).
-  int64_t LatestEventSeq() const;
-  // Waits until an event with a sequence number greater than `after` is stored, or `timeout`
-  // passes; returns the latest sequence number then. For watchers: it never holds up a write.
-  int64_t WaitForEvents(int64_t after, absl::Duration timeout) const;
+  // The greatest event sequence number stored and published to the watchers.
+  int64_t LatestEventSeq() const { return events_->Latest(); }
+  // The fan-out of committed events to watchers (reasoner/event_hub.h): each commit's events
+  // are published there once durable, in sequence order. Borrowed for the knowledge base's life.
+  EventHub& event_hub() const { return *events_; }
 
   // The relation of a to b at valid time t as the monitor derived it, and since when (unset:
   // since before anything was followed); DC when nothing was ever derived for the pair.
@@ -291,7 +293,7 @@ class KnowledgeBase {
   std::optional<AttachmentInfo> AttachmentOf(const std::string& child,
                                              ontology::ReadOptions read) const;
   // Writes what `write` stores with the derived facts; a failure after the monitor moved
-  // reloads it; stored events wake the watchers.
+  // reloads it; stored events are published to the watchers.
   absl::StatusOr<ontology::TimeNs> Commit(bool moved, const ontology::DerivedFacts& derived,
                                           const std::function<absl::StatusOr<ontology::TimeNs>()>& write)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
@@ -311,8 +313,8 @@ class KnowledgeBase {
   // By child id; loaded on open, extended by Attach.
   absl::flat_hash_map<std::string, AttachmentInfo> attachments_ ABSL_GUARDED_BY(attachments_mutex_);
 
-  mutable absl::Mutex events_mutex_;
-  int64_t latest_event_seq_ ABSL_GUARDED_BY(events_mutex_) = 0;
+  // Set on open; thread-safe itself.
+  std::unique_ptr<EventHub> events_;
 };
 
 }  // namespace qstrr::reasoner

@@ -227,10 +227,24 @@ absl::StatusOr<TimeNs> KnowledgeBase::Commit(
     const std::function<absl::StatusOr<TimeNs>()>& write) {
   absl::StatusOr<TimeNs> record_time = write();
   if (record_time.ok() && !(derived.events.empty() && derived.superseded.empty())) {
-    // Watchers wake up; they read the new events from the store.
-    if (auto latest = store_->LatestEventSeq(); latest.ok()) {
-      absl::MutexLock events(&events_mutex_);
-      latest_event_seq_ = std::max(latest_event_seq_, *latest);
+    // The new events (supersession records included) as the store numbered them, read once
+    // for every watcher. Writes that derive events all commit here, under monitor_mutex_, so
+    // they are published in sequence order.
+    ontology::EventQuery query;
+    query.after_seq = events_->Latest();
+    query.limit = 10000;
+    for (;;) {
+      auto page = store_->ListEvents(query);
+      if (!page.ok()) {
+        // Committed all the same: the next commit's reading publishes them, and a watcher
+        // catching up from the store finds them.
+        break;
+      }
+      if (page->events.empty()) break;
+      query.after_seq = page->events.back().seq;
+      const bool more = page->next.has_value();
+      events_->Publish(std::move(page->events));
+      if (!more) break;
     }
   }
   if (!record_time.ok() && moved) {
@@ -439,20 +453,6 @@ absl::StatusOr<ontology::EventPage> KnowledgeBase::ListEvents(ontology::EventQue
     }
   }
   return store_->ListEvents(query);
-}
-
-int64_t KnowledgeBase::LatestEventSeq() const {
-  absl::MutexLock lock(&events_mutex_);
-  return latest_event_seq_;
-}
-
-int64_t KnowledgeBase::WaitForEvents(int64_t after, absl::Duration timeout) const {
-  absl::MutexLock lock(&events_mutex_);
-  auto newer = [this, after]() ABSL_EXCLUSIVE_LOCKS_REQUIRED(events_mutex_) {
-    return latest_event_seq_ > after;
-  };
-  events_mutex_.AwaitWithTimeout(absl::Condition(&newer), timeout);
-  return latest_event_seq_;
 }
 
 absl::StatusOr<std::vector<KnowledgeBase::RelationSpan>> KnowledgeBase::RelationHistory(

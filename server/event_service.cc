@@ -77,32 +77,43 @@ grpc::Status EventService::WatchEvents(grpc::ServerContext* context,
   if (!r->event_type().empty()) query.types.push_back(r->event_type());
   query.entity_id = r->entity_id();
   query.limit = 1000;
+  const reasoner::EventFilter filter{r->event_type(), r->entity_id()};
   int64_t watched = r->after_seq();  // every event up to here has been considered
+  auto send = [&](const auto& events, int64_t watched_to) {
+    v1::WatchEventsResponse out;
+    for (const auto& e : events) ToProto(*e, out.add_events());
+    out.set_watched_to_seq(watched_to);
+    return writer->Write(out);
+  };
+  // Catch-up from the store, a page at a time, until the hub's window reaches back to where the
+  // watcher is. The first round always reads the store: it checks the filter, and the first
+  // message says where the catch-up ended, events or not.
+  std::unique_ptr<reasoner::EventHub::Subscription> live;
   bool first = true;
   while (!context->IsCancelled()) {
+    if (!first && (live = kb_->event_hub().Subscribe(filter, watched))) break;
+    // Read before the page: every event up to it is in the store by then.
     const int64_t latest = kb_->LatestEventSeq();
-    if (latest - watched > kMaxLag) {
-      return ToGrpcStatus(absl::ResourceExhaustedError(
-          absl::StrCat("the watcher fell behind (", latest - watched,
-                       " events); resume with after_seq = ", watched)));
-    }
     query.after_seq = watched;
-    auto page = kb_->ListEvents(query);  // also checks the filter, on the first round
+    auto page = kb_->ListEvents(query);
     if (!page.ok()) return ToGrpcStatus(page.status());
-    v1::WatchEventsResponse out;
-    for (const ontology::Event& e : page->events) ToProto(e, out.add_events());
     // A last page has seen everything up to `latest` (what the filter left out too).
     watched = page->next
                   ? page->events.back().seq
                   : std::max(latest, page->events.empty() ? watched : page->events.back().seq);
-    out.set_watched_to_seq(watched);
-    if (!out.events().empty() || first) {
-      // The first message says where the catch-up ended, events or not.
-      if (!writer->Write(out)) return grpc::Status::OK;  // the client has gone
+    if (!page->events.empty() || first) {
+      std::vector<const ontology::Event*> events;
+      for (const ontology::Event& e : page->events) events.push_back(&e);
+      if (!send(events, watched)) return grpc::Status::OK;  // the client has gone
       first = false;
     }
-    if (page->next) continue;
-    kb_->WaitForEvents(watched, absl::Milliseconds(500));
+  }
+  // Live, from memory: what matches is pushed to the subscription as it commits.
+  while (live && !context->IsCancelled()) {
+    auto batch = live->Next(absl::Milliseconds(500));
+    if (!batch.ok()) return ToGrpcStatus(batch.status());
+    if (batch->events.empty()) continue;
+    if (!send(batch->events, batch->watched_to)) return grpc::Status::OK;
   }
   return grpc::Status::OK;
 }

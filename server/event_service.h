@@ -27,9 +27,6 @@ class EventService final : public v1::EventService::Service {
   grpc::Status ListRelated(grpc::ServerContext*, const v1::ListRelatedRequest*,
                            v1::ListRelatedResponse*) override;
 
-  // How far a watcher may fall behind the newest event before it is ended.
-  static constexpr int64_t kMaxLag = 100000;
-
  private:
   reasoner::KnowledgeBase* const kb_;
   reasoner::SpatialReasoner* const reasoner_;

@@ -5,6 +5,7 @@
 // Stops on SIGTERM or SIGINT: finishes the calls in flight, closes the store, exits 0.
 #include <signal.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <thread>
 
@@ -20,6 +21,12 @@ ABSL_FLAG(std::string, ontology, "",
           "an ontology file (docs/ontology-format.md); default: the built-in default ontology");
 ABSL_FLAG(int64_t, max_map_points, 500'000'000,
           "the most points a map upload may hold (more is RESOURCE_EXHAUSTED)");
+ABSL_FLAG(int64_t, watch_window, 100'000,
+          "how many recent events are kept in memory for watchers (older ones are read from the "
+          "store)");
+ABSL_FLAG(int64_t, watch_backlog, 20'000,
+          "how many matching events a watcher may leave undelivered before it is ended with "
+          "RESOURCE_EXHAUSTED (it resumes from the seq the message names)");
 ABSL_FLAG(int, shutdown_grace_ms, 5000,
           "on SIGTERM/SIGINT, how long calls in flight may take to finish");
 
@@ -42,6 +49,8 @@ int main(int argc, char** argv) {
   options.db_path = absl::GetFlag(FLAGS_db);
   options.ontology_path = absl::GetFlag(FLAGS_ontology);
   options.max_map_points = absl::GetFlag(FLAGS_max_map_points);
+  options.watchers.window = std::max<int64_t>(1, absl::GetFlag(FLAGS_watch_window));
+  options.watchers.backlog = std::max<int64_t>(1, absl::GetFlag(FLAGS_watch_backlog));
   auto server = qstrr::server::Server::Start(options);
   if (!server.ok()) {
     std::fprintf(stderr, "qstrrd: %s\n", std::string(server.status().message()).c_str());

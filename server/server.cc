@@ -67,7 +67,7 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerOptions& optio
   if (!store.ok()) return store.status();
   state->store = *std::move(store);
   auto kb = reasoner::KnowledgeBase::Open(*std::move(definitions), state->store.get(),
-                                          {.monitor = options.monitor});
+                                          {.monitor = options.monitor, .watchers = options.watchers});
   if (!kb.ok()) return kb.status();
   state->kb = *std::move(kb);
 

@@ -10,6 +10,7 @@
 
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
+#include "reasoner/event_hub.h"
 
 namespace qstrr::server {
 
@@ -23,6 +24,8 @@ struct ServerOptions {
   bool monitor = true;
   // The largest map an upload may hold (RESOURCE_EXHAUSTED above it).
   int64_t max_map_points = 500'000'000;
+  // The watchers' window of recent events and each one's backlog (reasoner/event_hub.h).
+  reasoner::EventHubOptions watchers;
 };
 
 // Process-wide allocator settings for qstrrd (its main calls it; so do benchmarks that run
