@@ -16,3 +16,6 @@ target_compile_definitions(monitor_bench PRIVATE QSTRR_DEFAULT_ONTOLOGY="${QSTRR
 add_executable(ingest_bench ingest_bench.cc)
 target_link_libraries(ingest_bench PRIVATE qstrr_server qstrr_ingest qstrr_geometry ZLIB::ZLIB
                       benchmark::benchmark)
+
+add_executable(restart_bench restart_bench.cc)
+target_link_libraries(restart_bench PRIVATE qstrr_server benchmark::benchmark)

@@ -2,6 +2,7 @@
 // entities, deriving relation changes and events from pose batches, and reading them back.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <utility>
 
 #include "absl/container/flat_hash_map.h"
@@ -123,12 +124,29 @@ absl::Status KnowledgeBase::LoadMonitor() {
     if (!s.empty()) firsts.push_back({id, {s.front()}});
   }
   if (auto u = monitor_->Append(firsts); !u.ok()) return u.status();
-  PoseCorrections rest;
+  // The rest a slice of valid time at a time, as they came: a pair's candidates are the
+  // entities within a motion's reach over the slice, not over the whole history (which would
+  // pair every robot with every room it ever passed, over every sample).
+  constexpr Instant kSlice = 1'000'000'000;  // 1 s
+  std::vector<std::pair<const std::string*, std::size_t>> next;  // entity, its next sample
   for (const std::string& id : followed) {
-    const auto& s = samples[id];
-    if (s.size() > 1) rest.push_back({id, {s.begin() + 1, s.end()}});
+    if (samples[id].size() > 1) next.push_back({&id, 1});
   }
-  if (auto u = monitor_->Append(rest); !u.ok()) return u.status();
+  while (!next.empty()) {
+    Instant begin = std::numeric_limits<Instant>::max();
+    for (const auto& [id, i] : next) begin = std::min(begin, samples[*id][i].first);
+    const Instant end = begin + kSlice;
+    PoseCorrections slice;
+    for (auto& [id, i] : next) {
+      const auto& all = samples[*id];
+      std::size_t j = i;
+      while (j < all.size() && all[j].first < end) ++j;
+      if (j > i) slice.push_back({*id, {all.begin() + i, all.begin() + j}});
+      i = j;
+    }
+    if (auto u = monitor_->Append(slice); !u.ok()) return u.status();
+    std::erase_if(next, [&](const auto& n) { return n.second == samples[*n.first].size(); });
+  }
   return absl::OkStatus();
 }
 
