@@ -91,6 +91,16 @@ struct DerivedFacts {
   std::vector<Supersession> superseded;
   std::vector<RelationChange> changes;
   std::vector<Event> events;
+  // Set: the state of the monitor that derived these facts, after them (opaque bytes:
+  // reasoner/monitor_checkpoint.h), kept as the store's newest checkpoint in the same
+  // transaction.
+  std::optional<std::string> checkpoint;
+};
+
+// The newest monitor checkpoint, with the record time of the transaction that wrote it.
+struct Checkpoint {
+  TimeNs record_time = 0;
+  std::string state;
 };
 
 struct PoseBatch {
@@ -372,6 +382,12 @@ class Store {
   virtual absl::StatusOr<std::vector<RelationChange>> RelationChangesOf(const std::string& entity,
                                                                         TimeNs until,
                                                                         ReadOptions read) = 0;
+
+  // The newest monitor checkpoint (DerivedFacts::checkpoint, WriteCheckpoint); nullopt when
+  // none was written. Checkpoints are derived state, not facts: older ones are dropped.
+  virtual absl::StatusOr<std::optional<Checkpoint>> LatestCheckpoint() = 0;
+  // Writes a checkpoint in a transaction of its own and returns its record time.
+  virtual absl::StatusOr<TimeNs> WriteCheckpoint(std::string state) = 0;
 
   // NOT_FOUND for an unknown entity.
   virtual absl::StatusOr<PoseNeighbours> GetPoseNeighbours(const std::string& entity_id, TimeNs t,

@@ -1,8 +1,8 @@
 # reasoner/: the engine that applies requests to the semantic model (and, with their issues, the
 # RCC-8 algebra, the temporal monitor and coverage).
 add_library(qstrr_reasoner STATIC axioms.cc constraint_network.cc knowledge_base.cc
-  knowledge_base_history.cc knowledge_base_monitor.cc knowledge_base_motion.cc rcc8_algebra.cc
-  coverage.cc event_hub.cc events.cc monitor.cc transitions.cc
+  knowledge_base_history.cc knowledge_base_load.cc knowledge_base_monitor.cc knowledge_base_motion.cc rcc8_algebra.cc
+  coverage.cc event_hub.cc events.cc monitor.cc monitor_checkpoint.cc transitions.cc
   scene.cc spatial_reasoner.cc
   network_closure.cc rcc8_horn.cc shape_solid.cc)
 target_include_directories(qstrr_reasoner PUBLIC ${PROJECT_SOURCE_DIR})

@@ -102,6 +102,12 @@ absl::StatusOr<std::unique_ptr<KnowledgeBase>> KnowledgeBase::Open(ontology::Def
   if (auto s = kb->LoadMonitor(); !s.ok()) {
     return absl::Status(s.code(), absl::StrCat("loading the monitor: ", s.message()));
   }
+  // A long replay is not repeated on the next open.
+  if (kb->updates_since_checkpoint_ >= kb->options_.checkpoint_every) {
+    if (auto s = kb->CheckpointNow(); !s.ok()) {
+      return absl::Status(s.code(), absl::StrCat("writing the monitor's checkpoint: ", s.message()));
+    }
+  }
   return kb;
 }
 
@@ -330,7 +336,7 @@ absl::StatusOr<TimeNs> KnowledgeBase::AppendPoses(ontology::PoseBatch batch) {
   absl::MutexLock lock(&monitor_mutex_);
   bool moved = false;
   const absl::Status derived = Derive(&batch, &moved);
-  return Commit(moved, batch.derived, [&]() -> absl::StatusOr<TimeNs> {
+  return Commit(moved, &batch.derived, [&]() -> absl::StatusOr<TimeNs> {
     if (!derived.ok()) return derived;
     return store_->AppendPoses(batch);
   });

@@ -49,6 +49,15 @@ struct KnowledgeBaseOptions {
   // Derive relation changes and events from pose samples (off only to measure what it costs).
   bool monitor = true;
   EventHubOptions watchers;
+  // A checkpoint of the monitor every this many samples (and joint values) followed, and after
+  // every update that went back in time: reopening replays at most about this many.
+  int64_t checkpoint_every = 50'000;
+  // How far behind the oldest entity's newest sample corrections stay cheap: the monitor keeps
+  // the samples and pair states of this span in memory; a correction reaching further back
+  // replays the whole history from the store first.
+  absl::Duration correction_window = absl::Minutes(2);
+  // Progress while opening (and what a reload costs); unset: silent.
+  std::function<void(absl::string_view)> log;
 };
 
 class KnowledgeBase {
@@ -245,9 +254,23 @@ class KnowledgeBase {
   absl::StatusOr<ontology::OntologyChange> Extend(
       const std::string& definition, const std::function<absl::Status(ontology::Ontology&)>& add);
 
-  // The monitor: loaded from the store on open (entities with shapes, then every sample), fed
-  // by AppendPoses, told of entities created, reshaped and deleted (knowledge_base_monitor.cc).
-  absl::Status LoadMonitor() ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
+  // The monitor: loaded from the store on open (entities with shapes, then the newest
+  // checkpoint and the samples after it, or with `from_history` or without a checkpoint every
+  // sample: knowledge_base_load.cc), fed by AppendPoses, told of entities created, reshaped and
+  // deleted (knowledge_base_monitor.cc).
+  absl::Status LoadMonitor(bool from_history = false)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
+  // The monitor's checkpoint to write with the next commit, when one is due (`rewound`: the
+  // update went back in time, so the stored one no longer holds; else every
+  // options_.checkpoint_every samples): trims the monitor to its correction window first.
+  std::optional<std::string> DueCheckpoint(bool rewound)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
+  // Writes a checkpoint now, in a transaction of its own (after a long replay).
+  absl::Status CheckpointNow() ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
+  // Reloads the monitor from the whole history when `batch` reaches before its horizon.
+  absl::Status HistoryFor(const PoseCorrections& batch, bool correction)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
+  void Log(absl::string_view message) const;
   void MonitorEntity(const ontology::EntityVersion& version);
   // CreateEntity's checks, and its id when none is given.
   absl::Status PrepareNewEntity(ontology::Entity* entity) const;
@@ -273,8 +296,12 @@ class KnowledgeBase {
     ontology::TimeNs begin = 0;        // valid from
     ontology::TimeNs record_time = 0;
   };
-  // Attaches in the monitor (with the joint's stored values); see Monitor::Attach.
-  absl::StatusOr<MonitorUpdate> AttachInMonitor(const AttachmentInfo& a, bool follow)
+  // Attaches in the monitor (with the joint's stored values; with `values_up_to`, those up to
+  // it, the later ones going to `tail`); see Monitor::Attach.
+  absl::StatusOr<MonitorUpdate> AttachInMonitor(
+      const AttachmentInfo& a, bool follow,
+      std::optional<geometry::Instant> values_up_to = std::nullopt,
+      std::vector<std::pair<geometry::Instant, double>>* tail = nullptr)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
   // The attachment's joint with these values.
   static geometry::Joint JointOf(const AttachmentInfo& a,
@@ -294,8 +321,11 @@ class KnowledgeBase {
                                              ontology::ReadOptions read) const;
   // Writes what `write` stores with the derived facts; a failure after the monitor moved
   // reloads it; stored events are published to the watchers.
-  absl::StatusOr<ontology::TimeNs> Commit(bool moved, const ontology::DerivedFacts& derived,
-                                          const std::function<absl::StatusOr<ontology::TimeNs>()>& write)
+  // A due checkpoint (DueCheckpoint) goes into `derived` before `write`, when
+  // `may_checkpoint` (the write stores derived->checkpoint).
+  absl::StatusOr<ontology::TimeNs> Commit(bool moved, ontology::DerivedFacts* derived,
+                                          const std::function<absl::StatusOr<ontology::TimeNs>()>& write,
+                                          bool may_checkpoint = true)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
 
   const ontology::Definitions base_;
@@ -305,6 +335,11 @@ class KnowledgeBase {
   // Taken before mutex_ (the monitor reads the ontology's event types).
   absl::Mutex monitor_mutex_ ABSL_ACQUIRED_BEFORE(mutex_);
   std::unique_ptr<Monitor> monitor_ ABSL_GUARDED_BY(monitor_mutex_);
+  // Samples and joint values followed since the newest checkpoint.
+  int64_t updates_since_checkpoint_ ABSL_GUARDED_BY(monitor_mutex_) = 0;
+  // The update to commit went back in time (MonitorUpdate::went_back): the stored checkpoint
+  // no longer holds, and the commit writes a new one.
+  bool went_back_ ABSL_GUARDED_BY(monitor_mutex_) = false;
 
   mutable absl::Mutex mutex_;
   ontology::Ontology current_ ABSL_GUARDED_BY(mutex_);

@@ -19,133 +19,12 @@ namespace qstrr::reasoner {
 using ontology::FormatTime;
 using ontology::TimeNs;
 
-absl::Status KnowledgeBase::LoadMonitor() {
-  {
-    absl::ReaderMutexLock lock(&mutex_);
-    monitor_ = std::make_unique<Monitor>(&current_, MonitorOptions{});
-  }
-  if (auto s = LoadAttachments(); !s.ok()) return s;
-  if (!options_.monitor) return absl::OkStatus();
-  absl::flat_hash_map<std::string, AttachmentInfo> attachments;
-  {
-    absl::MutexLock lock(&attachments_mutex_);
-    attachments = attachments_;
-  }
-  ontology::EntityQuery query;
-  query.limit = 1000;
-  std::vector<std::string> followed;
-  while (true) {
-    auto page = store_->ListEntities(query);
-    if (!page.ok()) return page.status();
-    for (const ontology::EntityVersion& v : page->entities) {
-      auto solid = ToSolid(v.entity.shape);
-      if (!solid.ok() || !*solid) continue;
-      // A child whose parent is gone stays where the parent left it.
-      geometry::Pose rest = geometry::Pose::Identity();
-      if (attachments.contains(v.entity.id)) {
-        auto motion = MotionOf(v.entity.id, ontology::kTimeMax, ontology::kTimeMax, {});
-        if (!motion.ok()) return motion.status();
-        rest = motion->trajectory().At(ontology::kTimeMax);
-      }
-      if (auto s = monitor_->AddEntity(v.entity.id, v.entity.concept_name, **std::move(solid),
-                                       rest);
-          !s.ok()) {
-        return s;
-      }
-      followed.push_back(v.entity.id);
-    }
-    if (page->next_after_id.empty()) break;
-    query.after_id = page->next_after_id;
-  }
-  // Every sample again, the first of each entity before the rest: a pair is followed up to the
-  // earlier of its entities' newest samples, so none may look static while the other catches up.
-  absl::flat_hash_map<std::string, std::vector<std::pair<Instant, geometry::Pose>>> samples;
-  for (const std::string& id : followed) {
-    ontology::PoseQuery q;
-    q.entity_id = id;
-    q.limit = 10000;
-    auto& out = samples[id];
-    while (true) {
-      auto page = store_->ListPoses(q);
-      if (!page.ok()) return page.status();
-      for (const auto& s : page->samples) {
-        out.push_back({s.valid_time, ToGeometryPose(s.pose)});
-      }
-      if (!page->next_begin) break;
-      q.begin = *page->next_begin;
-    }
-  }
-  // Attachments (a parent the monitor does not follow is gone: its child stays put), first
-  // samples, joint values, the rest.
-  // OPIs as they were observed, in the order the observations were recorded: their pairs with
-  // what is at rest around them.
-  {
-    struct Seen {
-      ontology::TimeNs record_time;
-      std::string id;
-      ontology::TimeNs observed;
-    };
-    std::vector<Seen> seen;
-    for (const std::string& id : followed) {
-      auto observations = store_->ListObservations(id);
-      if (!observations.ok()) return observations.status();
-      for (const auto& o : *observations) seen.push_back({o.record_time, id, o.observed});
-    }
-    std::stable_sort(seen.begin(), seen.end(), [](const Seen& a, const Seen& b) {
-      return a.record_time < b.record_time;
-    });
-    absl::ReaderMutexLock lock(&mutex_);
-    for (const Seen& s : seen) {
-      auto version = store_->GetEntity(s.id, s.observed, {});
-      if (!version.ok()) continue;  // deleted since
-      auto solid = ToSolid(version->entity.shape);
-      if (!solid.ok() || !*solid) continue;
-      if (auto u = monitor_->UpdateSolid(s.id, **std::move(solid)); !u.ok()) return u;
-      if (auto a = monitor_->Arrive(s.id, s.observed); !a.ok()) return a.status();
-    }
-    // Each with its latest shape again.
-    for (const Seen& s : seen) {
-      auto latest = store_->GetEntity(s.id, ontology::kTimeMax, {});
-      if (!latest.ok()) continue;
-      auto solid = ToSolid(latest->entity.shape);
-      if (solid.ok() && *solid) (void)monitor_->UpdateSolid(s.id, **std::move(solid));
-    }
-  }
-  // Attachments with their joints' values (a parent the monitor does not follow is gone: its
-  // child stays put), then every entity's first sample, then the rest.
-  for (const auto& [child, a] : attachments) {
-    if (!monitor_->Contains(child) || !monitor_->Contains(a.parent)) continue;
-    if (auto s = AttachInMonitor(a, /*follow=*/false); !s.ok()) return s.status();
-  }
-  absl::ReaderMutexLock lock(&mutex_);
-  PoseCorrections firsts;
-  for (const std::string& id : followed) {
-    const auto& s = samples[id];
-    if (!s.empty()) firsts.push_back({id, {s.front()}});
-  }
-  if (auto u = monitor_->Append(firsts); !u.ok()) return u.status();
-  // The rest a slice of valid time at a time, as they came: a pair's candidates are the
-  // entities within a motion's reach over the slice, not over the whole history (which would
-  // pair every robot with every room it ever passed, over every sample).
-  constexpr Instant kSlice = 1'000'000'000;  // 1 s
-  std::vector<std::pair<const std::string*, std::size_t>> next;  // entity, its next sample
-  for (const std::string& id : followed) {
-    if (samples[id].size() > 1) next.push_back({&id, 1});
-  }
-  while (!next.empty()) {
-    Instant begin = std::numeric_limits<Instant>::max();
-    for (const auto& [id, i] : next) begin = std::min(begin, samples[*id][i].first);
-    const Instant end = begin + kSlice;
-    PoseCorrections slice;
-    for (auto& [id, i] : next) {
-      const auto& all = samples[*id];
-      std::size_t j = i;
-      while (j < all.size() && all[j].first < end) ++j;
-      if (j > i) slice.push_back({*id, {all.begin() + i, all.begin() + j}});
-      i = j;
-    }
-    if (auto u = monitor_->Append(slice); !u.ok()) return u.status();
-    std::erase_if(next, [&](const auto& n) { return n.second == samples[*n.first].size(); });
+absl::Status KnowledgeBase::HistoryFor(const PoseCorrections& batch, bool correction) {
+  if (!monitor_->NeedsHistory(batch, correction)) return absl::OkStatus();
+  Log("monitor: a correction reaches before the correction window: replaying the history");
+  if (auto s = LoadMonitor(/*from_history=*/true); !s.ok()) {
+    return absl::Status(s.code(), absl::StrCat("replaying the history for a correction: ",
+                                               s.message()));
   }
   return absl::OkStatus();
 }
@@ -221,6 +100,7 @@ absl::Status KnowledgeBase::Derive(ontology::PoseBatch* batch, bool* moved) {
       return absl::OkStatus();  // an unknown entity: the store refuses the batch
     }
   }
+  if (auto s = HistoryFor(by_entity, batch->correction); !s.ok()) return s;
   absl::ReaderMutexLock lock(&mutex_);
   if (batch->correction) {
     if (auto s = monitor_->CheckCorrections(by_entity); !s.ok()) return s;
@@ -234,17 +114,24 @@ absl::Status KnowledgeBase::Derive(ontology::PoseBatch* batch, bool* moved) {
     }
   }
   *moved = true;  // past the checks: an error now leaves the monitor half moved
+  updates_since_checkpoint_ += batch->samples.size();
   auto update = batch->correction ? monitor_->Correct(by_entity) : monitor_->Append(by_entity);
   if (!update.ok()) return update.status();
+  went_back_ = update->went_back;
   AddDerived(*update, &batch->derived);
   return absl::OkStatus();
 }
 
 absl::StatusOr<TimeNs> KnowledgeBase::Commit(
-    bool moved, const ontology::DerivedFacts& derived,
-    const std::function<absl::StatusOr<TimeNs>()>& write) {
+    bool moved, ontology::DerivedFacts* derived,
+    const std::function<absl::StatusOr<TimeNs>()>& write, bool may_checkpoint) {
+  if (moved && may_checkpoint) {
+    derived->checkpoint = DueCheckpoint(went_back_ || !derived->superseded.empty());
+  }
+  went_back_ = false;
   absl::StatusOr<TimeNs> record_time = write();
-  if (record_time.ok() && !(derived.events.empty() && derived.superseded.empty())) {
+  if (record_time.ok() && derived->checkpoint) updates_since_checkpoint_ = 0;
+  if (record_time.ok() && !(derived->events.empty() && derived->superseded.empty())) {
     // The new events (supersession records included) as the store numbered them, read once
     // for every watcher. Writes that derive events all commit here, under monitor_mutex_, so
     // they are published in sequence order.
@@ -266,7 +153,8 @@ absl::StatusOr<TimeNs> KnowledgeBase::Commit(
     }
   }
   if (!record_time.ok() && moved) {
-    // The monitor moved on with values that were refused: start it again from the store.
+    // The monitor moved on with values that were refused: start it again from the store (its
+    // checkpoint and what followed).
     if (auto s = LoadMonitor(); !s.ok()) {
       return absl::InternalError(absl::StrCat(record_time.status().message(),
                                               "; and reloading the monitor failed: ", s.message()));
@@ -326,13 +214,14 @@ absl::StatusOr<TimeNs> KnowledgeBase::AppendJointValues(ontology::JointBatch bat
     for (const auto& [id, values] : by_entity) {
       if (!monitor_->Contains(id)) continue;
       moved = true;
+      updates_since_checkpoint_ += values.size();
       auto update = monitor_->AppendJointValues(id, values);
       if (!update.ok()) return update.status();
       AddDerived(*update, &batch.derived);
     }
     return absl::OkStatus();
   }();
-  return Commit(moved, batch.derived, [&]() -> absl::StatusOr<TimeNs> {
+  return Commit(moved, &batch.derived, [&]() -> absl::StatusOr<TimeNs> {
     if (!derived.ok()) return derived;
     return store_->AppendJointValues(batch);
   });
@@ -431,13 +320,17 @@ absl::StatusOr<std::vector<KnowledgeBase::OpiOutcome>> KnowledgeBase::IngestOpis
   for (const auto& r : records) {
     all.events.insert(all.events.end(), r.derived.events.begin(), r.derived.events.end());
   }
-  auto record_time = Commit(moved, all, [&]() -> absl::StatusOr<TimeNs> {
-    if (!derived.ok()) return derived;
-    auto applied = store_->AppendOpiReports(records);
-    if (!applied.ok()) return applied.status();
-    results = *std::move(applied);
-    return results.empty() ? TimeNs{0} : results.back().record_time;
-  });
+  // No checkpoint here (the reports' facts are written per report): the next pose batch's.
+  auto record_time = Commit(
+      moved, &all,
+      [&]() -> absl::StatusOr<TimeNs> {
+        if (!derived.ok()) return derived;
+        auto applied = store_->AppendOpiReports(records);
+        if (!applied.ok()) return applied.status();
+        results = *std::move(applied);
+        return results.empty() ? TimeNs{0} : results.back().record_time;
+      },
+      /*may_checkpoint=*/false);
   if (!record_time.ok()) return record_time.status();
   for (std::size_t i = 0; i < results.size(); ++i) {
     outcomes[i].result = results[i];

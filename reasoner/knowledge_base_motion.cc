@@ -199,8 +199,9 @@ absl::Status KnowledgeBase::PrepareAttachment(ontology::RelationAssertion& a, Jo
   return absl::OkStatus();
 }
 
-absl::StatusOr<MonitorUpdate> KnowledgeBase::AttachInMonitor(const AttachmentInfo& a,
-                                                             bool follow) {
+absl::StatusOr<MonitorUpdate> KnowledgeBase::AttachInMonitor(
+    const AttachmentInfo& a, bool follow, std::optional<geometry::Instant> values_up_to,
+    std::vector<std::pair<geometry::Instant, double>>* tail) {
   std::vector<std::pair<geometry::Instant, double>> values;
   if (a.kind != Joint::Kind::kFixed) {
     ontology::JointQuery q;
@@ -209,7 +210,13 @@ absl::StatusOr<MonitorUpdate> KnowledgeBase::AttachInMonitor(const AttachmentInf
     while (true) {
       auto page = store_->ListJointValues(q);
       if (!page.ok()) return page.status();
-      for (const auto& v : page->values) values.push_back({v.valid_time, v.value});
+      for (const auto& v : page->values) {
+        if (values_up_to && v.valid_time > *values_up_to) {
+          if (tail != nullptr) tail->push_back({v.valid_time, v.value});
+        } else {
+          values.push_back({v.valid_time, v.value});
+        }
+      }
       if (!page->next_begin) break;
       q.begin = *page->next_begin;
     }
@@ -229,13 +236,18 @@ absl::StatusOr<ontology::RelationAssertion> KnowledgeBase::Attach(ontology::Rela
   ontology::DerivedFacts derived;
   bool moved = false;
   if (options_.monitor && monitor_->Contains(a.subject_id) && monitor_->Contains(a.object_id)) {
+    if (a.valid.begin < monitor_->horizon()) {
+      Log("monitor: an attachment reaches before the correction window: replaying the history");
+      if (auto s = LoadMonitor(/*from_history=*/true); !s.ok()) return s;
+    }
     auto update = AttachInMonitor(info, /*follow=*/true);
     if (!update.ok()) return update.status();
+    went_back_ = update->went_back;
     moved = true;
     AddDerived(*update, &derived);
   }
   std::optional<ontology::RelationAssertion> stored;
-  auto record_time = Commit(moved, derived, [&]() -> absl::StatusOr<TimeNs> {
+  auto record_time = Commit(moved, &derived, [&]() -> absl::StatusOr<TimeNs> {
     auto s = store_->AssertRelation(a, derived);
     if (!s.ok()) return s.status();
     stored = *std::move(s);

@@ -43,6 +43,7 @@ struct Monitor::Entity {
   // The entities it has a pair with, and the latest frontier of those pairs.
   absl::flat_hash_set<std::string> partners;
   Instant followed_to = kAlways;
+  bool trimmed = false;  // samples before its first were dropped (Trim)
 };
 
 struct Monitor::Pair {
@@ -434,6 +435,13 @@ bool Monitor::RewindPair(Pair& pair, const Entity& a, const Entity& b, Instant t
                                [](Instant x, const auto& entry) { return x < entry.first; });
   pair.log.erase(kept, pair.log.end());
   if (pair.log.empty()) return false;
+  ResetHistories(pair, a, b);
+  pair.current = pair.log.back().second;
+  pair.frontier = t;
+  return true;
+}
+
+std::size_t Monitor::LongestPattern(const Entity& a, const Entity& b) {
   std::size_t longest = 1;
   for (const EventPattern& p : Patterns(a.concept_name, b.concept_name)) {
     longest = std::max(longest, p.sequence.size());
@@ -441,6 +449,11 @@ bool Monitor::RewindPair(Pair& pair, const Entity& a, const Entity& b, Instant t
   for (const EventPattern& p : Patterns(b.concept_name, a.concept_name)) {
     longest = std::max(longest, p.sequence.size());
   }
+  return longest;
+}
+
+void Monitor::ResetHistories(Pair& pair, const Entity& a, const Entity& b) {
+  const std::size_t longest = LongestPattern(a, b);
   std::vector<Rcc8> forward;
   std::vector<Rcc8> backward;
   const std::size_t first = pair.log.size() > longest ? pair.log.size() - longest : 0;
@@ -450,9 +463,129 @@ bool Monitor::RewindPair(Pair& pair, const Entity& a, const Entity& b, Instant t
   }
   pair.forward = PairHistory(std::move(forward));
   pair.backward = PairHistory(std::move(backward));
-  pair.current = pair.log.back().second;
-  pair.frontier = t;
-  return true;
+}
+
+MonitorCheckpoint Monitor::Checkpoint() const {
+  MonitorCheckpoint c;
+  c.horizon = horizon_;
+  for (const auto& [id, e] : entities_) {
+    MonitorCheckpoint::EntityState s;
+    s.id = id;
+    s.sampled = e->motion.sampled();
+    if (s.sampled) s.newest_sample = e->motion.samples().back().first;
+    const auto& values = e->motion.joint().values;
+    s.has_joint_values = e->parent != nullptr && !values.empty();
+    if (s.has_joint_values) s.newest_joint_value = values.back().first;
+    s.followed_to = e->followed_to;
+    c.entities.push_back(std::move(s));
+  }
+  for (const auto& [key, p] : pairs_) {
+    c.pairs.push_back({key.first, key.second, p->frontier, p->current, p->log});
+  }
+  // By id: the same state encodes to the same bytes.
+  std::sort(c.entities.begin(), c.entities.end(),
+            [](const auto& x, const auto& y) { return x.id < y.id; });
+  std::sort(c.pairs.begin(), c.pairs.end(), [](const auto& x, const auto& y) {
+    return std::tie(x.a, x.b) < std::tie(y.a, y.b);
+  });
+  return c;
+}
+
+absl::Status Monitor::LoadMotion(const std::string& id,
+                                 std::vector<std::pair<Instant, Pose>> samples) {
+  auto it = entities_.find(id);
+  if (it == entities_.end()) {
+    return absl::NotFoundError(absl::StrCat("the monitor does not follow '", id, "'"));
+  }
+  Entity& e = *it->second;
+  if (e.parent != nullptr || e.motion.sampled()) {
+    return absl::FailedPreconditionError(
+        absl::StrCat("'", id, "' ", e.parent != nullptr ? "is attached" : "has samples already"));
+  }
+  if (samples.empty()) return absl::OkStatus();
+  if (auto s = e.motion.Append(samples); !s.ok()) return s;
+  if (e.indexed) {
+    if (auto s = static_index_.Remove(e.handle); !s.ok()) return s;
+    e.indexed = false;
+    moving_.insert(&e);
+  }
+  return absl::OkStatus();
+}
+
+void Monitor::Restore(const MonitorCheckpoint& c) {
+  horizon_ = c.horizon;
+  for (const auto& s : c.entities) {
+    auto it = entities_.find(s.id);
+    if (it == entities_.end()) continue;
+    it->second->followed_to = s.followed_to;
+    // Its motion begins at the horizon: whether samples came before is not known here.
+    if (horizon_ != kAlways && it->second->motion.sampled()) it->second->trimmed = true;
+  }
+  for (const auto& s : c.pairs) {
+    auto a = entities_.find(s.a);
+    auto b = entities_.find(s.b);
+    if (a == entities_.end() || b == entities_.end() || s.log.empty()) continue;
+    auto pair = std::make_unique<Pair>();
+    pair->frontier = s.frontier;
+    pair->current = s.current;
+    pair->log = s.log;
+    ResetHistories(*pair, *a->second, *b->second);
+    a->second->partners.insert(s.b);
+    b->second->partners.insert(s.a);
+    pairs_[std::make_pair(s.a, s.b)] = std::move(pair);
+  }
+}
+
+void Monitor::Trim(Instant keep_from) {
+  if (keep_from <= horizon_) return;
+  horizon_ = keep_from;
+  for (auto& [id, e] : entities_) {
+    if (e->motion.sampled() && e->motion.TrimBefore(keep_from)) e->trimmed = true;
+  }
+  for (auto& [key, p] : pairs_) {
+    auto& log = p->log;
+    // The entry in force at keep_from, and the pattern's length of entries before it.
+    auto in_force = std::upper_bound(log.begin(), log.end(), keep_from,
+                                     [](Instant x, const auto& entry) { return x < entry.first; });
+    if (in_force == log.begin()) continue;
+    --in_force;
+    const std::size_t longest =
+        LongestPattern(*entities_.at(key.first), *entities_.at(key.second));
+    const auto drop = (in_force - log.begin()) - static_cast<std::ptrdiff_t>(longest);
+    if (drop > 0) log.erase(log.begin(), log.begin() + drop);
+  }
+}
+
+Instant Monitor::OldestNewest() const {
+  Instant oldest = kForever;
+  for (const Entity* e : moving_) {
+    if (e->motion.sampled()) oldest = std::min(oldest, e->motion.samples().back().first);
+  }
+  return oldest;
+}
+
+bool Monitor::NeedsHistory(const PoseCorrections& batch, bool correction) const {
+  if (horizon_ == kAlways) return false;  // nothing was dropped
+  for (const auto& [id, samples] : batch) {
+    if (samples.empty()) continue;
+    auto it = entities_.find(id);
+    if (it == entities_.end()) continue;
+    const Entity& e = *it->second;
+    const Instant first = samples.front().first;
+    if (!e.motion.sampled()) {
+      // At rest: samples reaching back before its pairs' frontiers correct from the first.
+      if (e.followed_to > first && first < horizon_) return true;
+      continue;
+    }
+    if (!correction) continue;
+    // Followed again from its newest sample kept before the first corrected one.
+    const auto& kept = e.motion.samples();
+    if (first <= kept.front().first) return e.trimmed;
+    auto before = std::lower_bound(kept.begin(), kept.end(), first,
+                                   [](const auto& s, Instant x) { return s.first < x; });
+    if ((before - 1)->first < horizon_) return true;
+  }
+  return false;
 }
 
 absl::StatusOr<MonitorUpdate> Monitor::Correct(const PoseCorrections& corrections) {
@@ -559,6 +692,7 @@ absl::StatusOr<MonitorUpdate> Monitor::Refollow(
   auto update = FollowMoved(moved, restarts);
   if (!update.ok()) return update.status();
   update->rewound = std::move(rewound);
+  update->went_back = true;
   return update;
 }
 

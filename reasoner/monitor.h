@@ -25,6 +25,7 @@
 #include "geometry/spatial_index.h"
 #include "ontology/ontology.h"
 #include "reasoner/events.h"
+#include "reasoner/monitor_checkpoint.h"
 #include "reasoner/transitions.h"
 
 namespace qstrr::reasoner {
@@ -58,6 +59,9 @@ struct MonitorUpdate {
   std::vector<MonitorEvent> events;     // in time order
   std::vector<Rewind> rewound;          // by subject, then object (Correct only)
   int pairs_tracked = 0;                // pairs whose frontier moved
+  // Pairs were taken back and followed again (a correction, an attachment in the past): what
+  // the monitor held before no longer holds.
+  bool went_back = false;
 };
 
 // Corrections of the past: per entity, samples in increasing instants.
@@ -155,6 +159,32 @@ class Monitor {
   absl::StatusOr<std::vector<std::string>> Overlapping(const geometry::Solid& solid,
                                                        const std::string& concept_name) const;
 
+  // Checkpoints (reasoner/monitor_checkpoint.h). The state to restore later: every entity's
+  // newest instants and every pair.
+  MonitorCheckpoint Checkpoint() const;
+  // Gives a followed entity at rest its samples (increasing instants) without following any
+  // pair: restoring a checkpoint, its samples from before the horizon up to its newest then.
+  // NOT_FOUND, FAILED_PRECONDITION (attached, or sampled already), INVALID_ARGUMENT (instants).
+  absl::Status LoadMotion(const std::string& id, std::vector<std::pair<Instant, geometry::Pose>> samples);
+  // Restores the pairs and the progress of a checkpoint, after the entities were added,
+  // attached and given their motions as they were then (LoadMotion, joint values up to the
+  // checkpoint's). Pairs of entities not followed now (deleted since) are left out.
+  void Restore(const MonitorCheckpoint& checkpoint);
+  // Drops what no correction reaching back to `keep_from` or later needs: samples before the
+  // last one at or before it, and the pair log entries before the one in force then (keeping
+  // enough for the event patterns). Memory then grows with the span followed since, not with
+  // the history. The horizon moves to `keep_from` (it never moves back).
+  void Trim(Instant keep_from);
+  // Corrections, attachments and samples that reach before the horizon need the history: the
+  // monitor is replayed from the store first (KnowledgeBase).
+  Instant horizon() const { return horizon_; }
+  // Whether Append (an entity at rest given samples in the past) or Correct with `batch` would
+  // go back before the horizon.
+  bool NeedsHistory(const PoseCorrections& batch, bool correction) const;
+  // The earliest instant among the newest of the sampled entities (+infinity with none): pairs
+  // with them are followed up to there at least.
+  Instant OldestNewest() const;
+
   // The relation of a to b now known at its frontier, and that frontier; nullopt for unknown
   // ids or a pair not followed yet.
   std::optional<std::pair<geometry::Rcc8, Instant>> Current(const std::string& a,
@@ -188,6 +218,10 @@ class Monitor {
   // Takes a pair back to instant t (< its frontier): its state then, from its log. False when
   // it was not followed at t (it is to be dropped).
   bool RewindPair(Pair& pair, const Entity& a, const Entity& b, Instant t);
+  // The pair's pattern progress from the last states of its log.
+  void ResetHistories(Pair& pair, const Entity& a, const Entity& b);
+  // The longest event pattern between the two entities' concepts, either way round.
+  std::size_t LongestPattern(const Entity& a, const Entity& b);
   // The event patterns of a subject and an object concept, cached per ontology version.
   const std::vector<EventPattern>& Patterns(const std::string& subject, const std::string& object);
 
@@ -200,6 +234,7 @@ class Monitor {
   absl::flat_hash_set<Entity*> moving_;  // the others: moving or attached
   absl::flat_hash_map<std::pair<std::string, std::string>, std::vector<EventPattern>> patterns_;
   int64_t patterns_version_ = -1;
+  Instant horizon_ = std::numeric_limits<Instant>::min();
   std::size_t patterns_events_ = 0;
 };
 

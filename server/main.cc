@@ -13,6 +13,7 @@
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
 #include "absl/strings/str_cat.h"
+#include "absl/time/time.h"
 #include "server/server.h"
 
 ABSL_FLAG(std::string, listen, "127.0.0.1:50051", "HOST:PORT to serve on (port 0: any free)");
@@ -27,6 +28,12 @@ ABSL_FLAG(int64_t, watch_window, 100'000,
 ABSL_FLAG(int64_t, watch_backlog, 20'000,
           "how many matching events a watcher may leave undelivered before it is ended with "
           "RESOURCE_EXHAUSTED (it resumes from the seq the message names)");
+ABSL_FLAG(int64_t, checkpoint_every, 50'000,
+          "write a checkpoint of the monitor every this many samples followed: reopening the "
+          "store replays at most about this many");
+ABSL_FLAG(absl::Duration, correction_window, absl::Minutes(2),
+          "how far behind the newest samples a correction stays cheap (kept in memory); one "
+          "reaching further back replays the history from the store first");
 ABSL_FLAG(int, shutdown_grace_ms, 5000,
           "on SIGTERM/SIGINT, how long calls in flight may take to finish");
 
@@ -49,6 +56,11 @@ int main(int argc, char** argv) {
   options.db_path = absl::GetFlag(FLAGS_db);
   options.ontology_path = absl::GetFlag(FLAGS_ontology);
   options.max_map_points = absl::GetFlag(FLAGS_max_map_points);
+  options.checkpoint_every = std::max<int64_t>(1, absl::GetFlag(FLAGS_checkpoint_every));
+  options.correction_window = std::max(absl::ZeroDuration(), absl::GetFlag(FLAGS_correction_window));
+  options.log = [](absl::string_view message) {
+    std::fprintf(stderr, "qstrrd: %.*s\n", static_cast<int>(message.size()), message.data());
+  };
   options.watchers.window = std::max<int64_t>(1, absl::GetFlag(FLAGS_watch_window));
   options.watchers.backlog = std::max<int64_t>(1, absl::GetFlag(FLAGS_watch_backlog));
   auto server = qstrr::server::Server::Start(options);

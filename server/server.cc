@@ -67,7 +67,11 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerOptions& optio
   if (!store.ok()) return store.status();
   state->store = *std::move(store);
   auto kb = reasoner::KnowledgeBase::Open(*std::move(definitions), state->store.get(),
-                                          {.monitor = options.monitor, .watchers = options.watchers});
+                                          {.monitor = options.monitor,
+                                           .watchers = options.watchers,
+                                           .checkpoint_every = options.checkpoint_every,
+                                           .correction_window = options.correction_window,
+                                           .log = options.log});
   if (!kb.ok()) return kb.status();
   state->kb = *std::move(kb);
 

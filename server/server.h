@@ -5,6 +5,7 @@
 #ifndef QSTRR_SERVER_SERVER_H_
 #define QSTRR_SERVER_SERVER_H_
 
+#include <functional>
 #include <memory>
 #include <string>
 
@@ -26,6 +27,11 @@ struct ServerOptions {
   int64_t max_map_points = 500'000'000;
   // The watchers' window of recent events and each one's backlog (reasoner/event_hub.h).
   reasoner::EventHubOptions watchers;
+  // The monitor's checkpoints and correction window (reasoner/knowledge_base.h).
+  int64_t checkpoint_every = 50'000;
+  absl::Duration correction_window = absl::Minutes(2);
+  // Progress while opening the store; unset: silent.
+  std::function<void(absl::string_view)> log;
 };
 
 // Process-wide allocator settings for qstrrd (its main calls it; so do benchmarks that run

@@ -207,6 +207,12 @@ CREATE TABLE opi_observations(
   record_time INTEGER NOT NULL);
 CREATE INDEX opi_observations_by_entity ON opi_observations(entity_key, key);
 )sql",
+    // 6 -> 7: the monitor's checkpoints (derived state: only the newest is kept).
+    R"sql(
+CREATE TABLE monitor_checkpoints(
+  record_time INTEGER PRIMARY KEY,
+  state BLOB NOT NULL);
+)sql",
 };
 
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kSchemaVersion);

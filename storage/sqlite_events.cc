@@ -11,6 +11,18 @@ using ontology::TimeNs;
 
 namespace internal {
 
+absl::Status WriteCheckpoint(Connection& db, absl::string_view state, TimeNs record_time) {
+  auto drop = db.Prepare("DELETE FROM monitor_checkpoints WHERE record_time < ?1");
+  if (!drop.ok()) return drop.status();
+  (*drop)->Bind(1, record_time);
+  if (auto s = (*drop)->Run(); !s.ok()) return s;
+  auto insert = db.Prepare(
+      "INSERT OR REPLACE INTO monitor_checkpoints(record_time, state) VALUES (?1, ?2)");
+  if (!insert.ok()) return insert.status();
+  (*insert)->Bind(1, record_time).BindBlob(2, state);
+  return (*insert)->Run();
+}
+
 absl::Status WriteDerived(Connection& db, const ontology::DerivedFacts& derived,
                           TimeNs record_time) {
   absl::flat_hash_map<std::string, int64_t> keys;
@@ -68,6 +80,9 @@ absl::Status WriteDerived(Connection& db, const ontology::DerivedFacts& derived,
       if (auto r = (*insert)->Run(); !r.ok()) return r;
       (*insert)->Reset();
     }
+  }
+  if (derived.checkpoint) {
+    if (auto s = WriteCheckpoint(db, *derived.checkpoint, record_time); !s.ok()) return s;
   }
   if (!derived.events.empty()) {
     auto insert = db.Prepare(
@@ -150,6 +165,31 @@ absl::StatusOr<ontology::EventPage> SqliteStore::ListEvents(const ontology::Even
   });
   if (!s.ok()) return s;
   return page;
+}
+
+absl::StatusOr<std::optional<ontology::Checkpoint>> SqliteStore::LatestCheckpoint() {
+  std::optional<ontology::Checkpoint> out;
+  absl::Status s = Read([&](Connection& db) -> absl::Status {
+    auto stmt = db.Prepare(
+        "SELECT record_time, state FROM monitor_checkpoints ORDER BY record_time DESC LIMIT 1");
+    if (!stmt.ok()) return stmt.status();
+    return internal::ForEachRow(**stmt, [&](Statement& row) -> absl::StatusOr<bool> {
+      out = ontology::Checkpoint{row.Int(0), std::string(row.Blob(1))};
+      return false;
+    });
+  });
+  if (!s.ok()) return s;
+  return out;
+}
+
+absl::StatusOr<TimeNs> SqliteStore::WriteCheckpoint(std::string state) {
+  TimeNs written = 0;
+  absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {
+    written = record_time;
+    return internal::WriteCheckpoint(db, state, record_time);
+  });
+  if (!s.ok()) return s;
+  return written;
 }
 
 absl::StatusOr<int64_t> SqliteStore::LatestEventSeq() {

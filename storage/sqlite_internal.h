@@ -22,6 +22,9 @@ absl::StatusOr<int64_t> EntityKey(Connection& db, const std::string& id, ontolog
 // transaction. NOT_FOUND for an entity that does not exist.
 absl::Status WriteDerived(Connection& db, const ontology::DerivedFacts& derived,
                           ontology::TimeNs record_time);
+// Keeps `state` as the newest monitor checkpoint and drops the older ones, in the caller's
+// transaction (sqlite_events.cc).
+absl::Status WriteCheckpoint(Connection& db, absl::string_view state, ontology::TimeNs record_time);
 
 // Creates an entity within the caller's write transaction (sqlite_entities.cc): ALREADY_EXISTS
 // for an id ever used.

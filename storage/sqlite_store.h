@@ -71,6 +71,8 @@ class SqliteStore final : public ontology::Store {
   absl::StatusOr<ontology::JointPage> ListJointValues(const ontology::JointQuery& query) override;
   absl::StatusOr<ontology::EventPage> ListEvents(const ontology::EventQuery& query) override;
   absl::StatusOr<int64_t> LatestEventSeq() override;
+  absl::StatusOr<std::optional<ontology::Checkpoint>> LatestCheckpoint() override;
+  absl::StatusOr<ontology::TimeNs> WriteCheckpoint(std::string state) override;
   absl::StatusOr<std::vector<ontology::RelationChange>> RelationChangesOf(
       const std::string& entity, ontology::TimeNs until, ontology::ReadOptions read) override;
   absl::StatusOr<std::vector<ontology::RelationChange>> RelationChanges(

@@ -5,6 +5,12 @@ qstrr_add_test(NAME integration_knowledge_base_test SOURCES knowledge_base_test.
                LIBS qstrr_reasoner qstrr_storage LABELS integration)
 target_compile_definitions(integration_knowledge_base_test PRIVATE
   QSTRR_DEFAULT_ONTOLOGY="${QSTRR_DEFAULT_ONTOLOGY}")
+qstrr_add_test(NAME integration_monitor_checkpoint_test SOURCES monitor_checkpoint_test.cc
+               LIBS qstrr_reasoner qstrr_storage LABELS integration)
+if(QSTRR_BUILD_TESTS)
+  target_compile_definitions(integration_monitor_checkpoint_test PRIVATE
+    QSTRR_DEFAULT_ONTOLOGY="${QSTRR_DEFAULT_ONTOLOGY}")
+endif()
 
 if(QSTRR_BUILD_CLIENTS)
   add_test(NAME e2e_pytest
