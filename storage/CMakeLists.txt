@@ -9,7 +9,8 @@ add_library(qstrr_storage STATIC
   sqlite_ingest.cc
   sqlite_poses.cc
   sqlite_relations.cc
-  sqlite_store.cc)
+  sqlite_store.cc
+  sqlite_vfs.cc)
 target_include_directories(qstrr_storage PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qstrr_storage
   PUBLIC qstrr_ontology absl::synchronization

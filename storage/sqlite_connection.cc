@@ -1,10 +1,16 @@
 #include "storage/sqlite_connection.h"
 
 #include "absl/strings/str_cat.h"
+#include "storage/sqlite_vfs.h"
 
 namespace qstrr::storage {
 
 absl::Status SqliteError(sqlite3* db, int rc, absl::string_view what) {
+  if ((rc & 0xff) == SQLITE_IOERR || (rc & 0xff) == SQLITE_FULL) {
+    if (std::optional<absl::Status> io = TakeLastVfsError()) {
+      return absl::Status(io->code(), absl::StrCat(io->message(), " [", what, "]"));
+    }
+  }
   std::string message = absl::StrCat(what, ": ", sqlite3_errstr(rc));
   if (db != nullptr && sqlite3_errcode(db) == rc) {
     absl::StrAppend(&message, " (", sqlite3_errmsg(db), ")");
@@ -12,6 +18,7 @@ absl::Status SqliteError(sqlite3* db, int rc, absl::string_view what) {
   switch (rc & 0xff) {
     case SQLITE_FULL:
       return absl::ResourceExhaustedError(message);
+    case SQLITE_IOERR:
     case SQLITE_BUSY:
     case SQLITE_LOCKED:
       return absl::UnavailableError(message);
@@ -70,6 +77,7 @@ Statement& Statement::Bind(int index, const std::optional<int64_t>& value) {
 
 absl::StatusOr<bool> Statement::Step() {
   if (!bind_status_.ok()) return bind_status_;
+  ClearLastVfsError();
   int rc = sqlite3_step(stmt_);
   if (rc == SQLITE_ROW) return true;
   if (rc == SQLITE_DONE) return false;
@@ -97,9 +105,11 @@ absl::string_view Statement::Blob(int column) const {
   return absl::string_view(static_cast<const char*>(data), sqlite3_column_bytes(stmt_, column));
 }
 
-absl::StatusOr<std::unique_ptr<Connection>> Connection::Open(const std::string& path, int flags) {
+absl::StatusOr<std::unique_ptr<Connection>> Connection::Open(const std::string& path, int flags,
+                                                             const char* vfs) {
   sqlite3* db = nullptr;
-  int rc = sqlite3_open_v2(path.c_str(), &db, flags | SQLITE_OPEN_NOMUTEX, nullptr);
+  ClearLastVfsError();
+  int rc = sqlite3_open_v2(path.c_str(), &db, flags | SQLITE_OPEN_NOMUTEX, vfs);
   if (rc != SQLITE_OK) {
     absl::Status s = SqliteError(db, rc, absl::StrCat("cannot open database '", path, "'"));
     sqlite3_close(db);
@@ -117,6 +127,7 @@ Connection::~Connection() {
 absl::Status Connection::Exec(absl::string_view sql) {
   std::string text(sql);
   char* error = nullptr;
+  ClearLastVfsError();
   int rc = sqlite3_exec(db_, text.c_str(), nullptr, nullptr, &error);
   if (rc == SQLITE_OK) return absl::OkStatus();
   absl::Status s = SqliteError(db_, rc, text);
@@ -128,6 +139,7 @@ absl::StatusOr<std::unique_ptr<Statement>> Connection::Prepare(const char* sql) 
   auto it = cache_.find(sql);
   if (it == cache_.end()) {
     sqlite3_stmt* stmt = nullptr;
+    ClearLastVfsError();
     int rc = sqlite3_prepare_v3(db_, sql, -1, SQLITE_PREPARE_PERSISTENT, &stmt, nullptr);
     if (rc != SQLITE_OK) return SqliteError(db_, rc, absl::StrCat("prepare: ", sql));
     it = cache_.emplace(sql, stmt).first;

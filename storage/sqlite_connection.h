@@ -19,7 +19,9 @@
 
 namespace qstrr::storage {
 
-// A status for an SQLite result code, with what was being done.
+// A status for an SQLite result code, with what was being done. For an I/O error or a full
+// disk it is the VFS's status (sqlite_vfs.h), naming the file and the operation, with `what`
+// appended: RESOURCE_EXHAUSTED when no space is left, UNAVAILABLE for other I/O errors.
 absl::Status SqliteError(sqlite3* db, int rc, absl::string_view what);
 
 // A cached prepared statement in use. Binding indexes are 1-based (SQLite's ?1, ?2 ...);
@@ -63,8 +65,10 @@ class Statement {
 
 class Connection {
  public:
-  // Opens `path` with the given sqlite3_open_v2 flags.
-  static absl::StatusOr<std::unique_ptr<Connection>> Open(const std::string& path, int flags);
+  // Opens `path` with the given sqlite3_open_v2 flags, through the VFS named `vfs` (nullptr:
+  // SQLite's default).
+  static absl::StatusOr<std::unique_ptr<Connection>> Open(const std::string& path, int flags,
+                                                          const char* vfs = nullptr);
   ~Connection();
   Connection(const Connection&) = delete;
   Connection& operator=(const Connection&) = delete;

@@ -2,11 +2,8 @@
 // (schema v6). Every message a session applies is a row of session_messages, written in the
 // transaction of what it did: the session's last sequence number is the greatest there, and a
 // retried message finds what it did.
-#include <unistd.h>
 #include <zlib.h>
 
-#include <cerrno>
-#include <cstring>
 #include <random>
 #include <thread>
 
@@ -415,18 +412,16 @@ absl::Status SqliteStore::ReadMapChunks(
     for (int k = 0; k < 4; ++k) {
       std::string& part = *parts[k];
       part.resize(static_cast<std::size_t>(w.sizes[k]));
-      std::size_t done = 0;
-      while (done < part.size()) {
-        const ssize_t n = ::pread(points_fd_, part.data() + done, part.size() - done, at);
-        if (n <= 0) {
-          if (n < 0 && errno == EINTR) continue;
-          return absl::DataLossError(absl::StrCat(
-              "map '", map_id, "' chunk ", c.index, ": the points file ends before byte ", at,
-              n < 0 ? absl::StrCat(" (", std::strerror(errno), ")") : ""));
-        }
-        done += static_cast<std::size_t>(n);
-        at += n;
+      auto n = points_->ReadAt(at, part.size(), part.data());
+      if (!n.ok()) {
+        return absl::Status(n.status().code(), absl::StrCat("map '", map_id, "' chunk ", c.index,
+                                                            ": ", n.status().message()));
       }
+      if (*n < part.size()) {
+        return absl::DataLossError(absl::StrCat("map '", map_id, "' chunk ", c.index,
+                                                ": the points file ends before byte ", at + *n));
+      }
+      at += static_cast<int64_t>(part.size());
     }
     if (ChunkCrc(c) != c.crc32) {
       return absl::DataLossError(absl::StrCat(

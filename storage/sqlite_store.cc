@@ -3,13 +3,9 @@
 // sqlite_relations.cc.
 #include "storage/sqlite_store.h"
 
-#include <fcntl.h>
-#include <sys/file.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
 
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
@@ -17,6 +13,7 @@
 #include "absl/synchronization/notification.h"
 #include "storage/schema.h"
 #include "storage/sqlite_connection.h"
+#include "storage/sqlite_vfs.h"
 
 namespace qstrr::storage {
 
@@ -31,32 +28,27 @@ struct SqliteStore::WriteOp {
 namespace {
 
 // Takes the lock file beside the database; its content is the holder's pid.
-absl::StatusOr<int> LockDatabase(const std::string& path) {
-  std::string lock_path = path + ".lock";
-  int fd = ::open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd < 0) {
-    return absl::FailedPreconditionError(
-        absl::StrCat("cannot open lock file '", lock_path, "': ", std::strerror(errno)));
-  }
-  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
-    char buffer[32] = {};
-    ssize_t n = ::pread(fd, buffer, sizeof(buffer) - 1, 0);
-    ::close(fd);
-    std::string holder = n > 0 ? absl::StrCat(" (pid ", absl::string_view(buffer, n), ")") : "";
+absl::StatusOr<std::unique_ptr<File>> LockDatabase(Env& env, const std::string& path) {
+  const std::string lock_path = path + ".lock";
+  auto lock = env.LockFile(lock_path);
+  if (absl::IsAborted(lock.status())) {
+    std::string holder;
+    if (auto file = env.OpenFile(lock_path, OpenMode::kReadOnly); file.ok()) {
+      char buffer[32] = {};
+      auto n = (*file)->ReadAt(0, sizeof(buffer) - 1, buffer);
+      if (n.ok() && *n > 0) holder = absl::StrCat(" (pid ", absl::string_view(buffer, *n), ")");
+    }
     return absl::FailedPreconditionError(absl::StrCat("database '", path,
                                                       "' is in use by another qstrrd", holder,
                                                       "; stop it first or use another --db"));
   }
-  std::string pid = absl::StrCat(::getpid());
-  if (::ftruncate(fd, 0) != 0 || ::pwrite(fd, pid.data(), pid.size(), 0) < 0) {
-    // The lock holds without the pid; it only makes the message above less helpful.
+  if (!lock.ok()) {
+    return absl::Status(lock.status().code(),
+                        absl::StrCat("cannot take the lock file: ", lock.status().message()));
   }
-  return fd;
-}
-
-void UnlockDatabase(int fd) {
-  ::flock(fd, LOCK_UN);
-  ::close(fd);
+  // The lock holds without the pid; it only makes the message above less helpful.
+  if ((*lock)->Truncate(0).ok()) (void)(*lock)->WriteAt(0, absl::StrCat(::getpid()));
+  return lock;
 }
 
 absl::Status ConfigureWriter(Connection& c) {
@@ -74,61 +66,72 @@ absl::Status ConfigureWriter(Connection& c) {
 
 absl::StatusOr<std::unique_ptr<SqliteStore>> SqliteStore::Open(const std::string& path,
                                                                SqliteOptions options) {
-  auto lock_fd = LockDatabase(path);
-  if (!lock_fd.ok()) return lock_fd.status();
-  auto fail = [&](absl::Status s) {
-    UnlockDatabase(*lock_fd);
-    return s;
-  };
-  auto writer = Connection::Open(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
-  if (!writer.ok()) return fail(writer.status());
-  if (auto s = ConfigureWriter(**writer); !s.ok()) return fail(s);
-  if (auto s = Migrate(**writer); !s.ok()) return fail(s);
+  if (options.env == nullptr) options.env = Env::Default();
+  Env& env = *options.env;
+  // Destroyed in reverse order on failure: the connection before the VFS it uses.
+  auto lock = LockDatabase(env, path);
+  if (!lock.ok()) return lock.status();
+  auto vfs = EnvVfs::Register(&env);
+  if (!vfs.ok()) return vfs.status();
+  auto writer =
+      Connection::Open(path, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, (*vfs)->name());
+  if (!writer.ok()) return writer.status();
+  if (auto s = ConfigureWriter(**writer); !s.ok()) return s;
+  if (auto s = Migrate(**writer); !s.ok()) return s;
   TimeNs last_record_time = 0;
   {
     auto stmt = (*writer)->Prepare("SELECT value FROM store_meta WHERE key = 'last_record_time'");
-    if (!stmt.ok()) return fail(stmt.status());
+    if (!stmt.ok()) return stmt.status();
     auto row = (*stmt)->Step();
-    if (!row.ok()) return fail(row.status());
+    if (!row.ok()) return row.status();
     if (*row) last_record_time = (*stmt)->Int(0);
   }
-  const std::string points = path + "-points";
-  const int points_fd = ::open(points.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (points_fd < 0) {
-    return fail(absl::FailedPreconditionError(
-        absl::StrCat("cannot open the points file '", points, "': ", std::strerror(errno))));
+  const std::string points_path = path + "-points";
+  auto points = env.OpenFile(points_path, OpenMode::kCreate);
+  if (!points.ok()) {
+    return absl::Status(points.status().code(), absl::StrCat("cannot open the points file: ",
+                                                             points.status().message()));
   }
-  const off_t points_end = ::lseek(points_fd, 0, SEEK_END);
+  // The points file may be new: its entry in the folder must be durable before rows refer to
+  // it (SQLite syncs the folder for its own files).
+  if (auto s = env.SyncDir(DirName(path)); !s.ok()) return s;
+  auto points_end = (*points)->Size();
+  if (!points_end.ok()) return points_end.status();
   {
     // The rows' points must be in the file: one restored without it, or cut short, would have
-    // new chunks written over points old rows refer to.
+    // new chunks written over points old rows refer to. Bytes past what rows refer to are
+    // left from a write that failed or was cut off by a crash: nothing refers to them, and new
+    // points are written after them.
     auto stmt = (*writer)->Prepare(
         "SELECT max(e) FROM (SELECT max(blob_offset + xyz_bytes + normals_bytes + "
         "intensity_bytes + labels_bytes) AS e FROM map_chunks UNION ALL SELECT "
         "max(blob_offset + 12 * points) FROM opi_observations)");
-    if (!stmt.ok()) return fail(stmt.status());
+    if (!stmt.ok()) return stmt.status();
     auto row = (*stmt)->Step();
-    if (!row.ok()) return fail(row.status());
-    if (*row && !(*stmt)->IsNull(0) && (*stmt)->Int(0) > points_end) {
-      ::close(points_fd);
-      return fail(absl::DataLossError(absl::StrCat(
-          "the points file '", points, "' holds ", points_end, " bytes, the database refers to ",
-          (*stmt)->Int(0), ": restore it together with the database")));
+    if (!row.ok()) return row.status();
+    if (*row && !(*stmt)->IsNull(0) && (*stmt)->Int(0) > *points_end) {
+      return absl::DataLossError(absl::StrCat(
+          "the points file '", points_path, "' holds ", *points_end,
+          " bytes, the database refers to ", (*stmt)->Int(0),
+          ": restore it together with the database"));
     }
   }
-  return std::unique_ptr<SqliteStore>(new SqliteStore(path, options, *lock_fd, *std::move(writer),
-                                                      last_record_time, points_fd, points_end));
+  return std::unique_ptr<SqliteStore>(
+      new SqliteStore(path, options, *std::move(lock), *std::move(vfs), *std::move(writer),
+                      last_record_time, *std::move(points), *points_end));
 }
 
-SqliteStore::SqliteStore(std::string path, SqliteOptions options, int lock_fd,
-                         std::unique_ptr<Connection> writer, TimeNs last_record_time,
-                         int points_fd, int64_t points_end)
+SqliteStore::SqliteStore(std::string path, SqliteOptions options, std::unique_ptr<File> lock,
+                         std::unique_ptr<EnvVfs> vfs, std::unique_ptr<Connection> writer,
+                         TimeNs last_record_time, std::unique_ptr<File> points,
+                         int64_t points_end)
     : path_(std::move(path)),
       options_(options),
-      lock_fd_(lock_fd),
+      lock_(std::move(lock)),
+      vfs_(std::move(vfs)),
       writer_(std::move(writer)),
       last_record_time_(last_record_time),
-      points_fd_(points_fd),
+      points_(std::move(points)),
       points_end_(points_end) {
   writer_thread_ = std::thread([this] { WriterLoop(); });
 }
@@ -144,37 +147,24 @@ SqliteStore::~SqliteStore() {
     idle_readers_.clear();
   }
   writer_.reset();
-  ::close(points_fd_);
-  UnlockDatabase(lock_fd_);
+  vfs_.reset();
+  // The points file, then the lock, as the members go.
 }
 
-absl::Status SqliteStore::SyncPoints() {
-  if (::fdatasync(points_fd_) != 0) {
-    return absl::InternalError(absl::StrCat("syncing the points file: ", std::strerror(errno)));
-  }
-  return absl::OkStatus();
-}
+absl::Status SqliteStore::SyncPoints() { return points_->Sync(/*data_only=*/true); }
 
 absl::StatusOr<int64_t> SqliteStore::AppendPoints(
     std::initializer_list<const std::string*> parts, bool sync) {
   const int64_t begin = points_end_;
   int64_t at = begin;
   for (const std::string* part : parts) {
-    std::size_t done = 0;
-    while (done < part->size()) {
-      const ssize_t n = ::pwrite(points_fd_, part->data() + done, part->size() - done, at);
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        return absl::InternalError(absl::StrCat("writing the points file: ", std::strerror(errno)));
-      }
-      done += static_cast<std::size_t>(n);
-      at += n;
-    }
+    if (auto s = points_->WriteAt(at, *part); !s.ok()) return s;
+    at += static_cast<int64_t>(part->size());
   }
-  points_end_ = at;
   if (sync && at > begin) {
     if (auto s = SyncPoints(); !s.ok()) return s;
   }
+  points_end_ = at;
   return begin;
 }
 
@@ -216,17 +206,22 @@ void SqliteStore::CommitGroup(std::vector<WriteOp*>& group) {
   // Record times strictly increase from one transaction to the next, even if the clock steps
   // back.
   TimeNs record_time = std::max(ontology::Now(), last_record_time_ + 1);
+  // Points appended by a write that is not committed are referenced by no row: the end of the
+  // points file moves back over them, so that a failing disk does not grow the file.
+  const int64_t group_points_end = points_end_;
   if (absl::Status s = db.Exec("BEGIN IMMEDIATE"); !s.ok()) {
     for (WriteOp* op : group) op->status = s;
     return;
   }
   for (WriteOp* op : group) {
+    const int64_t op_points_end = points_end_;
     absl::Status s = db.Exec("SAVEPOINT op");
     if (s.ok()) s = op->apply(db, record_time);
     if (!db.InTransaction()) {
       // SQLite rolled the whole transaction back (e.g. disk full): nothing of the group stays.
       absl::Status lost = s.ok() ? absl::InternalError("the transaction was rolled back") : s;
       for (WriteOp* other : group) other->status = lost;
+      points_end_ = group_points_end;
       return;
     }
     if (s.ok()) {
@@ -234,6 +229,7 @@ void SqliteStore::CommitGroup(std::vector<WriteOp*>& group) {
     } else {
       (void)db.Exec("ROLLBACK TO op");
       (void)db.Exec("RELEASE op");
+      points_end_ = op_points_end;
     }
     op->status = s;
   }
@@ -248,6 +244,7 @@ void SqliteStore::CommitGroup(std::vector<WriteOp*>& group) {
     for (WriteOp* op : group) {
       if (op->status.ok()) op->status = s;
     }
+    points_end_ = group_points_end;
     return;
   }
   last_record_time_ = record_time;
@@ -262,7 +259,7 @@ absl::StatusOr<std::unique_ptr<Connection>> SqliteStore::AcquireReader() {
       return reader;
     }
   }
-  auto reader = Connection::Open(path_, SQLITE_OPEN_READONLY);
+  auto reader = Connection::Open(path_, SQLITE_OPEN_READONLY, vfs_->name());
   if (!reader.ok()) return reader.status();
   if (auto s = (*reader)->Exec("PRAGMA busy_timeout = 5000"); !s.ok()) return s;
   return reader;

@@ -6,6 +6,11 @@
 // A lock file beside the database (PATH.lock, holding the owner's pid) keeps a second process
 // from opening the same database.
 //
+// Every file and disk call goes through an Env (env.h), SQLite's through a VFS over it
+// (sqlite_vfs.h). A write that fails on the disk returns RESOURCE_EXHAUSTED (no space left) or
+// UNAVAILABLE (an I/O error), naming the file and the operation, and is not acknowledged; the
+// store stays usable and what it acknowledged before is kept. See docs/storage.md.
+//
 // Thread safety: thread-safe; see ontology::Store.
 #ifndef QSTRR_STORAGE_SQLITE_STORE_H_
 #define QSTRR_STORAGE_SQLITE_STORE_H_
@@ -21,12 +26,16 @@
 #include "absl/status/statusor.h"
 #include "absl/synchronization/mutex.h"
 #include "ontology/store.h"
+#include "storage/env.h"
 
 namespace qstrr::storage {
 
 class Connection;
+class EnvVfs;
 
 struct SqliteOptions {
+  // The file system; borrowed, it must outlive the store. nullptr: Env::Default().
+  Env* env = nullptr;
   // Most writes committed in one transaction.
   int max_group = 512;
   // Largest number of reader connections kept open.
@@ -36,8 +45,8 @@ struct SqliteOptions {
 class SqliteStore final : public ontology::Store {
  public:
   // Opens (creating if missing) and migrates the database at `path`. FAILED_PRECONDITION when
-  // another process holds it, or its schema is newer than this build; the SQLite error
-  // otherwise.
+  // another process holds it, or its schema is newer than this build; DATA_LOSS when the
+  // points file is shorter than the rows say; the SQLite or I/O error otherwise.
   static absl::StatusOr<std::unique_ptr<SqliteStore>> Open(const std::string& path,
                                                            SqliteOptions options = {});
 
@@ -116,12 +125,13 @@ class SqliteStore final : public ontology::Store {
   struct WriteOp;
   using WriteFn = std::function<absl::Status(Connection&, ontology::TimeNs record_time)>;
 
-  SqliteStore(std::string path, SqliteOptions options, int lock_fd,
-              std::unique_ptr<Connection> writer, ontology::TimeNs last_record_time,
-              int points_fd, int64_t points_end);
+  SqliteStore(std::string path, SqliteOptions options, std::unique_ptr<File> lock,
+              std::unique_ptr<EnvVfs> vfs, std::unique_ptr<Connection> writer,
+              ontology::TimeNs last_record_time, std::unique_ptr<File> points,
+              int64_t points_end);
 
   // Appends `parts` to the points file and (with `sync`) makes them durable; returns where
-  // they begin. Writer thread only.
+  // they begin. On failure the end of the points file stays where it was. Writer thread only.
   absl::StatusOr<int64_t> AppendPoints(std::initializer_list<const std::string*> parts,
                                        bool sync = true);
   // Makes what AppendPoints wrote durable.
@@ -140,8 +150,10 @@ class SqliteStore final : public ontology::Store {
   void ReleaseReader(std::unique_ptr<Connection> reader);
 
   const std::string path_;
-  const SqliteOptions options_;
-  const int lock_fd_;
+  const SqliteOptions options_;  // env set
+  const std::unique_ptr<File> lock_;
+  // The VFS of every connection (writer and readers); unregistered after they are closed.
+  std::unique_ptr<EnvVfs> vfs_;
 
   // Used only on the writer thread once it runs.
   std::unique_ptr<Connection> writer_;
@@ -149,8 +161,9 @@ class SqliteStore final : public ontology::Store {
 
   // The points of map chunks: an append-only file beside the database (PATH-points), large
   // arrays written at raw disk speed instead of through SQLite's pages; rows hold offsets.
-  // Bytes of a write that failed after being appended are never referenced.
-  const int points_fd_;
+  // Bytes of a write that failed after being appended are never referenced: the end moves
+  // back over them (CommitGroup), and the next write overwrites them.
+  const std::unique_ptr<File> points_;
   int64_t points_end_;  // writer thread only
 
   absl::Mutex queue_mutex_;
