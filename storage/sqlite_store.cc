@@ -168,6 +168,14 @@ absl::StatusOr<int64_t> SqliteStore::AppendPoints(
   return begin;
 }
 
+void SqliteStore::RewindPoints(int64_t end) {
+  points_end_ = end;
+  // Cut off what the failed write appended (a short write too), so that its bytes do not take
+  // the space of other writes on a full disk. If this fails they are overwritten later.
+  auto size = points_->Size();
+  if (size.ok() && *size > end) (void)points_->Truncate(end);
+}
+
 absl::Status SqliteStore::Write(WriteFn apply) {
   WriteOp op{std::move(apply), absl::OkStatus(), {}};
   {
@@ -207,7 +215,7 @@ void SqliteStore::CommitGroup(std::vector<WriteOp*>& group) {
   // back.
   TimeNs record_time = std::max(ontology::Now(), last_record_time_ + 1);
   // Points appended by a write that is not committed are referenced by no row: the end of the
-  // points file moves back over them, so that a failing disk does not grow the file.
+  // points file moves back over them (RewindPoints).
   const int64_t group_points_end = points_end_;
   if (absl::Status s = db.Exec("BEGIN IMMEDIATE"); !s.ok()) {
     for (WriteOp* op : group) op->status = s;
@@ -221,7 +229,7 @@ void SqliteStore::CommitGroup(std::vector<WriteOp*>& group) {
       // SQLite rolled the whole transaction back (e.g. disk full): nothing of the group stays.
       absl::Status lost = s.ok() ? absl::InternalError("the transaction was rolled back") : s;
       for (WriteOp* other : group) other->status = lost;
-      points_end_ = group_points_end;
+      RewindPoints(group_points_end);
       return;
     }
     if (s.ok()) {
@@ -229,7 +237,7 @@ void SqliteStore::CommitGroup(std::vector<WriteOp*>& group) {
     } else {
       (void)db.Exec("ROLLBACK TO op");
       (void)db.Exec("RELEASE op");
-      points_end_ = op_points_end;
+      RewindPoints(op_points_end);
     }
     op->status = s;
   }
@@ -244,7 +252,7 @@ void SqliteStore::CommitGroup(std::vector<WriteOp*>& group) {
     for (WriteOp* op : group) {
       if (op->status.ok()) op->status = s;
     }
-    points_end_ = group_points_end;
+    RewindPoints(group_points_end);
     return;
   }
   last_record_time_ = record_time;

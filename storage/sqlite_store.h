@@ -136,6 +136,8 @@ class SqliteStore final : public ontology::Store {
                                        bool sync = true);
   // Makes what AppendPoints wrote durable.
   absl::Status SyncPoints();
+  // After a write that did not commit: the points file ends at `end` again (its size too).
+  void RewindPoints(int64_t end);
 
   // Queues `apply` and waits until its group committed (or failed). On failure nothing of it
   // is kept.
@@ -162,7 +164,7 @@ class SqliteStore final : public ontology::Store {
   // The points of map chunks: an append-only file beside the database (PATH-points), large
   // arrays written at raw disk speed instead of through SQLite's pages; rows hold offsets.
   // Bytes of a write that failed after being appended are never referenced: the end moves
-  // back over them (CommitGroup), and the next write overwrites them.
+  // back over them and they are cut off (RewindPoints).
   const std::unique_ptr<File> points_;
   int64_t points_end_;  // writer thread only
 
