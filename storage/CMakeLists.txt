@@ -24,3 +24,5 @@ qstrr_add_test(NAME storage_sqlite_store_test SOURCES sqlite_store_test.cc
                LIBS qstrr_storage SQLite::SQLite3)
 qstrr_add_test(NAME storage_codec_test SOURCES codec_test.cc LIBS qstrr_storage)
 qstrr_add_test(NAME storage_fault_env_test SOURCES fault_env_test.cc LIBS qstrr_storage_testing)
+qstrr_add_test(NAME storage_sqlite_store_fault_test SOURCES sqlite_store_fault_test.cc
+               LIBS qstrr_storage_testing SQLite::SQLite3 ZLIB::ZLIB)
