@@ -5,6 +5,10 @@ qstrr_add_test(NAME integration_knowledge_base_test SOURCES knowledge_base_test.
                LIBS qstrr_reasoner qstrr_storage LABELS integration)
 target_compile_definitions(integration_knowledge_base_test PRIVATE
   QSTRR_DEFAULT_ONTOLOGY="${QSTRR_DEFAULT_ONTOLOGY}")
+qstrr_add_test(NAME integration_knowledge_base_fault_test SOURCES knowledge_base_fault_test.cc
+               LIBS qstrr_reasoner qstrr_storage_testing LABELS integration)
+target_compile_definitions(integration_knowledge_base_fault_test PRIVATE
+  QSTRR_DEFAULT_ONTOLOGY="${QSTRR_DEFAULT_ONTOLOGY}")
 
 if(QSTRR_BUILD_CLIENTS)
   add_test(NAME e2e_pytest
