@@ -158,6 +158,50 @@ Scenario UploadMaps() {
           }};
 }
 
+// Two OPI reports per write: their points are appended unsynced and synced on another thread
+// while the rows are written.
+constexpr int kOpiPoints = 100;
+Scenario ReportOpis() {
+  auto session = std::make_shared<std::string>();
+  return {"ReportOpis",
+          [session](SqliteStore& store) {
+            auto registered = store.RegisterWorker("worker", "robot", "map");
+            ASSERT_TRUE(registered.ok()) << registered.status();
+            *session = registered->id;
+          },
+          [session](SqliteStore& store, int k) -> absl::Status {
+            std::vector<ontology::OpiRecord> reports(2);
+            for (int j = 0; j < 2; ++j) {
+              ontology::OpiRecord& r = reports[j];
+              r.session_id = *session;
+              r.seq = 2 * k + j + 1;
+              r.entity = MakeEntity(absl::StrCat("opi-", k, "-", j));
+              r.label = "chair";
+              r.confidence = 0.9f;
+              r.observed = 1000 + k;
+              r.xyz = MapPoints(k).substr(0, 12 * kOpiPoints);
+              r.content_crc = static_cast<uint32_t>(r.seq);
+            }
+            return store.AppendOpiReports(reports).status();
+          },
+          [](SqliteStore& store, const std::string& path, int n) {
+            ontology::EntityQuery q;
+            q.limit = 1000;
+            auto page = store.ListEntities(q);
+            ASSERT_TRUE(page.ok()) << page.status();
+            ASSERT_EQ(page->entities.size(), static_cast<std::size_t>(2 * n));
+            for (int k = 0; k < n; ++k) {
+              for (int j = 0; j < 2; ++j) {
+                auto seen = store.ListObservations(absl::StrCat("opi-", k, "-", j));
+                ASSERT_TRUE(seen.ok()) << seen.status();
+                ASSERT_EQ(seen->size(), 1u);
+                EXPECT_EQ((*seen)[0].points, kOpiPoints);
+              }
+            }
+            EXPECT_EQ(std::filesystem::file_size(path + "-points"), 2u * 12 * kOpiPoints * n);
+          }};
+}
+
 struct FaultCase {
   std::string name;
   Fault fault;  // skip is swept
@@ -277,6 +321,10 @@ TEST_F(SqliteStoreFaultTest, PoseBatchFailsWholeAndIsRetried) {
 // Faults on the points file and on the database's WAL alike.
 TEST_F(SqliteStoreFaultTest, MapUploadFailsWholeAndIsRetried) {
   for (const FaultCase& f : FaultCases()) Sweep(UploadMaps(), f);
+}
+
+TEST_F(SqliteStoreFaultTest, OpiReportsFailWholeAndAreRetried) {
+  for (const FaultCase& f : FaultCases()) Sweep(ReportOpis(), f);
 }
 
 // Many writers, so that groups commit together: a fault in a group's commit fails every write
