@@ -78,8 +78,7 @@ class PosixFile final : public File {
 
 class PosixEnv final : public Env {
  public:
-  absl::StatusOr<std::unique_ptr<File>> OpenFile(const std::string& path,
-                                                 OpenMode mode) override {
+  absl::StatusOr<std::unique_ptr<File>> OpenFile(const std::string& path, OpenMode mode) override {
     int flags = O_CLOEXEC;
     switch (mode) {
       case OpenMode::kReadOnly:

@@ -147,8 +147,7 @@ std::unique_ptr<File> FaultEnv::Wrap(std::unique_ptr<File> file) {
   return std::make_unique<FaultFile>(this, std::move(file));
 }
 
-absl::StatusOr<std::unique_ptr<File>> FaultEnv::OpenFile(const std::string& path,
-                                                         OpenMode mode) {
+absl::StatusOr<std::unique_ptr<File>> FaultEnv::OpenFile(const std::string& path, OpenMode mode) {
   if (int e = Decide(FileOp::kOpen, path, 0).error) return Injected(FileOp::kOpen, path, e);
   auto file = base_->OpenFile(path, mode);
   if (!file.ok()) return file.status();

@@ -82,8 +82,7 @@ class FaultEnv final : public Env {
   // Faults fired so far.
   int64_t fired() const;
 
-  absl::StatusOr<std::unique_ptr<File>> OpenFile(const std::string& path,
-                                                 OpenMode mode) override;
+  absl::StatusOr<std::unique_ptr<File>> OpenFile(const std::string& path, OpenMode mode) override;
   absl::StatusOr<std::unique_ptr<File>> LockFile(const std::string& path) override;
   absl::Status RenameFile(const std::string& from, const std::string& to) override;
   absl::Status RemoveFile(const std::string& path) override;
@@ -97,7 +96,7 @@ class FaultEnv final : public Env {
     int seen = 0;  // matching calls so far
   };
   struct Decision {
-    int error = 0;  // 0: the call goes ahead
+    int error = 0;               // 0: the call goes ahead
     int64_t allowed_bytes = -1;  // kWrite with an error: bytes written before it (-1: none)
   };
 

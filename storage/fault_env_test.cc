@@ -102,7 +102,7 @@ TEST_F(EnvTest, FaultsFireOnTheChosenCallsOfTheChosenFiles) {
   EXPECT_THAT(failed.message(), HasSubstr("injected fault"));
   EXPECT_THAT(failed.message(), HasSubstr(Path("db-points")));
   EXPECT_FALSE((*points)->WriteAt(1, "b").ok());
-  EXPECT_TRUE((*other)->WriteAt(0, "x").ok());  // another file
+  EXPECT_TRUE((*other)->WriteAt(0, "x").ok());   // another file
   EXPECT_TRUE((*points)->WriteAt(1, "b").ok());  // the faults are spent
   EXPECT_EQ(ReadAll(**points), "ab");
   EXPECT_EQ(env.fired(), 2);

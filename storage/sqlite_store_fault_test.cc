@@ -144,12 +144,12 @@ Scenario UploadMaps() {
             ASSERT_EQ(maps->maps.size(), static_cast<std::size_t>(n));
             for (int k = 0; k < n; ++k) {
               int chunks = 0;
-              absl::Status read = store.ReadMapChunks(
-                  absl::StrCat("map-", k), [&](const ontology::MapChunkRecord& c) {
-                    ++chunks;
-                    EXPECT_EQ(c.xyz, MapPoints(k));
-                    return absl::OkStatus();
-                  });
+              absl::Status read = store.ReadMapChunks(absl::StrCat("map-", k),
+                                                      [&](const ontology::MapChunkRecord& c) {
+                                                        ++chunks;
+                                                        EXPECT_EQ(c.xyz, MapPoints(k));
+                                                        return absl::OkStatus();
+                                                      });
               ASSERT_TRUE(read.ok()) << read;
               EXPECT_EQ(chunks, 1);
             }
@@ -211,8 +211,7 @@ std::vector<FaultCase> FaultCases() {
   return {
       {"EIO on write", Fault::On(FileOp::kWrite, EIO)},
       {"ENOSPC on write", Fault::On(FileOp::kWrite, ENOSPC)},
-      {"short write, then ENOSPC",
-       Fault::On(FileOp::kWrite, ENOSPC).Short(Fault::kHalf)},
+      {"short write, then ENOSPC", Fault::On(FileOp::kWrite, ENOSPC).Short(Fault::kHalf)},
       {"short write, then EIO", Fault::On(FileOp::kWrite, EIO).Short(7)},
       {"EIO on fsync", Fault::On(FileOp::kSync, EIO)},
       {"ENOSPC on fsync", Fault::On(FileOp::kSync, ENOSPC)},

@@ -105,8 +105,8 @@ int Close(sqlite3_file* f) {
 }
 
 int Read(sqlite3_file* f, void* buffer, int amount, sqlite3_int64 offset) {
-  auto got = Shim(f)->file->ReadAt(offset, static_cast<std::size_t>(amount),
-                                   static_cast<char*>(buffer));
+  auto got =
+      Shim(f)->file->ReadAt(offset, static_cast<std::size_t>(amount), static_cast<char*>(buffer));
   if (!got.ok()) return Fail(got.status(), SQLITE_IOERR_READ);
   if (*got < static_cast<std::size_t>(amount)) {
     // SQLite requires the rest zeroed.
@@ -117,8 +117,8 @@ int Read(sqlite3_file* f, void* buffer, int amount, sqlite3_int64 offset) {
 }
 
 int Write(sqlite3_file* f, const void* data, int amount, sqlite3_int64 offset) {
-  absl::Status s = Shim(f)->file->WriteAt(
-      offset, absl::string_view(static_cast<const char*>(data), amount));
+  absl::Status s =
+      Shim(f)->file->WriteAt(offset, absl::string_view(static_cast<const char*>(data), amount));
   return s.ok() ? SQLITE_OK : Fail(s, SQLITE_IOERR_WRITE);
 }
 
@@ -165,10 +165,25 @@ int ShmUnmap(sqlite3_file* f, int delete_flag) {
 
 // Version 2: shared memory (WAL) but no xFetch, so SQLite does not map the database into
 // memory and reads it through Read.
-const sqlite3_io_methods kMethods = {
-    2,         Close,      Read,     Write,  Truncate,        Sync,     FileSize,
-    Lock,      Unlock,     CheckReservedLock, FileControl, SectorSize, DeviceCharacteristics,
-    ShmMap,    ShmLock,    ShmBarrier,        ShmUnmap,    nullptr,    nullptr};
+const sqlite3_io_methods kMethods = {2,
+                                     Close,
+                                     Read,
+                                     Write,
+                                     Truncate,
+                                     Sync,
+                                     FileSize,
+                                     Lock,
+                                     Unlock,
+                                     CheckReservedLock,
+                                     FileControl,
+                                     SectorSize,
+                                     DeviceCharacteristics,
+                                     ShmMap,
+                                     ShmLock,
+                                     ShmBarrier,
+                                     ShmUnmap,
+                                     nullptr,
+                                     nullptr};
 
 int Open(sqlite3_vfs* vfs, sqlite3_filename name, sqlite3_file* f, int flags, int* out_flags) {
   ShimFile* shim = Shim(f);
