@@ -145,7 +145,8 @@ absl::Status IoError(absl::string_view op, absl::string_view path, int error) {
     case ENOSPC:
     case EDQUOT:
       return absl::ResourceExhaustedError(
-          absl::StrCat(message, " (the disk is full: free space, then retry)"));
+          absl::StrCat(message, error == ENOSPC ? " (the disk is full" : " (the quota is used up",
+                       ": free space, then retry)"));
     case EACCES:
     case EPERM:
     case EROFS:

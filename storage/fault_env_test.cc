@@ -83,6 +83,7 @@ TEST(IoErrorTest, CodesSayWhatACallerCanDo) {
   EXPECT_EQ(IoError("writing", "/x", ENOSPC).code(), absl::StatusCode::kResourceExhausted);
   EXPECT_THAT(IoError("writing", "/x", ENOSPC).message(), HasSubstr("the disk is full"));
   EXPECT_EQ(IoError("writing", "/x", EDQUOT).code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_THAT(IoError("writing", "/x", EDQUOT).message(), HasSubstr("the quota is used up"));
   EXPECT_EQ(IoError("writing", "/x", EIO).code(), absl::StatusCode::kUnavailable);
   EXPECT_EQ(IoError("opening", "/x", EACCES).code(), absl::StatusCode::kFailedPrecondition);
   EXPECT_EQ(IoError("syncing", "/x", EIO).message(), "syncing '/x': Input/output error");
