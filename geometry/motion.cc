@@ -72,6 +72,15 @@ absl::StatusOr<Trajectory> Trajectory::Attached(const Trajectory* parent, Pose o
   return t;
 }
 
+bool Trajectory::TrimBefore(Instant t) {
+  if (!moving_samples_) return false;
+  auto after = std::upper_bound(samples_.begin(), samples_.end(), t,
+                                [](Instant x, const auto& s) { return x < s.first; });
+  if (after == samples_.begin() || after - 1 == samples_.begin()) return false;
+  samples_.erase(samples_.begin(), after - 1);
+  return true;
+}
+
 absl::Status Trajectory::Splice(const std::vector<std::pair<Instant, Pose>>& samples) {
   if (parent_ != nullptr) {
     return absl::FailedPreconditionError("an attached trajectory has no samples of its own");

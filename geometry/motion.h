@@ -61,6 +61,10 @@ class Trajectory {
   // the samples after the first merged one. INVALID_ARGUMENT for instants that do not
   // increase; FAILED_PRECONDITION when attached.
   absl::Status Splice(const std::vector<std::pair<Instant, Pose>>& samples);
+  // Drops the own samples before the last one at or before t (none when t precedes the
+  // second): the motion from there on is unchanged, before it is no longer known. Returns
+  // whether any was dropped.
+  bool TrimBefore(Instant t);
   // Appends joint values (increasing instants, after the newest) of an attached trajectory.
   // INVALID_ARGUMENT for instants; FAILED_PRECONDITION when not attached.
   absl::Status AppendJointValues(const std::vector<std::pair<Instant, double>>& values);
