@@ -3,6 +3,8 @@
 add_library(qstrr_ontology STATIC
   hierarchy.cc
   instance.h
+  limits.cc
+  limits.h
   ontology.cc
   ontology_format.cc
   store.h
@@ -20,6 +22,7 @@ set(QSTRR_DEFAULT_ONTOLOGY ${CMAKE_CURRENT_SOURCE_DIR}/default.qont CACHE INTERN
 qstrr_add_test(NAME ontology_hierarchy_test SOURCES hierarchy_test.cc LIBS qstrr_ontology)
 qstrr_add_test(NAME ontology_test SOURCES ontology_test.cc LIBS qstrr_ontology)
 qstrr_add_test(NAME ontology_format_test SOURCES ontology_format_test.cc LIBS qstrr_ontology)
+qstrr_add_test(NAME ontology_limits_test SOURCES limits_test.cc LIBS qstrr_ontology)
 qstrr_add_test(NAME ontology_validate_test SOURCES validate_test.cc LIBS qstrr_ontology)
 qstrr_add_test(NAME ontology_time_test SOURCES time_test.cc LIBS qstrr_ontology)
 if(TARGET ontology_format_test)

@@ -6,6 +6,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "absl/strings/string_view.h"
+#include "ontology/limits.h"
 
 namespace qstrr::ontology {
 namespace {
@@ -22,12 +23,12 @@ absl::Status BuildHierarchy(const std::vector<Def>& defs, absl::string_view kind
   for (size_t i = 0; i < defs.size(); ++i) {
     const Def& def = defs[i];
     if (!IsValidName(def.name)) {
-      return Error(def.location, absl::StrCat("invalid ", kind, " name '", def.name,
-                                              "' (letters, digits and _, starting with a letter)"));
+      return Error(def.location, absl::StrCat("invalid ", kind, " name ", Quote(def.name),
+                                              " (letters, digits and _, starting with a letter)"));
     }
     if (!hierarchy.AddNode(def.name)) {
       return Error(def.location,
-                   absl::StrCat("duplicate ", kind, " '", def.name, "', first defined at ",
+                   absl::StrCat("duplicate ", kind, " ", Quote(def.name), ", first defined at ",
                                 defs[index[def.name]].location.ToString()));
     }
     index[def.name] = i;
@@ -36,13 +37,13 @@ absl::Status BuildHierarchy(const std::vector<Def>& defs, absl::string_view kind
     for (size_t p = 0; p < def.parents.size(); ++p) {
       const std::string& parent = def.parents[p];
       if (!hierarchy.Contains(parent)) {
-        return Error(def.location,
-                     absl::StrCat(kind, " '", def.name, "' has unknown parent '", parent, "'"));
+        return Error(def.location, absl::StrCat(kind, " ", Quote(def.name), " has unknown parent ",
+                                                Quote(parent)));
       }
       for (size_t q = 0; q < p; ++q) {
         if (def.parents[q] == parent) {
-          return Error(def.location,
-                       absl::StrCat(kind, " '", def.name, "' lists parent '", parent, "' twice"));
+          return Error(def.location, absl::StrCat(kind, " ", Quote(def.name), " lists parent ",
+                                                  Quote(parent), " twice"));
         }
       }
       hierarchy.AddEdge(def.name, parent);
@@ -75,15 +76,15 @@ absl::Status Inherit(std::vector<Def>& defs, const Hierarchy& hierarchy,
         inherited = value;
         from = parent;
       } else if (*inherited != *value) {
-        return Error(def.location,
-                     absl::StrCat(kind, " '", name, "' inherits ", attribute, " ",
-                                  name_of(*inherited), " from '", from, "' and ", name_of(*value),
-                                  " from '", parent, "'; set ", key, "= explicitly"));
+        return Error(def.location, absl::StrCat(kind, " ", Quote(name), " inherits ", attribute,
+                                                " ", name_of(*inherited), " from ", Quote(from),
+                                                " and ", name_of(*value), " from ", Quote(parent),
+                                                "; set ", key, "= explicitly"));
       }
     }
     if (!inherited) {
       return Error(def.location,
-                   absl::StrCat(kind, " '", name, "' has no parent, so it needs ", key, "="));
+                   absl::StrCat(kind, " ", Quote(name), " has no parent, so it needs ", key, "="));
     }
     def.*field = inherited;
   }
@@ -93,7 +94,7 @@ absl::Status Inherit(std::vector<Def>& defs, const Hierarchy& hierarchy,
 absl::Status CheckAxioms(const RelationType& r) {
   auto contradiction = [&](absl::string_view a, absl::string_view b) {
     return Error(r.location,
-                 absl::StrCat("relation type '", r.name, "' cannot be both ", a, " and ", b));
+                 absl::StrCat("relation type ", Quote(r.name), " cannot be both ", a, " and ", b));
   };
   if (r.reflexive && r.irreflexive) return contradiction("reflexive", "irreflexive");
   if (r.symmetric && r.asymmetric) return contradiction("symmetric", "asymmetric");
@@ -143,32 +144,32 @@ absl::Status Ontology::Resolve() {
     if (r.inverse_of.empty()) continue;
     auto it = relation_index.find(r.inverse_of);
     if (it == relation_index.end()) {
-      return Error(r.location, absl::StrCat("relation type '", r.name, "' is the inverse of '",
-                                            r.inverse_of, "', which is not defined"));
+      return Error(r.location, absl::StrCat("relation type ", Quote(r.name), " is the inverse of ",
+                                            Quote(r.inverse_of), ", which is not defined"));
     }
     RelationType& other = relations[it->second];
     if (r.symmetric && r.inverse_of != r.name) {
-      return Error(r.location, absl::StrCat("relation type '", r.name,
-                                            "' is symmetric, so it is its own inverse, not '",
-                                            r.inverse_of, "'"));
+      return Error(r.location, absl::StrCat("relation type ", Quote(r.name),
+                                            " is symmetric, so it is its own inverse, not ",
+                                            Quote(r.inverse_of)));
     }
     // Checked here as well as above: when the symmetric side comes first in the list, nothing
     // else would catch its being given another converse.
     if (other.symmetric && other.name != r.name) {
-      return Error(
-          r.location,
-          absl::StrCat("relation type '", r.name, "' is declared the inverse of '", other.name,
-                       "', but '", other.name, "' is symmetric, so it is its own inverse"));
+      return Error(r.location,
+                   absl::StrCat("relation type ", Quote(r.name), " is declared the inverse of ",
+                                Quote(other.name), ", but ", Quote(other.name),
+                                " is symmetric, so it is its own inverse"));
     }
     if (other.family != r.family) {
-      return Error(r.location, absl::StrCat("relation type '", r.name, "' and its inverse '",
-                                            other.name, "' are of different families"));
+      return Error(r.location, absl::StrCat("relation type ", Quote(r.name), " and its inverse ",
+                                            Quote(other.name), " are of different families"));
     }
     if (!other.inverse_of.empty() && other.inverse_of != r.name) {
-      return Error(
-          r.location,
-          absl::StrCat("relation type '", r.name, "' is declared the inverse of '", other.name,
-                       "', but '", other.name, "' is the inverse of '", other.inverse_of, "'"));
+      return Error(r.location,
+                   absl::StrCat("relation type ", Quote(r.name), " is declared the inverse of ",
+                                Quote(other.name), ", but ", Quote(other.name),
+                                " is the inverse of ", Quote(other.inverse_of)));
     }
     other.inverse_of = r.name;
   }
@@ -177,34 +178,34 @@ absl::Status Ontology::Resolve() {
   for (size_t i = 0; i < declared_.event_types.size(); ++i) {
     const EventType& e = declared_.event_types[i];
     if (!IsValidName(e.name)) {
-      return Error(e.location, absl::StrCat("invalid event type name '", e.name, "'"));
+      return Error(e.location, absl::StrCat("invalid event type name ", Quote(e.name)));
     }
     if (auto [it, inserted] = event_index.emplace(e.name, i); !inserted) {
       return Error(e.location,
-                   absl::StrCat("duplicate event type '", e.name, "', first defined at ",
+                   absl::StrCat("duplicate event type ", Quote(e.name), ", first defined at ",
                                 declared_.event_types[it->second].location.ToString()));
     }
     if (e.sequence.size() < 2) {
-      return Error(e.location, absl::StrCat("event type '", e.name,
-                                            "' needs a sequence of at least two relations"));
+      return Error(e.location, absl::StrCat("event type ", Quote(e.name),
+                                            " needs a sequence of at least two relations"));
     }
     for (size_t k = 0; k < e.sequence.size(); ++k) {
       const std::string& rel = e.sequence[k];
       if (!IsRcc8BaseRelation(rel) || !relation_index.contains(rel)) {
         return Error(e.location,
-                     absl::StrCat("event type '", e.name, "': '", rel,
-                                  "' is not an RCC-8 base relation of this ontology (one of: ",
+                     absl::StrCat("event type ", Quote(e.name), ": ", Quote(rel),
+                                  " is not an RCC-8 base relation of this ontology (one of: ",
                                   absl::StrJoin(Rcc8BaseRelationNames(), " "), ")"));
       }
       if (k > 0 && e.sequence[k - 1] == rel) {
-        return Error(e.location, absl::StrCat("event type '", e.name, "' repeats '", rel,
-                                              "' in a row: each step must be a change"));
+        return Error(e.location, absl::StrCat("event type ", Quote(e.name), " repeats ", Quote(rel),
+                                              " in a row: each step must be a change"));
       }
     }
     for (const std::string* c : {&e.subject_concept, &e.object_concept}) {
       if (!c->empty() && !concept_index.contains(*c)) {
-        return Error(e.location,
-                     absl::StrCat("event type '", e.name, "' names unknown concept '", *c, "'"));
+        return Error(e.location, absl::StrCat("event type ", Quote(e.name),
+                                              " names unknown concept ", Quote(*c)));
       }
     }
   }

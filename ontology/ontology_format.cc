@@ -10,6 +10,7 @@
 #include "absl/strings/str_join.h"
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
+#include "ontology/limits.h"
 
 namespace qstrr::ontology {
 namespace {
@@ -78,7 +79,7 @@ std::vector<std::string> SplitList(absl::string_view value) {
   return absl::StrSplit(value, ',', absl::SkipEmpty());
 }
 
-std::string Quote(absl::string_view text) {
+std::string QuoteDoc(absl::string_view text) {
   std::string out = "\"";
   for (char c : text) {
     if (c == '"' || c == '\\') out.push_back('\\');
@@ -93,14 +94,15 @@ absl::Status ParseDefinition(const std::vector<Token>& tokens, const SourceLocat
                              Definitions& out) {
   const std::string& kind = tokens[0].value;
   if (tokens.size() < 2 || !tokens[1].key.empty()) {
-    return absl::InvalidArgumentError(absl::StrCat("'", kind, "' needs a name"));
+    return absl::InvalidArgumentError(absl::StrCat(Quote(kind), " needs a name"));
   }
   const std::string& name = tokens[1].value;
   auto unknown_key = [&](const Token& t) {
     return absl::InvalidArgumentError(
-        t.key.empty() ? absl::StrCat("unexpected word '", t.value, "' (attributes are key=value)")
-                      : absl::StrCat("unknown attribute '", t.key, "' for ",
-                                     kind == "event" ? "an " : "a ", kind));
+        t.key.empty()
+            ? absl::StrCat("unexpected word ", Quote(t.value), " (attributes are key=value)")
+            : absl::StrCat("unknown attribute ", Quote(t.key), " for ",
+                           kind == "event" ? "an " : "a ", kind));
   };
   auto bad_value = [&](const Token& t, const absl::Status& s) {
     return absl::InvalidArgumentError(absl::StrCat(t.key, "=", t.value, ": ", s.message()));
@@ -150,8 +152,8 @@ absl::Status ParseDefinition(const std::vector<Token>& tokens, const SourceLocat
             r.asymmetric = true;
           else {
             return absl::InvalidArgumentError(absl::StrCat(
-                "unknown axiom '", axiom,
-                "' (one of: transitive, symmetric, reflexive, irreflexive, asymmetric)"));
+                "unknown axiom ", Quote(axiom),
+                " (one of: transitive, symmetric, reflexive, irreflexive, asymmetric)"));
           }
         }
       } else if (t.key == "inverse") {
@@ -184,7 +186,7 @@ absl::Status ParseDefinition(const std::vector<Token>& tokens, const SourceLocat
     out.event_types.push_back(std::move(e));
   } else {
     return absl::InvalidArgumentError(
-        absl::StrCat("unknown definition '", kind, "' (one of: concept, relation, event)"));
+        absl::StrCat("unknown definition ", Quote(kind), " (one of: concept, relation, event)"));
   }
   return absl::OkStatus();
 }
@@ -209,7 +211,7 @@ absl::StatusOr<Definitions> ParseOntologyText(absl::string_view text, absl::stri
 
 absl::StatusOr<Definitions> ReadOntologyFile(const std::string& path) {
   std::ifstream in(path);
-  if (!in) return absl::NotFoundError(absl::StrCat("cannot read ontology file '", path, "'"));
+  if (!in) return absl::NotFoundError(absl::StrCat("cannot read ontology file ", Quote(path)));
   std::stringstream buffer;
   buffer << in.rdbuf();
   return ParseOntologyText(buffer.str(), path);
@@ -227,7 +229,7 @@ std::string FormatConcept(const Concept& c) {
   if (c.qualitative_type) {
     absl::StrAppend(&line, " type=", QualitativeTypeName(*c.qualitative_type));
   }
-  if (!c.doc.empty()) absl::StrAppend(&line, " doc=", Quote(c.doc));
+  if (!c.doc.empty()) absl::StrAppend(&line, " doc=", QuoteDoc(c.doc));
   return line;
 }
 
@@ -243,7 +245,7 @@ std::string FormatRelationType(const RelationType& r) {
   if (r.asymmetric) axioms.push_back("asymmetric");
   if (!axioms.empty()) absl::StrAppend(&line, " axioms=", absl::StrJoin(axioms, ","));
   if (!r.inverse_of.empty()) absl::StrAppend(&line, " inverse=", r.inverse_of);
-  if (!r.doc.empty()) absl::StrAppend(&line, " doc=", Quote(r.doc));
+  if (!r.doc.empty()) absl::StrAppend(&line, " doc=", QuoteDoc(r.doc));
   return line;
 }
 
@@ -251,7 +253,7 @@ std::string FormatEventType(const EventType& e) {
   std::string line = absl::StrCat("event ", e.name, " sequence=", absl::StrJoin(e.sequence, ","));
   if (!e.subject_concept.empty()) absl::StrAppend(&line, " subject=", e.subject_concept);
   if (!e.object_concept.empty()) absl::StrAppend(&line, " object=", e.object_concept);
-  if (!e.doc.empty()) absl::StrAppend(&line, " doc=", Quote(e.doc));
+  if (!e.doc.empty()) absl::StrAppend(&line, " doc=", QuoteDoc(e.doc));
   return line;
 }
 

@@ -7,6 +7,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/string_view.h"
+#include "ontology/limits.h"
 
 namespace qstrr::ontology {
 namespace {
@@ -42,7 +43,7 @@ absl::StatusOr<Enum> Parse(const std::array<std::pair<Enum, absl::string_view>, 
     absl::StrAppend(&known, known.empty() ? "" : ", ", name);
   }
   return absl::InvalidArgumentError(
-      absl::StrCat("unknown ", what, " '", text, "' (one of: ", known, ")"));
+      absl::StrCat("unknown ", what, " ", Quote(text), " (one of: ", known, ")"));
 }
 
 }  // namespace

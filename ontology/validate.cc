@@ -5,11 +5,12 @@
 #include <random>
 #include <variant>
 
-#include "absl/strings/escaping.h"
 #include "absl/strings/ascii.h"
+#include "absl/strings/escaping.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/string_view.h"
+#include "ontology/limits.h"
 
 namespace qstrr::ontology {
 namespace {
@@ -154,16 +155,16 @@ struct ShapeChecker {
 
 absl::Status ValidateId(absl::string_view id) {
   if (id.empty()) return Invalid("id is empty");
-  if (id.size() > 128)
-    return Invalid(absl::StrCat("id is ", id.size(), " characters; at most 128"));
+  if (id.size() > kMaxIdLength) {
+    return Invalid(absl::StrCat("id is ", id.size(), " characters; at most ", kMaxIdLength));
+  }
   for (size_t i = 0; i < id.size(); ++i) {
     char c = id[i];
     bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
               c == '_' || c == '.' || c == ':' || c == '-';
     if (!ok) {
-      return Invalid(
-          absl::StrFormat("id '%s' has '%c' at position %d (allowed: letters, digits, _ . : -)",
-                          absl::CHexEscape(id), c, i));
+      return Invalid(absl::StrFormat(
+          "id %s has '%c' at position %d (allowed: letters, digits, _ . : -)", Quote(id), c, i));
     }
   }
   return absl::OkStatus();
@@ -171,9 +172,12 @@ absl::Status ValidateId(absl::string_view id) {
 
 absl::Status ValidateFrameId(absl::string_view frame_id) {
   if (frame_id.empty()) return Invalid("frame_id is empty (every pose names its frame)");
-  if (frame_id.size() > 256) return Invalid("frame_id is longer than 256 characters");
+  if (frame_id.size() > kMaxNameLength) {
+    return Invalid(absl::StrCat("frame_id is longer than ", kMaxNameLength, " characters"));
+  }
   for (char c : frame_id) {
     if (c <= ' ' || c > '~') {
+      // At most kMaxNameLength bytes (checked above), each shown as ASCII.
       return Invalid(absl::StrCat("frame_id '", absl::CHexEscape(frame_id),
                                   "' has a space or non-printable character"));
     }
