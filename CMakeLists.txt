@@ -28,6 +28,8 @@ find_package(absl CONFIG REQUIRED)
 find_package(SQLite3 REQUIRED)
 # zlib for CRC-32 of map chunks (ingest/, the CLI): already linked through gRPC and protobuf.
 find_package(ZLIB REQUIRED)
+# libcrypto for HMAC-SHA256 (the page tokens, server/status.cc); gRPC links it already.
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
@@ -244,7 +245,14 @@ absl::StatusOr<Trajectory> PlannedPath(Instant start, const std::vector<Pose>& w
           "waypoints ", i - 1, " and ", i, " are at the same position (give times instead)"));
     }
     seconds += leg / speed;
-    samples.push_back({start + static_cast<Instant>(std::llround(seconds * 1e9)), waypoints[i]});
+    // The time of the waypoint must be an Instant: past it llround and the sum overflow.
+    const double ns = seconds * 1e9;
+    if (!(static_cast<double>(start) + ns < 0.999 * std::numeric_limits<Instant>::max())) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("waypoint ", i, " is reached ", seconds,
+                       " s after the start, past the latest time qstrr keeps (the year 2262)"));
+    }
+    samples.push_back({start + static_cast<Instant>(std::llround(ns)), waypoints[i]});
   }
   return Trajectory::FromSamples(std::move(samples));
 }

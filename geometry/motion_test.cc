@@ -103,5 +103,15 @@ TEST(PlannedPath, ReachesEachWaypointAtTheSpeed) {
   EXPECT_FALSE(PlannedPath(0, {At(0), At(1)}, NAN).ok());
 }
 
+TEST(PlannedPath, RefusesAPathThatEndsPastTheLatestInstant) {
+  // 1e9 m at 1e-9 m/s is 1e18 s: past int64 nanoseconds (292 years), refused, not overflowed.
+  auto path = PlannedPath(0, {At(0), At(1e9)}, 1e-9);
+  ASSERT_FALSE(path.ok());
+  EXPECT_EQ(path.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(path.status().message().find("waypoint 1"), absl::string_view::npos);
+  // 100 years from the start is fine (within 2262 from 1970).
+  EXPECT_TRUE(PlannedPath(0, {At(0), At(100 * 365.25 * 86400)}, 1).ok());
+}
+
 }  // namespace
 }  // namespace qstrr::geometry

@@ -437,6 +437,11 @@ class Store {
   // The observations of an entity, oldest first. NOT_FOUND for an unknown entity.
   virtual absl::StatusOr<std::vector<Observation>> ListObservations(
       const std::string& entity_id) = 0;
+
+  // A secret of this store: 32 random bytes made when the store was first opened and kept
+  // with it, never shown to clients. The server authenticates its page tokens with it, so that
+  // a token stays valid across restarts and one edited, or issued for another store, is not.
+  virtual absl::StatusOr<std::string> PageTokenKey() = 0;
 };
 
 }  // namespace qstrr::ontology

@@ -15,13 +15,19 @@ add_library(qstrr_server STATIC
   reasoning_service.cc
   relation_service.cc
   server.cc
+  request_limits.cc
+  request_limits.h
   status.cc
   ${CMAKE_CURRENT_BINARY_DIR}/default_ontology.cc)
 target_include_directories(qstrr_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qstrr_server
   PUBLIC qstrr_proto qstrr_reasoner qstrr_ingest qstrr_storage qstrr_ontology absl::time
-  PRIVATE gRPC::grpc++_reflection absl::strings)
+  PRIVATE gRPC::grpc++_reflection absl::strings OpenSSL::Crypto)
 
 add_executable(qstrrd main.cc)
-target_link_libraries(qstrrd PRIVATE qstrr_server absl::flags absl::flags_parse absl::flags_usage)
+target_link_libraries(qstrrd PRIVATE qstrr_server absl::flags absl::flags_parse absl::flags_usage
+                                     absl::flags_usage_internal absl::flags_config absl::strings)
 
+
+qstrr_add_test(NAME server_request_limits_test SOURCES request_limits_test.cc LIBS qstrr_server)
+qstrr_add_test(NAME server_status_test SOURCES status_test.cc LIBS qstrr_server)

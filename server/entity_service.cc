@@ -1,7 +1,9 @@
 #include "server/entity_service.h"
 
 #include "absl/strings/str_cat.h"
+#include "ontology/limits.h"
 #include "server/convert.h"
+#include "server/request_limits.h"
 #include "server/status.h"
 
 namespace qstrr::server {
@@ -25,6 +27,10 @@ void EntityService::ToProto(const ontology::EntityVersion& v, v1::Entity* out) c
 
 grpc::Status EntityService::CreateEntity(grpc::ServerContext*, const v1::CreateEntityRequest* r,
                                          v1::Entity* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
+  if (auto s = CheckShapeSize(r->entity().shape(), shape_limits_, "entity.shape"); !s.ok()) {
+    return ToGrpcStatus(s);
+  }
   auto valid_from = ValidTime(r->has_valid_time(), r->valid_time(), "valid_time");
   if (!valid_from.ok()) return ToGrpcStatus(valid_from.status());
   auto entity = FromProto(r->entity());
@@ -37,6 +43,10 @@ grpc::Status EntityService::CreateEntity(grpc::ServerContext*, const v1::CreateE
 
 grpc::Status EntityService::UpdateEntity(grpc::ServerContext*, const v1::UpdateEntityRequest* r,
                                          v1::Entity* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
+  if (auto s = CheckShapeSize(r->entity().shape(), shape_limits_, "entity.shape"); !s.ok()) {
+    return ToGrpcStatus(s);
+  }
   auto valid_from = ValidTime(r->has_valid_time(), r->valid_time(), "valid_time");
   if (!valid_from.ok()) return ToGrpcStatus(valid_from.status());
   reasoner::EntityFields fields;
@@ -52,8 +62,8 @@ grpc::Status EntityService::UpdateEntity(grpc::ServerContext*, const v1::UpdateE
       fields.shape = true;
     } else {
       return ToGrpcStatus(absl::InvalidArgumentError(
-          absl::StrCat("update_mask: unknown path '", path,
-                       "' (one of: concept_name, label, attributes, shape)")));
+          absl::StrCat("update_mask: unknown path ", ontology::Quote(path),
+                       " (one of: concept_name, label, attributes, shape)")));
     }
   }
   auto entity = FromProto(r->entity());
@@ -66,6 +76,7 @@ grpc::Status EntityService::UpdateEntity(grpc::ServerContext*, const v1::UpdateE
 
 grpc::Status EntityService::DeleteEntity(grpc::ServerContext*, const v1::DeleteEntityRequest* r,
                                          v1::DeleteEntityResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   auto valid_from = ValidTime(r->has_valid_time(), r->valid_time(), "valid_time");
   if (!valid_from.ok()) return ToGrpcStatus(valid_from.status());
   auto deleted = kb_->DeleteEntity(r->id(), *valid_from);
@@ -77,6 +88,7 @@ grpc::Status EntityService::DeleteEntity(grpc::ServerContext*, const v1::DeleteE
 
 grpc::Status EntityService::GetEntity(grpc::ServerContext*, const v1::GetEntityRequest* r,
                                       v1::Entity* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   auto read = FromProto(r->read(), r->has_read());
   if (!read.ok()) return ToGrpcStatus(read.status());
   auto valid_time = ValidTime(r->has_valid_time(), r->valid_time(), "valid_time");
@@ -89,6 +101,7 @@ grpc::Status EntityService::GetEntity(grpc::ServerContext*, const v1::GetEntityR
 
 grpc::Status EntityService::ListEntities(grpc::ServerContext*, const v1::ListEntitiesRequest* r,
                                          v1::ListEntitiesResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   ontology::EntityQuery query;
   auto read = FromProto(r->read(), r->has_read());
   if (!read.ok()) return ToGrpcStatus(read.status());
@@ -100,7 +113,7 @@ grpc::Status EntityService::ListEntities(grpc::ServerContext*, const v1::ListEnt
   if (!limit.ok()) return ToGrpcStatus(limit.status());
   query.limit = *limit;
   if (!r->page_token().empty()) {
-    auto after = DecodePageToken("entities", r->page_token());
+    auto after = tokens_->Decode("entities", r->page_token());
     if (!after.ok()) return ToGrpcStatus(after.status());
     query.after_id = *after;
   }
@@ -110,7 +123,7 @@ grpc::Status EntityService::ListEntities(grpc::ServerContext*, const v1::ListEnt
   if (!page.ok()) return ToGrpcStatus(page.status());
   for (const auto& v : page->entities) ToProto(v, out->add_entities());
   if (!page->next_after_id.empty()) {
-    out->set_next_page_token(EncodePageToken("entities", page->next_after_id));
+    out->set_next_page_token(tokens_->Encode("entities", page->next_after_id));
   }
   return grpc::Status::OK;
 }
@@ -118,6 +131,7 @@ grpc::Status EntityService::ListEntities(grpc::ServerContext*, const v1::ListEnt
 grpc::Status EntityService::GetEntityHistory(grpc::ServerContext*,
                                              const v1::GetEntityHistoryRequest* r,
                                              v1::GetEntityHistoryResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   auto read = FromProto(r->read(), r->has_read());
   if (!read.ok()) return ToGrpcStatus(read.status());
   auto versions = kb_->EntityHistory(r->id(), *read);

@@ -4,13 +4,17 @@
 
 #include "qstrr/v1/entity.grpc.pb.h"
 #include "reasoner/knowledge_base.h"
+#include "server/request_limits.h"
+#include "server/status.h"
 
 namespace qstrr::server {
 
 class EntityService final : public v1::EntityService::Service {
  public:
   // `kb` is borrowed and outlives the service.
-  explicit EntityService(reasoner::KnowledgeBase* kb) : kb_(kb) {}
+  // `kb` and `tokens` are borrowed and outlive the service.
+  EntityService(reasoner::KnowledgeBase* kb, const PageTokens* tokens, ShapeLimits shape_limits)
+      : kb_(kb), tokens_(tokens), shape_limits_(shape_limits) {}
 
   grpc::Status CreateEntity(grpc::ServerContext*, const v1::CreateEntityRequest*,
                             v1::Entity*) override;
@@ -28,6 +32,8 @@ class EntityService final : public v1::EntityService::Service {
   void ToProto(const ontology::EntityVersion& v, v1::Entity* out) const;
 
   reasoner::KnowledgeBase* const kb_;
+  const PageTokens* const tokens_;
+  const ShapeLimits shape_limits_;
 };
 
 }  // namespace qstrr::server

@@ -8,14 +8,17 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
+#include "ontology/limits.h"
 #include "ontology/validate.h"
 #include "server/convert.h"
+#include "server/request_limits.h"
 #include "server/status.h"
 
 namespace qstrr::server {
 
 grpc::Status EventService::ListEvents(grpc::ServerContext*, const v1::ListEventsRequest* r,
                                       v1::ListEventsResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   ontology::EventQuery query;
   auto window = FromProto(r->window(), r->has_window(), /*begin_required=*/false, "window");
   if (!window.ok()) return ToGrpcStatus(window.status());
@@ -30,7 +33,7 @@ grpc::Status EventService::ListEvents(grpc::ServerContext*, const v1::ListEvents
   if (!limit.ok()) return ToGrpcStatus(limit.status());
   query.limit = *limit;
   if (!r->page_token().empty()) {
-    auto after = DecodePageToken("events", r->page_token());
+    auto after = tokens_->Decode("events", r->page_token());
     if (!after.ok()) return ToGrpcStatus(after.status());
     std::vector<std::string> parts = absl::StrSplit(*after, ':');
     int64_t t = 0, seq = 0;
@@ -44,13 +47,14 @@ grpc::Status EventService::ListEvents(grpc::ServerContext*, const v1::ListEvents
   for (const ontology::Event& e : page->events) ToProto(e, out->add_events());
   if (page->next) {
     out->set_next_page_token(
-        EncodePageToken("events", absl::StrCat(page->next->first, ":", page->next->second)));
+        tokens_->Encode("events", absl::StrCat(page->next->first, ":", page->next->second)));
   }
   return grpc::Status::OK;
 }
 
 grpc::Status EventService::GetRelationAt(grpc::ServerContext*, const v1::GetRelationAtRequest* r,
                                          v1::GetRelationAtResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   ontology::TimeNs t = ontology::Now();
   if (r->has_valid_time()) {
     auto v = FromProto(r->valid_time(), "valid_time");
@@ -69,6 +73,7 @@ grpc::Status EventService::GetRelationAt(grpc::ServerContext*, const v1::GetRela
 grpc::Status EventService::WatchEvents(grpc::ServerContext* context,
                                        const v1::WatchEventsRequest* r,
                                        grpc::ServerWriter<v1::WatchEventsResponse>* writer) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   if (r->after_seq() < 0) {
     return ToGrpcStatus(
         absl::InvalidArgumentError(absl::StrCat("after_seq: must be >= 0, not ", r->after_seq())));
@@ -109,6 +114,7 @@ grpc::Status EventService::WatchEvents(grpc::ServerContext* context,
 
 grpc::Status EventService::GetCoverage(grpc::ServerContext*, const v1::GetCoverageRequest* r,
                                        v1::GetCoverageResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   if (auto s = ontology::ValidateId(r->subject_id()); !s.ok()) {
     return ToGrpcStatus(absl::Status(s.code(), absl::StrCat("subject_id: ", s.message())));
   }
@@ -141,6 +147,7 @@ grpc::Status EventService::GetCoverage(grpc::ServerContext*, const v1::GetCovera
 grpc::Status EventService::GetRelationHistory(grpc::ServerContext*,
                                               const v1::GetRelationHistoryRequest* r,
                                               v1::GetRelationHistoryResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   auto window = FromProto(r->window(), r->has_window(), /*begin_required=*/false, "window");
   if (!window.ok()) return ToGrpcStatus(window.status());
   auto read = FromProto(r->read(), r->has_read());
@@ -157,6 +164,7 @@ grpc::Status EventService::GetRelationHistory(grpc::ServerContext*,
 
 grpc::Status EventService::ListRelated(grpc::ServerContext*, const v1::ListRelatedRequest* r,
                                        v1::ListRelatedResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   using Allen = reasoner::KnowledgeBase::Allen;
   static const std::pair<const char*, Allen> kNames[] = {{"intersects", Allen::kIntersects},
                                                          {"before", Allen::kBefore},
@@ -178,8 +186,8 @@ grpc::Status EventService::ListRelated(grpc::ServerContext*, const v1::ListRelat
                            [&](const auto& n) { return r->allen() == n.first; });
     if (it == std::end(kNames)) {
       return ToGrpcStatus(absl::InvalidArgumentError(
-          absl::StrCat("allen: unknown relation '", r->allen(),
-                       "' (intersects, before, meets, overlaps, starts, during, finishes, equals, "
+          absl::StrCat("allen: unknown relation ", ontology::Quote(r->allen()),
+                       " (intersects, before, meets, overlaps, starts, during, finishes, equals, "
                        "finished_by, contains, started_by, overlapped_by, met_by, after)")));
     }
     allen = it->second;

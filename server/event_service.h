@@ -5,14 +5,16 @@
 #include "qstrr/v1/event.grpc.pb.h"
 #include "reasoner/knowledge_base.h"
 #include "reasoner/spatial_reasoner.h"
+#include "server/status.h"
 
 namespace qstrr::server {
 
 class EventService final : public v1::EventService::Service {
  public:
-  // `kb` and `reasoner` are borrowed and outlive the service.
-  EventService(reasoner::KnowledgeBase* kb, reasoner::SpatialReasoner* reasoner)
-      : kb_(kb), reasoner_(reasoner) {}
+  // `kb`, `reasoner` and `tokens` are borrowed and outlive the service.
+  EventService(reasoner::KnowledgeBase* kb, reasoner::SpatialReasoner* reasoner,
+               const PageTokens* tokens)
+      : kb_(kb), reasoner_(reasoner), tokens_(tokens) {}
 
   grpc::Status ListEvents(grpc::ServerContext*, const v1::ListEventsRequest*,
                           v1::ListEventsResponse*) override;
@@ -33,6 +35,7 @@ class EventService final : public v1::EventService::Service {
  private:
   reasoner::KnowledgeBase* const kb_;
   reasoner::SpatialReasoner* const reasoner_;
+  const PageTokens* const tokens_;
 };
 
 }  // namespace qstrr::server

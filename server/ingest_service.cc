@@ -4,6 +4,7 @@
 #include "absl/strings/str_cat.h"
 #include "ontology/validate.h"
 #include "server/convert.h"
+#include "server/request_limits.h"
 #include "server/status.h"
 
 namespace qstrr::server {
@@ -70,6 +71,7 @@ void ToProto(const ontology::MapInfo& m, v1::MapInfo* out) {
 grpc::Status IngestService::RegisterWorker(grpc::ServerContext*,
                                            const v1::RegisterWorkerRequest* r,
                                            v1::WorkerSession* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   auto session = ingest_->RegisterWorker(r->worker_id(), r->robot_id(), r->map_frame());
   if (!session.ok()) return ToGrpcStatus(session.status());
   ToProto(*session, out);
@@ -78,6 +80,7 @@ grpc::Status IngestService::RegisterWorker(grpc::ServerContext*,
 
 grpc::Status IngestService::GetSession(grpc::ServerContext*, const v1::GetSessionRequest* r,
                                        v1::WorkerSession* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   auto session = ingest_->GetSession(r->session_id());
   if (!session.ok()) return ToGrpcStatus(session.status());
   ToProto(*session, out);
@@ -88,6 +91,7 @@ grpc::Status IngestService::UploadMap(
     grpc::ServerContext* context, grpc::ServerReaderWriter<v1::MapChunkAck, v1::MapChunk>* stream) {
   v1::MapChunk chunk;
   while (stream->Read(&chunk)) {
+    if (grpc::Status s = CheckRequest(chunk); !s.ok()) return s;
     ontology::MapChunkRecord c;
     c.session_id = chunk.session_id();
     c.seq = chunk.seq();
@@ -128,6 +132,7 @@ grpc::Status IngestService::UploadMap(
 
 grpc::Status IngestService::GetUpload(grpc::ServerContext*, const v1::GetUploadRequest* r,
                                       v1::UploadStatus* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   auto status = ingest_->GetUpload(r->session_id(), r->upload_id());
   if (!status.ok()) return ToGrpcStatus(status.status());
   out->set_upload_id(status->upload_id);
@@ -140,6 +145,7 @@ grpc::Status IngestService::GetUpload(grpc::ServerContext*, const v1::GetUploadR
 
 grpc::Status IngestService::GetMap(grpc::ServerContext* context, const v1::GetMapRequest* r,
                                    grpc::ServerWriter<v1::MapChunk>* writer) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   if (auto s = ontology::ValidateId(r->map_id()); !s.ok()) {
     return ToGrpcStatus(ontology::WithField("map_id", s));
   }
@@ -164,6 +170,7 @@ grpc::Status IngestService::GetMap(grpc::ServerContext* context, const v1::GetMa
 
 grpc::Status IngestService::DescribeMap(grpc::ServerContext*, const v1::GetMapRequest* r,
                                         v1::MapInfo* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   if (auto s = ontology::ValidateId(r->map_id()); !s.ok()) {
     return ToGrpcStatus(ontology::WithField("map_id", s));
   }
@@ -175,6 +182,7 @@ grpc::Status IngestService::DescribeMap(grpc::ServerContext*, const v1::GetMapRe
 
 grpc::Status IngestService::ListMaps(grpc::ServerContext*, const v1::ListMapsRequest* r,
                                      v1::ListMapsResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   ontology::MapQuery q;
   q.session_id = r->session_id();
   auto read = server::FromProto(r->read(), r->has_read());
@@ -184,7 +192,7 @@ grpc::Status IngestService::ListMaps(grpc::ServerContext*, const v1::ListMapsReq
   if (!limit.ok()) return ToGrpcStatus(limit.status());
   q.limit = *limit;
   if (!r->page_token().empty()) {
-    auto after = DecodePageToken("maps", r->page_token());
+    auto after = tokens_->Decode("maps", r->page_token());
     if (after.ok() && !absl::SimpleAtoi(*after, &q.after_key)) {
       after = absl::InvalidArgumentError("page_token: malformed");
     }
@@ -194,7 +202,7 @@ grpc::Status IngestService::ListMaps(grpc::ServerContext*, const v1::ListMapsReq
   if (!page.ok()) return ToGrpcStatus(page.status());
   for (const auto& m : page->maps) ToProto(m, out->add_maps());
   if (page->next_after_key != 0) {
-    out->set_next_page_token(EncodePageToken("maps", absl::StrCat(page->next_after_key)));
+    out->set_next_page_token(tokens_->Encode("maps", absl::StrCat(page->next_after_key)));
   }
   return grpc::Status::OK;
 }
@@ -202,6 +210,7 @@ grpc::Status IngestService::ListMaps(grpc::ServerContext*, const v1::ListMapsReq
 grpc::Status IngestService::SetReferenceMap(grpc::ServerContext*,
                                             const v1::SetReferenceMapRequest* r,
                                             v1::MapInfo* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   for (const auto& [field, id] : {std::pair{"map_id", &r->map_id()},
                                   std::pair{"area_id", &r->area_id()}}) {
     if (auto s = ontology::ValidateId(*id); !s.ok()) {
@@ -217,6 +226,7 @@ grpc::Status IngestService::SetReferenceMap(grpc::ServerContext*,
 grpc::Status IngestService::GetReferenceMap(grpc::ServerContext*,
                                             const v1::GetReferenceMapRequest* r,
                                             v1::MapInfo* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   if (auto s = ontology::ValidateId(r->area_id()); !s.ok()) {
     return ToGrpcStatus(ontology::WithField("area_id", s));
   }
@@ -249,6 +259,7 @@ void ToProto(const ingest::ChangeCandidate& c, v1::ChangeCandidate* out) {
 grpc::Status IngestService::DetectChanges(grpc::ServerContext*,
                                           const v1::DetectChangesRequest* r,
                                           v1::DetectChangesResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   ingest::ChangeOptions options;
   if (r->radius() != 0) options.radius = r->radius();
   options.cluster_radius = r->cluster_radius() != 0 ? r->cluster_radius() : 2 * options.radius;
@@ -268,6 +279,7 @@ grpc::Status IngestService::DetectChanges(grpc::ServerContext*,
 
 grpc::Status IngestService::ReportOpis(grpc::ServerContext*, const v1::ReportOpisRequest* r,
                                        v1::ReportOpisResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   if (r->reports_size() > 10000) {
     return ToGrpcStatus(absl::ResourceExhaustedError(
         absl::StrCat("a batch of ", r->reports_size(), " reports; at most 10000")));
@@ -280,6 +292,12 @@ grpc::Status IngestService::ReportOpis(grpc::ServerContext*, const v1::ReportOpi
     in.seq = p.seq();
     in.label = p.label();
     in.confidence = p.confidence();
+    if (const int64_t points = static_cast<int64_t>(p.xyz().size() / 12);
+        points > shape_limits_.max_points) {
+      return ToGrpcStatus(absl::ResourceExhaustedError(
+          absl::StrCat("reports[", i, "].xyz: ", points, " points; at most ",
+                       shape_limits_.max_points, " (qstrrd --max_shape_points)")));
+    }
     in.xyz = p.xyz();
     const std::string where = absl::StrCat("reports[", i, "].observed");
     if (!p.has_observed()) {
@@ -291,6 +309,10 @@ grpc::Status IngestService::ReportOpis(grpc::ServerContext*, const v1::ReportOpi
     in.sensor_pose = server::FromProto(p.sensor_pose());
     in.scan_map_id = p.scan_map_id();
     if (p.has_mesh()) {
+      if (auto s = CheckShapeSize(p.mesh(), shape_limits_, absl::StrCat("reports[", i, "].mesh"));
+          !s.ok()) {
+        return ToGrpcStatus(s);
+      }
       auto shape = server::FromProto(p.mesh(), absl::StrCat("reports[", i, "].mesh"));
       if (!shape.ok()) return ToGrpcStatus(shape.status());
       in.mesh = *std::move(shape);
@@ -320,6 +342,7 @@ grpc::Status IngestService::ReportOpis(grpc::ServerContext*, const v1::ReportOpi
 grpc::Status IngestService::ListObservations(grpc::ServerContext*,
                                              const v1::ListObservationsRequest* r,
                                              v1::ListObservationsResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   if (auto s = ontology::ValidateId(r->entity_id()); !s.ok()) {
     return ToGrpcStatus(ontology::WithField("entity_id", s));
   }
@@ -342,6 +365,7 @@ grpc::Status IngestService::ListObservations(grpc::ServerContext*,
 
 grpc::Status IngestService::SegmentMap(grpc::ServerContext*, const v1::SegmentMapRequest* r,
                                        v1::SegmentMapResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   ingest::SegmentOptions options;
   if (r->max_distance() != 0) options.planes.max_distance = r->max_distance();
   if (r->max_angle() != 0) options.planes.max_angle = r->max_angle();

@@ -5,14 +5,17 @@
 #include "ingest/map_ingest.h"
 #include "ontology/store.h"
 #include "qstrr/v1/ingest.grpc.pb.h"
+#include "server/request_limits.h"
+#include "server/status.h"
 
 namespace qstrr::server {
 
 class IngestService final : public v1::IngestService::Service {
  public:
   // Both borrowed; they outlive the service.
-  IngestService(ingest::MapIngest* ingest, ontology::Store* store)
-      : ingest_(ingest), store_(store) {}
+  IngestService(ingest::MapIngest* ingest, ontology::Store* store, const PageTokens* tokens,
+                ShapeLimits shape_limits)
+      : ingest_(ingest), store_(store), tokens_(tokens), shape_limits_(shape_limits) {}
 
   grpc::Status RegisterWorker(grpc::ServerContext*, const v1::RegisterWorkerRequest*,
                               v1::WorkerSession*) override;
@@ -43,6 +46,8 @@ class IngestService final : public v1::IngestService::Service {
  private:
   ingest::MapIngest* const ingest_;
   ontology::Store* const store_;
+  const PageTokens* const tokens_;
+  const ShapeLimits shape_limits_;
 };
 
 }  // namespace qstrr::server

@@ -1,7 +1,9 @@
 // qstrrd: the qstrr knowledge-base service.
 //
-//   qstrrd [--listen HOST:PORT] [--db PATH] [--ontology FILE]
+//   qstrrd [--listen HOST:PORT] [--db PATH] [--ontology FILE] [--max_map_points N]
+//          [--max_shape_points N] [--max_shape_triangles N] [--shutdown_grace_ms MS]
 //
+// Flags are spelled with underscores, as abseil defines them; --help lists them.
 // Stops on SIGTERM or SIGINT: finishes the calls in flight, closes the store, exits 0.
 #include <signal.h>
 
@@ -11,6 +13,8 @@
 #include "absl/flags/flag.h"
 #include "absl/flags/parse.h"
 #include "absl/flags/usage.h"
+#include "absl/flags/usage_config.h"
+#include "absl/strings/match.h"
 #include "absl/strings/str_cat.h"
 #include "server/server.h"
 
@@ -20,13 +24,26 @@ ABSL_FLAG(std::string, ontology, "",
           "an ontology file (docs/ontology-format.md); default: the built-in default ontology");
 ABSL_FLAG(int64_t, max_map_points, 500'000'000,
           "the most points a map upload may hold (more is RESOURCE_EXHAUSTED)");
+ABSL_FLAG(int64_t, max_shape_points, 1'000'000,
+          "the most vertices (points) one shape may have (more is RESOURCE_EXHAUSTED)");
+ABSL_FLAG(int64_t, max_shape_triangles, 1'000'000,
+          "the most triangles one mesh may have (more is RESOURCE_EXHAUSTED)");
 ABSL_FLAG(int, shutdown_grace_ms, 5000,
           "on SIGTERM/SIGINT, how long calls in flight may take to finish");
 
 int main(int argc, char** argv) {
   absl::SetProgramUsageMessage(
-      "the qstrr knowledge-base service.\n"
-      "  qstrrd [--listen HOST:PORT] [--db PATH] [--ontology FILE]");
+      "the qstrr knowledge-base service (docs/api.md).\n"
+      "  qstrrd [--listen HOST:PORT] [--db PATH] [--ontology FILE] [--max_map_points N]\n"
+      "         [--max_shape_points N] [--max_shape_triangles N] [--shutdown_grace_ms MS]");
+  // abseil's --help lists the flags of a file named after the program (qstrrd.cc); ours are in
+  // server/main.cc. --helpfull still lists every flag linked in.
+  absl::FlagsUsageConfig usage;
+  usage.contains_help_flags = [](absl::string_view file) {
+    return absl::EndsWith(file, "server/main.cc");
+  };
+  usage.contains_helpshort_flags = usage.contains_help_flags;
+  absl::SetFlagsUsageConfig(usage);
   absl::ParseCommandLine(argc, argv);
   qstrr::server::TuneAllocator();
 
@@ -42,6 +59,8 @@ int main(int argc, char** argv) {
   options.db_path = absl::GetFlag(FLAGS_db);
   options.ontology_path = absl::GetFlag(FLAGS_ontology);
   options.max_map_points = absl::GetFlag(FLAGS_max_map_points);
+  options.max_shape_points = absl::GetFlag(FLAGS_max_shape_points);
+  options.max_shape_triangles = absl::GetFlag(FLAGS_max_shape_triangles);
   auto server = qstrr::server::Server::Start(options);
   if (!server.ok()) {
     std::fprintf(stderr, "qstrrd: %s\n", std::string(server.status().message()).c_str());

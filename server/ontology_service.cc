@@ -1,8 +1,10 @@
 #include "server/ontology_service.h"
 
 #include "absl/strings/str_cat.h"
+#include "ontology/limits.h"
 #include "ontology/ontology_format.h"
 #include "server/convert.h"
+#include "server/request_limits.h"
 #include "server/status.h"
 
 namespace qstrr::server {
@@ -17,13 +19,14 @@ absl::StatusOr<ontology::Ontology> OntologyFor(reasoner::KnowledgeBase& kb, cons
 }
 
 absl::Status UnknownName(absl::string_view what, absl::string_view name) {
-  return absl::NotFoundError(absl::StrCat("unknown ", what, " '", name, "'"));
+  return absl::NotFoundError(absl::StrCat("unknown ", what, " ", ontology::Quote(name)));
 }
 
 }  // namespace
 
 grpc::Status OntologyService::GetOntology(grpc::ServerContext*, const v1::GetOntologyRequest* r,
                                           v1::Ontology* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   auto o = OntologyFor(*kb_, *r);
   if (!o.ok()) return ToGrpcStatus(o.status());
   out->set_version(o->version());
@@ -36,6 +39,7 @@ grpc::Status OntologyService::GetOntology(grpc::ServerContext*, const v1::GetOnt
 grpc::Status OntologyService::ExportOntology(grpc::ServerContext*,
                                              const v1::ExportOntologyRequest* r,
                                              v1::ExportOntologyResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   auto o = OntologyFor(*kb_, *r);
   if (!o.ok()) return ToGrpcStatus(o.status());
   out->set_text(ontology::FormatOntology(o->definitions()));
@@ -45,6 +49,7 @@ grpc::Status OntologyService::ExportOntology(grpc::ServerContext*,
 
 grpc::Status OntologyService::GetConcept(grpc::ServerContext*, const v1::GetConceptRequest* r,
                                          v1::Concept* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   auto o = OntologyFor(*kb_, *r);
   if (!o.ok()) return ToGrpcStatus(o.status());
   const ontology::Concept* c = o->FindConcept(r->name());
@@ -55,6 +60,7 @@ grpc::Status OntologyService::GetConcept(grpc::ServerContext*, const v1::GetConc
 
 grpc::Status OntologyService::ListConcepts(grpc::ServerContext*, const v1::ListConceptsRequest* r,
                                            v1::ListConceptsResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   auto o = OntologyFor(*kb_, *r);
   if (!o.ok()) return ToGrpcStatus(o.status());
   if (r->under().empty()) {
@@ -72,6 +78,7 @@ grpc::Status OntologyService::ListConcepts(grpc::ServerContext*, const v1::ListC
 
 grpc::Status OntologyService::IsA(grpc::ServerContext*, const v1::IsARequest* r,
                                   v1::IsAResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   auto o = OntologyFor(*kb_, *r);
   if (!o.ok()) return ToGrpcStatus(o.status());
   for (const std::string* name : {&r->concept_name(), &r->ancestor()}) {
@@ -84,6 +91,7 @@ grpc::Status OntologyService::IsA(grpc::ServerContext*, const v1::IsARequest* r,
 grpc::Status OntologyService::GetRelationType(grpc::ServerContext*,
                                               const v1::GetRelationTypeRequest* r,
                                               v1::RelationType* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   auto o = OntologyFor(*kb_, *r);
   if (!o.ok()) return ToGrpcStatus(o.status());
   const ontology::RelationType* t = o->FindRelationType(r->name());
@@ -95,6 +103,7 @@ grpc::Status OntologyService::GetRelationType(grpc::ServerContext*,
 grpc::Status OntologyService::ListRelationTypes(grpc::ServerContext*,
                                                 const v1::ListRelationTypesRequest* r,
                                                 v1::ListRelationTypesResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   auto o = OntologyFor(*kb_, *r);
   if (!o.ok()) return ToGrpcStatus(o.status());
   if (r->under().empty()) {
@@ -113,6 +122,7 @@ grpc::Status OntologyService::ListRelationTypes(grpc::ServerContext*,
 grpc::Status OntologyService::ListEventTypes(grpc::ServerContext*,
                                              const v1::ListEventTypesRequest* r,
                                              v1::ListEventTypesResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   auto o = OntologyFor(*kb_, *r);
   if (!o.ok()) return ToGrpcStatus(o.status());
   for (const auto& e : o->event_types()) ToProto(e, out->add_event_types());
@@ -122,6 +132,7 @@ grpc::Status OntologyService::ListEventTypes(grpc::ServerContext*,
 grpc::Status OntologyService::ExtendOntology(grpc::ServerContext*,
                                              const v1::ExtendOntologyRequest* r,
                                              v1::ExtendOntologyResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   absl::StatusOr<ontology::OntologyChange> change;
   switch (r->addition_case()) {
     case v1::ExtendOntologyRequest::kConceptDef: {

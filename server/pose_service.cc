@@ -3,6 +3,7 @@
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "server/convert.h"
+#include "server/request_limits.h"
 #include "server/status.h"
 
 namespace qstrr::server {
@@ -13,7 +14,8 @@ namespace {
 // timed values (ListPoses, ListJointValues) into its query; tokens of `kind` hold the next
 // valid time.
 template <typename Request, typename Query>
-absl::Status ReadWindowPage(const Request& r, absl::string_view kind, Query* query) {
+absl::Status ReadWindowPage(const PageTokens& tokens, const Request& r, absl::string_view kind,
+                            Query* query) {
   auto read = FromProto(r.read(), r.has_read());
   if (!read.ok()) return read.status();
   query->read = *read;
@@ -25,7 +27,7 @@ absl::Status ReadWindowPage(const Request& r, absl::string_view kind, Query* que
   if (!limit.ok()) return limit.status();
   query->limit = *limit;
   if (!r.page_token().empty()) {
-    auto position = DecodePageToken(kind, r.page_token());
+    auto position = tokens.Decode(kind, r.page_token());
     int64_t begin = 0;
     if (position.ok() && !absl::SimpleAtoi(*position, &begin)) {
       position = absl::InvalidArgumentError("page_token: malformed");
@@ -62,6 +64,7 @@ absl::Status PoseService::Append(const v1::AppendPosesRequest& request,
 
 grpc::Status PoseService::AppendPoses(grpc::ServerContext*, const v1::AppendPosesRequest* r,
                                       v1::AppendPosesResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   return ToGrpcStatus(Append(*r, out));
 }
 
@@ -72,6 +75,10 @@ grpc::Status PoseService::StreamPoses(
   v1::AppendPosesResponse ack;
   while (stream->Read(&request)) {
     ack.Clear();
+    if (absl::Status s = CheckStringLimits(request); !s.ok()) {
+      return ToGrpcStatus(
+          absl::Status(s.code(), absl::StrCat("batch ", request.batch_id(), ": ", s.message())));
+    }
     if (absl::Status s = Append(request, &ack); !s.ok()) {
       return ToGrpcStatus(
           absl::Status(s.code(), absl::StrCat("batch ", request.batch_id(), ": ", s.message())));
@@ -89,6 +96,7 @@ grpc::Status PoseService::StreamPoses(
 
 grpc::Status PoseService::GetPose(grpc::ServerContext*, const v1::GetPoseRequest* r,
                                   v1::GetPoseResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   auto read = FromProto(r->read(), r->has_read());
   if (!read.ok()) return ToGrpcStatus(read.status());
   if (!r->has_time()) return ToGrpcStatus(absl::InvalidArgumentError("time is required"));
@@ -103,20 +111,22 @@ grpc::Status PoseService::GetPose(grpc::ServerContext*, const v1::GetPoseRequest
 
 grpc::Status PoseService::ListPoses(grpc::ServerContext*, const v1::ListPosesRequest* r,
                                     v1::ListPosesResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   ontology::PoseQuery query;
   query.entity_id = r->entity_id();
-  if (auto st = ReadWindowPage(*r, "poses", &query); !st.ok()) return ToGrpcStatus(st);
+  if (auto st = ReadWindowPage(*tokens_, *r, "poses", &query); !st.ok()) return ToGrpcStatus(st);
   auto page = kb_->ListPoses(query);
   if (!page.ok()) return ToGrpcStatus(page.status());
   for (const auto& s : page->samples) ToProto(s, out->add_samples());
   if (page->next_begin) {
-    out->set_next_page_token(EncodePageToken("poses", absl::StrCat(*page->next_begin)));
+    out->set_next_page_token(tokens_->Encode("poses", absl::StrCat(*page->next_begin)));
   }
   return grpc::Status::OK;
 }
 
 grpc::Status PoseService::AppendPath(grpc::ServerContext*, const v1::AppendPathRequest* r,
                                      v1::AppendPosesResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   if (!r->has_start()) return ToGrpcStatus(absl::InvalidArgumentError("start: required"));
   auto start = FromProto(r->start(), "start");
   if (!start.ok()) return ToGrpcStatus(start.status());
@@ -137,6 +147,7 @@ grpc::Status PoseService::AppendPath(grpc::ServerContext*, const v1::AppendPathR
 grpc::Status PoseService::AppendJointValues(grpc::ServerContext*,
                                             const v1::AppendJointValuesRequest* r,
                                             v1::AppendJointValuesResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   if (r->values_size() > kMaxSamplesPerBatch) {
     return ToGrpcStatus(absl::ResourceExhaustedError(
         absl::StrCat("batch has ", r->values_size(), " values; at most ", kMaxSamplesPerBatch)));
@@ -158,14 +169,15 @@ grpc::Status PoseService::AppendJointValues(grpc::ServerContext*,
 grpc::Status PoseService::ListJointValues(grpc::ServerContext*,
                                           const v1::ListJointValuesRequest* r,
                                           v1::ListJointValuesResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   ontology::JointQuery query;
   query.entity_id = r->entity_id();
-  if (auto st = ReadWindowPage(*r, "joints", &query); !st.ok()) return ToGrpcStatus(st);
+  if (auto st = ReadWindowPage(*tokens_, *r, "joints", &query); !st.ok()) return ToGrpcStatus(st);
   auto page = kb_->ListJointValues(query);
   if (!page.ok()) return ToGrpcStatus(page.status());
   for (const auto& v : page->values) ToProto(v, out->add_values());
   if (page->next_begin) {
-    out->set_next_page_token(EncodePageToken("joints", absl::StrCat(*page->next_begin)));
+    out->set_next_page_token(tokens_->Encode("joints", absl::StrCat(*page->next_begin)));
   }
   return grpc::Status::OK;
 }

@@ -4,6 +4,7 @@
 
 #include "qstrr/v1/pose.grpc.pb.h"
 #include "reasoner/knowledge_base.h"
+#include "server/status.h"
 
 namespace qstrr::server {
 
@@ -13,7 +14,8 @@ inline constexpr int kMaxSamplesPerBatch = 100000;
 class PoseService final : public v1::PoseService::Service {
  public:
   // `kb` is borrowed and outlives the service.
-  explicit PoseService(reasoner::KnowledgeBase* kb) : kb_(kb) {}
+  // Both borrowed; they outlive the service.
+  PoseService(reasoner::KnowledgeBase* kb, const PageTokens* tokens) : kb_(kb), tokens_(tokens) {}
 
   grpc::Status AppendPoses(grpc::ServerContext*, const v1::AppendPosesRequest*,
                            v1::AppendPosesResponse*) override;
@@ -36,6 +38,7 @@ class PoseService final : public v1::PoseService::Service {
   absl::Status Append(const v1::AppendPosesRequest& request, v1::AppendPosesResponse* out);
 
   reasoner::KnowledgeBase* const kb_;
+  const PageTokens* const tokens_;
 };
 
 }  // namespace qstrr::server

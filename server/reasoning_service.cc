@@ -6,6 +6,7 @@
 #include "absl/strings/str_cat.h"
 #include "ontology/validate.h"
 #include "server/convert.h"
+#include "server/request_limits.h"
 #include "server/status.h"
 
 namespace qstrr::server {
@@ -81,6 +82,7 @@ absl::Status CheckEntity(absl::string_view field, const std::string& id) {
 grpc::Status ReasoningService::CheckConsistency(grpc::ServerContext*,
                                                 const v1::CheckConsistencyRequest* r,
                                                 v1::CheckConsistencyResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   auto context = FromProto(r->context(), r->has_context());
   if (!context.ok()) return ToGrpcStatus(context.status());
   auto report = reasoner_->CheckConsistency(*context);
@@ -110,6 +112,7 @@ grpc::Status ReasoningService::CheckConsistency(grpc::ServerContext*,
 grpc::Status ReasoningService::InferRelation(grpc::ServerContext*,
                                              const v1::InferRelationRequest* r,
                                              v1::InferRelationResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   if (auto s = CheckEntity("subject_id", r->subject_id()); !s.ok()) return ToGrpcStatus(s);
   if (auto s = CheckEntity("object_id", r->object_id()); !s.ok()) return ToGrpcStatus(s);
   auto context = FromProto(r->context(), r->has_context());
@@ -123,6 +126,7 @@ grpc::Status ReasoningService::InferRelation(grpc::ServerContext*,
 
 grpc::Status ReasoningService::ListInferred(grpc::ServerContext*, const v1::ListInferredRequest* r,
                                             v1::ListInferredResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   if (auto s = CheckEntity("entity_id", r->entity_id()); !s.ok()) return ToGrpcStatus(s);
   auto context = FromProto(r->context(), r->has_context());
   if (!context.ok()) return ToGrpcStatus(context.status());
@@ -135,6 +139,7 @@ grpc::Status ReasoningService::ListInferred(grpc::ServerContext*, const v1::List
 
 grpc::Status ReasoningService::QueryRelated(grpc::ServerContext*, const v1::QueryRelatedRequest* r,
                                             v1::QueryRelatedResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   if (auto s = CheckEntity("entity_id", r->entity_id()); !s.ok()) return ToGrpcStatus(s);
   if (r->relation().empty()) {
     return ToGrpcStatus(absl::InvalidArgumentError("relation: required (a relation type)"));

@@ -1,6 +1,7 @@
 #include "server/relation_service.h"
 
 #include "server/convert.h"
+#include "server/request_limits.h"
 #include "server/status.h"
 
 namespace qstrr::server {
@@ -8,6 +9,7 @@ namespace qstrr::server {
 grpc::Status RelationService::AssertRelation(grpc::ServerContext*,
                                              const v1::AssertRelationRequest* r,
                                              v1::RelationAssertion* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   auto assertion = FromProto(r->assertion());
   if (!assertion.ok()) return ToGrpcStatus(assertion.status());
   auto stored = kb_->AssertRelation(*std::move(assertion));
@@ -19,6 +21,7 @@ grpc::Status RelationService::AssertRelation(grpc::ServerContext*,
 grpc::Status RelationService::RetractRelation(grpc::ServerContext*,
                                               const v1::RetractRelationRequest* r,
                                               v1::RetractRelationResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   auto record_time = kb_->RetractRelation(r->id());
   if (!record_time.ok()) return ToGrpcStatus(record_time.status());
   *out->mutable_record_time() = ToProto(*record_time);
@@ -27,6 +30,7 @@ grpc::Status RelationService::RetractRelation(grpc::ServerContext*,
 
 grpc::Status RelationService::ListRelations(grpc::ServerContext*, const v1::ListRelationsRequest* r,
                                             v1::ListRelationsResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   ontology::RelationQuery query;
   query.entity_id = r->entity_id();
   if (!r->relation().empty()) query.relations.push_back(r->relation());
@@ -41,7 +45,7 @@ grpc::Status RelationService::ListRelations(grpc::ServerContext*, const v1::List
   if (!limit.ok()) return ToGrpcStatus(limit.status());
   query.limit = *limit;
   if (!r->page_token().empty()) {
-    auto after = DecodePageToken("relations", r->page_token());
+    auto after = tokens_->Decode("relations", r->page_token());
     if (!after.ok()) return ToGrpcStatus(after.status());
     query.after_id = *after;
   }
@@ -49,7 +53,7 @@ grpc::Status RelationService::ListRelations(grpc::ServerContext*, const v1::List
   if (!page.ok()) return ToGrpcStatus(page.status());
   for (const auto& a : page->assertions) ToProto(a, out->add_assertions());
   if (!page->next_after_id.empty()) {
-    out->set_next_page_token(EncodePageToken("relations", page->next_after_id));
+    out->set_next_page_token(tokens_->Encode("relations", page->next_after_id));
   }
   return grpc::Status::OK;
 }

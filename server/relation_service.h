@@ -4,13 +4,16 @@
 
 #include "qstrr/v1/relation.grpc.pb.h"
 #include "reasoner/knowledge_base.h"
+#include "server/status.h"
 
 namespace qstrr::server {
 
 class RelationService final : public v1::RelationService::Service {
  public:
   // `kb` is borrowed and outlives the service.
-  explicit RelationService(reasoner::KnowledgeBase* kb) : kb_(kb) {}
+  // Both borrowed; they outlive the service.
+  RelationService(reasoner::KnowledgeBase* kb, const PageTokens* tokens)
+      : kb_(kb), tokens_(tokens) {}
 
   grpc::Status AssertRelation(grpc::ServerContext*, const v1::AssertRelationRequest*,
                               v1::RelationAssertion*) override;
@@ -21,6 +24,7 @@ class RelationService final : public v1::RelationService::Service {
 
  private:
   reasoner::KnowledgeBase* const kb_;
+  const PageTokens* const tokens_;
 };
 
 }  // namespace qstrr::server

@@ -19,6 +19,7 @@
 #include "server/pose_service.h"
 #include "server/reasoning_service.h"
 #include "server/relation_service.h"
+#include "server/status.h"
 #include "storage/sqlite_store.h"
 
 namespace qstrr::server {
@@ -33,6 +34,7 @@ void TuneAllocator() {
 struct Server::State {
   std::unique_ptr<storage::SqliteStore> store;
   std::unique_ptr<reasoner::KnowledgeBase> kb;
+  std::unique_ptr<PageTokens> page_tokens;
   std::unique_ptr<OntologyService> ontology_service;
   std::unique_ptr<EntityService> entity_service;
   std::unique_ptr<PoseService> pose_service;
@@ -72,16 +74,22 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerOptions& optio
   state->kb = *std::move(kb);
 
   state->ontology_service = std::make_unique<OntologyService>(state->kb.get());
-  state->entity_service = std::make_unique<EntityService>(state->kb.get());
-  state->pose_service = std::make_unique<PoseService>(state->kb.get());
-  state->relation_service = std::make_unique<RelationService>(state->kb.get());
+  auto page_token_key = state->store->PageTokenKey();
+  if (!page_token_key.ok()) return page_token_key.status();
+  state->page_tokens = std::make_unique<PageTokens>(*std::move(page_token_key));
+  const PageTokens* tokens = state->page_tokens.get();
+  const ShapeLimits shape_limits{options.max_shape_points, options.max_shape_triangles};
+  state->entity_service = std::make_unique<EntityService>(state->kb.get(), tokens, shape_limits);
+  state->pose_service = std::make_unique<PoseService>(state->kb.get(), tokens);
+  state->relation_service = std::make_unique<RelationService>(state->kb.get(), tokens);
   state->reasoner = std::make_unique<reasoner::SpatialReasoner>(state->kb.get());
   state->reasoning_service = std::make_unique<ReasoningService>(state->reasoner.get());
-  state->event_service = std::make_unique<EventService>(state->kb.get(), state->reasoner.get());
+  state->event_service =
+      std::make_unique<EventService>(state->kb.get(), state->reasoner.get(), tokens);
   state->map_ingest = std::make_unique<ingest::MapIngest>(
       state->store.get(), state->kb.get(), ingest::MapIngestOptions{options.max_map_points});
-  state->ingest_service =
-      std::make_unique<IngestService>(state->map_ingest.get(), state->store.get());
+  state->ingest_service = std::make_unique<IngestService>(state->map_ingest.get(),
+                                                          state->store.get(), tokens, shape_limits);
 
   grpc::EnableDefaultHealthCheckService(true);
   grpc::reflection::InitProtoReflectionServerBuilderPlugin();
@@ -103,7 +111,17 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerOptions& optio
     return absl::UnavailableError(
         absl::StrCat("cannot listen on '", options.listen, "' (in use, or not HOST:PORT)"));
   }
-  state->grpc_server->GetHealthCheckService()->SetServingStatus(true);
+  // The whole server ("") and each of its services by full name, so that a client may ask
+  // for one (grpc.health.v1: an unknown name is NOT_FOUND).
+  grpc::HealthCheckServiceInterface* health = state->grpc_server->GetHealthCheckService();
+  health->SetServingStatus(true);
+  for (const char* service :
+       {v1::OntologyService::service_full_name(), v1::EntityService::service_full_name(),
+        v1::PoseService::service_full_name(), v1::RelationService::service_full_name(),
+        v1::ReasoningService::service_full_name(), v1::EventService::service_full_name(),
+        v1::IngestService::service_full_name()}) {
+    health->SetServingStatus(service, true);
+  }
   return std::unique_ptr<Server>(new Server(std::move(state)));
 }
 

@@ -23,6 +23,9 @@ struct ServerOptions {
   bool monitor = true;
   // The largest map an upload may hold (RESOURCE_EXHAUSTED above it).
   int64_t max_map_points = 500'000'000;
+  // The most points and triangles one shape may have (RESOURCE_EXHAUSTED above them).
+  int64_t max_shape_points = 1'000'000;
+  int64_t max_shape_triangles = 1'000'000;
 };
 
 // Process-wide allocator settings for qstrrd (its main calls it; so do benchmarks that run

@@ -8,6 +8,7 @@ add_library(qstrr_storage STATIC
   sqlite_ingest.cc
   sqlite_poses.cc
   sqlite_relations.cc
+  sqlite_secrets.cc
   sqlite_store.cc)
 target_include_directories(qstrr_storage PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qstrr_storage

@@ -207,6 +207,15 @@ CREATE TABLE opi_observations(
   record_time INTEGER NOT NULL);
 CREATE INDEX opi_observations_by_entity ON opi_observations(entity_key, key);
 )sql",
+    // 6 -> 7: the store's secrets (never shown to clients), made here, on the first open by a
+    // qstrrd that knows of them: the key of the page tokens' HMAC (Store::PageTokenKey).
+    // SQLite's randomblob is its ChaCha20 generator, seeded from the system's randomness.
+    R"sql(
+CREATE TABLE store_secrets(
+  name TEXT PRIMARY KEY,
+  value BLOB NOT NULL) WITHOUT ROWID;
+INSERT INTO store_secrets(name, value) VALUES ('page_token_key', randomblob(32));
+)sql",
 };
 
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kSchemaVersion);

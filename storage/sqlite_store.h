@@ -110,6 +110,8 @@ class SqliteStore final : public ontology::Store {
   absl::StatusOr<std::vector<ontology::Observation>> ListObservations(
       const std::string& entity_id) override;
 
+  absl::StatusOr<std::string> PageTokenKey() override;
+
  private:
   // One queued write: `apply` runs inside the group's transaction (in a savepoint of its own)
   // on the writer thread, with the group's record time.

@@ -514,6 +514,32 @@ TEST_F(SqliteStoreTest, RecordTimesKeepIncreasingAcrossReopen) {
   EXPECT_LT(a->record.record_time, b->record.record_time);
 }
 
+// The page token key: 32 bytes, the same after a reopen, another for another store; a store
+// of schema version 6 gets one when it is migrated.
+TEST_F(SqliteStoreTest, KeepsItsPageTokenKey) {
+  auto key = store_->PageTokenKey();
+  ASSERT_TRUE(key.ok()) << key.status();
+  EXPECT_EQ(key->size(), 32u);
+  Reopen();
+  EXPECT_EQ(*store_->PageTokenKey(), *key);
+  auto other = SqliteStore::Open((dir_ / "other.db").string());
+  ASSERT_TRUE(other.ok()) << other.status();
+  EXPECT_NE(*(*other)->PageTokenKey(), *key);
+
+  store_.reset();
+  std::filesystem::remove_all(dir_);
+  std::filesystem::create_directories(dir_);
+  {
+    auto c = Connection::Open(path_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE);
+    ASSERT_TRUE(c.ok());
+    ASSERT_TRUE(Migrate(**c, 6).ok());
+  }
+  Reopen();
+  auto migrated = store_->PageTokenKey();
+  ASSERT_TRUE(migrated.ok()) << migrated.status();
+  EXPECT_EQ(migrated->size(), 32u);
+}
+
 // A database written by the first schema version is migrated on open, its data intact.
 TEST_F(SqliteStoreTest, MigratesFromSchemaVersionOne) {
   store_.reset();
