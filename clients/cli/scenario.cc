@@ -79,6 +79,9 @@ class Line {
  private:
   std::vector<std::string> tokens_;
   std::string where_;
+
+ public:
+  const std::string& where() const { return where_; }
 };
 
 absl::Status ParseEntity(const Line& line, Scenario* scenario) {
@@ -148,6 +151,7 @@ absl::Status ParseEntity(const Line& line, Scenario* scenario) {
     return line.Error(absl::StrCat("unknown shape '", kind, "' (box, prism, camera)"));
   }
   scenario->entities.push_back(std::move(e));
+  scenario->entity_lines.push_back(line.where());
   return absl::OkStatus();
 }
 
@@ -178,14 +182,26 @@ absl::Status ParsePath(const Line& line, Scenario* scenario) {
     const double length = std::hypot(b[0] - a[0], b[1] - a[1], b[2] - a[2]);
     if (length == 0) return line.Error(absl::StrCat("waypoints ", k, " and ", k + 1, " coincide"));
     const double yaw = std::atan2(b[1] - a[1], b[0] - a[0]);
-    const int steps = std::max(1, static_cast<int>(std::lround(length / speed * rate)));
+    // Counted before anything is allocated: a leg of 1e9 m would otherwise expand to billions
+    // of samples (or overflow the int).
+    const double wanted = std::max(1.0, std::round(length / speed * rate));
+    if (wanted + static_cast<double>(scenario->samples.size()) > kMaxScenarioSamples) {
+      return line.Error(
+          absl::StrCat("the path expands to more than ", kMaxScenarioSamples, " pose samples (leg ",
+                       k, " is ", length, " m at ", speed, " m/s, ", rate,
+                       " samples a second); a scenario holds at most ", kMaxScenarioSamples));
+    }
+    const int steps = static_cast<int>(wanted);
     for (int i = 0; i < steps; ++i) {
       const double f = static_cast<double>(i) / steps;
       scenario->samples.push_back({line[1], t + f * length / speed, a[0] + f * (b[0] - a[0]),
-                                   a[1] + f * (b[1] - a[1]), a[2] + f * (b[2] - a[2]), yaw});
+                                   a[1] + f * (b[1] - a[1]), a[2] + f * (b[2] - a[2]), yaw,
+                                   line.where()});
     }
     t += length / speed;
-    if (k + 1 == points.size()) scenario->samples.push_back({line[1], t, b[0], b[1], b[2], yaw});
+    if (k + 1 == points.size()) {
+      scenario->samples.push_back({line[1], t, b[0], b[1], b[2], yaw, line.where()});
+    }
   }
   return absl::OkStatus();
 }
@@ -280,6 +296,7 @@ absl::StatusOr<Scenario> ParseScenario(absl::string_view text, absl::string_view
         return line.Error(absl::StrCat("'", tokens[1], "' has samples: it cannot be attached"));
       }
       Scenario::Attachment a{tokens[1], tokens[2], "origins_locked", {}};
+      a.where = line.where();
       if (tokens.size() > 3) {
         if (tokens[3] != "hinge" && tokens[3] != "slider") {
           return line.Error(absl::StrCat("'", tokens[3], "': expected hinge or slider"));
@@ -316,7 +333,7 @@ absl::StatusOr<Scenario> ParseScenario(absl::string_view text, absl::string_view
       }
       newest_joint[tokens[1]] = *t;
       const double value = it->second == "sliding" ? *v : *v * kDegree;
-      scenario.joints.push_back({tokens[1], *t, value});
+      scenario.joints.push_back({tokens[1], *t, value, line.where()});
       scenario.end = std::max(scenario.end, *t);
     } else if (verb == "path" || verb == "pose") {
       if (tokens.size() < 2 || !known.contains(tokens[1])) {
@@ -330,6 +347,11 @@ absl::StatusOr<Scenario> ParseScenario(absl::string_view text, absl::string_view
         if (auto s = ParsePath(line, &scenario); !s.ok()) return s;
       } else {
         if (tokens.size() < 4) return line.Error("expected 'pose ID SECONDS X,Y,Z [yaw=DEG]'");
+        if (scenario.samples.size() >= kMaxScenarioSamples) {
+          return line.Error(absl::StrCat("more than ", kMaxScenarioSamples,
+                                         " pose samples; a scenario holds at most ",
+                                         kMaxScenarioSamples));
+        }
         auto t = line.Number(2);
         if (!t.ok()) return t.status();
         auto p = line.Numbers(3, 3);
@@ -339,7 +361,7 @@ absl::StatusOr<Scenario> ParseScenario(absl::string_view text, absl::string_view
         if (!o.ok()) return o.status();
         if (!extra.empty()) return line.Error("expected 'pose ID SECONDS X,Y,Z [yaw=DEG]'");
         const double yaw = o->contains("yaw") ? o->at("yaw") * kDegree : 0;
-        scenario.samples.push_back({tokens[1], *t, (*p)[0], (*p)[1], (*p)[2], yaw});
+        scenario.samples.push_back({tokens[1], *t, (*p)[0], (*p)[1], (*p)[2], yaw, line.where()});
       }
       for (std::size_t i = samples_before; i < scenario.samples.size(); ++i) {
         const Scenario::Sample& s = scenario.samples[i];
@@ -359,7 +381,7 @@ absl::StatusOr<Scenario> ParseScenario(absl::string_view text, absl::string_view
           return line.Error(absl::StrCat("unknown entity '", tokens[i], "'"));
         }
       }
-      scenario.coverage.push_back({tokens[1], {tokens.begin() + 2, tokens.end()}});
+      scenario.coverage.push_back({tokens[1], {tokens.begin() + 2, tokens.end()}, line.where()});
     } else {
       return line.Error(
           absl::StrCat("unknown statement '", verb,

@@ -15,20 +15,27 @@
 
 namespace qstrr::cli {
 
+// The most pose samples a scenario may expand to (its paths and poses together): they are sent
+// as one batch, and the server takes at most 100,000 samples a batch.
+inline constexpr std::size_t kMaxScenarioSamples = 100'000;
+
 struct Scenario {
   absl::Time start;
   std::vector<qstrr::v1::Entity> entities;  // ids as written (the runner prefixes them)
+  std::vector<std::string> entity_lines;    // where each was declared: "FILE:LINE"
   // Pose samples per entity, in time order; times in seconds after `start`.
   struct Sample {
     std::string entity_id;
     double t;
     double x, y, z;
     double yaw;  // radians, about z
+    std::string where;  // "FILE:LINE" of its statement
   };
   std::vector<Sample> samples;
   struct CoverageQuery {
     std::string subject;
     std::vector<std::string> range_spaces;  // empty: every range space of the scenario
+    std::string where;                      // "FILE:LINE"
   };
   std::vector<CoverageQuery> coverage;
   // `attach CHILD PARENT [hinge AXIS PIVOT | slider AXIS]`: the child moves with its parent
@@ -40,6 +47,7 @@ struct Scenario {
     std::string relation;        // origins_locked, free_rotation_around_axis or sliding
     std::vector<double> axis;    // three numbers for a hinge or a slider
     std::vector<double> pivot = {0, 0, 0};  // where the child's frame is at `start`
+    std::string where;                      // "FILE:LINE"
   };
   std::vector<Attachment> attachments;
   // `joint ID SECONDS VALUE`: radians (given in degrees) or metres.
@@ -47,6 +55,7 @@ struct Scenario {
     std::string entity_id;
     double t;
     double value;
+    std::string where;  // "FILE:LINE"
   };
   std::vector<JointSample> joints;
   double end = 0;  // seconds: the last sample's time

@@ -1,10 +1,12 @@
 // qstrr scenario run FILE: loads a scenario (docs/scenarios.md) into the server, plays its
 // motion, and prints the events and the coverage it asks for.
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <sstream>
 
 #include "absl/container/flat_hash_set.h"
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
@@ -34,6 +36,66 @@ google::protobuf::Timestamp At(absl::Time start, double seconds) {
   return *ToTimestamp(start + absl::Seconds(seconds));
 }
 
+// The server's refusal of a statement, naming its FILE:LINE (and what it was about).
+grpc::Status AtLine(const grpc::Status& s, absl::string_view where, absl::string_view what) {
+  return grpc::Status(s.error_code(), absl::StrCat(where, ": ", what, ": ", s.error_message()));
+}
+
+// A refused pose batch names the sample ("samples[17].pose: ..."): the line it came from.
+grpc::Status AtSampleLine(const grpc::Status& s, const Scenario& scenario) {
+  const std::string& message = s.error_message();
+  const std::size_t at = message.find("samples[");
+  if (at != std::string::npos) {
+    std::size_t i = 0;
+    if (absl::SimpleAtoi(message.substr(at + 8, message.find(']', at) - at - 8), &i) &&
+        i < scenario.samples.size()) {
+      return AtLine(s, scenario.samples[i].where,
+                    absl::StrCat("a sample of '", scenario.samples[i].entity_id, "'"));
+    }
+  }
+  return s;
+}
+
+// Before anything is written: every concept must be known to the server and every id free, so
+// that a scenario the server would refuse for these is refused whole (FILE:LINE), not half
+// loaded. Reads only. kExitOk, or the exit code of the error it printed.
+int CheckAgainstServer(Context& ctx, const Scenario& scenario,
+                       const std::function<std::string(const std::string&)>& id) {
+  auto channel = ctx.channel();
+  auto entities = qstrr::v1::EntityService::NewStub(channel);
+  auto ontology = qstrr::v1::OntologyService::NewStub(channel);
+  absl::flat_hash_set<std::string> concepts;
+  for (std::size_t i = 0; i < scenario.entities.size(); ++i) {
+    const qstrr::v1::Entity& e = scenario.entities[i];
+    const std::string& where = scenario.entity_lines[i];
+    if (concepts.insert(e.concept_name()).second) {
+      qstrr::v1::GetConceptRequest req;
+      req.set_name(e.concept_name());
+      qstrr::v1::Concept out;
+      if (auto s = Call(ctx, *ontology, &qstrr::v1::OntologyService::Stub::GetConcept, req, &out);
+          !s.ok()) {
+        return ctx.RpcError(AtLine(s, where, absl::StrCat("entity '", e.id(), "'")));
+      }
+    }
+    qstrr::v1::GetEntityRequest get;
+    get.set_id(id(e.id()));
+    qstrr::v1::Entity existing;
+    grpc::Status s =
+        Call(ctx, *entities, &qstrr::v1::EntityService::Stub::GetEntity, get, &existing);
+    if (s.ok()) {
+      return ctx.RpcError(grpc::Status(
+          grpc::StatusCode::ALREADY_EXISTS,
+          absl::StrCat(where, ": entity '", get.id(),
+                       "' exists on the server already (ids are never reused: run the scenario "
+                       "under another --prefix)")));
+    }
+    if (s.error_code() != grpc::StatusCode::NOT_FOUND) {
+      return ctx.RpcError(AtLine(s, where, absl::StrCat("entity '", e.id(), "'")));
+    }
+  }
+  return kExitOk;
+}
+
 int RunScenario(Context& ctx, const ParsedArgs& args) {
   ArgReader r(&args);
   const std::string path = r.Positional(0);
@@ -57,12 +119,14 @@ int RunScenario(Context& ctx, const ParsedArgs& args) {
   auto name = [&](const std::string& s) {
     return prefix.empty() ? s : s.substr(std::min(s.size(), prefix.size() + 1));
   };
+  if (int rc = CheckAgainstServer(ctx, *scenario, id); rc != kExitOk) return rc;
   auto channel = ctx.channel();
   auto entities = qstrr::v1::EntityService::NewStub(channel);
   auto ontology = qstrr::v1::OntologyService::NewStub(channel);
   absl::flat_hash_set<std::string> ids;
   std::vector<std::string> range_spaces;
-  for (const qstrr::v1::Entity& e : scenario->entities) {
+  for (std::size_t i = 0; i < scenario->entities.size(); ++i) {
+    const qstrr::v1::Entity& e = scenario->entities[i];
     qstrr::v1::CreateEntityRequest req;
     *req.mutable_entity() = e;
     req.mutable_entity()->set_id(id(e.id()));
@@ -71,7 +135,7 @@ int RunScenario(Context& ctx, const ParsedArgs& args) {
     if (auto s = Call(ctx, *entities, &qstrr::v1::EntityService::Stub::CreateEntity, req, &out);
         !s.ok()) {
       return ctx.RpcError(
-          grpc::Status(s.error_code(), absl::StrCat("entity '", e.id(), "': ", s.error_message())));
+          AtLine(s, scenario->entity_lines[i], absl::StrCat("entity '", e.id(), "'")));
     }
     ids.insert(out.id());
     qstrr::v1::IsARequest is_a;
@@ -116,8 +180,7 @@ int RunScenario(Context& ctx, const ParsedArgs& args) {
     if (auto s = Call(ctx, *relations, &qstrr::v1::RelationService::Stub::AssertRelation, req,
                       &out);
         !s.ok()) {
-      return ctx.RpcError(grpc::Status(
-          s.error_code(), absl::StrCat("attach '", a.child, "': ", s.error_message())));
+      return ctx.RpcError(AtLine(s, a.where, absl::StrCat("attach '", a.child, "'")));
     }
   }
   // The motion: one batch, each entity's samples in time order.
@@ -138,7 +201,7 @@ int RunScenario(Context& ctx, const ParsedArgs& args) {
     qstrr::v1::AppendPosesResponse ack;
     if (auto s = Call(ctx, *stub, &qstrr::v1::PoseService::Stub::AppendPoses, poses, &ack);
         !s.ok()) {
-      return ctx.RpcError(s);
+      return ctx.RpcError(AtSampleLine(s, *scenario));
     }
   }
   if (!scenario->joints.empty()) {
@@ -153,7 +216,7 @@ int RunScenario(Context& ctx, const ParsedArgs& args) {
     qstrr::v1::AppendJointValuesResponse ack;
     if (auto s = Call(ctx, *stub, &qstrr::v1::PoseService::Stub::AppendJointValues, joints, &ack);
         !s.ok()) {
-      return ctx.RpcError(s);
+      return ctx.RpcError(AtLine(s, scenario->joints.front().where, "the joint values"));
     }
   }
   // The events between the scenario's entities, over its time.
@@ -188,7 +251,7 @@ int RunScenario(Context& ctx, const ParsedArgs& args) {
     qstrr::v1::GetCoverageResponse cresp;
     if (auto s = Call(ctx, *events_stub, &qstrr::v1::EventService::Stub::GetCoverage, creq, &cresp);
         !s.ok()) {
-      return ctx.RpcError(s);
+      return ctx.RpcError(AtLine(s, q.where, absl::StrCat("coverage of '", q.subject, "'")));
     }
     coverage.push_back({creq, cresp});
   }

@@ -82,6 +82,10 @@ def test_the_patrol_scenario(qstrrd, qstrr_bin):
      "attach d w hinge 0,0,1\n", "file.scenario:4: expected 'attach CHILD PARENT'"),
     ("start 2026-12-12T02:00:00Z\nentity Door d box 0,0,0,1,1,1\nentity Wall w box 0,0,0,1,1,1\n"
      "attach d w\njoint d 0 10\n", "file.scenario:5: 'd' is not attached by a hinge"),
+    # A leg of 1e9 m used to expand to billions of samples, until bad_alloc.
+    ("start 2026-12-12T02:00:00Z\nentity Car car box 0,0,0,1,1,1\n"
+     "path car speed=1 0,0 1000000000,0\n",
+     "file.scenario:3: the path expands to more than 100000 pose samples"),
 ])
 def test_bad_scenarios_name_the_line(qstrrd, qstrr_bin, tmp_path, text, words):
     from test_cli import Cli
@@ -90,3 +94,29 @@ def test_bad_scenarios_name_the_line(qstrrd, qstrr_bin, tmp_path, text, words):
     path.write_text(text)
     err = Cli(qstrr_bin, qstrrd.address).error("scenario", "run", str(path))
     assert words in err, err
+
+
+@pytest.mark.parametrize("third_line, words", [
+    # Checked against the server (reads only) before anything is written.
+    ("entity Spaceship ship box 0,0,0,1,1,1", "file.scenario:4: entity 'ship': unknown concept"),
+    ("entity Car taken box 0,0,0,1,1,1", "file.scenario:4: entity 'taken' exists on the server"),
+    # Refused by the server while loading: named by its line too.
+    ("entity CameraRangeSpace cam camera 0,0,0 near=5 far=1",
+     "file.scenario:4: entity 'cam': "),
+])
+def test_a_scenario_refused_by_the_server_names_the_line(qstrrd, qstrr_bin, tmp_path, third_line,
+                                                         words):
+    from test_cli import Cli
+
+    cli = Cli(qstrr_bin, qstrrd.address)
+    cli.out("entity", "create", "--concept", "Car", "--id", "taken")
+    path = tmp_path / "file.scenario"
+    path.write_text("start 2026-12-12T02:00:00Z\nentity Car car box 0,0,0,1,1,1\n"
+                    "entity Garage garage box 0,0,0,10,10,3\n" + third_line + "\n"
+                    "pose car 1 0,0,0\n")
+    err = cli.error("scenario", "run", str(path))
+    assert words in err, err
+    if "exists on the server" in words or "unknown concept" in words:
+        # Lines 2 and 3 were not created: the whole file was checked first.
+        assert "NOT_FOUND" in cli.error("entity", "get", "car")
+        assert "NOT_FOUND" in cli.error("entity", "get", "garage")
