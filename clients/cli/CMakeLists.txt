@@ -41,7 +41,6 @@ add_library(qstrr_cli STATIC
   help.cc
   help.h
   map_commands.cc
-  off_mesh.cc
   ontology_commands.cc
   output.cc
   output.h

@@ -57,6 +57,22 @@ int PrintOne(Context& ctx, const Entity& e) {
   return kExitOk;
 }
 
+// A new mass without a new inertia: the inertia tensor of the same body at the new mass. The
+// tensor is linear in the mass at a given shape and mass distribution, so the stored one is
+// scaled by new / old; without an old mass it is dropped, and the server derives it from the
+// shape again (as on create). The centre of mass does not depend on the mass.
+void RescaleInertia(const qstrr::v1::PhysicalAttributes& old, bool inertia_given,
+                    qstrr::v1::PhysicalAttributes* updated) {
+  if (inertia_given || !updated->has_mass() || updated->inertia_size() == 0) return;
+  if (old.has_mass() && old.mass() == updated->mass()) return;
+  if (!old.has_mass() || old.mass() <= 0) {
+    updated->clear_inertia();
+    return;
+  }
+  const double scale = updated->mass() / old.mass();
+  for (double& v : *updated->mutable_inertia()) v *= scale;
+}
+
 int RunCreate(Context& ctx, const ParsedArgs& args) {
   ArgReader r(&args);
   qstrr::v1::CreateEntityRequest req;
@@ -116,6 +132,7 @@ int RunUpdate(Context& ctx, const ParsedArgs& args) {
     }
     *e->mutable_attributes() = current.attributes();
     ReadAttributeFlags(r, e->mutable_attributes());
+    RescaleInertia(current.attributes(), r.Has("--inertia"), e->mutable_attributes());
     mask->add_paths("attributes");
   }
   Entity resp;

@@ -24,7 +24,12 @@ int RunHealth(Context& ctx, const ParsedArgs& args) {
   call.set_wait_for_ready(r.Has("--wait"));
   HealthCheckResponse response;
   grpc::Status status = Health::NewStub(ctx.channel())->Check(&call, request, &response);
-  if (!status.ok()) return ctx.RpcError(status);
+  if (status.error_code() == grpc::StatusCode::NOT_FOUND && !request.service().empty()) {
+    // grpc.health.v1: Check answers NOT_FOUND for a service the server does not know.
+    response.set_status(HealthCheckResponse::SERVICE_UNKNOWN);
+  } else if (!status.ok()) {
+    return ctx.RpcError(status);
+  }
   if (ctx.json()) {
     PrintJson(response, std::cout);
   } else {

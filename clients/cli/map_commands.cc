@@ -3,6 +3,7 @@
 #include <zlib.h>
 
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -319,6 +320,16 @@ int RunDiff(Context& ctx, const ParsedArgs& args) {
   if (req.reference_map_id().empty() == req.area_id().empty()) {
     return ctx.UsageError(absl::InvalidArgumentError("give --reference MAP or --area AREA"));
   }
+  if (!out_dir.empty()) {
+    // Made (or found unusable) before anything is sent: exit 2 means nothing was.
+    std::error_code error;
+    std::filesystem::create_directories(out_dir, error);
+    if (error || !std::filesystem::is_directory(out_dir)) {
+      return ctx.UsageError(
+          absl::InvalidArgumentError(absl::StrCat("--out-dir: cannot make the folder ", out_dir,
+                                                  ": ", error ? error.message() : "not a folder")));
+    }
+  }
   auto stub = Stub(ctx);
   qstrr::v1::DetectChangesResponse resp;
   if (auto s = Call(ctx, *stub, &IngestService::Stub::DetectChanges, req, &resp); !s.ok()) {
@@ -342,7 +353,7 @@ int RunDiff(Context& ctx, const ParsedArgs& args) {
       for (auto& c : *list) {
         if (!save(c, list == resp.mutable_appeared() ? "appeared" : "disappeared", i++)) {
           std::cerr << "qstrr: cannot write to " << out_dir << "\n";
-          return kExitUsage;
+          return kExitRpcError;  // sent already: not a usage error
         }
         c.clear_xyz();  // the points go to files, not to the terminal
       }
@@ -361,7 +372,7 @@ int RunDiff(Context& ctx, const ParsedArgs& args) {
     for (const qstrr::v1::ChangeCandidate& c : *list) {
       if (!save(c, kind, i)) {
         std::cerr << "qstrr: cannot write to " << out_dir << "\n";
-        return kExitUsage;
+        return kExitRpcError;  // sent already: not a usage error
       }
       table.Add({absl::StrCat(kind, " ", i++), absl::StrCat(c.point_count()),
                  FormatVector(c.min()), FormatVector(c.max()), FormatVector(c.centroid()),

@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
 #include "clients/cli/values.h"
+#include "geometry/mesh_io.h"
 #include "google/protobuf/util/json_util.h"
 
 namespace qstrr::cli {
@@ -152,19 +153,21 @@ bool ReadShapeFlags(ArgReader& r, qstrr::v1::Shape* shape) {
     f->set_far(v[10]);
   } else {
     std::string path = r.String(given);
-    absl::StatusOr<std::string> text = ReadFile(path);
-    if (!text.ok()) {
-      r.Fail(absl::StrCat(given, ": ", text.status().message()));
-      return false;
-    }
     if (given == "--mesh") {
-      absl::StatusOr<qstrr::v1::Mesh> mesh = ParseOff(*text, path);
+      absl::StatusOr<qstrr::v1::Mesh> mesh = ReadMeshFile(path);
       if (!mesh.ok()) {
         r.Fail(absl::StrCat("--mesh: ", mesh.status().message()));
         return false;
       }
       *shape->mutable_mesh() = *std::move(mesh);
-    } else {
+      return true;
+    }
+    absl::StatusOr<std::string> text = ReadFile(path);
+    if (!text.ok()) {
+      r.Fail(absl::StrCat(given, ": ", text.status().message()));
+      return false;
+    }
+    {
       absl::StatusOr<qstrr::v1::Shape> parsed = ParseShapeJson(*text, path);
       if (!parsed.ok()) {
         r.Fail(absl::StrCat("--shape-json: ", parsed.status().message()));
@@ -203,6 +206,21 @@ bool ReadAttributeFlags(ArgReader& r, qstrr::v1::PhysicalAttributes* attrs) {
     any = true;
   }
   return any && r.ok();
+}
+
+absl::StatusOr<qstrr::v1::Mesh> ReadMeshFile(const std::string& path) {
+  absl::StatusOr<geometry::TriangleMesh> mesh = geometry::ReadMeshFile(path);
+  if (!mesh.ok()) return mesh.status();
+  qstrr::v1::Mesh out;
+  out.mutable_vertices_f64()->Reserve(3 * mesh->vertices.size());
+  for (const Eigen::Vector3d& v : mesh->vertices) {
+    for (int i = 0; i < 3; ++i) out.add_vertices_f64(v[i]);
+  }
+  out.mutable_indices()->Reserve(3 * mesh->triangles.size());
+  for (const auto& t : mesh->triangles) {
+    for (std::uint32_t i : t) out.add_indices(i);
+  }
+  return out;
 }
 
 absl::StatusOr<qstrr::v1::ExtrudedPolygon> ParseExtrusion(absl::string_view polygons,

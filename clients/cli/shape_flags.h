@@ -41,11 +41,10 @@ bool ReadAttributeFlags(ArgReader& r, qstrr::v1::PhysicalAttributes* attrs);
 absl::StatusOr<qstrr::v1::ExtrudedPolygon> ParseExtrusion(absl::string_view polygons,
                                                           absl::string_view z);
 
-// Parses an ASCII OFF file ("OFF", then "NV NF NE", NV lines "x y z", NF lines "3 i j k"; '#'
-// starts a comment). Vertices become float64. Errors (InvalidArgument, "NAME:LINE: ..."): a face
-// that is not a triangle, an index outside the vertices, a malformed or missing line, COFF and
-// other variants.
-absl::StatusOr<qstrr::v1::Mesh> ParseOff(absl::string_view text, absl::string_view name);
+// Reads the mesh file at `path` with geometry's readers (geometry/mesh_io.h: OFF, PLY or OBJ by
+// the extension, polygons split into triangles), the same as `qstrr shape check` and `relate`
+// read it. Vertices become float64. Errors: the reader's, naming the file and the line.
+absl::StatusOr<qstrr::v1::Mesh> ReadMeshFile(const std::string& path);
 
 // Parses a qstrr.v1.Shape in protobuf JSON; unknown fields are an error.
 absl::StatusOr<qstrr::v1::Shape> ParseShapeJson(absl::string_view json, absl::string_view name);

@@ -1,5 +1,8 @@
 #include "clients/cli/shape_flags.h"
 
+#include <fstream>
+#include <string>
+
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
@@ -32,43 +35,38 @@ TEST(ParseExtrusionTest, RefusalsNameWhere) {
   EXPECT_THAT(ParseExtrusion("0 0 0, 1 0, 1 1", "0,1").status().message(), HasSubstr("point 1"));
 }
 
-constexpr char kTetrahedron[] =
-    "OFF\n"
-    "# a tetrahedron\n"
-    "4 4 6\n"
-    "0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
-    "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3  255 0 0\n";
+// --mesh reads what `shape check` reads: OFF, PLY and OBJ (issue 13: it read only ASCII OFF).
+class ReadMeshFileTest : public ::testing::Test {
+ protected:
+  std::string Write(const std::string& name, const std::string& text) {
+    const std::string path = ::testing::TempDir() + "/" + name;
+    std::ofstream(path, std::ios::binary) << text;
+    return path;
+  }
+};
 
-TEST(ParseOffTest, Triangles) {
-  absl::StatusOr<qstrr::v1::Mesh> m = ParseOff(kTetrahedron, "t.off");
-  ASSERT_TRUE(m.ok()) << m.status();
-  EXPECT_EQ(m->vertices_f64_size(), 12);
-  EXPECT_EQ(m->vertices_f32_size(), 0);
-  EXPECT_THAT(m->indices(), ElementsAre(0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3));
-  ASSERT_TRUE(ParseOff("OFF 1 0 0\n1 2 3\n", "x.off").ok());
+TEST_F(ReadMeshFileTest, OffPlyAndObj) {
+  const std::string off =
+      "OFF\n# a tetrahedron\n4 4 6\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n"
+      "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3  255 0 0\n";
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+      "property float z\nelement face 4\nproperty list uchar int vertex_indices\nend_header\n"
+      "0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  const std::string obj =
+      "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+  for (const std::string& path : {Write("t.off", off), Write("t.ply", ply), Write("t.obj", obj)}) {
+    absl::StatusOr<qstrr::v1::Mesh> m = ReadMeshFile(path);
+    ASSERT_TRUE(m.ok()) << path << ": " << m.status();
+    EXPECT_EQ(m->vertices_f64_size(), 12) << path;
+    EXPECT_THAT(m->indices(), ElementsAre(0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3)) << path;
+  }
 }
 
-TEST(ParseOffTest, RefusalsNameTheLine) {
-  struct Case {
-    std::string text;
-    const char* message;
-  };
-  for (const Case& c : std::vector<Case>{
-           {"OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n",
-            "q.off:7: face 0 has 4 vertices; only triangles"},
-           {"OFF\n3 1 0\n0 0 0\n1 0 0\n1 1 0\n3 0 1 3\n", "q.off:6: face 0: vertex index \"3\""},
-           {"OFF\n3 1 0\n0 0 0\n1 0\n1 1 0\n3 0 1 2\n", "q.off:4: vertex 1: expected \"x y z\""},
-           {"OFF\n3 1 0\n0 0 0\n1 0 nan\n", "q.off:4: vertex 1"},
-           {"OFF\n3 2 0\n0 0 0\n1 0 0\n1 1 0\n3 0 1 2\n", "ends after 1 of 2 faces"},
-           {"COFF\n", "only plain ASCII OFF"},
-           {"ply\n", "not an OFF file"},
-           {"OFF\nthree 1\n", "q.off:2: expected the counts"},
-           {"OFF\n3 1 0\n0 0 0\n1 0 0\n1 1 0\n3 0 1 2\n9 9 9\n", "q.off:7: unexpected data"},
-       }) {
-    absl::StatusOr<qstrr::v1::Mesh> m = ParseOff(c.text, "q.off");
-    ASSERT_FALSE(m.ok()) << c.message;
-    EXPECT_THAT(m.status().message(), HasSubstr(c.message));
-  }
+TEST_F(ReadMeshFileTest, ErrorsNameTheFileAndLine) {
+  const std::string path = Write("q.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n1 1 0\n3 0 1 3\n");
+  EXPECT_THAT(ReadMeshFile(path).status().message(), HasSubstr("q.off:6"));
+  EXPECT_THAT(ReadMeshFile(Write("q.stl", "solid")).status().message(), HasSubstr("q.stl"));
 }
 
 TEST(ParseShapeJsonTest, ProtobufJson) {

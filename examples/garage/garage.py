@@ -14,6 +14,7 @@ Ids are not reused after a delete, so every run uses a fresh prefix (--prefix to
 import argparse
 import datetime as dt
 import math
+import os
 import time
 
 import qstrr
@@ -106,7 +107,8 @@ def gantt(coverage, begin, end, width=60):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--server", default=qstrr.DEFAULT_ADDRESS)
+    parser.add_argument("--server", default=os.environ.get("QSTRR_SERVER") or qstrr.DEFAULT_ADDRESS,
+                        help="HOST:PORT (default: $QSTRR_SERVER, else %(default)s)")
     parser.add_argument("--prefix", default=f"g{time.time_ns() // 1000 % 10**9}")
     args = parser.parse_args()
     p = args.prefix
@@ -121,6 +123,8 @@ def main():
         print(f"the car drove {len(samples)} samples over {seconds:.1f} s at 10 km/h\n")
         print("events:")
         for e in kb.events(entity=car.id, begin=START, end=end):
+            if not (e.subject.startswith(f"{p}-") and e.object.startswith(f"{p}-")):
+                continue  # another run's garage on the same server: not this evaluation's
             t = (e.time - START).total_seconds()
             print(f"  {t:6.2f} s  {e.type:<14} {e.subject[len(p) + 1:]} -> {e.object[len(p) + 1:]}")
         coverage = kb.coverage(car.id, START, end, range_spaces=views)

@@ -14,6 +14,7 @@ Ids are not reused after a delete, so every run uses a fresh prefix (--prefix to
 import argparse
 import datetime as dt
 import math
+import os
 import time
 
 import qstrr
@@ -41,7 +42,7 @@ def robot_path(robot_id, start, seconds=6.0, rate_hz=10, batch_size=10):
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--server", default=qstrr.DEFAULT_ADDRESS)
+    parser.add_argument("--server", default=os.environ.get("QSTRR_SERVER") or qstrr.DEFAULT_ADDRESS)
     parser.add_argument("--prefix", default=f"demo{time.time_ns() // 1000}")
     args = parser.parse_args()
     p = args.prefix
