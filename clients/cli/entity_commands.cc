@@ -252,7 +252,7 @@ std::vector<CommandSpec> EntityCommands() {
       "separated by '|', the rings of a polygon by ';' (the outer ring first, then its holes), "
       "points by ',' and x from y by a blank:\n"
       "  --extrude \"0 0, 4 0, 4 3, 0 3; 1 1, 2 1, 2 2 | 5 0, 6 0, 6 1\" --z 0,2.5\n"
-      "--mesh reads an ASCII OFF file of triangles; --shape-json a qstrr.v1.Shape such as\n"
+      "--mesh reads an OFF, PLY or OBJ mesh file; --shape-json a qstrr.v1.Shape such as\n"
       "  {\"box\": {\"min\": {\"x\": 0}, \"max\": {\"x\": 1, \"y\": 1, \"z\": 1}}}";
   // A table, one command per entry.
   // clang-format off

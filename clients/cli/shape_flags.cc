@@ -79,7 +79,7 @@ std::vector<FlagSpec> ShapeFlags() {
       {"--z", "MIN,MAX", "the heights of --extrude"},
       {"--frustum", "x,y,z,qw,qx,qy,qz,hfov,vfov,near,far",
        "a camera range space: apex pose, looking along its +x; fields of view in radians"},
-      {"--mesh", "FILE.off", "a closed triangle mesh from an ASCII OFF file"},
+      {"--mesh", "FILE", "a closed triangle mesh from an OFF, PLY or OBJ file"},
       {"--shape-json", "FILE", "a qstrr.v1.Shape in protobuf JSON"},
   };
 }

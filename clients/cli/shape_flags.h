@@ -1,5 +1,6 @@
 // The shape and physical-attribute flags of `qstrr entity create|update`, and the parsers behind
-// them: the --extrude polygon syntax, ASCII OFF meshes and protobuf-JSON shapes.
+// them: the --extrude polygon syntax, mesh files (through geometry's readers) and protobuf-JSON
+// shapes.
 //
 // The client checks syntax (counts of numbers, finite values, triangle faces, indices inside the
 // vertex list) so that a typo fails before any RPC; the server checks the geometry.

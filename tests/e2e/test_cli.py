@@ -111,7 +111,7 @@ def test_area_help_and_flag_docs(offline):
         assert f"qstrr entity {verb}" in out
     create = offline.out("entity", "create", "--help")
     for flag in ["--concept C", "--box", "--oriented-box", "--hull", "--extrude", "--z MIN,MAX",
-                 "--frustum", "--mesh FILE.off", "--shape-json FILE", "--mass KG",
+                 "--frustum", "--mesh FILE", "--shape-json FILE", "--mass KG",
                  "--center-of-mass", "--inertia", "--material", "--friction", "--restitution",
                  "--valid-time T"]:
         assert flag in create, flag
@@ -322,7 +322,9 @@ def test_entity_attributes_update_delete_history(cli):
     e = cli.json("entity", "update", "chair-1", "--mass", "6", "--valid-time", at(60))
     a = e["attributes"]
     assert a["mass"] == 6 and a["material"] == "oak" and a["friction"] == 0.6
-    assert a["restitution"] == 0.2 and a["inertia"] == [1, 0, 0, 0, 2, 0, 0, 0, 3]
+    # The inertia of the same body at the new mass (issue 13: it kept the old mass's).
+    assert a["restitution"] == 0.2
+    assert a["inertia"] == pytest.approx([1.2, 0, 0, 0, 2.4, 0, 0, 0, 3.6])
     assert a["centerOfMass"] == {"x": 0.5, "y": 0.5, "z": 0.4}
     assert e["shape"]["box"]["max"] == {"x": 1, "y": 1, "z": 1}
     assert e["record"]["version"] == "2"
@@ -590,7 +592,7 @@ USAGE_ERRORS = [
     (["entity", "create", "--concept", "C", "--box", "0,0,0,1,1,1", "--hull", "0,0,0"],
      "--box and --hull both give a shape"),
     (["entity", "create", "--concept", "C", "--mesh", "/nonexistent/x.off"],
-     "--mesh: cannot open /nonexistent/x.off"),
+     "--mesh: /nonexistent/x.off: cannot read the file"),
     (["entity", "create", "--concept", "C", "--mass", "heavy"], '--mass: "heavy" is not a'),
     (["entity", "create", "--concept", "C", "--inertia", "1,2,3"], "--inertia: expected 9"),
     (["entity", "create", "--concept", "C", "--valid-time", "tomorrow"],
@@ -634,14 +636,11 @@ def test_usage_errors_exit_2_before_any_call(offline, args, message):
 
 
 def test_off_and_json_shape_files_are_checked(offline, tmp_path):
-    quad = tmp_path / "quad.off"
-    quad.write_text("OFF\n4 1 0\n0 0 0\n1 0 0\n1 1 0\n0 1 0\n4 0 1 2 3\n")
-    err = offline.error("entity", "create", "--concept", "C", "--mesh", str(quad), rc=2)
-    assert f"{quad}:7: face 0 has 4 vertices; only triangles are supported" in err
+    # (A quad is split into triangles, as `shape check` does: --mesh uses geometry's readers.)
     out_of_range = tmp_path / "range.off"
     out_of_range.write_text("OFF\n3 1 0\n0 0 0\n1 0 0\n1 1 0\n3 0 1 3\n")
     err = offline.error("entity", "create", "--concept", "C", "--mesh", str(out_of_range), rc=2)
-    assert f"{out_of_range}:6: face 0: vertex index \"3\" is not in 0..2" in err
+    assert f"{out_of_range}:6: face 0: vertex index 3 out of range (3 vertices)" in err, err
     bad_json = tmp_path / "s.json"
     bad_json.write_text('{"sphere": {"radius": 1}}')
     err = offline.error("entity", "create", "--concept", "C", "--shape-json", str(bad_json), rc=2)
