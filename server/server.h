@@ -32,6 +32,9 @@ struct ServerOptions {
   absl::Duration correction_window = absl::Minutes(2);
   // Progress while opening the store; unset: silent.
   std::function<void(absl::string_view)> log;
+  // The most points and triangles one shape may have (RESOURCE_EXHAUSTED above them).
+  int64_t max_shape_points = 1'000'000;
+  int64_t max_shape_triangles = 1'000'000;
 };
 
 // Process-wide allocator settings for qstrrd (its main calls it; so do benchmarks that run

@@ -57,6 +57,22 @@ int PrintOne(Context& ctx, const Entity& e) {
   return kExitOk;
 }
 
+// A new mass without a new inertia: the inertia tensor of the same body at the new mass. The
+// tensor is linear in the mass at a given shape and mass distribution, so the stored one is
+// scaled by new / old; without an old mass it is dropped, and the server derives it from the
+// shape again (as on create). The centre of mass does not depend on the mass.
+void RescaleInertia(const qstrr::v1::PhysicalAttributes& old, bool inertia_given,
+                    qstrr::v1::PhysicalAttributes* updated) {
+  if (inertia_given || !updated->has_mass() || updated->inertia_size() == 0) return;
+  if (old.has_mass() && old.mass() == updated->mass()) return;
+  if (!old.has_mass() || old.mass() <= 0) {
+    updated->clear_inertia();
+    return;
+  }
+  const double scale = updated->mass() / old.mass();
+  for (double& v : *updated->mutable_inertia()) v *= scale;
+}
+
 int RunCreate(Context& ctx, const ParsedArgs& args) {
   ArgReader r(&args);
   qstrr::v1::CreateEntityRequest req;
@@ -116,6 +132,7 @@ int RunUpdate(Context& ctx, const ParsedArgs& args) {
     }
     *e->mutable_attributes() = current.attributes();
     ReadAttributeFlags(r, e->mutable_attributes());
+    RescaleInertia(current.attributes(), r.Has("--inertia"), e->mutable_attributes());
     mask->add_paths("attributes");
   }
   Entity resp;
@@ -235,7 +252,7 @@ std::vector<CommandSpec> EntityCommands() {
       "separated by '|', the rings of a polygon by ';' (the outer ring first, then its holes), "
       "points by ',' and x from y by a blank:\n"
       "  --extrude \"0 0, 4 0, 4 3, 0 3; 1 1, 2 1, 2 2 | 5 0, 6 0, 6 1\" --z 0,2.5\n"
-      "--mesh reads an ASCII OFF file of triangles; --shape-json a qstrr.v1.Shape such as\n"
+      "--mesh reads an OFF, PLY or OBJ mesh file; --shape-json a qstrr.v1.Shape such as\n"
       "  {\"box\": {\"min\": {\"x\": 0}, \"max\": {\"x\": 1, \"y\": 1, \"z\": 1}}}";
   // A table, one command per entry.
   // clang-format off
