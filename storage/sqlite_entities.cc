@@ -48,6 +48,18 @@ absl::StatusOr<std::optional<TimeNs>> DeletedFrom(Connection& db, int64_t key, T
   return std::optional<TimeNs>((*stmt)->Int(0));
 }
 
+absl::StatusOr<TimeNs> ExistsFrom(Connection& db, int64_t key, TimeNs as_of) {
+  auto stmt = db.Prepare(
+      "SELECT MIN(valid_from) FROM entity_versions "
+      "WHERE entity_key = ?1 AND deleted = 0 AND record_time <= ?2");
+  if (!stmt.ok()) return stmt.status();
+  (*stmt)->Bind(1, key).Bind(2, as_of);
+  auto row = (*stmt)->Step();
+  if (!row.ok()) return row.status();
+  if ((*stmt)->IsNull(0)) return ontology::kTimeMax;
+  return (*stmt)->Int(0);
+}
+
 }  // namespace internal
 
 namespace {

@@ -48,6 +48,9 @@ absl::StatusOr<ontology::EntityVersion> AppendVersion(
 // The valid time from which the entity is deleted (its newest tombstone as of `as_of`), if any.
 absl::StatusOr<std::optional<ontology::TimeNs>> DeletedFrom(Connection& db, int64_t key,
                                                             ontology::TimeNs as_of);
+// The valid time from which the entity exists (its earliest version as of `as_of`; a corrected
+// valid_from is a version before the others).
+absl::StatusOr<ontology::TimeNs> ExistsFrom(Connection& db, int64_t key, ontology::TimeNs as_of);
 
 // A JSON array of the names, for `IN (SELECT value FROM json_each(?))`. Ontology names are
 // identifiers and entity ids are validated ([A-Za-z0-9_.:-]): none needs JSON escaping.

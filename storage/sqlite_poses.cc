@@ -22,6 +22,7 @@ namespace {
 // What a batch needs to know of each entity it touches.
 struct EntityState {
   int64_t key = 0;
+  TimeNs exists_from = 0;
   std::optional<TimeNs> deleted_from;
   std::optional<TimeNs> newest;  // the newest valid time stored or added by this batch
 };
@@ -36,6 +37,9 @@ absl::StatusOr<EntityState> LoadEntityState(Connection& db, const std::string& i
   auto deleted = internal::DeletedFrom(db, state.key, kTimeMax);
   if (!deleted.ok()) return deleted.status();
   state.deleted_from = *deleted;
+  auto exists = internal::ExistsFrom(db, state.key, kTimeMax);
+  if (!exists.ok()) return exists.status();
+  state.exists_from = *exists;
   if (!correction) {
     // Prepare caches by the text's address: one constant per table.
     static constexpr const char* kPoses =
@@ -56,6 +60,12 @@ absl::StatusOr<EntityState> LoadEntityState(Connection& db, const std::string& i
 // (unless a correction); the newest moves on.
 absl::Status CheckTime(EntityState& state, absl::string_view field, std::size_t i,
                        const std::string& id, TimeNs valid_time, bool correction) {
+  if (valid_time < state.exists_from) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        field, "[", i, "]: entity '", id, "' exists from ", FormatTime(state.exists_from),
+        ", after the value's time ", FormatTime(valid_time),
+        " (correct its valid_from if it existed earlier)"));
+  }
   if (state.deleted_from && valid_time >= *state.deleted_from) {
     return absl::FailedPreconditionError(absl::StrCat(
         field, "[", i, "]: entity '", id, "' was deleted at ", FormatTime(*state.deleted_from),

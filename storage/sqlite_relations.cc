@@ -37,10 +37,23 @@ absl::Status InsertAssertion(Connection& db, const RelationAssertion& a, TimeNs 
     }
     auto deleted = internal::DeletedFrom(db, *key, kTimeMax);
     if (!deleted.ok()) return deleted.status();
+    const char* role = i == 0 ? "subject" : "object";
     if (*deleted && **deleted <= a.valid.begin) {
       return absl::FailedPreconditionError(absl::StrCat(
-          i == 0 ? "subject" : "object", " '", *ids[i], "' was deleted at ",
-          FormatTime(**deleted), ", before the relation begins at ", FormatTime(a.valid.begin)));
+          role, " '", *ids[i], "' was deleted at ", FormatTime(**deleted),
+          ", before the relation begins at ", FormatTime(a.valid.begin)));
+    }
+    if (*deleted && a.valid.end && *a.valid.end > **deleted) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          role, " '", *ids[i], "' was deleted at ", FormatTime(**deleted),
+          ", before the relation ends at ", FormatTime(*a.valid.end)));
+    }
+    auto exists = internal::ExistsFrom(db, *key, kTimeMax);
+    if (!exists.ok()) return exists.status();
+    if (a.valid.begin < *exists) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          role, " '", *ids[i], "' exists from ", FormatTime(*exists),
+          ", after the relation begins at ", FormatTime(a.valid.begin)));
     }
     keys[i] = *key;
   }
