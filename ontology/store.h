@@ -335,6 +335,14 @@ class Store {
       const std::string& id, TimeNs valid_from,
       const std::function<absl::Status(Entity&)>& update) = 0;
 
+  // The entity existed from `valid_from` after all, earlier than recorded: appends a version
+  // from then with the content of its first version (reads as of before see the old
+  // beginning), with what the monitor derived from the change. FAILED_PRECONDITION for a time
+  // not before it exists now (its beginning is only moved back); NOT_FOUND for an unknown id.
+  virtual absl::StatusOr<EntityVersion> CorrectValidFrom(const std::string& id,
+                                                         TimeNs valid_from,
+                                                         const DerivedFacts& derived) = 0;
+
   // Appends a tombstone valid from `valid_from`. NOT_FOUND as for UpdateEntity.
   virtual absl::StatusOr<EntityVersion> DeleteEntity(const std::string& id, TimeNs valid_from) = 0;
 

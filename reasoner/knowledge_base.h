@@ -98,6 +98,11 @@ class KnowledgeBase {
                                                        ontology::TimeNs valid_from);
   absl::StatusOr<ontology::EntityVersion> DeleteEntity(const std::string& id,
                                                        ontology::TimeNs valid_from);
+  // The entity existed from `valid_from`, earlier than recorded (Store::CorrectValidFrom): what
+  // the monitor derives for it from then on is written with the new version, and the facts it
+  // replaces are superseded. FAILED_PRECONDITION for a time not before its beginning now.
+  absl::StatusOr<ontology::EntityVersion> CorrectValidFrom(const std::string& id,
+                                                           ontology::TimeNs valid_from);
   absl::StatusOr<ontology::EntityVersion> GetEntity(const std::string& id,
                                                     ontology::TimeNs valid_time,
                                                     ontology::ReadOptions read);
@@ -271,6 +276,8 @@ class KnowledgeBase {
   absl::Status HistoryFor(const PoseCorrections& batch, bool correction)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
   void Log(absl::string_view message) const;
+  // When the entity begins to exist: its earliest version's valid_from (nullopt when unknown).
+  std::optional<ontology::TimeNs> ExistsFrom(const std::string& id) const;
   void MonitorEntity(const ontology::EntityVersion& version);
   // CreateEntity's checks, and its id when none is given.
   absl::Status PrepareNewEntity(ontology::Entity* entity) const;

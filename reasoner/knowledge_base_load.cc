@@ -73,8 +73,10 @@ absl::Status KnowledgeBase::LoadMonitor(bool from_history) {
         if (!motion.ok()) return motion.status();
         rest = motion->trajectory().At(ontology::kTimeMax);
       }
+      const TimeNs begin =
+          v.record.version > 1 ? ExistsFrom(v.entity.id).value_or(v.valid_from) : v.valid_from;
       if (auto s = monitor_->AddEntity(v.entity.id, v.entity.concept_name, **std::move(solid),
-                                       rest);
+                                       rest, begin);
           !s.ok()) {
         return s;
       }

@@ -19,6 +19,49 @@ namespace qstrr::reasoner {
 using ontology::FormatTime;
 using ontology::TimeNs;
 
+std::optional<TimeNs> KnowledgeBase::ExistsFrom(const std::string& id) const {
+  auto history = store_->EntityHistory(id, {});
+  if (!history.ok()) return std::nullopt;
+  std::optional<TimeNs> begin;
+  for (const ontology::EntityVersion& v : *history) {
+    if (!v.deleted && (!begin || v.valid_from < *begin)) begin = v.valid_from;
+  }
+  return begin;
+}
+
+absl::StatusOr<ontology::EntityVersion> KnowledgeBase::CorrectValidFrom(const std::string& id,
+                                                                        TimeNs valid_from) {
+  if (auto s = ontology::ValidateId(id); !s.ok()) return ontology::WithField("id", s);
+  absl::MutexLock lock(&monitor_mutex_);
+  ontology::DerivedFacts derived;
+  bool moved = false;
+  if (options_.monitor && monitor_->Contains(id)) {
+    if (valid_from < monitor_->horizon()) {
+      Log("monitor: a valid_from correction reaches before the correction window: replaying the "
+          "history");
+      if (auto s = LoadMonitor(/*from_history=*/true); !s.ok()) return s;
+    }
+    auto exists = ExistsFrom(id);
+    if (exists && valid_from < *exists) {
+      absl::ReaderMutexLock ontology(&mutex_);
+      auto update = monitor_->ExistedFrom(id, valid_from);
+      if (!update.ok()) return update.status();
+      moved = true;
+      went_back_ = update->went_back;
+      AddDerived(*update, &derived);
+    }
+  }
+  std::optional<ontology::EntityVersion> version;
+  auto record_time = Commit(moved, &derived, [&]() -> absl::StatusOr<TimeNs> {
+    auto v = store_->CorrectValidFrom(id, valid_from, derived);
+    if (!v.ok()) return v.status();
+    version = *std::move(v);
+    return version->record.record_time;
+  });
+  if (!record_time.ok()) return record_time.status();
+  return *std::move(version);
+}
+
 absl::Status KnowledgeBase::HistoryFor(const PoseCorrections& batch, bool correction) {
   if (!monitor_->NeedsHistory(batch, correction)) return absl::OkStatus();
   Log("monitor: a correction reaches before the correction window: replaying the history");
@@ -41,7 +84,11 @@ void KnowledgeBase::MonitorEntity(const ontology::EntityVersion& version) {
     (void)monitor_->UpdateSolid(version.entity.id, **std::move(solid));
     return;
   }
-  (void)monitor_->AddEntity(version.entity.id, version.entity.concept_name, **std::move(solid));
+  // It exists from its earliest version on (the one given, for one just created).
+  TimeNs begin = version.valid_from;
+  if (version.record.version > 1) begin = ExistsFrom(version.entity.id).value_or(begin);
+  (void)monitor_->AddEntity(version.entity.id, version.entity.concept_name, **std::move(solid),
+                            geometry::Pose::Identity(), begin);
   // Given a shape after it was attached, or after what hangs on it was: attach them now (their
   // pairs begin at the next update, as a new entity's do).
   std::vector<AttachmentInfo> mine;
@@ -300,7 +347,9 @@ absl::StatusOr<std::vector<KnowledgeBase::OpiOutcome>> KnowledgeBase::IngestOpis
         if (auto s = monitor_->UpdateSolid(r.entity.id, std::move(solid)); !s.ok()) return s;
       } else {
         r.entity.id = ontology::GenerateId(r.entity.concept_name);
-        if (auto s = monitor_->AddEntity(r.entity.id, r.entity.concept_name, std::move(solid));
+        // A new object exists from when it was observed (its first version's valid_from).
+        if (auto s = monitor_->AddEntity(r.entity.id, r.entity.concept_name, std::move(solid),
+                                         geometry::Pose::Identity(), r.observed);
             !s.ok()) {
           return s;
         }

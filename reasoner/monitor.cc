@@ -21,13 +21,14 @@ constexpr Instant kAlways = std::numeric_limits<Instant>::min();
 }  // namespace
 
 struct Monitor::Entity {
-  Entity(std::string id, std::string concept_name, geometry::Solid solid, Pose rest)
+  Entity(std::string id, std::string concept_name, geometry::Solid solid, Pose rest, Instant begin)
       : id(std::move(id)),
         concept_name(std::move(concept_name)),
         solid(std::move(solid)),
         radius(geometry::Radius(this->solid.bounds())),
         rest(rest),
-        motion(rest) {}
+        motion(rest),
+        begin(begin) {}
 
   std::string id;
   std::string concept_name;
@@ -35,6 +36,7 @@ struct Monitor::Entity {
   double radius = 0;
   Pose rest;
   geometry::Trajectory motion;  // stable address: children point to it
+  Instant begin;                // it exists from then: no relation of it before
   Entity* parent = nullptr;
   std::vector<Entity*> children;
   Pose offset;
@@ -62,11 +64,11 @@ Monitor::Monitor(const ontology::Ontology* ontology, MonitorOptions options)
 Monitor::~Monitor() = default;
 
 absl::Status Monitor::AddEntity(const std::string& id, const std::string& concept_name,
-                                geometry::Solid solid, Pose pose) {
+                                geometry::Solid solid, Pose pose, Instant begin) {
   if (entities_.contains(id)) {
     return absl::AlreadyExistsError(absl::StrCat("the monitor follows '", id, "' already"));
   }
-  auto e = std::make_unique<Entity>(id, concept_name, std::move(solid), pose);
+  auto e = std::make_unique<Entity>(id, concept_name, std::move(solid), pose, begin);
   e->handle = by_handle_.size();
   if (auto s = static_index_.Insert(e->handle, geometry::Transformed(e->solid.bounds(), pose));
       !s.ok()) {
@@ -354,6 +356,8 @@ absl::StatusOr<MonitorUpdate> Monitor::FollowMoved(
         }
       }
       const Instant to = std::min(Newest(*a), Newest(*b));
+      // Nothing is derived before both exist.
+      from = std::max({from, a->begin, b->begin});
       if (to == kForever || from == kAlways || from >= to) continue;
       // Apart at the start and too far for the motion of either to close the gap: DC all along.
       if (p == pairs_.end() || p->second->current == Rcc8::kDC) {
@@ -696,6 +700,27 @@ absl::StatusOr<MonitorUpdate> Monitor::Refollow(
   return update;
 }
 
+absl::StatusOr<MonitorUpdate> Monitor::ExistedFrom(const std::string& id, Instant begin) {
+  auto it = entities_.find(id);
+  if (it == entities_.end()) {
+    return absl::NotFoundError(absl::StrCat("the monitor does not follow '", id, "'"));
+  }
+  Entity& e = *it->second;
+  if (begin > e.begin) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "'", id, "' exists from ", e.begin, " ns: its existence is only moved back"));
+  }
+  if (begin == e.begin) return MonitorUpdate{};
+  e.begin = begin;
+  absl::flat_hash_map<const Entity*, Instant> changed;
+  std::vector<Entity*> order;
+  for (Entity* m : Subtree(e)) {
+    changed[m] = begin;
+    order.push_back(m);
+  }
+  return Refollow(changed, order);
+}
+
 absl::StatusOr<Monitor::Arrival> Monitor::Arrive(const std::string& id, Instant t) {
   auto it = entities_.find(id);
   if (it == entities_.end()) {
@@ -718,6 +743,8 @@ absl::StatusOr<Monitor::Arrival> Monitor::Arrive(const std::string& id, Instant 
     if (other->indexed) others.insert(other);
   }
   others.erase(&e);
+  // Nothing is related to what does not exist yet.
+  absl::erase_if(others, [t, &e](const Entity* o) { return o->begin > t || e.begin > t; });
   std::vector<Entity*> sorted(others.begin(), others.end());
   std::sort(sorted.begin(), sorted.end(),
             [](const Entity* x, const Entity* y) { return x->id < y->id; });

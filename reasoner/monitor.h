@@ -79,10 +79,17 @@ class Monitor {
   Monitor(const ontology::Ontology* ontology, MonitorOptions options);
   ~Monitor();
 
-  // Adds an entity with its solid, static at `pose` until samples come. ALREADY_EXISTS for a
-  // known id. Its relations to the others start at the first update that involves it.
+  // Adds an entity with its solid, static at `pose` until samples come, existing from `begin`
+  // (no relation of it is derived before). ALREADY_EXISTS for a known id. Its relations to the
+  // others start at the first update that involves it.
   absl::Status AddEntity(const std::string& id, const std::string& concept_name,
-                         geometry::Solid solid, geometry::Pose pose = geometry::Pose::Identity());
+                         geometry::Solid solid, geometry::Pose pose = geometry::Pose::Identity(),
+                         Instant begin = std::numeric_limits<Instant>::min());
+  // The entity existed from `begin` after all, before what the monitor was told (its
+  // valid_from was corrected): its pairs are followed again from there (`rewound` names those
+  // whose facts after it the update's replace). NOT_FOUND for an unknown id;
+  // FAILED_PRECONDITION for a begin after the one known (existence is only moved back).
+  absl::StatusOr<MonitorUpdate> ExistedFrom(const std::string& id, Instant begin);
   bool Contains(const std::string& id) const;
   // The newest instant of its motion (its own samples, or its parent's); nullopt for an
   // unknown id or an entity at rest.

@@ -86,6 +86,21 @@ grpc::Status EntityService::DeleteEntity(grpc::ServerContext*, const v1::DeleteE
   return grpc::Status::OK;
 }
 
+grpc::Status EntityService::CorrectValidFrom(grpc::ServerContext*,
+                                             const v1::CorrectValidFromRequest* r,
+                                             v1::Entity* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
+  if (!r->has_valid_from()) {
+    return ToGrpcStatus(absl::InvalidArgumentError("valid_from: required"));
+  }
+  auto valid_from = ValidTime(true, r->valid_from(), "valid_from");
+  if (!valid_from.ok()) return ToGrpcStatus(valid_from.status());
+  auto v = kb_->CorrectValidFrom(r->id(), *valid_from);
+  if (!v.ok()) return ToGrpcStatus(v.status());
+  ToProto(*v, out);
+  return grpc::Status::OK;
+}
+
 grpc::Status EntityService::GetEntity(grpc::ServerContext*, const v1::GetEntityRequest* r,
                                       v1::Entity* out) {
   if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;

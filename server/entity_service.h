@@ -22,6 +22,8 @@ class EntityService final : public v1::EntityService::Service {
                             v1::Entity*) override;
   grpc::Status DeleteEntity(grpc::ServerContext*, const v1::DeleteEntityRequest*,
                             v1::DeleteEntityResponse*) override;
+  grpc::Status CorrectValidFrom(grpc::ServerContext*, const v1::CorrectValidFromRequest*,
+                                v1::Entity*) override;
   grpc::Status GetEntity(grpc::ServerContext*, const v1::GetEntityRequest*, v1::Entity*) override;
   grpc::Status ListEntities(grpc::ServerContext*, const v1::ListEntitiesRequest*,
                             v1::ListEntitiesResponse*) override;

@@ -128,19 +128,18 @@ absl::Status InsertVersion(Connection& db, int64_t key, const EntityVersion& v) 
 // DeleteEntity; `next_version` is set to the number the new version gets.
 absl::StatusOr<EntityVersion> CurrentForChange(Connection& db, int64_t key, const std::string& id,
                                                TimeNs valid_from, int64_t& next_version) {
-  auto stmt = db.Prepare(
-      "SELECT MAX(version), (SELECT valid_from FROM entity_versions "
-      "WHERE entity_key = ?1 AND version = 1) FROM entity_versions WHERE entity_key = ?1");
+  auto stmt = db.Prepare("SELECT MAX(version) FROM entity_versions WHERE entity_key = ?1");
   if (!stmt.ok()) return stmt.status();
   (*stmt)->Bind(1, key);
   auto row = (*stmt)->Step();
   if (!row.ok()) return row.status();
   next_version = (*stmt)->Int(0) + 1;
-  TimeNs created = (*stmt)->Int(1);
-  if (valid_from < created) {
+  auto created = internal::ExistsFrom(db, key, kTimeMax);
+  if (!created.ok()) return created.status();
+  if (valid_from < *created) {
     return absl::FailedPreconditionError(
         absl::StrCat("valid_time ", FormatTime(valid_from), " is before entity '", id,
-                     "' was created (it exists from ", FormatTime(created), ")"));
+                     "' was created (it exists from ", FormatTime(*created), ")"));
   }
   auto current = VersionAt(db, key, id, valid_from, kTimeMax);
   if (!current.ok()) return current.status();
@@ -216,6 +215,31 @@ absl::StatusOr<EntityVersion> SqliteStore::UpdateEntity(
   });
   if (!s.ok()) return s;
   return next;
+}
+
+absl::StatusOr<EntityVersion> SqliteStore::CorrectValidFrom(
+    const std::string& id, TimeNs valid_from, const ontology::DerivedFacts& derived) {
+  absl::StatusOr<EntityVersion> earlier;
+  absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {
+    auto key = internal::EntityKey(db, id, kTimeMax);
+    if (!key.ok()) return key.status();
+    auto exists = internal::ExistsFrom(db, *key, kTimeMax);
+    if (!exists.ok()) return exists.status();
+    if (valid_from >= *exists) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          "entity '", id, "' exists from ", FormatTime(*exists), ", not after ",
+          FormatTime(valid_from), ": its valid_from can only be corrected to an earlier time"));
+    }
+    int64_t version = 0;
+    earlier = CurrentForChange(db, *key, id, *exists, version);
+    if (!earlier.ok()) return earlier.status();
+    earlier->valid_from = valid_from;
+    earlier->record = {record_time, version};
+    if (auto r = InsertVersion(db, *key, *earlier); !r.ok()) return r;
+    return internal::WriteDerived(db, derived, record_time);
+  });
+  if (!s.ok()) return s;
+  return earlier;
 }
 
 absl::StatusOr<EntityVersion> SqliteStore::DeleteEntity(const std::string& id, TimeNs valid_from) {

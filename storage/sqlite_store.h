@@ -59,6 +59,9 @@ class SqliteStore final : public ontology::Store {
 
   absl::StatusOr<ontology::EntityVersion> CreateEntity(const ontology::Entity& entity,
                                                        ontology::TimeNs valid_from) override;
+  absl::StatusOr<ontology::EntityVersion> CorrectValidFrom(
+      const std::string& id, ontology::TimeNs valid_from,
+      const ontology::DerivedFacts& derived) override;
   absl::StatusOr<ontology::EntityVersion> UpdateEntity(
       const std::string& id, ontology::TimeNs valid_from,
       const std::function<absl::Status(ontology::Entity&)>& update) override;

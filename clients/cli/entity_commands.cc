@@ -162,6 +162,21 @@ int RunDelete(Context& ctx, const ParsedArgs& args) {
   return kExitOk;
 }
 
+int RunCorrectFrom(Context& ctx, const ParsedArgs& args) {
+  ArgReader r(&args);
+  qstrr::v1::CorrectValidFromRequest req;
+  req.set_id(r.Positional(0));
+  if (auto t = r.Time("--valid-time")) *req.mutable_valid_from() = *t;
+  if (!r.ok()) return ctx.UsageError(r.status());
+  if (!req.has_valid_from()) return ctx.UsageError(absl::InvalidArgumentError("--valid-time is required"));
+  Entity resp;
+  auto stub = Stub(ctx);
+  if (auto s = Call(ctx, *stub, &EntityService::Stub::CorrectValidFrom, req, &resp); !s.ok()) {
+    return ctx.RpcError(s);
+  }
+  return PrintOne(ctx, resp);
+}
+
 int RunGet(Context& ctx, const ParsedArgs& args) {
   ArgReader r(&args);
   qstrr::v1::GetEntityRequest req;
@@ -279,6 +294,11 @@ std::vector<CommandSpec> EntityCommands() {
       {"entity", "delete", "ID", 1, 1,
        {{"--valid-time", "T", "when it ceased to exist (default: now)"}},
        "delete an entity (a tombstone: its history stays)", "", RunDelete},
+      {"entity", "correct-from", "ID", 1, 1,
+       {{"--valid-time", "T", "when it really began to exist: before its present beginning"}},
+       "correct when an entity began to exist to an earlier time (a new version; what follows "
+       "from it is derived again)",
+       "", RunCorrectFrom},
       {"entity", "get", "ID", 1, 1, {at, AsOfFlag()}, "print one entity", "", RunGet},
       {"entity", "list", "", 0, 0,
        {{"--concept", "C", "only entities of C or a subconcept"},

@@ -259,6 +259,15 @@ class Client(ReasoningMixin, EventsMixin, MotionMixin, IngestMixin):
         r = self._call(self.entity_stub.DeleteEntity, req, "DeleteEntity")
         return types.Record.from_proto(r.record)
 
+    def correct_valid_from(self, id, valid_from):  # noqa: A002
+        """The entity existed from ``valid_from``, earlier than recorded: a new version from then
+        (reads as of before see the old beginning), with the relations and events that follow
+        derived again. FAILED_PRECONDITION for a time not before its present beginning."""
+        req = entity_pb2.CorrectValidFromRequest(id=id)
+        _time.set_time(req, "valid_from", valid_from)
+        return types.Entity.from_proto(
+            self._call(self.entity_stub.CorrectValidFrom, req, "CorrectValidFrom"))
+
     def get_entity(self, id, at=None, as_of=None):  # noqa: A002
         """The entity as it was at valid time ``at`` (default: its latest version), as the
         knowledge base knew it at record time ``as_of`` (default: now). NOT_FOUND for an unknown
