@@ -1,6 +1,12 @@
 #include "server/entity_service.h"
 
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
+#include "absl/strings/strip.h"
 #include "ontology/limits.h"
 #include "server/convert.h"
 #include "server/request_limits.h"
@@ -17,6 +23,31 @@ absl::StatusOr<TimeNs> ValidTime(bool has, const google::protobuf::Timestamp& t,
                                  absl::string_view field) {
   if (!has) return kTimeMax;
   return FromProto(t, field);
+}
+
+// A status about the entity at `index` of a batch, named by its path in the request: the
+// conversion's and the knowledge base's "entity.shape.box: ..." (the knowledge base prefixes
+// "entities[i]: ") become "entities[i].shape.box: ...".
+absl::Status AtIndex(int index, const absl::Status& s) {
+  const std::string at = absl::StrCat("entities[", index, "]");
+  absl::string_view message = s.message();
+  absl::ConsumePrefix(&message, absl::StrCat(at, ": "));
+  if (absl::ConsumePrefix(&message, "entity.")) {
+    return absl::Status(s.code(), absl::StrCat(at, ".", message));
+  }
+  return absl::Status(s.code(), absl::StrCat(at, ": ", message));
+}
+
+// The index a knowledge-base error of a batch names ("entities[i]: ..."); -1 for none.
+int IndexOf(const absl::Status& s) {
+  absl::string_view message = s.message();
+  int index = -1;
+  if (!absl::ConsumePrefix(&message, "entities[")) return -1;
+  const std::size_t end = message.find(']');
+  if (end == absl::string_view::npos || !absl::SimpleAtoi(message.substr(0, end), &index)) {
+    return -1;
+  }
+  return index;
 }
 
 }  // namespace
@@ -38,6 +69,43 @@ grpc::Status EntityService::CreateEntity(grpc::ServerContext*, const v1::CreateE
   auto created = kb_->CreateEntity(*std::move(entity), *valid_from);
   if (!created.ok()) return ToGrpcStatus(created.status());
   ToProto(*created, out);
+  return grpc::Status::OK;
+}
+
+grpc::Status EntityService::CreateEntities(grpc::ServerContext*,
+                                           const v1::CreateEntitiesRequest* r,
+                                           v1::CreateEntitiesResponse* out) {
+  if (r->entities_size() > kMaxEntitiesPerBatch) {
+    return ToGrpcStatus(absl::ResourceExhaustedError(absl::StrCat(
+        "entities: ", r->entities_size(), " in one request; at most ", kMaxEntitiesPerBatch)));
+  }
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
+  for (int i = 0; i < r->entities_size(); ++i) {
+    if (auto s = CheckShapeSize(r->entities(i).shape(), shape_limits_,
+                                absl::StrCat("entities[", i, "].shape"));
+        !s.ok()) {
+      return ToGrpcStatus(s);
+    }
+  }
+  auto valid_from = ValidTime(r->has_valid_time(), r->valid_time(), "valid_time");
+  if (!valid_from.ok()) return ToGrpcStatus(valid_from.status());
+  std::vector<ontology::Entity> entities;
+  entities.reserve(r->entities_size());
+  for (int i = 0; i < r->entities_size(); ++i) {
+    auto entity = FromProto(r->entities(i));
+    if (!entity.ok()) return ToGrpcStatus(AtIndex(i, entity.status()));
+    entities.push_back(*std::move(entity));
+  }
+  auto created = kb_->CreateEntitiesAndRelations(std::move(entities), *valid_from, {});
+  if (!created.ok()) {
+    const int i = IndexOf(created.status());
+    return ToGrpcStatus(i < 0 ? created.status() : AtIndex(i, created.status()));
+  }
+  out->mutable_entities()->Reserve(created->entities.size());
+  for (ontology::EntityVersion& v : created->entities) {
+    v.entity.shape = {};  // the request has them; GetEntity reads one back
+    ToProto(v, out->add_entities());
+  }
   return grpc::Status::OK;
 }
 

@@ -9,15 +9,20 @@
 
 namespace qstrr::server {
 
+// The most entities one CreateEntities request may hold (docs/api.md, "Limits").
+inline constexpr int kMaxEntitiesPerBatch = 10'000;
+
 class EntityService final : public v1::EntityService::Service {
  public:
-  // `kb` is borrowed and outlives the service.
   // `kb` and `tokens` are borrowed and outlive the service.
   EntityService(reasoner::KnowledgeBase* kb, const PageTokens* tokens, ShapeLimits shape_limits)
       : kb_(kb), tokens_(tokens), shape_limits_(shape_limits) {}
 
   grpc::Status CreateEntity(grpc::ServerContext*, const v1::CreateEntityRequest*,
                             v1::Entity*) override;
+  // All or nothing in one transaction; errors name the entity by its index (entities[i].field).
+  grpc::Status CreateEntities(grpc::ServerContext*, const v1::CreateEntitiesRequest*,
+                              v1::CreateEntitiesResponse*) override;
   grpc::Status UpdateEntity(grpc::ServerContext*, const v1::UpdateEntityRequest*,
                             v1::Entity*) override;
   grpc::Status DeleteEntity(grpc::ServerContext*, const v1::DeleteEntityRequest*,
