@@ -49,6 +49,25 @@ def _parents(value):
     return tuple(value)
 
 
+def _entity_proto(concept, id=None, label=None, shape=None, mass=None,  # noqa: A002
+                  center_of_mass=None, inertia=None, material=None, friction=None,
+                  restitution=None, attributes=None):
+    """A qstrr.v1.Entity from create_entity's keywords."""
+    loose = dict(mass=mass, center_of_mass=center_of_mass, inertia=inertia,
+                 material=material, friction=friction, restitution=restitution)
+    loose = {k: v for k, v in loose.items() if v is not None}
+    if attributes is not None and loose:
+        raise TypeError("give physical attributes as keywords or as attributes=, not both")
+    attrs = types.Attributes.of(attributes) if attributes is not None else (
+        types.Attributes(**loose) if loose else None)
+    e = entity_pb2.Entity(id=id or "", concept_name=concept, label=label or "")
+    if attrs is not None:
+        attrs.to_proto(e.attributes)
+    if shape is not None:
+        e.shape.CopyFrom(shape)
+    return e
+
+
 def _read(request, as_of):
     _time.set_time(request.read, "as_of", as_of)
     return request
@@ -202,22 +221,38 @@ class Client(ReasoningMixin, EventsMixin, MotionMixin, IngestMixin):
         PhysicalAttributes message), not both. ``valid_time`` is when it began to exist (default:
         the record time). Returns the stored Entity. ALREADY_EXISTS for a used id.
         """
-        loose = dict(mass=mass, center_of_mass=center_of_mass, inertia=inertia,
-                     material=material, friction=friction, restitution=restitution)
-        loose = {k: v for k, v in loose.items() if v is not None}
-        if attributes is not None and loose:
-            raise TypeError("give physical attributes as keywords or as attributes=, not both")
-        attrs = types.Attributes.of(attributes) if attributes is not None else (
-            types.Attributes(**loose) if loose else None)
-        e = entity_pb2.Entity(id=id or "", concept_name=concept, label=label or "")
-        if attrs is not None:
-            attrs.to_proto(e.attributes)
-        if shape is not None:
-            e.shape.CopyFrom(shape)
+        e = _entity_proto(concept, id=id, label=label, shape=shape, mass=mass,
+                          center_of_mass=center_of_mass, inertia=inertia, material=material,
+                          friction=friction, restitution=restitution, attributes=attributes)
         req = entity_pb2.CreateEntityRequest(entity=e)
         _time.set_time(req, "valid_time", valid_time)
         return types.Entity.from_proto(self._call(self.entity_stub.CreateEntity, req,
                                                   "CreateEntity"))
+
+    def create_entities(self, entities, valid_time=None):
+        """Creates many entities in one call and one transaction: all of them, or none.
+
+        Each item is a dict of create_entity's keywords (``{"concept": "Room", "id": "r1",
+        "shape": qstrr.box(...)}``) or a qstrr.v1.Entity message. ``valid_time`` is when they all
+        began to exist (default: the record time). At most 10,000 a call (RESOURCE_EXHAUSTED
+        above). Returns the created Entities in the order given, without their shapes (``shape``
+        is None; get_entity reads one back). A refusal names the entity as ``entities[i]``.
+        """
+        req = entity_pb2.CreateEntitiesRequest()
+        for i, item in enumerate(entities):
+            if isinstance(item, entity_pb2.Entity):
+                req.entities.append(item)
+            elif isinstance(item, dict):
+                try:
+                    req.entities.append(_entity_proto(**item))
+                except TypeError as e:
+                    raise TypeError(f"create_entities: entities[{i}]: {e}") from None
+            else:
+                raise TypeError(f"create_entities: entities[{i}] is a {type(item).__name__}, "
+                                "not a dict or a qstrr.v1.Entity")
+        _time.set_time(req, "valid_time", valid_time)
+        resp = self._call(self.entity_stub.CreateEntities, req, "CreateEntities")
+        return [types.Entity.from_proto(e) for e in resp.entities]
 
     def update_entity(self, id, concept=_UNSET, label=_UNSET, shape=_UNSET,  # noqa: A002
                       attributes=_UNSET, valid_time=None):
