@@ -31,6 +31,8 @@ add_library(qstrr_cli STATIC
   command_line.cc
   command_line.h
   entity_commands.cc
+  entity_jsonl.cc
+  entity_jsonl.h
   event_commands.cc
   coverage_chart.cc
   coverage_command.cc
@@ -67,5 +69,5 @@ add_executable(qstrr main.cc)
 target_link_libraries(qstrr PRIVATE qstrr_cli absl::strings)
 
 qstrr_add_test(NAME qstrr_cli_test
-  SOURCES command_line_test.cc point_cloud_io_test.cc shape_flags_test.cc values_test.cc
+  SOURCES command_line_test.cc entity_jsonl_test.cc point_cloud_io_test.cc shape_flags_test.cc values_test.cc
   LIBS qstrr_cli)

@@ -1,9 +1,14 @@
 // qstrr entity ...: the instance base's entities (EntityService).
+#include <filesystem>
+#include <fstream>
 #include <iostream>
+#include <regex>
 
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
+#include "absl/strings/numbers.h"
 #include "clients/cli/command.h"
+#include "clients/cli/entity_jsonl.h"
 #include "clients/cli/output.h"
 #include "clients/cli/shape_flags.h"
 #include "clients/cli/values.h"
@@ -93,6 +98,91 @@ int RunCreate(Context& ctx, const ParsedArgs& args) {
     return ctx.RpcError(s);
   }
   return PrintOne(ctx, resp);
+}
+
+// The input line of the entity a refused batch's error names ("entities[K]..."), as
+// " (FILE:LINE)"; the batch's lines when it names none.
+std::string WhereInInput(const std::string& message, const std::vector<int>& lines,
+                         const std::string& name) {
+  static const std::regex kEntity(R"(entities\[(\d+)\])");
+  std::smatch m;
+  size_t k = 0;
+  if (std::regex_search(message, m, kEntity) && absl::SimpleAtoi(m[1].str(), &k) &&
+      k < lines.size()) {
+    return absl::StrCat(" (", name, ":", lines[k], ")");
+  }
+  if (lines.size() == 1) return absl::StrCat(" (", name, ":", lines.front(), ")");
+  return absl::StrCat(" (the batch of ", name, " lines ", lines.front(), "-", lines.back(), ")");
+}
+
+// Reads the whole file first (a line that does not parse sends nothing), then creates the
+// entities in batches, each one CreateEntities call: all or nothing per batch.
+int RunImport(Context& ctx, const ParsedArgs& args) {
+  ArgReader r(&args);
+  const std::string path = r.Positional(0);
+  const std::string name = path == "-" ? "<stdin>" : path;
+  const int64_t batch_size = r.Int("--batch", 1, 10000).value_or(1000);
+  qstrr::v1::CreateEntitiesRequest prototype;
+  if (auto t = r.Time("--valid-time")) *prototype.mutable_valid_time() = *t;
+  std::ifstream file;
+  if (r.ok() && path != "-") {
+    file.open(path);
+    if (!file) r.Fail(absl::StrCat("cannot open ", path));
+  }
+  if (!r.ok()) return ctx.UsageError(r.status());
+  std::istream& in = path == "-" ? std::cin : file;
+  const std::string mesh_dir =
+      path == "-" ? "" : std::filesystem::path(path).parent_path().string();
+
+  std::vector<Entity> entities;
+  std::vector<int> lines;  // the line of each entity
+  std::string text;
+  for (int number = 1; std::getline(in, text); ++number) {
+    Entity e;
+    absl::StatusOr<bool> parsed = ParseEntityLine(text, mesh_dir, &e);
+    if (!parsed.ok()) {
+      std::cerr << "qstrr: " << name << ":" << number << ": " << parsed.status().message()
+                << " (nothing sent)\n";
+      return kExitUsage;
+    }
+    if (!*parsed) continue;
+    entities.push_back(std::move(e));
+    lines.push_back(number);
+  }
+  if (in.bad()) {
+    std::cerr << "qstrr: cannot read " << name << " (nothing sent)\n";
+    return kExitUsage;
+  }
+
+  auto stub = Stub(ctx);
+  qstrr::v1::CreateEntitiesResponse all;
+  int64_t batches = 0;
+  for (size_t begin = 0; begin < entities.size(); begin += batch_size) {
+    const size_t end = std::min(entities.size(), begin + static_cast<size_t>(batch_size));
+    qstrr::v1::CreateEntitiesRequest req = prototype;
+    for (size_t i = begin; i < end; ++i) *req.add_entities() = std::move(entities[i]);
+    qstrr::v1::CreateEntitiesResponse resp;
+    if (auto s = Call(ctx, *stub, &EntityService::Stub::CreateEntities, req, &resp); !s.ok()) {
+      if (begin > 0) {
+        std::cerr << "qstrr: created " << begin << " entities (lines " << lines.front() << "-"
+                  << lines[begin - 1] << ") in " << batches << " batch"
+                  << (batches == 1 ? "" : "es") << "; not the rest\n";
+      }
+      const std::vector<int> batch_lines(lines.begin() + begin, lines.begin() + end);
+      return ctx.RpcError(grpc::Status(
+          s.error_code(), s.error_message() + WhereInInput(s.error_message(), batch_lines, name)));
+    }
+    ++batches;
+    for (Entity& e : *resp.mutable_entities()) *all.add_entities() = std::move(e);
+  }
+  if (ctx.json()) {
+    PrintJson(all, std::cout);
+  } else {
+    std::cout << "created " << all.entities_size() << " entit"
+              << (all.entities_size() == 1 ? "y" : "ies") << " in " << batches << " batch"
+              << (batches == 1 ? "" : "es") << "\n";
+  }
+  return kExitOk;
 }
 
 int RunUpdate(Context& ctx, const ParsedArgs& args) {
@@ -265,6 +355,21 @@ std::vector<CommandSpec> EntityCommands() {
                      ShapeFlags()),
               AttributeFlags()),
        "create an entity and print it", shapes_doc, RunCreate},
+      {"entity", "import", "FILE|-", 1, 1,
+       {{"--batch", "N", "entities per request, each all or nothing (default 1000, at most 10000)"},
+        {"--valid-time", "T", "when they began to exist (default: now)"}},
+       "create the entities of a JSON-lines file, in batches",
+       "One entity a line, a JSON object: \"id\", \"concept\" (required), \"label\", one shape "
+       "(\"box\": [minx,miny,minz,maxx,maxy,maxz], \"oriented_box\": [cx,cy,cz,qw,qx,qy,qz,hx,hy,"
+       "hz], \"mesh\": \"FILE\" relative to the file's folder, or \"shape\": a qstrr.v1.Shape), "
+       "\"mass\", \"center_of_mass\", \"inertia\", \"material\", \"friction\", "
+       "\"restitution\". Blank lines and lines starting with '#' are skipped:\n"
+       "  {\"id\": \"room-1\", \"concept\": \"Room\", \"box\": [0, 0, 0, 4, 3, 2.5]}\n"
+       "The whole file is read first: a line that does not parse sends nothing (exit 2, naming "
+       "FILE:LINE). Each batch is one CreateEntities call, created in one transaction; a refused "
+       "batch creates nothing, the batches before it stay. Prints the count (--json: one "
+       "qstrr.v1.CreateEntitiesResponse with every entity created).",
+       RunImport},
       {"entity", "update", "ID", 1, 1,
        Concat(Concat({{"--concept", "C", "a new concept"},
                       {"--label", "LABEL", "a new label"},

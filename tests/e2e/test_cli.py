@@ -81,6 +81,7 @@ ALL_COMMANDS = [
     "health", "ontology get", "ontology export", "ontology concepts", "ontology concept",
     "ontology is-a", "ontology relations", "ontology relation", "ontology events",
     "ontology add-concept", "ontology add-relation", "ontology add-event", "entity create",
+    "entity import",
     "entity update", "entity delete", "entity get", "entity list", "entity history",
     "pose append", "pose stream", "pose get", "pose list", "relation assert",
     "relation retract", "relation list",

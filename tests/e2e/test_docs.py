@@ -160,7 +160,35 @@ def write_cloud(path, points):
                     "".join(f"{x:.3f} {y:.3f} {z:.3f}\n" for x, y, z in points))
 
 
+SHOWN_FILE = re.compile(r"`([\w.-]+\.\w+)`:$")
+
+
+def shown_files(page):
+    """The files a page shows whole: a paragraph ending in "`NAME.EXT`:" and the indented block
+    after it, as {name: text}, so that the commands run on what the docs show."""
+    files = {}
+    lines = (REPO_ROOT / page).read_text().splitlines()
+    for i, line in enumerate(lines):
+        m = SHOWN_FILE.search(line)
+        if not m:
+            continue
+        j = i + 1
+        while j < len(lines) and not lines[j].strip():
+            j += 1
+        block = []
+        while j < len(lines) and (lines[j].startswith("    ") or not lines[j].strip()):
+            block.append(lines[j][4:])
+            j += 1
+        while block and not block[-1].strip():
+            block.pop()
+        files[m.group(1)] = "".join(b + "\n" for b in block)
+    return files
+
+
 def make_files(d):
+    for page in PAGES:
+        for name, text in shown_files(page).items():
+            (d / name).write_text(text)
     write_mesh(d / "hall.off", (0, 0, 0), (20, 12, 4))
     write_mesh(d / "bag.ply", (5, 5, 0), (5.4, 5.3, 0.5))
     write_mesh(d / "a.obj", (0, 0, 0), (1, 1, 1))
