@@ -19,3 +19,6 @@ target_link_libraries(ingest_bench PRIVATE qstrr_server qstrr_ingest qstrr_geome
 
 add_executable(restart_bench restart_bench.cc)
 target_link_libraries(restart_bench PRIVATE qstrr_server benchmark::benchmark)
+
+add_executable(building_scale_bench building_scale_bench.cc)
+target_link_libraries(building_scale_bench PRIVATE qstrr_server benchmark::benchmark)
