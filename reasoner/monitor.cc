@@ -322,19 +322,48 @@ absl::StatusOr<MonitorUpdate> Monitor::FollowMoved(
     auto it = before.find(e);
     return it != before.end() ? it->second : Newest(*e);
   };
+  // The moving entities by id: the same input gives the same output, in the same order.
+  std::vector<Entity*> moving(moving_.begin(), moving_.end());
+  std::sort(moving.begin(), moving.end(),
+            [](const Entity* x, const Entity* y) { return x->id < y->id; });
+  // Not every moving entity for every moved one (quadratic in the robots): a pair never
+  // followed begins at or after `earliest` (the earliest newest instant before the update) and
+  // ends by the newest instant of both, so its reach boxes lie within the boxes `swept` holds
+  // for each unattached sampled entity, and when those are apart the pair is DC all along (the
+  // test below) and is skipped here. Pairs followed before (partners), attached entities and
+  // corrections (restarts) go on to the test as before.
+  Instant earliest = kForever;
+  for (const auto& [m, prev] : moved) earliest = std::min(earliest, prev);
+  const bool prefilter = restarts.empty() && earliest != kAlways && earliest != kForever;
+  absl::flat_hash_map<const Entity*, geometry::Aabb> swept;
+  if (prefilter) {
+    for (Entity* e : moving) {
+      const Instant newest = Newest(*e);
+      if (e->parent != nullptr || !e->motion.sampled() || newest == kForever) continue;
+      if (newest <= earliest) {
+        swept[e] = geometry::Aabb{};  // empty: no pair of it without a frontier moves on
+        continue;
+      }
+      // A millimetre more for rounding: the boxes only pick the pairs to test.
+      swept[e] = Reach(*e, earliest, newest).Inflated(options_.track.tolerance + 1e-3);
+    }
+  }
+  auto may_meet = [&](const Entity* m, const Entity* other) {
+    if (!prefilter || m->partners.contains(other->id)) return true;
+    auto a = swept.find(m), b = swept.find(other);
+    if (a == swept.end() || b == swept.end()) return true;
+    return a->second.Intersects(b->second);  // never with an empty one
+  };
   // Motions are up to date: own samples were appended in place, and an attached motion reads
   // its parent's through a pointer.
   for (const auto& [m, prev] : moved) {
     const Instant to_m = Newest(*m);
-    // Candidates: whatever is not static, and the static entities within the motion's reach
-    // since its previous newest sample (before that every pair with them was followed).
+    // Candidates: the moving entities it may meet, and the static entities within the motion's
+    // reach since its previous newest sample (before that every pair with them was followed).
     std::vector<Entity*> candidates;
-    for (Entity* other : moving_) {
-      if (other != m) candidates.push_back(other);
+    for (Entity* other : moving) {
+      if (other != m && may_meet(m, other)) candidates.push_back(other);
     }
-    // By id: the same input gives the same output, in the same order.
-    std::sort(candidates.begin(), candidates.end(),
-              [](const Entity* x, const Entity* y) { return x->id < y->id; });
     if (to_m != kForever) {
       std::vector<geometry::SpatialIndex::Handle> near;
       static_index_.Query(Reach(*m, prev, to_m).Inflated(options_.track.tolerance), &near);
