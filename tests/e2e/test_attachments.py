@@ -177,7 +177,7 @@ def test_the_command_line(qstrrd, qstrr_bin):
                          valid_time=BEFORE)
     cli = Cli(qstrr_bin, qstrrd.address)
     out = cli.out("relation", "attach", "door", "wall", "--relation", "free_rotation_around_axis",
-                  "--axis", "0,0,1", "--from", "2026-12-11T00:00:00Z")
+                  "--axis", "0,0,1", "--from", "2026-12-11T12:00:00Z")
     assert out.startswith("attached door to wall by free_rotation_around_axis")
     assert "offset 0,0,0" in out, out
     cli.out("pose", "joint", "door", "--time", "2026-12-12T03:00:00Z", "--value", "0")

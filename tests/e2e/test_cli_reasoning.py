@@ -5,14 +5,19 @@ import pytest
 from test_cli import Cli, cli, offline, table  # noqa: F401 - fixtures
 
 
+PAST = "2020-01-01T00:00:00Z"  # the entities exist from then, the assertions begin then
+
+
 @pytest.fixture
 def design(cli):  # noqa: F811
-    cli.out("entity", "create", "--concept", "Storey", "--id", "basement", "--box", "0,0,-4,20,20,0")
-    cli.out("entity", "create", "--concept", "Corridor", "--id", "escape", "--box", "20,0,-4,22,20,0")
-    cli.out("entity", "create", "--concept", "Room", "--id", "server-room")
-    cli.out("entity", "create", "--concept", "Chair", "--id", "chair-1", "--box", "2,2,-3,3,3,-2")
-    cli.out("relation", "assert", "server-room", "NTPP", "basement", "--from", "2020-01-01T00:00:00Z",
-            "--id", "r1")
+    def create(*flags):
+        cli.out("entity", "create", *flags, "--valid-time", PAST)
+
+    create("--concept", "Storey", "--id", "basement", "--box", "0,0,-4,20,20,0")
+    create("--concept", "Corridor", "--id", "escape", "--box", "20,0,-4,22,20,0")
+    create("--concept", "Room", "--id", "server-room")
+    create("--concept", "Chair", "--id", "chair-1", "--box", "2,2,-3,3,3,-2")
+    cli.out("relation", "assert", "server-room", "NTPP", "basement", "--from", PAST, "--id", "r1")
     return cli
 
 
@@ -34,8 +39,7 @@ def test_check_infer_inferred_related(design):
 
 def test_a_conflict_is_printed(design):
     cli = design
-    cli.out("relation", "assert", "server-room", "EC", "escape", "--from", "2020-01-01T00:00:00Z",
-            "--id", "r2")
+    cli.out("relation", "assert", "server-room", "EC", "escape", "--from", PAST, "--id", "r2")
     out = cli.out("reason", "check").splitlines()
     assert out[0].startswith("inconsistent")
     assert out[1] == ("conflict: assertion 'r2' (server-room EC escape) cannot hold with assertion "

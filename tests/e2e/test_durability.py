@@ -127,7 +127,7 @@ def test_sigkill_during_stream_loses_no_acknowledged_sample(qstrrd, point):
     with qstrr.Client(qstrrd.address) as kb:
         for s in range(n_streams):
             for e in entities(s):
-                kb.create_entity("Robot", id=e)
+                kb.create_entity("Robot", id=e, valid_time=T0)  # from its first sample
 
     lock = threading.Lock()
     total = [0]

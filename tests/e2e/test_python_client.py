@@ -21,6 +21,9 @@ from qstrr.v1 import entity_pb2, pose_pb2, relation_pb2
 S = 1_000_000_000  # ns per second
 # A valid time with all nine digits, so that nanoseconds are seen to survive.
 T0 = 1_735_689_600 * S + 123_456_789  # 2025-01-01T00:00:00.123456789Z
+# When the entities that get samples or relations begin to exist: an hour before T0 (an entity
+# exists from its valid_from; nothing is stored of it before).
+BORN = T0 - 3600 * S
 UTC = dt.timezone.utc
 
 
@@ -231,8 +234,8 @@ def test_every_attribute_round_trips(kb):
 
 
 def test_generated_ids(kb):
-    a = kb.create_entity("Chair")
-    b = kb.create_entity("Chair")
+    a = kb.create_entity("Chair", valid_time=BORN)
+    b = kb.create_entity("Chair", valid_time=BORN)
     assert a.id and b.id and a.id != b.id
     assert re.fullmatch(r"[A-Za-z0-9_.:-]{1,128}", a.id)
     assert kb.get_entity(a.id).concept == "Chair"
@@ -399,7 +402,7 @@ def close(a, b, tol=1e-9):
 
 
 def test_poses_append_read_and_interpolate(kb):
-    kb.create_entity("Robot", id="r1")
+    kb.create_entity("Robot", id="r1", valid_time=BORN)
     samples = [
         qstrr.PoseSample("r1", T0, (0, 0, 0), yaw(0), "map"),
         qstrr.PoseSample("r1", T0 + S, (2, 0, 0), yaw(math.pi / 2), "map"),
@@ -445,7 +448,7 @@ def test_poses_append_read_and_interpolate(kb):
 
 
 def test_poses_pages(kb):
-    kb.create_entity("Robot", id="r2")
+    kb.create_entity("Robot", id="r2", valid_time=BORN)
     samples = [qstrr.PoseSample("r2", T0 + i * 1000, (i, 0, 0)) for i in range(250)]
     kb.append_poses(samples)
     assert [s.position[0] for s in kb.poses("r2", page_size=7)] == list(range(250))
@@ -457,7 +460,7 @@ def test_poses_pages(kb):
 
 
 def test_pose_corrections_and_as_of(kb):
-    kb.create_entity("Robot", id="r3")
+    kb.create_entity("Robot", id="r3", valid_time=BORN)
     a1 = kb.append_poses([qstrr.PoseSample("r3", T0 + i * S, (i, 0, 0)) for i in range(4)])
     r1 = a1.record_time
     # A correction supersedes the sample at the same valid time...
@@ -492,8 +495,8 @@ def test_pose_corrections_and_as_of(kb):
 
 
 def test_stream_poses(kb):
-    kb.create_entity("Robot", id="ra")
-    kb.create_entity("Robot", id="rb")
+    kb.create_entity("Robot", id="ra", valid_time=BORN)
+    kb.create_entity("Robot", id="rb", valid_time=BORN)
 
     def batches():
         for b in range(20):
@@ -534,7 +537,7 @@ def test_stream_poses(kb):
 
 
 def test_stream_stopped_early_by_the_caller(kb):
-    kb.create_entity("Robot", id="rc")
+    kb.create_entity("Robot", id="rc", valid_time=BORN)
     batches = ([qstrr.PoseSample("rc", T0 + b * S, (b, 0, 0))] for b in range(1000))
     stream = kb.stream_poses(batches)
     first = [next(stream) for _ in range(3)]
@@ -551,7 +554,7 @@ def test_stream_stopped_early_by_the_caller(kb):
 def scene(kb):
     for concept, i in [("Room", "room"), ("Chair", "chair"), ("Desk", "desk"),
                        ("CameraRangeSpace", "view"), ("Camera", "cam"), ("Wall", "wall")]:
-        kb.create_entity(concept, id=i, valid_time=T0 - 3600 * S)
+        kb.create_entity(concept, id=i, valid_time=BORN)
     return kb
 
 

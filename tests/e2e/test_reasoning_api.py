@@ -8,7 +8,7 @@ import pytest
 
 import qstrr
 
-PAST = datetime.datetime(2020, 1, 1)
+PAST = datetime.datetime(2020, 1, 1)  # the entities exist from then, the assertions begin then
 
 
 def assert_(kb, s, rel, o, id, begin=PAST, end=None):  # noqa: A002
@@ -19,9 +19,11 @@ def assert_(kb, s, rel, o, id, begin=PAST, end=None):  # noqa: A002
 def basement(kb):
     """A measured basement with a measured escape route along its east wall (EC), and a server
     room that is only planned (no shape)."""
-    kb.create_entity("Storey", id="basement", shape=qstrr.box((0, 0, -4), (20, 20, 0)))
-    kb.create_entity("Corridor", id="escape", shape=qstrr.box((20, 0, -4), (22, 20, 0)))
-    kb.create_entity("Room", id="server-room")
+    kb.create_entity("Storey", id="basement", shape=qstrr.box((0, 0, -4), (20, 20, 0)),
+                     valid_time=PAST)
+    kb.create_entity("Corridor", id="escape", shape=qstrr.box((20, 0, -4), (22, 20, 0)),
+                     valid_time=PAST)
+    kb.create_entity("Room", id="server-room", valid_time=PAST)
     return kb
 
 
@@ -52,7 +54,7 @@ def test_the_assertion_that_breaks_a_measured_relation_is_named(basement):
 
 def test_two_assertions_that_clash_without_geometry(kb):
     for name in ("a", "b", "c"):
-        kb.create_entity("Room", id=name)
+        kb.create_entity("Room", id=name, valid_time=PAST)
     assert_(kb, "a", "NTPP", "b", "x1")
     assert_(kb, "b", "NTPP", "c", "x2")
     assert_(kb, "c", "DC", "a", "x3")  # a is inside c
@@ -78,7 +80,7 @@ def test_infer_relation_refines_through_measured_relations(basement):
 
 def test_infer_relation_gives_the_minimal_label(kb):
     for name in ("a", "b", "c"):
-        kb.create_entity("Room", id=name)
+        kb.create_entity("Room", id=name, valid_time=PAST)
     assert_(kb, "a", "PP", "b", "p1")
     assert_(kb, "b", "PP", "c", "p2")
     r = kb.infer_relation("a", "c")
@@ -105,14 +107,16 @@ def room2(kb):
     """Room 2 with a chair inside (NTPP), a desk against its wall (TPP), a box OPI inside, a
     bench outside; a sofa only planned, asserted TPP of the room; a cabinet planned NTPP of an
     alcove that is planned part of the room."""
-    kb.create_entity("Room", id="room-2", shape=qstrr.box((0, 0, 0), (10, 8, 3)))
-    kb.create_entity("Chair", id="chair-1", shape=qstrr.box((2, 2, 0.5), (3, 3, 1.5)))
-    kb.create_entity("Desk", id="desk-1", shape=qstrr.box((0, 4, 0), (2, 6, 1)))
-    kb.create_entity("Box", id="box-1", shape=qstrr.box((5, 5, 0.5), (6, 6, 1)))
-    kb.create_entity("Bench", id="bench-1", shape=qstrr.box((12, 0, 0), (14, 1, 1)))
-    kb.create_entity("Sofa", id="sofa-1")
-    kb.create_entity("Cabinet", id="cabinet-1")
-    kb.create_entity("EmptySpace", id="alcove")
+    kb.create_entity("Room", id="room-2", shape=qstrr.box((0, 0, 0), (10, 8, 3)), valid_time=PAST)
+    kb.create_entity("Chair", id="chair-1", shape=qstrr.box((2, 2, 0.5), (3, 3, 1.5)),
+                     valid_time=PAST)
+    kb.create_entity("Desk", id="desk-1", shape=qstrr.box((0, 4, 0), (2, 6, 1)), valid_time=PAST)
+    kb.create_entity("Box", id="box-1", shape=qstrr.box((5, 5, 0.5), (6, 6, 1)), valid_time=PAST)
+    kb.create_entity("Bench", id="bench-1", shape=qstrr.box((12, 0, 0), (14, 1, 1)),
+                     valid_time=PAST)
+    kb.create_entity("Sofa", id="sofa-1", valid_time=PAST)
+    kb.create_entity("Cabinet", id="cabinet-1", valid_time=PAST)
+    kb.create_entity("EmptySpace", id="alcove", valid_time=PAST)
     assert_(kb, "sofa-1", "TPP", "room-2", "s1")
     assert_(kb, "cabinet-1", "NTPP", "alcove", "s2")
     assert_(kb, "alcove", "P", "room-2", "s3")
@@ -154,7 +158,7 @@ def test_list_inferred_for_an_entity(room2):
 
 def test_semantic_axioms_inverse_transitive_symmetric(kb):
     for name in ("ceiling", "floor", "slab", "wall-a", "wall-b"):
-        kb.create_entity("Wall" if name.startswith("wall") else "Floor", id=name)
+        kb.create_entity("Wall" if name.startswith("wall") else "Floor", id=name, valid_time=PAST)
     assert_(kb, "ceiling", "above", "floor", "h1")
     assert_(kb, "slab", "under", "floor", "h2")  # floor above slab, by inverse-of
     assert_(kb, "wall-a", "parallel", "wall-b", "h3")
@@ -173,7 +177,7 @@ def test_semantic_axioms_inverse_transitive_symmetric(kb):
 
 def test_axiom_violations_are_reported(kb):
     for name in ("a", "b", "c"):
-        kb.create_entity("Floor", id=name)
+        kb.create_entity("Floor", id=name, valid_time=PAST)
     assert_(kb, "a", "above", "b", "v1")
     assert_(kb, "b", "above", "c", "v2")
     assert_(kb, "c", "above", "a", "v3")  # a above a, by transitivity

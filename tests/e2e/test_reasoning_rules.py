@@ -6,7 +6,7 @@ import grpc
 import pytest
 
 import qstrr
-from test_reasoning_api import assert_, room2  # noqa: F401 - room2 is a fixture
+from test_reasoning_api import PAST, assert_, room2  # noqa: F401 - room2 is a fixture
 
 
 # --- ListInferred ---------------------------------------------------------------------------
@@ -14,7 +14,7 @@ from test_reasoning_api import assert_, room2  # noqa: F401 - room2 is a fixture
 
 def test_list_inferred_leaves_out_measured_dc_even_for_requirement_entities(room2):
     kb = room2
-    kb.create_entity("Storey", id="storey-1")
+    kb.create_entity("Storey", id="storey-1", valid_time=PAST)
     assert_(kb, "bench-1", "NTPP", "storey-1", "b1")
     topo, _ = kb.inferred("room-2")
     dc_measured = [(t.object, t.relations, t.basis) for t in topo
@@ -34,8 +34,9 @@ def test_list_inferred_of_a_planned_entity_reaches_measured_entities(room2):
 
 
 def test_two_contradicting_requirements_on_one_pair_do_not_crash_the_server(kb):
-    kb.create_entity("Room", id="room-2", shape=qstrr.box((0, 0, 0), (10, 8, 3)))
-    kb.create_entity("Sofa", id="sofa-1")
+    kb.create_entity("Room", id="room-2", shape=qstrr.box((0, 0, 0), (10, 8, 3)),
+                     valid_time=PAST)
+    kb.create_entity("Sofa", id="sofa-1", valid_time=PAST)
     assert_(kb, "sofa-1", "TPP", "room-2", "s1")
     assert_(kb, "sofa-1", "DC", "room-2", "s2")
     with pytest.raises(qstrr.QstrrError) as e:
@@ -100,7 +101,7 @@ def test_transitive_subrelation_counts_for_a_non_transitive_ancestor(kb):
     kb.add_relation_type("higher", family="SEMANTIC")
     kb.add_relation_type("lifted", parents=["higher"], transitive=True)
     for name in ("a", "b", "c"):
-        kb.create_entity("Floor", id=name)
+        kb.create_entity("Floor", id=name, valid_time=PAST)
     assert_(kb, "a", "lifted", "b", "h1")
     assert_(kb, "b", "lifted", "c", "h2")
     assert set(kb.related("a", "lifted", entity_is_subject=True)) == {"b", "c"}
@@ -111,8 +112,8 @@ def test_symmetric_subrelation_via_ancestor(kb):
     kb.add_relation_type("linked", family="SEMANTIC")
     kb.add_relation_type("joined", parents=["linked"], symmetric=True)
     kb.add_relation_type("welded", parents=["joined"])
-    kb.create_entity("Wall", id="w1")
-    kb.create_entity("Wall", id="w2")
+    kb.create_entity("Wall", id="w1", valid_time=PAST)
+    kb.create_entity("Wall", id="w2", valid_time=PAST)
     assert_(kb, "w1", "welded", "w2", "j1")
     assert list(kb.related("w2", "joined", entity_is_subject=True)) == ["w1"]
     assert list(kb.related("w2", "linked", entity_is_subject=True)) == ["w1"]
@@ -123,16 +124,16 @@ def test_inverse_of_an_ancestor(kb):
     kb.add_relation_type("hi", family="SEMANTIC", transitive=True)
     kb.add_relation_type("lo", parents=["lower"], transitive=True, inverse_of="hi")
     kb.add_relation_type("directly_hi", parents=["hi"])
-    kb.create_entity("Floor", id="a")
-    kb.create_entity("Floor", id="b")
+    kb.create_entity("Floor", id="a", valid_time=PAST)
+    kb.create_entity("Floor", id="b", valid_time=PAST)
     assert_(kb, "a", "directly_hi", "b", "d1")
     assert list(kb.related("b", "lo", entity_is_subject=True)) == ["a"]
     assert list(kb.related("b", "lower", entity_is_subject=True)) == ["a"]
 
 
 def test_reflexive_relations_list_no_self_facts(kb):
-    kb.create_entity("Floor", id="a")
-    kb.create_entity("Floor", id="b")
+    kb.create_entity("Floor", id="a", valid_time=PAST)
+    kb.create_entity("Floor", id="b", valid_time=PAST)
     assert_(kb, "a", "equal_height", "b", "e1")
     _, facts = kb.inferred("a")
     assert [(f.subject, f.object, f.assertion_ids) for f in facts if f.subject == f.object] == []
@@ -140,8 +141,8 @@ def test_reflexive_relations_list_no_self_facts(kb):
 
 def test_infer_relation_facts_reach_the_python_client(kb):
     # The non-topological facts between the two reach Python.
-    kb.create_entity("Floor", id="a")
-    kb.create_entity("Floor", id="b")
+    kb.create_entity("Floor", id="a", valid_time=PAST)
+    kb.create_entity("Floor", id="b", valid_time=PAST)
     assert_(kb, "a", "above", "b", "h1")
     r = kb.infer_relation("a", "b")
     assert {(f.subject, f.relation, f.object, f.rule) for f in r.inferred} == {
@@ -153,8 +154,8 @@ def test_infer_relation_facts_reach_the_python_client(kb):
 
 def test_assertions_of_a_topological_subrelation_are_not_ignored(kb):
     kb.add_relation_type("sealed_inside", parents=["NTPP"])
-    kb.create_entity("Room", id="vault")
-    kb.create_entity("Storey", id="basement")
+    kb.create_entity("Room", id="vault", valid_time=PAST)
+    kb.create_entity("Storey", id="basement", valid_time=PAST)
     assert_(kb, "vault", "sealed_inside", "basement", "v1")
     assert kb.infer_relation("vault", "basement").relations == ("NTPP",)  # what NTPP allows
     (found,) = kb.related("basement", "sealed_inside").topological

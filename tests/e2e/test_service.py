@@ -136,7 +136,7 @@ def test_restart_twice_after_sigkill(qstrrd):
 
 def test_sigterm_finishes_a_stream_in_flight(qstrrd):
     with qstrr.Client(qstrrd.address) as kb:
-        kb.create_entity("Robot", id="r")
+        kb.create_entity("Robot", id="r", valid_time=T0)
         acked, errors = [], []
         stop = threading.Event()
 
