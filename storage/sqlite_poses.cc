@@ -64,7 +64,8 @@ absl::Status CheckTime(EntityState& state, absl::string_view field, std::size_t 
     return absl::FailedPreconditionError(absl::StrCat(
         field, "[", i, "]: entity '", id, "' exists from ", FormatTime(state.exists_from),
         ", after the value's time ", FormatTime(valid_time),
-        " (correct its valid_from if it existed earlier)"));
+        " (if it existed earlier, correct its valid_from: EntityService.CorrectValidFrom, "
+        "qstrr entity correct-from)"));
   }
   if (state.deleted_from && valid_time >= *state.deleted_from) {
     return absl::FailedPreconditionError(absl::StrCat(
