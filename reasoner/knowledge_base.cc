@@ -333,7 +333,7 @@ absl::StatusOr<TimeNs> KnowledgeBase::AppendPoses(ontology::PoseBatch batch) {
       it->second = s.valid_time;
     }
   }
-  absl::MutexLock lock(&monitor_mutex_);
+  MonitorLock lock(this);
   bool moved = false;
   const absl::Status derived = Derive(&batch, &moved);
   return Commit(moved, &batch.derived, [&]() -> absl::StatusOr<TimeNs> {

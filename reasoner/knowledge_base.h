@@ -11,6 +11,7 @@
 #ifndef QSTRR_REASONER_KNOWLEDGE_BASE_H_
 #define QSTRR_REASONER_KNOWLEDGE_BASE_H_
 
+#include <deque>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -286,6 +287,34 @@ class KnowledgeBase {
   absl::StatusOr<std::optional<geometry::Joint::Kind>> PrepareAssertion(
       ontology::RelationAssertion* assertion) const;
   void ForgetEntity(const std::string& id);
+  // An entity change for the monitor (MonitorEntity, ForgetEntity): applied at once when the
+  // monitor is free, else queued for the holder of monitor_mutex_ to apply when it lets go, so
+  // that creating an entity never waits for a long update.
+  struct PendingEntity {
+    ontology::EntityVersion version;
+    std::optional<geometry::Solid> solid;  // unset: nothing to follow (no shape)
+    bool forget = false;
+  };
+  void Queue(PendingEntity change) ABSL_LOCKS_EXCLUDED(monitor_mutex_, pending_mutex_);
+  void ApplyPending() ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
+  void ApplyEntity(PendingEntity& change) ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
+  // Applies what was queued, then unlocks monitor_mutex_ (and takes in what came meanwhile).
+  void ReleaseMonitor() ABSL_UNLOCK_FUNCTION(monitor_mutex_);
+  // monitor_mutex_ held for a scope, with the queued entity changes applied on both ends.
+  class ABSL_SCOPED_LOCKABLE MonitorLock {
+   public:
+    explicit MonitorLock(KnowledgeBase* kb) ABSL_EXCLUSIVE_LOCK_FUNCTION(kb->monitor_mutex_)
+        : kb_(kb) {
+      kb_->monitor_mutex_.Lock();
+      kb_->ApplyPending();
+    }
+    ~MonitorLock() ABSL_UNLOCK_FUNCTION() { kb_->ReleaseMonitor(); }
+    MonitorLock(const MonitorLock&) = delete;
+    MonitorLock& operator=(const MonitorLock&) = delete;
+
+   private:
+    KnowledgeBase* const kb_;
+  };
   // The monitor's update as facts for the store.
   static void AddDerived(const MonitorUpdate& update, ontology::DerivedFacts* derived);
   // Fills batch->derived; `moved` tells whether the monitor moved on (a batch refused then, by
@@ -357,6 +386,10 @@ class KnowledgeBase {
 
   // Set on open; thread-safe itself.
   std::unique_ptr<EventHub> events_;
+
+  // Entity changes waiting for the monitor (Queue), in the order they were committed.
+  absl::Mutex pending_mutex_ ABSL_ACQUIRED_AFTER(monitor_mutex_);
+  std::deque<PendingEntity> pending_ ABSL_GUARDED_BY(pending_mutex_);
 };
 
 }  // namespace qstrr::reasoner

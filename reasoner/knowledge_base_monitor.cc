@@ -2,6 +2,7 @@
 // entities, deriving relation changes and events from pose batches, and reading them back.
 #include <algorithm>
 #include <cmath>
+#include <deque>
 #include <limits>
 #include <utility>
 
@@ -32,7 +33,7 @@ std::optional<TimeNs> KnowledgeBase::ExistsFrom(const std::string& id) const {
 absl::StatusOr<ontology::EntityVersion> KnowledgeBase::CorrectValidFrom(const std::string& id,
                                                                         TimeNs valid_from) {
   if (auto s = ontology::ValidateId(id); !s.ok()) return ontology::WithField("id", s);
-  absl::MutexLock lock(&monitor_mutex_);
+  MonitorLock lock(this);
   ontology::DerivedFacts derived;
   bool moved = false;
   if (options_.monitor && monitor_->Contains(id)) {
@@ -74,21 +75,67 @@ absl::Status KnowledgeBase::HistoryFor(const PoseCorrections& batch, bool correc
 
 void KnowledgeBase::MonitorEntity(const ontology::EntityVersion& version) {
   if (!options_.monitor) return;
+  // The solid is built outside every lock; the monitor takes it when it is free, so a created,
+  // reshaped or deleted entity never waits for a long update (a correction) to end: that update
+  // applies it when it lets go (MonitorLock).
   auto solid = ToSolid(version.entity.shape);
-  absl::MutexLock lock(&monitor_mutex_);
-  if (!solid.ok() || !*solid) {
-    (void)monitor_->Remove(version.entity.id);  // a shape taken away: nothing to follow
+  PendingEntity change{version, {}};
+  if (solid.ok() && *solid) change.solid = **std::move(solid);
+  Queue(std::move(change));
+}
+
+void KnowledgeBase::ForgetEntity(const std::string& id) {
+  PendingEntity change;
+  change.version.entity.id = id;
+  change.forget = true;
+  Queue(std::move(change));
+}
+
+void KnowledgeBase::Queue(PendingEntity change) {
+  {
+    absl::MutexLock lock(&pending_mutex_);
+    pending_.push_back(std::move(change));
+  }
+  if (monitor_mutex_.TryLock()) ReleaseMonitor();
+}
+
+void KnowledgeBase::ReleaseMonitor() {
+  while (true) {
+    ApplyPending();
+    monitor_mutex_.Unlock();
+    {
+      absl::MutexLock lock(&pending_mutex_);
+      if (pending_.empty()) return;
+    }
+    // Queued after the last look: take it in, unless another holder will.
+    if (!monitor_mutex_.TryLock()) return;
+  }
+}
+
+void KnowledgeBase::ApplyPending() {
+  std::deque<PendingEntity> changes;
+  {
+    absl::MutexLock lock(&pending_mutex_);
+    changes.swap(pending_);
+  }
+  for (PendingEntity& c : changes) ApplyEntity(c);
+}
+
+void KnowledgeBase::ApplyEntity(PendingEntity& change) {
+  const ontology::EntityVersion& version = change.version;
+  if (change.forget || !change.solid) {
+    (void)monitor_->Remove(version.entity.id);  // deleted, or a shape taken away
     return;
   }
   if (monitor_->Contains(version.entity.id)) {
-    (void)monitor_->UpdateSolid(version.entity.id, **std::move(solid));
+    (void)monitor_->UpdateSolid(version.entity.id, *std::move(change.solid));
     return;
   }
   // It exists from its earliest version on (the one given, for one just created).
   TimeNs begin = version.valid_from;
   if (version.record.version > 1) begin = ExistsFrom(version.entity.id).value_or(begin);
-  (void)monitor_->AddEntity(version.entity.id, version.entity.concept_name, **std::move(solid),
-                            geometry::Pose::Identity(), begin);
+  (void)monitor_->AddEntity(version.entity.id, version.entity.concept_name,
+                            *std::move(change.solid), geometry::Pose::Identity(), begin);
   // Given a shape after it was attached, or after what hangs on it was: attach them now (their
   // pairs begin at the next update, as a new entity's do).
   std::vector<AttachmentInfo> mine;
@@ -103,11 +150,6 @@ void KnowledgeBase::MonitorEntity(const ontology::EntityVersion& version) {
       (void)AttachInMonitor(a, /*follow=*/false);  // refused when attached already
     }
   }
-}
-
-void KnowledgeBase::ForgetEntity(const std::string& id) {
-  absl::MutexLock lock(&monitor_mutex_);
-  (void)monitor_->Remove(id);
 }
 
 void KnowledgeBase::AddDerived(const MonitorUpdate& update, ontology::DerivedFacts* derived) {
@@ -245,7 +287,7 @@ absl::StatusOr<TimeNs> KnowledgeBase::AppendJointValues(ontology::JointBatch bat
     }
     by_entity[it->second].second.push_back({v.valid_time, v.value});
   }
-  absl::MutexLock lock(&monitor_mutex_);
+  MonitorLock lock(this);
   bool moved = false;
   absl::Status derived = [&]() -> absl::Status {
     if (!options_.monitor) return absl::OkStatus();
@@ -301,7 +343,7 @@ absl::StatusOr<std::vector<KnowledgeBase::OpiOutcome>> KnowledgeBase::IngestOpis
     return absl::InternalError(
         absl::StrCat(records.size(), " OPI records with ", solids.size(), " solids"));
   }
-  absl::MutexLock lock(&monitor_mutex_);
+  MonitorLock lock(this);
   std::vector<OpiOutcome> outcomes(records.size());
   bool moved = false;
   // What the store applied already (retries) needs no monitor.

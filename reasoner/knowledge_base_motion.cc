@@ -228,7 +228,7 @@ absl::StatusOr<MonitorUpdate> KnowledgeBase::AttachInMonitor(
 
 absl::StatusOr<ontology::RelationAssertion> KnowledgeBase::Attach(ontology::RelationAssertion a,
                                                                   Joint::Kind kind) {
-  absl::MutexLock lock(&monitor_mutex_);
+  MonitorLock lock(this);
   if (auto s = PrepareAttachment(a, kind); !s.ok()) return s;
   // The monitor first: the child's pairs followed past the attachment's begin are followed
   // again, and what that derives is written with the assertion.
