@@ -22,3 +22,6 @@ target_link_libraries(restart_bench PRIVATE qstrr_server benchmark::benchmark)
 
 add_executable(building_scale_bench building_scale_bench.cc)
 target_link_libraries(building_scale_bench PRIVATE qstrr_server benchmark::benchmark)
+
+add_executable(watch_bench watch_bench.cc)
+target_link_libraries(watch_bench PRIVATE qstrr_server benchmark::benchmark)

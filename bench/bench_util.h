@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -11,6 +12,8 @@
 #include "absl/status/statusor.h"
 #include "absl/time/time.h"
 #include "grpcpp/grpcpp.h"
+#include "qstrr/v1/entity.grpc.pb.h"
+#include "qstrr/v1/pose.grpc.pb.h"
 #include "server/server.h"
 
 namespace qstrr::bench {
@@ -57,6 +60,76 @@ inline absl::StatusOr<InProcess> StartServer(const std::filesystem::path& dir,
                                            grpc::InsecureChannelCredentials(), args);
   return InProcess{*std::move(started), std::move(channel)};
 }
+
+// The lane building of the restart and watcher benchmarks: 2,000 rooms (10 m boxes on a
+// 50 x 40 grid), 100 robots driving lanes through them at 1 m/s sampled at 10 Hz. Robot m
+// drives along y = 10 (m % 40) + 5 (through the rooms' middles), to and fro between x = 0 and
+// x = 500, starting at x = 5 (m / 40); it enters and leaves a room every 10 s.
+struct LaneBuilding {
+  static constexpr int kRoomsX = 50, kRoomsY = 40, kRobots = 100, kHz = 10;
+  static constexpr int64_t kStart = 1'700'000'000'000'000'000;  // ns
+
+  static void SetTime(int64_t t, google::protobuf::Timestamp* out) {
+    out->set_seconds(t / 1'000'000'000);
+    out->set_nanos(static_cast<int32_t>(t % 1'000'000'000));
+  }
+
+  // The rooms and robots, existing from an hour before the first sample.
+  static absl::Status Create(grpc::Channel& channel) {
+    auto stub = qstrr::v1::EntityService::NewStub(
+        std::shared_ptr<grpc::Channel>(&channel, [](grpc::Channel*) {}));
+    qstrr::v1::CreateEntitiesRequest req;
+    SetTime(kStart - 3'600'000'000'000, req.mutable_valid_time());
+    auto box = [&](const std::string& id, const char* concept_name, double x0, double y0,
+                   double x1, double y1, double z1) {
+      qstrr::v1::Entity* e = req.add_entities();
+      e->set_id(id);
+      e->set_concept_name(concept_name);
+      auto* b = e->mutable_shape()->mutable_box();
+      b->mutable_min()->set_x(x0);
+      b->mutable_min()->set_y(y0);
+      b->mutable_max()->set_x(x1);
+      b->mutable_max()->set_y(y1);
+      b->mutable_max()->set_z(z1);
+    };
+    for (int i = 0; i < kRoomsX * kRoomsY; ++i) {
+      const double x = (i % kRoomsX) * 10.0, y = (i / kRoomsX) * 10.0;
+      box("room-" + std::to_string(i), "Room", x, y, x + 10, y + 10, 3);
+    }
+    for (int m = 0; m < kRobots; ++m) {
+      box("robot-" + std::to_string(m), "Robot", -0.3, -0.3, 0.3, 0.3, 0.6);
+    }
+    grpc::ClientContext ctx;
+    qstrr::v1::CreateEntitiesResponse out;
+    grpc::Status st = stub->CreateEntities(&ctx, req, &out);
+    if (!st.ok()) return absl::InternalError("CreateEntities: " + st.error_message());
+    return absl::OkStatus();
+  }
+
+  static double X(int m, int64_t step) {
+    const double d = std::fmod(5.0 * (m / kRoomsY) + step * 0.1, 1000.0);
+    return d < 500 ? d : 1000 - d;
+  }
+
+  // Second `sec` of every robot: one batch of 1,000 samples.
+  static qstrr::v1::AppendPosesRequest Batch(int64_t sec) {
+    qstrr::v1::AppendPosesRequest req;
+    req.set_batch_id(sec);
+    for (int m = 0; m < kRobots; ++m) {
+      for (int k = 0; k < kHz; ++k) {
+        const int64_t step = sec * kHz + k;
+        auto* sample = req.add_samples();
+        sample->set_entity_id("robot-" + std::to_string(m));
+        SetTime(kStart + step * 100'000'000, sample->mutable_valid_time());
+        sample->set_frame_id("map");
+        sample->mutable_pose()->mutable_position()->set_x(X(m, step));
+        sample->mutable_pose()->mutable_position()->set_y(10.0 * (m % kRoomsY) + 5);
+        sample->mutable_pose()->mutable_orientation()->set_w(1);
+      }
+    }
+    return req;
+  }
+};
 
 }  // namespace qstrr::bench
 

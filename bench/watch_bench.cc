@@ -1,0 +1,180 @@
+// Ingest beside watchers and readers: samples/s through one StreamPoses stream (the lane
+// building of bench_util.h: 2,000 rooms, 100 robots, a batch one second of all of them, the
+// monitor on: a robot enters and leaves a room every 10 s) alone (the baseline, measured in the
+// same run), beside state.range(0) WatchEvents streams each following one robot (every event
+// delivered once: checked against ListEvents after the run), and beside state.range(1) reader
+// threads (ListEntities, GetPose, ListEvents in a loop).
+//
+//   build/bin/watch_bench [--benchmark_filter=...]
+//
+// Targets (issue 13): beside 1,000 watchers at least 80 % of alone; beside 20 readers at least
+// 50 %.
+#include <atomic>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "bench/bench_util.h"
+#include "benchmark/benchmark.h"
+#include "grpcpp/grpcpp.h"
+#include "qstrr/v1/entity.grpc.pb.h"
+#include "qstrr/v1/event.grpc.pb.h"
+#include "qstrr/v1/pose.grpc.pb.h"
+
+namespace {
+
+constexpr int kSeconds = 120;  // of the robots' motion: 120,000 samples
+
+using qstrr::bench::FreshDir;
+using qstrr::bench::LaneBuilding;
+using qstrr::bench::StartServer;
+
+// The seqs of every event of `robot` stored (ListEvents pages).
+std::vector<int64_t> StoredSeqs(qstrr::v1::EventService::Stub& stub, const std::string& robot) {
+  std::vector<int64_t> seqs;
+  qstrr::v1::ListEventsRequest req;
+  req.set_entity_id(robot);
+  req.set_page_size(1000);
+  while (true) {
+    grpc::ClientContext ctx;
+    qstrr::v1::ListEventsResponse out;
+    if (!stub.ListEvents(&ctx, req, &out).ok()) break;
+    for (const auto& e : out.events()) seqs.push_back(e.seq());
+    if (out.next_page_token().empty()) break;
+    req.set_page_token(out.next_page_token());
+  }
+  std::sort(seqs.begin(), seqs.end());
+  return seqs;
+}
+
+void BM_IngestBeside(benchmark::State& state) {
+  const int watchers = static_cast<int>(state.range(0));
+  const int readers = static_cast<int>(state.range(1));
+  std::vector<qstrr::v1::AppendPosesRequest> batches;
+  for (int sec = 0; sec < kSeconds; ++sec) batches.push_back(LaneBuilding::Batch(sec));
+  int64_t events = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    auto dir = FreshDir("watch");
+    auto server = StartServer(dir);
+    if (!server.ok()) {
+      state.SkipWithError(std::string(server.status().message()).c_str());
+      return;
+    }
+    if (auto s = LaneBuilding::Create(*server->channel); !s.ok()) {
+      state.SkipWithError(std::string(s.message()).c_str());
+      return;
+    }
+    // Watchers, each on its own channel's stream (gRPC shares the connection), and readers.
+    std::atomic<bool> stop = false;
+    std::vector<std::unique_ptr<grpc::ClientContext>> contexts(watchers);
+    std::vector<std::vector<int64_t>> seen(watchers);
+    std::atomic<int> ready = 0;
+    std::vector<std::thread> threads;
+    for (int w = 0; w < watchers; ++w) {
+      contexts[w] = std::make_unique<grpc::ClientContext>();
+      threads.emplace_back([&, w] {
+        auto stub = qstrr::v1::EventService::NewStub(server->channel);
+        qstrr::v1::WatchEventsRequest req;
+        req.set_entity_id("robot-" + std::to_string(w % LaneBuilding::kRobots));
+        auto reader = stub->WatchEvents(contexts[w].get(), req);
+        qstrr::v1::WatchEventsResponse out;
+        bool first = true;
+        while (reader->Read(&out)) {
+          if (first) ++ready;
+          first = false;
+          for (const auto& e : out.events()) seen[w].push_back(e.seq());
+        }
+        reader->Finish();
+      });
+    }
+    for (int r = 0; r < readers; ++r) {
+      threads.emplace_back([&, r] {
+        auto entities = qstrr::v1::EntityService::NewStub(server->channel);
+        auto poses = qstrr::v1::PoseService::NewStub(server->channel);
+        auto events = qstrr::v1::EventService::NewStub(server->channel);
+        for (int i = 0; !stop; ++i) {
+          grpc::ClientContext c1, c2, c3;
+          qstrr::v1::ListEntitiesRequest list;
+          list.set_page_size(100);
+          qstrr::v1::ListEntitiesResponse listed;
+          entities->ListEntities(&c1, list, &listed);
+          qstrr::v1::GetPoseRequest pose;
+          pose.set_entity_id("robot-" + std::to_string((r + i) % LaneBuilding::kRobots));
+          LaneBuilding::SetTime(LaneBuilding::kStart + i * 1'000'000, pose.mutable_time());
+          qstrr::v1::GetPoseResponse got;
+          poses->GetPose(&c2, pose, &got);
+          qstrr::v1::ListEventsRequest ev;
+          ev.set_page_size(100);
+          qstrr::v1::ListEventsResponse evs;
+          events->ListEvents(&c3, ev, &evs);
+        }
+      });
+    }
+    while (ready < watchers) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    auto poses = qstrr::v1::PoseService::NewStub(server->channel);
+    state.ResumeTiming();
+    grpc::ClientContext ctx;
+    auto stream = poses->StreamPoses(&ctx);
+    qstrr::v1::AppendPosesResponse ack;
+    int64_t acknowledged = 0;
+    for (const auto& req : batches) {
+      if (!stream->Write(req) || !stream->Read(&ack)) break;
+      acknowledged += ack.accepted();
+    }
+    stream->WritesDone();
+    grpc::Status status = stream->Finish();
+    state.PauseTiming();
+    if (!status.ok()) std::fprintf(stderr, "stream: %s\n", status.error_message().c_str());
+    if (acknowledged != int64_t{kSeconds} * LaneBuilding::kRobots * LaneBuilding::kHz) {
+      state.SkipWithError("not every sample acknowledged");
+    }
+    // Every watcher gets every event of its robot once: wait for them, then compare.
+    auto stub = qstrr::v1::EventService::NewStub(server->channel);
+    std::vector<std::vector<int64_t>> stored(LaneBuilding::kRobots);
+    for (int m = 0; m < LaneBuilding::kRobots; ++m) {
+      stored[m] = StoredSeqs(*stub, "robot-" + std::to_string(m));
+      events += stored[m].size();
+    }
+    const absl::Time deadline = absl::Now() + absl::Seconds(60);
+    int missing = 0;
+    for (int w = 0; w < watchers; ++w) {
+      const auto& want = stored[w % LaneBuilding::kRobots];
+      while (seen[w].size() < want.size() && absl::Now() < deadline) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+      contexts[w]->TryCancel();
+    }
+    stop = true;
+    for (auto& t : threads) t.join();
+    for (int w = 0; w < watchers; ++w) {
+      if (seen[w] != stored[w % LaneBuilding::kRobots]) ++missing;
+    }
+    if (missing > 0) {
+      state.SkipWithError((std::to_string(missing) + " watchers did not see each of their "
+                           "events once").c_str());
+    }
+    server->Stop(dir);
+    state.ResumeTiming();
+  }
+  state.counters["samples_per_second"] = benchmark::Counter(
+      static_cast<double>(kSeconds) * LaneBuilding::kRobots * LaneBuilding::kHz *
+          state.iterations(),
+      benchmark::Counter::kIsRate);
+  state.counters["events"] = static_cast<double>(events) / state.iterations();
+}
+
+BENCHMARK(BM_IngestBeside)
+    ->ArgNames({"watchers", "readers"})
+    ->Args({0, 0})
+    ->Args({200, 0})
+    ->Args({1'000, 0})
+    ->Args({0, 20})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();
