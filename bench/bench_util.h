@@ -47,6 +47,7 @@ struct InProcess {
 
 inline absl::StatusOr<InProcess> StartServer(const std::filesystem::path& dir,
                                              bool monitor = true) {
+  server::TuneProcess();  // as qstrrd does
   server::ServerOptions options;
   options.listen = "127.0.0.1:0";
   options.db_path = (dir / "kb.db").string();

@@ -355,7 +355,7 @@ BENCHMARK(BM_HullsCgal)->Unit(benchmark::kMillisecond)->Iterations(2);
 }  // namespace
 
 int main(int argc, char** argv) {
-  qstrr::server::TuneAllocator();  // as qstrrd does
+  qstrr::server::TuneProcess();  // as qstrrd does
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   return 0;

@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
   usage.contains_helpshort_flags = usage.contains_help_flags;
   absl::SetFlagsUsageConfig(usage);
   absl::ParseCommandLine(argc, argv);
-  qstrr::server::TuneAllocator();
+  qstrr::server::TuneProcess();
 
   // Block the stop signals in every thread; one thread waits for them below.
   sigset_t stop_signals;

@@ -6,6 +6,7 @@
 #include <system_error>
 
 #include "absl/strings/str_cat.h"
+#include "absl/synchronization/mutex.h"
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
 #include "grpcpp/grpcpp.h"
 #include "grpcpp/health_check_service_interface.h"
@@ -24,7 +25,12 @@
 
 namespace qstrr::server {
 
-void TuneAllocator() {
+void TuneProcess() {
+  // Debian's abseil checks every Mutex acquisition for lock-order cycles, through one
+  // process-wide graph under a global lock: with hundreds of watcher threads that serializes
+  // them all. The lock order is stated in the code (ABSL_ACQUIRED_BEFORE) and the tests run with
+  // the check on.
+  absl::SetMutexDeadlockDetectionMode(absl::OnDeadlockCycle::kIgnore);
   // Blocks up to 256 MiB come from the heap and stay there for the next chunk.
   ::mallopt(M_MMAP_THRESHOLD, 256 << 20);
   ::mallopt(M_TRIM_THRESHOLD, 512 << 20);

@@ -37,10 +37,10 @@ struct ServerOptions {
   int64_t max_shape_triangles = 1'000'000;
 };
 
-// Process-wide allocator settings for qstrrd (its main calls it; so do benchmarks that run
-// the server in process): map chunks are buffers of tens of MB, which glibc would otherwise map
-// and unmap (and the kernel zero) for every chunk.
-void TuneAllocator();
+// Process-wide settings for qstrrd (its main calls it; so do benchmarks that run the server in
+// process): map chunks are buffers of tens of MB, which glibc would otherwise map and unmap (and
+// the kernel zero) for every chunk; abseil's check of every lock for cycles is off.
+void TuneProcess();
 
 class Server {
  public:
