@@ -25,3 +25,6 @@ target_link_libraries(building_scale_bench PRIVATE qstrr_server benchmark::bench
 
 add_executable(watch_bench watch_bench.cc)
 target_link_libraries(watch_bench PRIVATE qstrr_server benchmark::benchmark)
+
+add_executable(correction_latency_bench correction_latency_bench.cc)
+target_link_libraries(correction_latency_bench PRIVATE qstrr_server benchmark::benchmark)
