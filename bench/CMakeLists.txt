@@ -28,3 +28,7 @@ target_link_libraries(watch_bench PRIVATE qstrr_server benchmark::benchmark)
 
 add_executable(correction_latency_bench correction_latency_bench.cc)
 target_link_libraries(correction_latency_bench PRIVATE qstrr_server benchmark::benchmark)
+
+# A soak (a time series over a simulated hour, not one figure): a plain program.
+add_executable(soak_bench soak_bench.cc)
+target_link_libraries(soak_bench PRIVATE qstrr_server)

@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -75,8 +76,9 @@ struct LaneBuilding {
     out->set_nanos(static_cast<int32_t>(t % 1'000'000'000));
   }
 
-  // The rooms and robots, existing from an hour before the first sample.
-  static absl::Status Create(grpc::Channel& channel) {
+  // The rooms and robots, existing from an hour before the first sample; with `cabinets`, that
+  // many 0.5 m boxes too (in the rooms' corners, off the lanes), for a bigger building.
+  static absl::Status Create(grpc::Channel& channel, int cabinets = 0) {
     auto stub = qstrr::v1::EntityService::NewStub(
         std::shared_ptr<grpc::Channel>(&channel, [](grpc::Channel*) {}));
     qstrr::v1::CreateEntitiesRequest req;
@@ -100,10 +102,24 @@ struct LaneBuilding {
     for (int m = 0; m < kRobots; ++m) {
       box("robot-" + std::to_string(m), "Robot", -0.3, -0.3, 0.3, 0.3, 0.6);
     }
-    grpc::ClientContext ctx;
-    qstrr::v1::CreateEntitiesResponse out;
-    grpc::Status st = stub->CreateEntities(&ctx, req, &out);
-    if (!st.ok()) return absl::InternalError("CreateEntities: " + st.error_message());
+    for (int c = 0; c < cabinets; ++c) {
+      const int room = c % (kRoomsX * kRoomsY), corner = c / (kRoomsX * kRoomsY) % 4;
+      const double x = (room % kRoomsX) * 10.0 + (corner % 2 ? 8.5 : 1) + 0.1 * (c / 8000);
+      const double y = (room / kRoomsX) * 10.0 + (corner / 2 ? 8.5 : 1);
+      box("cabinet-" + std::to_string(c), "Cabinet", x, y, x + 0.5, y + 0.5, 1);
+    }
+    // In batches within CreateEntities' limit.
+    for (int begin = 0; begin < req.entities_size(); begin += 10'000) {
+      qstrr::v1::CreateEntitiesRequest part;
+      *part.mutable_valid_time() = req.valid_time();
+      for (int i = begin; i < std::min(req.entities_size(), begin + 10'000); ++i) {
+        *part.add_entities() = req.entities(i);
+      }
+      grpc::ClientContext ctx;
+      qstrr::v1::CreateEntitiesResponse out;
+      grpc::Status st = stub->CreateEntities(&ctx, part, &out);
+      if (!st.ok()) return absl::InternalError("CreateEntities: " + st.error_message());
+    }
     return absl::OkStatus();
   }
 
