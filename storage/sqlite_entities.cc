@@ -217,6 +217,45 @@ absl::StatusOr<EntityVersion> SqliteStore::UpdateEntity(
   return next;
 }
 
+namespace {
+
+// FAILED_PRECONDITION when a fact of the entity lies at or after `end` (its deletion): a pose
+// sample, a joint value, or a live relation assertion that begins then or ends after it.
+absl::Status CheckNothingAfter(Connection& db, const std::string& id, TimeNs end) {
+  auto key = internal::EntityKey(db, id, kTimeMax);
+  if (!key.ok()) return key.status();
+  struct Check {
+    const char* sql;
+    const char* what;
+  };
+  static constexpr Check kChecks[] = {
+      {"SELECT MAX(valid_time) FROM pose_samples WHERE entity_key = ?1 AND valid_time >= ?2",
+       "a pose sample"},
+      {"SELECT MAX(valid_time) FROM joint_values WHERE entity_key = ?1 AND valid_time >= ?2",
+       "a joint value"},
+      {"SELECT MAX(MAX(valid_begin, coalesce(valid_end, valid_begin))) FROM relation_assertions "
+       "a WHERE (subject_key = ?1 OR object_key = ?1) AND (valid_begin >= ?2 OR valid_end > ?2) "
+       "AND NOT EXISTS (SELECT 1 FROM relation_retractions r WHERE r.assertion_key = a.key)",
+       "a relation assertion"},
+  };
+  for (const Check& c : kChecks) {
+    auto stmt = db.Prepare(c.sql);
+    if (!stmt.ok()) return stmt.status();
+    (*stmt)->Bind(1, *key).Bind(2, end);
+    auto row = (*stmt)->Step();
+    if (!row.ok()) return row.status();
+    if (!(*stmt)->IsNull(0)) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          "entity '", id, "' has ", c.what, " at ", FormatTime((*stmt)->Int(0)),
+          ", not before the deletion's time ", FormatTime(end),
+          ": facts exist only within their entities' lifetimes"));
+    }
+  }
+  return absl::OkStatus();
+}
+
+}  // namespace
+
 absl::StatusOr<EntityVersion> SqliteStore::CorrectValidFrom(
     const std::string& id, TimeNs valid_from, const ontology::DerivedFacts& derived) {
   absl::StatusOr<EntityVersion> earlier;
@@ -249,7 +288,8 @@ absl::StatusOr<EntityVersion> SqliteStore::DeleteEntity(const std::string& id, T
       v.deleted = true;
       return absl::OkStatus();
     });
-    return tombstone.status();
+    if (!tombstone.ok()) return tombstone.status();
+    return CheckNothingAfter(db, id, tombstone->valid_from);
   });
   if (!s.ok()) return s;
   return tombstone;

@@ -191,3 +191,27 @@ def test_an_entity_created_earlier_takes_its_past(qstrrd, qstrr_bin):
     cli.out("pose", "joint", "door", "--time", iso(30), "--value", "1")
     out = cli.out("relation", "assert", "robot", "PP", "room", "--from", iso(30))
     assert out.startswith("asserted "), out
+
+
+def test_a_deletion_before_the_entitys_facts_is_refused(kb):
+    """Facts stay within lifetimes from the other side too: an entity cannot be deleted at a
+    time before its samples, or before a relation assertion of it begins or ends."""
+    t0 = dt.datetime(2026, 12, 12, 2, 0, 0)
+    kb.create_entity("Robot", id="rover", shape=qstrr.box((0, 0, 0), (1, 1, 1)),
+                     valid_time=t0 - dt.timedelta(hours=1))
+    kb.create_entity("Room", id="hall", shape=qstrr.box((0, 0, 0), (10, 10, 3)),
+                     valid_time=t0 - dt.timedelta(hours=1))
+    kb.append_poses([qstrr.PoseSample("rover", t0 + dt.timedelta(seconds=10), (1, 1, 0))])
+    with pytest.raises(qstrr.QstrrError) as e:
+        kb.delete_entity("rover", valid_time=t0)
+    assert e.value.code == grpc.StatusCode.FAILED_PRECONDITION
+    assert "pose sample at 2026-12-12T02:00:10" in e.value.message
+    assert "2026-12-12T02:00:00" in e.value.message
+    kb.assert_relation("hall", "EC", "rover", begin=t0 - dt.timedelta(minutes=5),
+                       end=t0 + dt.timedelta(minutes=5), id="r1")
+    with pytest.raises(qstrr.QstrrError) as e:
+        kb.delete_entity("hall", valid_time=t0)
+    assert e.value.code == grpc.StatusCode.FAILED_PRECONDITION
+    assert "relation assertion" in e.value.message
+    assert len(list(kb.entity_history("rover"))) == 1  # nothing written
+    kb.delete_entity("hall", valid_time=t0 + dt.timedelta(minutes=5))  # at its end: fine
