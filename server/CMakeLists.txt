@@ -12,6 +12,7 @@ add_library(qstrr_server STATIC
   ingest_service.cc
   ontology_service.cc
   pose_service.cc
+  pose_stream.cc
   reasoning_service.cc
   relation_service.cc
   server.cc

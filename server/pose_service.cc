@@ -40,58 +40,21 @@ absl::Status ReadWindowPage(const PageTokens& tokens, const Request& r, absl::st
 
 }  // namespace
 
-absl::Status PoseService::Append(const v1::AppendPosesRequest& request,
-                                 v1::AppendPosesResponse* out) {
-  if (request.samples_size() > kMaxSamplesPerBatch) {
-    return absl::ResourceExhaustedError(absl::StrCat("batch has ", request.samples_size(),
-                                                     " samples; at most ", kMaxSamplesPerBatch));
-  }
-  ontology::PoseBatch batch;
-  batch.correction = request.correction();
-  batch.samples.reserve(request.samples_size());
-  for (int i = 0; i < request.samples_size(); ++i) {
-    auto sample = FromProto(request.samples(i), absl::StrCat("samples[", i, "]"));
-    if (!sample.ok()) return sample.status();
-    batch.samples.push_back(*std::move(sample));
-  }
-  auto record_time = kb_->AppendPoses(std::move(batch));
-  if (!record_time.ok()) return record_time.status();
-  out->set_batch_id(request.batch_id());
-  out->set_accepted(request.samples_size());
-  *out->mutable_record_time() = ToProto(*record_time);
-  return absl::OkStatus();
-}
-
 grpc::Status PoseService::AppendPoses(grpc::ServerContext*, const v1::AppendPosesRequest* r,
                                       v1::AppendPosesResponse* out) {
-  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
-  return ToGrpcStatus(Append(*r, out));
+  auto batch = ToPoseBatch(*r);
+  if (!batch.ok()) return ToGrpcStatus(batch.status());
+  auto record_time = kb_->AppendPoses(*std::move(batch));
+  if (!record_time.ok()) return ToGrpcStatus(record_time.status());
+  out->set_batch_id(r->batch_id());
+  out->set_accepted(r->samples_size());
+  *out->mutable_record_time() = ToProto(*record_time);
+  return grpc::Status::OK;
 }
 
-grpc::Status PoseService::StreamPoses(
-    grpc::ServerContext* context,
-    grpc::ServerReaderWriter<v1::AppendPosesResponse, v1::AppendPosesRequest>* stream) {
-  v1::AppendPosesRequest request;
-  v1::AppendPosesResponse ack;
-  while (stream->Read(&request)) {
-    ack.Clear();
-    if (absl::Status s = CheckStringLimits(request); !s.ok()) {
-      return ToGrpcStatus(
-          absl::Status(s.code(), absl::StrCat("batch ", request.batch_id(), ": ", s.message())));
-    }
-    if (absl::Status s = Append(request, &ack); !s.ok()) {
-      return ToGrpcStatus(
-          absl::Status(s.code(), absl::StrCat("batch ", request.batch_id(), ": ", s.message())));
-    }
-    if (!stream->Write(ack)) {
-      // The client went away; what was committed stays, it just was not acknowledged.
-      return grpc::Status(grpc::StatusCode::CANCELLED, "the client closed the stream");
-    }
-  }
-  if (context->IsCancelled()) {
-    return grpc::Status(grpc::StatusCode::CANCELLED, "the stream was cancelled");
-  }
-  return grpc::Status::OK;
+grpc::ServerBidiReactor<v1::AppendPosesRequest, v1::AppendPosesResponse>*
+PoseService::StreamPoses(grpc::CallbackServerContext* context) {
+  return NewPoseStream(context, kb_, stream_options_);
 }
 
 grpc::Status PoseService::GetPose(grpc::ServerContext*, const v1::GetPoseRequest* r,

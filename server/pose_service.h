@@ -4,24 +4,25 @@
 
 #include "qstrr/v1/pose.grpc.pb.h"
 #include "reasoner/knowledge_base.h"
+#include "server/pose_stream.h"
 #include "server/status.h"
 
 namespace qstrr::server {
 
-// Most samples one batch may carry; more is RESOURCE_EXHAUSTED.
-inline constexpr int kMaxSamplesPerBatch = 100000;
-
-class PoseService final : public v1::PoseService::Service {
+// StreamPoses is served by the callback API (server/pose_stream.h: it reads ahead while it
+// applies, and can end the stream while a read is outstanding); the other RPCs synchronously.
+class PoseService final
+    : public v1::PoseService::WithCallbackMethod_StreamPoses<v1::PoseService::Service> {
  public:
-  // `kb` is borrowed and outlives the service.
   // Both borrowed; they outlive the service.
-  PoseService(reasoner::KnowledgeBase* kb, const PageTokens* tokens) : kb_(kb), tokens_(tokens) {}
+  PoseService(reasoner::KnowledgeBase* kb, const PageTokens* tokens,
+              PoseStreamOptions stream_options = {})
+      : kb_(kb), tokens_(tokens), stream_options_(stream_options) {}
 
   grpc::Status AppendPoses(grpc::ServerContext*, const v1::AppendPosesRequest*,
                            v1::AppendPosesResponse*) override;
-  grpc::Status StreamPoses(
-      grpc::ServerContext*,
-      grpc::ServerReaderWriter<v1::AppendPosesResponse, v1::AppendPosesRequest>*) override;
+  grpc::ServerBidiReactor<v1::AppendPosesRequest, v1::AppendPosesResponse>* StreamPoses(
+      grpc::CallbackServerContext* context) override;
   grpc::Status GetPose(grpc::ServerContext*, const v1::GetPoseRequest*,
                        v1::GetPoseResponse*) override;
   grpc::Status ListPoses(grpc::ServerContext*, const v1::ListPosesRequest*,
@@ -34,11 +35,9 @@ class PoseService final : public v1::PoseService::Service {
                                v1::ListJointValuesResponse*) override;
 
  private:
-  // Converts, checks and appends one batch; fills the acknowledgement.
-  absl::Status Append(const v1::AppendPosesRequest& request, v1::AppendPosesResponse* out);
-
   reasoner::KnowledgeBase* const kb_;
   const PageTokens* const tokens_;
+  const PoseStreamOptions stream_options_;
 };
 
 }  // namespace qstrr::server
