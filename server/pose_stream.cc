@@ -1,5 +1,6 @@
 #include "server/pose_stream.h"
 
+#include <algorithm>
 #include <deque>
 #include <iterator>
 #include <thread>
@@ -231,17 +232,71 @@ class PoseStream final : public grpc::ServerBidiReactor<Request, Response> {
   grpc::Status final_status_;
 };
 
+// Whether the only string fields of an AppendPosesRequest are its samples' entity_id and
+// frame_id: then ToPoseBatch checks their lengths itself, which is what CheckStringLimits
+// would (a field added to the messages makes this false, and CheckStringLimits does it).
+bool OnlySampleIdsAreStrings() {
+  using google::protobuf::FieldDescriptor;
+  const auto* sample = v1::PoseSample::descriptor();
+  std::vector<const google::protobuf::Descriptor*> todo = {v1::AppendPosesRequest::descriptor()};
+  std::vector<const google::protobuf::Descriptor*> seen;
+  while (!todo.empty()) {
+    const google::protobuf::Descriptor* d = todo.back();
+    todo.pop_back();
+    if (std::find(seen.begin(), seen.end(), d) != seen.end()) continue;
+    seen.push_back(d);
+    for (int i = 0; i < d->field_count(); ++i) {
+      const FieldDescriptor* f = d->field(i);
+      if (f->type() == FieldDescriptor::TYPE_STRING) {
+        if (d != sample || (f->name() != "entity_id" && f->name() != "frame_id")) return false;
+      } else if (f->type() == FieldDescriptor::TYPE_MESSAGE) {
+        todo.push_back(f->message_type());
+      }
+    }
+  }
+  return true;
+}
+
 }  // namespace
 
 absl::StatusOr<ontology::PoseBatch> ToPoseBatch(const v1::AppendPosesRequest& request) {
-  if (absl::Status s = CheckStringLimits(request); !s.ok()) return s;
   if (request.samples_size() > kMaxSamplesPerBatch) {
+    // The string limits first, as for every request.
+    if (absl::Status s = CheckStringLimits(request); !s.ok()) return s;
     return absl::ResourceExhaustedError(absl::StrCat("batch has ", request.samples_size(),
                                                      " samples; at most ", kMaxSamplesPerBatch));
   }
+  // The common case without a field name made per sample (they cost as much as the rest of
+  // the conversion): a sample found wrong sends the whole batch the careful way, which finds
+  // the first error as it always did.
+  static const bool kCheckedHere = OnlySampleIdsAreStrings();
+  static const size_t kMaxId = MaxStringLength("entity_id");
+  static const size_t kMaxFrame = MaxStringLength("frame_id");
   ontology::PoseBatch batch;
   batch.correction = request.correction();
   batch.samples.reserve(request.samples_size());
+  bool careful = !kCheckedHere;
+  for (int i = 0; i < request.samples_size() && !careful; ++i) {
+    const v1::PoseSample& s = request.samples(i);
+    if (s.entity_id().size() > kMaxId || s.frame_id().size() > kMaxFrame || !s.has_valid_time() ||
+        !s.has_pose()) {
+      careful = true;
+      break;
+    }
+    auto t = FromProto(s.valid_time(), "");
+    if (!t.ok()) {
+      careful = true;
+      break;
+    }
+    ontology::PoseSample& out = batch.samples.emplace_back();
+    out.entity_id = s.entity_id();
+    out.valid_time = *t;
+    out.frame_id = s.frame_id();
+    out.pose = FromProto(s.pose());
+  }
+  if (!careful) return batch;
+  if (absl::Status s = CheckStringLimits(request); !s.ok()) return s;
+  batch.samples.clear();
   for (int i = 0; i < request.samples_size(); ++i) {
     auto sample = FromProto(request.samples(i), absl::StrCat("samples[", i, "]"));
     if (!sample.ok()) return sample.status();
