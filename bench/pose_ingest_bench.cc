@@ -83,10 +83,12 @@ void BM_RawSqliteInsert(benchmark::State& state) {
 }
 
 // qstrrd in process on a loopback port; `streams` clients each stream batches of `batch`
-// samples for their share of the entities, waiting for each acknowledgement (durable).
+// samples for their share of the entities, with up to `window` batches sent and not yet
+// acknowledged (1: waiting for each acknowledgement; an acknowledgement means durable).
 void BM_StreamPoses(benchmark::State& state) {
   const int batch = static_cast<int>(state.range(0));
   const int streams = static_cast<int>(state.range(1));
+  const int window = static_cast<int>(state.range(2));
   for (auto _ : state) {
     state.PauseTiming();
     auto dir = FreshDir("stream");
@@ -137,11 +139,26 @@ void BM_StreamPoses(benchmark::State& state) {
         grpc::ClientContext ctx;
         auto stream = poses->StreamPoses(&ctx);
         qstrr::v1::AppendPosesResponse ack;
+        int in_flight = 0;
+        bool broken = false;
         for (const auto& req : requests[s]) {
-          if (!stream->Write(req) || !stream->Read(&ack)) break;
+          if (!stream->Write(req)) {
+            broken = true;
+            break;
+          }
+          if (++in_flight < window) continue;
+          if (!stream->Read(&ack)) {
+            broken = true;
+            break;
+          }
+          --in_flight;
           acknowledged += ack.accepted();
         }
         stream->WritesDone();
+        while (!broken && in_flight > 0 && stream->Read(&ack)) {
+          --in_flight;
+          acknowledged += ack.accepted();
+        }
         grpc::Status status = stream->Finish();
         if (!status.ok()) std::fprintf(stderr, "stream: %s\n", status.error_message().c_str());
       });
@@ -277,11 +294,17 @@ BENCHMARK(BM_StreamPosesMonitored)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(1);
+// {batch, streams, window}: one stream pipelined beside the same waiting for each ack.
 BENCHMARK(BM_StreamPoses)
-    ->Args({1000, 1})
-    ->Args({5000, 1})
-    ->Args({1000, 4})
-    ->Args({5000, 4})
+    ->Args({1000, 1, 1})
+    ->Args({5000, 1, 1})
+    ->Args({1000, 4, 1})
+    ->Args({5000, 4, 1})
+    ->Args({100, 1, 8})
+    ->Args({100, 1, 64})
+    ->Args({1000, 1, 8})
+    ->Args({1000, 1, 64})
+    ->Args({5000, 1, 8})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(3);
