@@ -1,4 +1,5 @@
 // qstrr pose ...: pose samples over time (PoseService).
+#include <condition_variable>
 #include <deque>
 #include <fstream>
 #include <iostream>
@@ -64,8 +65,10 @@ int RunAppend(Context& ctx, const ParsedArgs& args) {
 // The acknowledgements of a pose stream, shared by the writing and the reading thread.
 struct StreamState {
   std::mutex mu;
+  std::condition_variable acknowledged;  // an ack came, or the stream ended
   // The line numbers of the samples of each batch sent and not yet acknowledged, oldest first.
   std::deque<std::vector<int>> in_flight;
+  bool ended = false;  // no more acks come
   int64_t batches = 0;
   int64_t accepted = 0;
 };
@@ -91,6 +94,7 @@ int RunStream(Context& ctx, const ParsedArgs& args) {
   const std::string path = r.Positional(0);
   const std::string name = path == "-" ? "<stdin>" : path;
   int64_t batch_size = r.Int("--batch", 1, 100000).value_or(1000);
+  const size_t window = static_cast<size_t>(r.Int("--window", 1, 64).value_or(8));
   bool correction = r.Has("--correction");
   std::ifstream file;
   if (r.ok() && path != "-") {
@@ -119,7 +123,11 @@ int RunStream(Context& ctx, const ParsedArgs& args) {
         ++state.batches;
         state.accepted += resp.accepted();
         if (ctx.json()) PrintJson(resp, std::cout);
+        state.acknowledged.notify_all();
       }
+      std::lock_guard<std::mutex> lock(state.mu);
+      state.ended = true;
+      state.acknowledged.notify_all();
     });
   };
 
@@ -133,7 +141,14 @@ int RunStream(Context& ctx, const ParsedArgs& args) {
     batch.set_batch_id(next_batch_id++);
     batch.set_correction(correction);
     {
-      std::lock_guard<std::mutex> lock(state.mu);
+      // At most `window` batches sent and not acknowledged: the next waits for an ack.
+      std::unique_lock<std::mutex> lock(state.mu);
+      state.acknowledged.wait(lock,
+                              [&] { return state.ended || state.in_flight.size() < window; });
+      if (state.ended) {
+        broken = true;  // the server ended the stream (a rejected batch); Finish() says why
+        return;
+      }
       state.in_flight.push_back(std::move(lines));
     }
     // false: the server ended the stream (a rejected batch); Finish() says why.
@@ -315,14 +330,20 @@ std::vector<CommandSpec> PoseCommands() {
         correction},
        "append one pose sample", "", RunAppend},
       {"pose", "stream", "FILE|-", 1, 1,
-       {{"--batch", "N", "samples per batch (default 1000, at most 100000)"}, correction},
+       {{"--batch", "N", "samples per batch (default 1000, at most 100000)"},
+        {"--window", "N",
+         "batches sent ahead of their acknowledgements (default 8, at most 64; 1 waits for "
+         "each)"},
+        correction},
        "stream pose samples from a CSV file (- for stdin) and print how many were acknowledged",
        "Each line is  entity,time,frame,x,y,z,qw,qx,qy,qz  (the orientation may be left out: "
        "entity,time,frame,x,y,z); blank lines and lines starting with # are skipped. The "
-       "samples go as batches over one StreamPoses stream; each batch is applied atomically and "
-       "acknowledged once durable. A bad line stops the reading: the batches before it are "
-       "sent and acknowledged, the rest is not (exit 2). A batch the server rejects ends the "
-       "stream (exit 1); the error names the input line.\n"
+       "samples go as batches over one StreamPoses stream, up to --window of them sent before "
+       "their acknowledgements; each batch is applied atomically and acknowledged once "
+       "durable. A bad line stops the reading: the batches before it are sent and "
+       "acknowledged, the rest is not (exit 2). A batch the server rejects ends the stream "
+       "(exit 1): the batches before it stay, none after it is applied; the error names the "
+       "input line.\n"
        "With --json, prints each qstrr.v1.AppendPosesResponse as it arrives, one a line.",
        RunStream},
       {"pose", "path", "ENTITY", 1, 1,
