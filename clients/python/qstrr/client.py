@@ -15,6 +15,7 @@ Conventions of every method:
 """
 
 import itertools
+import threading
 
 import grpc
 from google.protobuf import field_mask_pb2
@@ -314,18 +315,30 @@ class Client(ReasoningMixin, EventsMixin, MotionMixin, IngestMixin):
         return self.append_poses([types.PoseSample(entity, time, tuple(position),
                                                    tuple(orientation), frame)], correction)
 
-    def stream_poses(self, batches, correction=False):
+    def stream_poses(self, batches, correction=False, window=8):
         """Streams batches over one StreamPoses call; a generator of their Acks, in order.
 
         ``batches`` is any iterable (a generator is fine) of lists of samples, of qstrr.Batch
         (with its own correction flag or batch id) or of AppendPosesRequest messages. Batches
-        without an id are numbered 1, 2, ... in the order sent. An Ack means the batch is
-        durable. A refused batch ends the stream with QstrrError; the acknowledged ones stay.
+        without an id are numbered 1, 2, ... in the order sent. Up to ``window`` batches are
+        sent ahead of their Acks (1: each waits for the Ack of the one before); the next is
+        taken from ``batches`` only when there is room. An Ack means the batch is durable. A
+        refused batch ends the stream with QstrrError: the batches acknowledged before it stay,
+        and none sent after it is applied.
         """
+        if int(window) < 1:
+            raise ValueError(f"window must be at least 1, not {window}")
         counter = itertools.count(1)
+        room = threading.Semaphore(int(window))
+        over = threading.Event()
 
         def requests():
             for b in batches:
+                while not room.acquire(timeout=0.05):
+                    if over.is_set():
+                        return
+                if over.is_set():
+                    return
                 n = next(counter)
                 if isinstance(b, pose_pb2.AppendPosesRequest):
                     yield b
@@ -338,10 +351,12 @@ class Client(ReasoningMixin, EventsMixin, MotionMixin, IngestMixin):
         call = self.pose_stub.StreamPoses(requests())
         try:
             for r in call:
+                room.release()
                 yield types.Ack.from_proto(r)
         except grpc.RpcError as e:
             raise QstrrError.from_rpc_error(e, "StreamPoses") from None
         finally:
+            over.set()
             call.cancel()  # a no-op once the call is over; ends it when the caller stops early
 
     def pose_at(self, entity, t, as_of=None):
