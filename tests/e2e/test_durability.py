@@ -6,6 +6,10 @@ Also checked, because StreamPoses applies batches atomically and in order: what 
 stream is whole batches, and they are the first m batches sent (m >= the acknowledged ones), so a
 client can resume after its last stored batch. Each kill point runs in a few seconds; a stream
 that would outlast the kill point's deadline fails the test rather than hang.
+
+The streams are pipelined (issue 13, part 4): up to `window` batches are sent ahead of their
+acknowledgements (the client's default, 8, unless the kill point says), and the server commits
+queued batches together; 1 waits for each acknowledgement.
 """
 
 import math
@@ -55,9 +59,10 @@ def batch(stream, b):
 class Stream(threading.Thread):
     """One StreamPoses call in its own thread, sending batches first..MAX_BATCHES."""
 
-    def __init__(self, address, stream, first=1, last=MAX_BATCHES, on_ack=None):
+    def __init__(self, address, stream, first=1, last=MAX_BATCHES, on_ack=None, window=8):
         super().__init__(daemon=True)
         self.address, self.stream, self.first, self.last = address, stream, first, last
+        self.window = window
         self.on_ack = on_ack or (lambda s, a: None)
         self.acked = []
         self.error = None
@@ -74,7 +79,7 @@ class Stream(threading.Thread):
     def run(self):
         with qstrr.Client(self.address) as kb:
             try:
-                for a in kb.stream_poses(self.batches()):
+                for a in kb.stream_poses(self.batches(), window=self.window):
                     self.acked.append(a.batch_id)
                     self.on_ack(self, a)
             except qstrr.QstrrError as e:
@@ -118,6 +123,11 @@ KILL_POINTS = [
     pytest.param(dict(streams=1, seconds=0.35), id="1-stream-after-350ms"),
     pytest.param(dict(streams=3, seconds=0.15), id="3-streams-after-150ms"),
     pytest.param(dict(streams=3, acks=25), id="3-streams-after-25-acks"),
+    pytest.param(dict(streams=1, acks=9, window=1), id="1-stream-unpipelined-after-9-acks"),
+    pytest.param(dict(streams=1, acks=1, window=64), id="1-stream-window-64-after-1-ack"),
+    pytest.param(dict(streams=1, acks=100, window=64), id="1-stream-window-64-after-100-acks"),
+    pytest.param(dict(streams=1, seconds=0.25, window=64), id="1-stream-window-64-after-250ms"),
+    pytest.param(dict(streams=3, seconds=0.2, window=64), id="3-streams-window-64-after-200ms"),
 ]
 
 
@@ -147,7 +157,8 @@ def test_sigkill_during_stream_loses_no_acknowledged_sample(qstrrd, point):
             if due:
                 kill()
 
-    streams = [Stream(qstrrd.address, s, on_ack=on_ack) for s in range(n_streams)]
+    streams = [Stream(qstrrd.address, s, on_ack=on_ack, window=point.get("window", 8))
+               for s in range(n_streams)]
     timer = threading.Timer(point["seconds"], kill) if "seconds" in point else None
     for st in streams:
         st.start()
