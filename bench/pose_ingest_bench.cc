@@ -5,7 +5,8 @@
 //
 //   build/bin/pose_ingest_bench [--benchmark_filter=...]
 //
-// Target (issue 2): at least 200,000 samples/s through the stream on a 2-core machine.
+// Target (issue 2): at least 200,000 samples/s through the stream on a 2-core machine; issue 13
+// (part 4): on one stream, pipelined (BM_StreamPoses/.../1/window).
 #include <sqlite3.h>
 #include <unistd.h>
 
@@ -282,9 +283,11 @@ void BM_StreamPosesMonitored(benchmark::State& state) {
                          benchmark::Counter::kIsRate);
 }
 
+// 25,000: about what one pipelined stream commits together (window 64, batches of 1,000).
 BENCHMARK(BM_RawSqliteInsert)
     ->Arg(1000)
     ->Arg(5000)
+    ->Arg(25000)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(3);
