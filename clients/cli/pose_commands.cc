@@ -94,7 +94,7 @@ int RunStream(Context& ctx, const ParsedArgs& args) {
   const std::string path = r.Positional(0);
   const std::string name = path == "-" ? "<stdin>" : path;
   int64_t batch_size = r.Int("--batch", 1, 100000).value_or(1000);
-  const size_t window = static_cast<size_t>(r.Int("--window", 1, 64).value_or(8));
+  const size_t window = static_cast<size_t>(r.Int("--window", 1, 64).value_or(32));
   bool correction = r.Has("--correction");
   std::ifstream file;
   if (r.ok() && path != "-") {
@@ -332,7 +332,7 @@ std::vector<CommandSpec> PoseCommands() {
       {"pose", "stream", "FILE|-", 1, 1,
        {{"--batch", "N", "samples per batch (default 1000, at most 100000)"},
         {"--window", "N",
-         "batches sent ahead of their acknowledgements (default 8, at most 64; 1 waits for "
+         "batches sent ahead of their acknowledgements (default 32, at most 64; 1 waits for "
          "each)"},
         correction},
        "stream pose samples from a CSV file (- for stdin) and print how many were acknowledged",

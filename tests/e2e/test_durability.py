@@ -8,7 +8,7 @@ client can resume after its last stored batch. Each kill point runs in a few sec
 that would outlast the kill point's deadline fails the test rather than hang.
 
 The streams are pipelined (issue 13, part 4): up to `window` batches are sent ahead of their
-acknowledgements (the client's default, 8, unless the kill point says), and the server commits
+acknowledgements (8 unless the kill point says; the client's default is 32), and the server commits
 queued batches together; 1 waits for each acknowledgement.
 """
 

@@ -315,7 +315,7 @@ class Client(ReasoningMixin, EventsMixin, MotionMixin, IngestMixin):
         return self.append_poses([types.PoseSample(entity, time, tuple(position),
                                                    tuple(orientation), frame)], correction)
 
-    def stream_poses(self, batches, correction=False, window=8):
+    def stream_poses(self, batches, correction=False, window=32):
         """Streams batches over one StreamPoses call; a generator of their Acks, in order.
 
         ``batches`` is any iterable (a generator is fine) of lists of samples, of qstrr.Batch
