@@ -521,6 +521,27 @@ def test_pose_stream_errors_name_the_line(cli, tmp_path):
     assert "cannot open" in cli.error("pose", "stream", str(tmp_path / "missing.csv"), rc=2)
 
 
+@pytest.mark.parametrize("window", ["1", "64"])
+def test_pose_stream_window_and_a_refused_batch_in_the_middle(cli, tmp_path, window):
+    """With up to --window batches in flight, a refused batch still names its line, the ones
+    before it are stored and nothing after it is, though the CLI sent them already."""
+    cli.out("entity", "create", "--concept", "Robot", "--id", "robot-w", "--valid-time", T0)
+    rows = [f"robot-w,{at(i)},map,{i},0,0" for i in range(60)]
+    rows[40] = f"robot-w,{at(3)},map,0,0,0"  # batch 9 starts older than what is stored: line 42
+    csv = write_csv(tmp_path / "window.csv", rows)
+    p = cli.run("pose", "stream", str(csv), "--batch", "5", "--window", window, rc=1)
+    assert p.stdout == "acknowledged 40 samples in 8 batches\n"
+    assert p.stderr.startswith("qstrr: FAILED_PRECONDITION: batch 9: samples[0]: "), p.stderr
+    assert p.stderr.rstrip().endswith(f"({csv}:42)"), p.stderr
+    samples = cli.json("pose", "list", "robot-w")["samples"]
+    assert [s["pose"]["position"].get("x", 0) for s in samples] == list(range(40))
+
+    more = write_csv(tmp_path / "more.csv", [f"robot-w,{at(100 + i)},map,1,0,0" for i in range(50)])
+    assert cli.out("pose", "stream", str(more), "--batch", "3", "--window", window) == (
+        "acknowledged 50 samples in 17 batches\n")
+    assert "--window: " in cli.error("pose", "stream", str(more), "--window", "0", rc=2)
+
+
 # --- relations ---------------------------------------------------------------------------------
 
 
