@@ -31,4 +31,5 @@ target_link_libraries(qstrrd PRIVATE qstrr_server absl::flags absl::flags_parse 
 
 
 qstrr_add_test(NAME server_request_limits_test SOURCES request_limits_test.cc LIBS qstrr_server)
+qstrr_add_test(NAME server_pose_stream_test SOURCES pose_stream_test.cc LIBS qstrr_server)
 qstrr_add_test(NAME server_status_test SOURCES status_test.cc LIBS qstrr_server)
