@@ -19,6 +19,8 @@ from qstrr.v1 import pose_pb2
 S = 1_000_000_000
 MS = 1_000_000
 T0 = 1_767_225_600 * S  # 2026-01-01
+# When the robots begin to exist: before their first samples.
+BORN = qstrr.Time.from_ns(T0 - 3600 * S)
 
 
 def request(samples, batch_id, correction=False):
@@ -45,8 +47,8 @@ def stream_all(kb, requests):
 
 
 def test_many_batches_in_flight_are_acknowledged_in_order_and_stored_once(kb):
-    kb.create_entity("Robot", id="pa")
-    kb.create_entity("Robot", id="pb")
+    kb.create_entity("Robot", id="pa", valid_time=BORN)
+    kb.create_entity("Robot", id="pb", valid_time=BORN)
     n = 400
 
     def batches():
@@ -91,8 +93,8 @@ REFUSALS = {
 @pytest.mark.parametrize("refusal", list(REFUSALS))
 def test_a_refused_batch_in_a_pipelined_stream(kb, refusal):
     make_bad, code, message = REFUSALS[refusal]
-    kb.create_entity("Robot", id="r0")
-    kb.create_entity("Robot", id="r1")
+    kb.create_entity("Robot", id="r0", valid_time=BORN)
+    kb.create_entity("Robot", id="r1", valid_time=BORN)
 
     def t(b, i):
         return T0 + S + (b * 4 + i) * MS
@@ -117,7 +119,7 @@ def test_a_refused_batch_in_a_pipelined_stream(kb, refusal):
 def test_correction_batches_out_of_order_across_batches_all_apply(kb):
     """Corrections going back in time batch after batch: together they are refused (valid times
     must increase per entity within a batch), so they go one at a time, and all apply."""
-    kb.create_entity("Robot", id="rc")
+    kb.create_entity("Robot", id="rc", valid_time=BORN)
     list(kb.stream_poses([[qstrr.PoseSample("rc", T0 + k * S, (k, 0, 0)) for k in range(40)]]))
     corrections = [qstrr.Batch([qstrr.PoseSample("rc", T0 + (39 - b) * S, (-b, 1, 1))],
                                correction=True, batch_id=b + 1) for b in range(30)]
@@ -129,7 +131,7 @@ def test_correction_batches_out_of_order_across_batches_all_apply(kb):
 
 
 def test_plain_and_correction_batches_mixed_keep_their_order(kb):
-    kb.create_entity("Robot", id="rm")
+    kb.create_entity("Robot", id="rm", valid_time=BORN)
 
     def batches():
         for b in range(60):
@@ -151,7 +153,7 @@ def test_plain_and_correction_batches_mixed_keep_their_order(kb):
 def test_the_error_comes_while_the_client_keeps_the_stream_open(kb):
     """The server reads ahead: when a batch is refused while it waits for the next one, the
     stream ends at once (it does not wait for the client to send or close)."""
-    kb.create_entity("Robot", id="ro")
+    kb.create_entity("Robot", id="ro", valid_time=BORN)
     hold = threading.Event()
 
     def batches():
@@ -174,7 +176,7 @@ def test_the_error_comes_while_the_client_keeps_the_stream_open(kb):
 
 
 def test_a_stream_after_a_refusal_resumes_from_the_last_acknowledged_batch(kb):
-    kb.create_entity("Robot", id="rr")
+    kb.create_entity("Robot", id="rr", valid_time=BORN)
     requests = [request([("rr", T0 + b * S, (b, 0, 0))], b) for b in range(1, 11)]
     requests[5] = request([("rr", T0, (0, 0, 0))], 6)  # not newer than batch 1's
     acks, error = stream_all(kb, requests)
