@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -14,6 +15,7 @@
 #include "absl/time/time.h"
 #include "grpcpp/grpcpp.h"
 #include "qstrr/v1/entity.grpc.pb.h"
+#include "qstrr/v1/event.grpc.pb.h"
 #include "qstrr/v1/pose.grpc.pb.h"
 #include "server/server.h"
 
@@ -147,6 +149,56 @@ struct LaneBuilding {
     return req;
   }
 };
+
+// Streams `batches` through one StreamPoses stream, each acknowledged before the next is sent;
+// returns the samples acknowledged (an error on stderr).
+template <typename Batches>
+int64_t StreamAcknowledged(grpc::Channel& channel, const Batches& batches) {
+  auto poses = qstrr::v1::PoseService::NewStub(
+      std::shared_ptr<grpc::Channel>(&channel, [](grpc::Channel*) {}));
+  grpc::ClientContext ctx;
+  auto stream = poses->StreamPoses(&ctx);
+  qstrr::v1::AppendPosesResponse ack;
+  int64_t acknowledged = 0;
+  for (const auto& req : batches) {
+    if (!stream->Write(req) || !stream->Read(&ack)) break;
+    acknowledged += ack.accepted();
+  }
+  stream->WritesDone();
+  if (grpc::Status st = stream->Finish(); !st.ok()) {
+    std::fprintf(stderr, "stream: %s\n", st.error_message().c_str());
+  }
+  return acknowledged;
+}
+
+// What a reader of the benchmarks does once, the i-th time: a page of entities, a robot's pose,
+// a page of events.
+inline void ReadOnce(grpc::Channel& channel, int i) {
+  std::shared_ptr<grpc::Channel> shared(&channel, [](grpc::Channel*) {});
+  grpc::ClientContext c1, c2, c3;
+  qstrr::v1::ListEntitiesRequest list;
+  list.set_page_size(100);
+  qstrr::v1::ListEntitiesResponse listed;
+  qstrr::v1::EntityService::NewStub(shared)->ListEntities(&c1, list, &listed);
+  qstrr::v1::GetPoseRequest pose;
+  pose.set_entity_id("robot-" + std::to_string(i % LaneBuilding::kRobots));
+  LaneBuilding::SetTime(LaneBuilding::kStart + int64_t{i} * 10'000'000, pose.mutable_time());
+  qstrr::v1::GetPoseResponse got;
+  qstrr::v1::PoseService::NewStub(shared)->GetPose(&c2, pose, &got);
+  qstrr::v1::ListEventsRequest ev;
+  ev.set_page_size(100);
+  qstrr::v1::ListEventsResponse evs;
+  qstrr::v1::EventService::NewStub(shared)->ListEvents(&c3, ev, &evs);
+}
+
+// qstrrd in process on a fresh store holding the lane building (and `cabinets`).
+inline absl::StatusOr<InProcess> StartWithLaneBuilding(const std::filesystem::path& dir,
+                                                       int cabinets = 0) {
+  auto server = StartServer(dir);
+  if (!server.ok()) return server.status();
+  if (auto s = LaneBuilding::Create(*server->channel, cabinets); !s.ok()) return s;
+  return server;
+}
 
 }  // namespace qstrr::bench
 

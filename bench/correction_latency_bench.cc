@@ -26,7 +26,8 @@ constexpr int kSeconds = 100;  // 100,000 samples
 
 using qstrr::bench::FreshDir;
 using qstrr::bench::LaneBuilding;
-using qstrr::bench::StartServer;
+using qstrr::bench::StartWithLaneBuilding;
+using qstrr::bench::StreamAcknowledged;
 
 void BM_CreateEntityBesideCorrection(benchmark::State& state) {
   const bool correction = state.range(0) != 0;
@@ -35,33 +36,23 @@ void BM_CreateEntityBesideCorrection(benchmark::State& state) {
   for (auto _ : state) {
     state.PauseTiming();
     auto dir = FreshDir("correction");
-    auto server = StartServer(dir);
+    auto server = StartWithLaneBuilding(dir);
     if (!server.ok()) {
       state.SkipWithError(std::string(server.status().message()).c_str());
-      return;
-    }
-    if (auto s = LaneBuilding::Create(*server->channel); !s.ok()) {
-      state.SkipWithError(std::string(s.message()).c_str());
       return;
     }
     auto poses = qstrr::v1::PoseService::NewStub(server->channel);
     qstrr::v1::AppendPosesRequest fix;
     fix.set_correction(true);
-    {
-      grpc::ClientContext ctx;
-      auto stream = poses->StreamPoses(&ctx);
-      qstrr::v1::AppendPosesResponse ack;
-      for (int sec = 0; sec < kSeconds; ++sec) {
-        qstrr::v1::AppendPosesRequest batch = LaneBuilding::Batch(sec);
-        if (!stream->Write(batch) || !stream->Read(&ack)) break;
-        for (auto s : batch.samples()) {
-          s.mutable_pose()->mutable_position()->set_y(s.pose().position().y() + 1);
-          *fix.add_samples() = std::move(s);
-        }
+    std::vector<qstrr::v1::AppendPosesRequest> batches;
+    for (int sec = 0; sec < kSeconds; ++sec) {
+      batches.push_back(LaneBuilding::Batch(sec));
+      for (auto s : batches.back().samples()) {
+        s.mutable_pose()->mutable_position()->set_y(s.pose().position().y() + 1);
+        *fix.add_samples() = std::move(s);
       }
-      stream->WritesDone();
-      stream->Finish();
     }
+    StreamAcknowledged(*server->channel, batches);
     state.ResumeTiming();
     std::atomic<bool> done = !correction;
     std::thread corrector;

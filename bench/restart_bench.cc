@@ -9,6 +9,7 @@
 // Target (issue 13): under 2 s for 20,000, 200,000 and 2,000,000 samples, the largest at most
 // 3 times the smallest.
 #include <string>
+#include <vector>
 
 #include "bench/bench_util.h"
 #include "benchmark/benchmark.h"
@@ -20,36 +21,24 @@ namespace {
 using qstrr::bench::FreshDir;
 using qstrr::bench::LaneBuilding;
 using qstrr::bench::StartServer;
+using qstrr::bench::StartWithLaneBuilding;
+using qstrr::bench::StreamAcknowledged;
 
 void BM_Restart(benchmark::State& state) {
   const int64_t samples = state.range(0);
   for (auto _ : state) {
     state.PauseTiming();
     auto dir = FreshDir("restart");
-    auto server = StartServer(dir);
+    auto server = StartWithLaneBuilding(dir);
     if (!server.ok()) {
       state.SkipWithError(std::string(server.status().message()).c_str());
       return;
     }
-    if (auto s = LaneBuilding::Create(*server->channel); !s.ok()) {
-      state.SkipWithError(std::string(s.message()).c_str());
-      return;
-    }
-    auto poses = qstrr::v1::PoseService::NewStub(server->channel);
-    grpc::ClientContext ctx;
-    auto stream = poses->StreamPoses(&ctx);
-    qstrr::v1::AppendPosesResponse ack;
-    int64_t acknowledged = 0;
     const int64_t batches = samples / (LaneBuilding::kRobots * LaneBuilding::kHz);
-    for (int64_t sec = 0; sec < batches; ++sec) {
-      if (!stream->Write(LaneBuilding::Batch(sec)) || !stream->Read(&ack)) break;
-      acknowledged += ack.accepted();
-    }
-    stream->WritesDone();
-    if (auto st = stream->Finish(); !st.ok()) {
-      std::fprintf(stderr, "stream: %s\n", st.error_message().c_str());
-    }
-    if (acknowledged != batches * LaneBuilding::kRobots * LaneBuilding::kHz) {
+    std::vector<qstrr::v1::AppendPosesRequest> requests;
+    for (int64_t sec = 0; sec < batches; ++sec) requests.push_back(LaneBuilding::Batch(sec));
+    if (StreamAcknowledged(*server->channel, requests) !=
+        batches * LaneBuilding::kRobots * LaneBuilding::kHz) {
       state.SkipWithError("not every sample acknowledged");
     }
     server->Shutdown();

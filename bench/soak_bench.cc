@@ -30,6 +30,7 @@ namespace {
 using qstrr::bench::FreshDir;
 using qstrr::bench::LaneBuilding;
 using qstrr::bench::StartServer;
+using qstrr::bench::StartWithLaneBuilding;
 
 constexpr int kCabinets = 8'000;
 int kWatchers = 200, kReaders = 8;
@@ -43,13 +44,9 @@ double RssMiB() {
 
 int Run(int minutes) {
   auto dir = FreshDir("soak");
-  auto server = StartServer(dir);
+  auto server = StartWithLaneBuilding(dir, kCabinets);
   if (!server.ok()) {
     std::fprintf(stderr, "start: %s\n", std::string(server.status().message()).c_str());
-    return 1;
-  }
-  if (auto s = LaneBuilding::Create(*server->channel, kCabinets); !s.ok()) {
-    std::fprintf(stderr, "%s\n", std::string(s.message()).c_str());
     return 1;
   }
   std::atomic<bool> stop = false;
@@ -80,25 +77,7 @@ int Run(int minutes) {
   }
   for (int r = 0; r < kReaders; ++r) {
     threads.emplace_back([&, r] {
-      auto entities = qstrr::v1::EntityService::NewStub(server->channel);
-      auto poses = qstrr::v1::PoseService::NewStub(server->channel);
-      auto events = qstrr::v1::EventService::NewStub(server->channel);
-      for (int i = 0; !stop; ++i) {
-        grpc::ClientContext c1, c2, c3;
-        qstrr::v1::ListEntitiesRequest list;
-        list.set_page_size(100);
-        qstrr::v1::ListEntitiesResponse listed;
-        entities->ListEntities(&c1, list, &listed);
-        qstrr::v1::GetPoseRequest pose;
-        pose.set_entity_id("robot-" + std::to_string((r + i) % LaneBuilding::kRobots));
-        LaneBuilding::SetTime(LaneBuilding::kStart + i * 10'000'000, pose.mutable_time());
-        qstrr::v1::GetPoseResponse got;
-        poses->GetPose(&c2, pose, &got);
-        qstrr::v1::ListEventsRequest ev;
-        ev.set_page_size(100);
-        qstrr::v1::ListEventsResponse evs;
-        events->ListEvents(&c3, ev, &evs);
-      }
+      for (int i = r; !stop; ++i) qstrr::bench::ReadOnce(*server->channel, i);
     });
   }
   while (ready < kWatchers) std::this_thread::sleep_for(std::chrono::milliseconds(10));

@@ -28,7 +28,8 @@ constexpr int kSeconds = 120;  // of the robots' motion: 120,000 samples
 
 using qstrr::bench::FreshDir;
 using qstrr::bench::LaneBuilding;
-using qstrr::bench::StartServer;
+using qstrr::bench::StartWithLaneBuilding;
+using qstrr::bench::StreamAcknowledged;
 
 // The seqs of every event of `robot` stored (ListEvents pages).
 std::vector<int64_t> StoredSeqs(qstrr::v1::EventService::Stub& stub, const std::string& robot) {
@@ -57,13 +58,9 @@ void BM_IngestBeside(benchmark::State& state) {
   for (auto _ : state) {
     state.PauseTiming();
     auto dir = FreshDir("watch");
-    auto server = StartServer(dir);
+    auto server = StartWithLaneBuilding(dir);
     if (!server.ok()) {
       state.SkipWithError(std::string(server.status().message()).c_str());
-      return;
-    }
-    if (auto s = LaneBuilding::Create(*server->channel); !s.ok()) {
-      state.SkipWithError(std::string(s.message()).c_str());
       return;
     }
     // Watchers, each on its own channel's stream (gRPC shares the connection), and readers.
@@ -91,42 +88,13 @@ void BM_IngestBeside(benchmark::State& state) {
     }
     for (int r = 0; r < readers; ++r) {
       threads.emplace_back([&, r] {
-        auto entities = qstrr::v1::EntityService::NewStub(server->channel);
-        auto poses = qstrr::v1::PoseService::NewStub(server->channel);
-        auto events = qstrr::v1::EventService::NewStub(server->channel);
-        for (int i = 0; !stop; ++i) {
-          grpc::ClientContext c1, c2, c3;
-          qstrr::v1::ListEntitiesRequest list;
-          list.set_page_size(100);
-          qstrr::v1::ListEntitiesResponse listed;
-          entities->ListEntities(&c1, list, &listed);
-          qstrr::v1::GetPoseRequest pose;
-          pose.set_entity_id("robot-" + std::to_string((r + i) % LaneBuilding::kRobots));
-          LaneBuilding::SetTime(LaneBuilding::kStart + i * 1'000'000, pose.mutable_time());
-          qstrr::v1::GetPoseResponse got;
-          poses->GetPose(&c2, pose, &got);
-          qstrr::v1::ListEventsRequest ev;
-          ev.set_page_size(100);
-          qstrr::v1::ListEventsResponse evs;
-          events->ListEvents(&c3, ev, &evs);
-        }
+        for (int i = r; !stop; ++i) qstrr::bench::ReadOnce(*server->channel, i);
       });
     }
     while (ready < watchers) std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    auto poses = qstrr::v1::PoseService::NewStub(server->channel);
     state.ResumeTiming();
-    grpc::ClientContext ctx;
-    auto stream = poses->StreamPoses(&ctx);
-    qstrr::v1::AppendPosesResponse ack;
-    int64_t acknowledged = 0;
-    for (const auto& req : batches) {
-      if (!stream->Write(req) || !stream->Read(&ack)) break;
-      acknowledged += ack.accepted();
-    }
-    stream->WritesDone();
-    grpc::Status status = stream->Finish();
+    const int64_t acknowledged = StreamAcknowledged(*server->channel, batches);
     state.PauseTiming();
-    if (!status.ok()) std::fprintf(stderr, "stream: %s\n", status.error_message().c_str());
     if (acknowledged != int64_t{kSeconds} * LaneBuilding::kRobots * LaneBuilding::kHz) {
       state.SkipWithError("not every sample acknowledged");
     }

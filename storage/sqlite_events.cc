@@ -114,20 +114,30 @@ absl::StatusOr<ontology::EventPage> SqliteStore::ListEvents(const ontology::Even
       if (!key.ok()) return key.status();
       entity_key = *key;
     }
-    auto stmt = db.Prepare(
-        "SELECT e.seq, e.type, s.id, o.id, e.valid_time, e.record_time, e.supersedes "
-        "FROM events e JOIN entities s ON s.key = e.subject_key "
-        "JOIN entities o ON o.key = e.object_key "
-        "WHERE e.record_time <= ?1 AND e.valid_time >= ?2 AND e.valid_time < ?3 "
-        "AND (?11 OR (e.supersedes IS NULL AND NOT EXISTS ("
-        "  SELECT 1 FROM events r WHERE r.supersedes = e.seq AND r.record_time <= ?1))) "
-        "AND (?4 IS NULL OR e.subject_key = ?4 OR e.object_key = ?4) "
-        "AND (?5 IS NULL OR e.type IN (SELECT value FROM json_each(?5))) "
-        "AND (?9 IS NULL OR e.seq > ?9) "
-        "AND (?10 IS NULL OR s.id IN (SELECT value FROM json_each(?10)) "
-        "     OR o.id IN (SELECT value FROM json_each(?10))) "
-        "AND (?9 IS NOT NULL OR e.valid_time > ?6 OR (e.valid_time = ?6 AND e.seq > ?7)) "
-        "ORDER BY CASE WHEN ?9 IS NULL THEN e.valid_time ELSE 0 END, e.seq LIMIT ?8");
+    // Two orders, two statements, so that each walks an index in its order and stops at the
+    // page's end (one statement ordering by a CASE sorted every event of the window each page):
+    // by seq for a watcher's catch-up, by (valid time, seq) from the page's cursor otherwise.
+#define QSTRR_EVENT_FILTERS                                                                   \
+  "SELECT e.seq, e.type, s.id, o.id, e.valid_time, e.record_time, e.supersedes "             \
+  "FROM events e JOIN entities s ON s.key = e.subject_key "                                   \
+  "JOIN entities o ON o.key = e.object_key "                                                  \
+  "WHERE e.record_time <= ?1 "                                                                \
+  "AND (?11 OR (e.supersedes IS NULL AND NOT EXISTS ("                                        \
+  "  SELECT 1 FROM events r WHERE r.supersedes = e.seq AND r.record_time <= ?1))) "           \
+  "AND (?4 IS NULL OR e.subject_key = ?4 OR e.object_key = ?4) "                              \
+  "AND (?5 IS NULL OR e.type IN (SELECT value FROM json_each(?5))) "                          \
+  "AND (?10 IS NULL OR s.id IN (SELECT value FROM json_each(?10)) "                           \
+  "     OR o.id IN (SELECT value FROM json_each(?10))) "
+    // (`+`: the window is checked, not walked, when walking by seq.)
+    static constexpr const char* kBySeq =
+        QSTRR_EVENT_FILTERS "AND +e.valid_time >= ?2 AND +e.valid_time < ?3 "
+                            "AND e.seq > ?9 ORDER BY e.seq LIMIT ?8";
+    static constexpr const char* kByValidTime =
+        QSTRR_EVENT_FILTERS "AND e.valid_time >= ?2 AND e.valid_time < ?3 "
+                            "AND (e.valid_time, e.seq) > (?6, ?7) "
+                            "ORDER BY e.valid_time, e.seq LIMIT ?8";
+#undef QSTRR_EVENT_FILTERS
+    auto stmt = db.Prepare(q.after_seq ? kBySeq : kByValidTime);
     if (!stmt.ok()) return stmt.status();
     (*stmt)->Bind(1, q.read.as_of).Bind(2, q.window.begin).Bind(3, q.window.EndOrMax());
     (*stmt)->Bind(4, entity_key);
