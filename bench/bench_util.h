@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <cmath>
 #include <filesystem>
 #include <memory>
@@ -55,6 +56,11 @@ inline absl::StatusOr<InProcess> StartServer(const std::filesystem::path& dir,
   options.listen = "127.0.0.1:0";
   options.db_path = (dir / "kb.db").string();
   options.monitor = monitor;
+  if (std::getenv("QSTRR_BENCH_LOG") != nullptr) {
+    options.log = [](absl::string_view m) {
+      std::fprintf(stderr, "qstrrd: %.*s\n", static_cast<int>(m.size()), m.data());
+    };
+  }
   auto started = server::Server::Start(options);
   if (!started.ok()) return started.status();
   grpc::ChannelArguments args;

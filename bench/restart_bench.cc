@@ -35,11 +35,14 @@ void BM_Restart(benchmark::State& state) {
       return;
     }
     const int64_t batches = samples / (LaneBuilding::kRobots * LaneBuilding::kHz);
-    std::vector<qstrr::v1::AppendPosesRequest> requests;
-    for (int64_t sec = 0; sec < batches; ++sec) requests.push_back(LaneBuilding::Batch(sec));
-    if (StreamAcknowledged(*server->channel, requests) !=
-        batches * LaneBuilding::kRobots * LaneBuilding::kHz) {
-      state.SkipWithError("not every sample acknowledged");
+    {
+      // Freed before the timing resumes (2,000 batches of protos take a while to free).
+      std::vector<qstrr::v1::AppendPosesRequest> requests;
+      for (int64_t sec = 0; sec < batches; ++sec) requests.push_back(LaneBuilding::Batch(sec));
+      if (StreamAcknowledged(*server->channel, requests) !=
+          batches * LaneBuilding::kRobots * LaneBuilding::kHz) {
+        state.SkipWithError("not every sample acknowledged");
+      }
     }
     server->Shutdown();
     state.ResumeTiming();

@@ -6,6 +6,8 @@
 #include <system_error>
 
 #include "absl/strings/str_cat.h"
+#include "absl/strings/str_format.h"
+#include "absl/time/clock.h"
 #include "absl/synchronization/mutex.h"
 #include "grpcpp/ext/proto_server_reflection_plugin.h"
 #include "grpcpp/grpcpp.h"
@@ -71,9 +73,14 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerOptions& optio
     }
   }
   auto state = std::make_unique<State>();
+  const absl::Time opening = absl::Now();
   auto store = storage::SqliteStore::Open(options.db_path);
   if (!store.ok()) return store.status();
   state->store = *std::move(store);
+  if (options.log) {
+    options.log(absl::StrFormat("store %s opened in %.3f s", options.db_path,
+                                absl::ToDoubleSeconds(absl::Now() - opening)));
+  }
   auto kb = reasoner::KnowledgeBase::Open(*std::move(definitions), state->store.get(),
                                           {.monitor = options.monitor,
                                            .watchers = options.watchers,
@@ -82,6 +89,10 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerOptions& optio
                                            .log = options.log});
   if (!kb.ok()) return kb.status();
   state->kb = *std::move(kb);
+  if (options.log) {
+    options.log(absl::StrFormat("knowledge base ready %.3f s after opening the store",
+                                absl::ToDoubleSeconds(absl::Now() - opening)));
+  }
 
   state->ontology_service = std::make_unique<OntologyService>(state->kb.get());
   auto page_token_key = state->store->PageTokenKey();
@@ -131,6 +142,10 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerOptions& optio
         v1::ReasoningService::service_full_name(), v1::EventService::service_full_name(),
         v1::IngestService::service_full_name()}) {
     health->SetServingStatus(service, true);
+  }
+  if (options.log) {
+    options.log(absl::StrFormat("serving %.3f s after opening the store",
+                                absl::ToDoubleSeconds(absl::Now() - opening)));
   }
   return std::unique_ptr<Server>(new Server(std::move(state)));
 }
