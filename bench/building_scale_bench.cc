@@ -168,20 +168,9 @@ void BM_IngestAmongStatic(benchmark::State& state) {
     }
     auto stub = EntityService::NewStub(server->channel);
     if (!CreateInBatches(*stub, entities, state)) return;
-    auto poses = qstrr::v1::PoseService::NewStub(server->channel);
     state.ResumeTiming();
-    grpc::ClientContext ctx;
-    auto stream = poses->StreamPoses(&ctx);
-    qstrr::v1::AppendPosesResponse ack;
-    int64_t acknowledged = 0;
-    for (const auto& req : requests) {
-      if (!stream->Write(req) || !stream->Read(&ack)) break;
-      acknowledged += ack.accepted();
-    }
-    stream->WritesDone();
-    grpc::Status status = stream->Finish();
+    const int64_t acknowledged = qstrr::bench::StreamAcknowledged(*server->channel, requests);
     state.PauseTiming();
-    if (!status.ok()) std::fprintf(stderr, "stream: %s\n", status.error_message().c_str());
     if (acknowledged != int64_t{kSeconds} * kHz * n_moving) {
       state.SkipWithError("not every sample acknowledged");
     }
