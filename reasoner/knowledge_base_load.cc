@@ -251,8 +251,10 @@ absl::Status KnowledgeBase::LoadMonitor(bool from_history) {
     }
   }
   updates_since_checkpoint_ = tail_samples;
-  Log(absl::StrFormat("monitor: loaded in %.3f s",
-                      absl::ToDoubleSeconds(absl::Now() - started)));
+  const Monitor::Footprint size = monitor_->Size();
+  Log(absl::StrFormat("monitor: loaded in %.3f s (%d pairs; %d samples and %d pair states kept)",
+                      absl::ToDoubleSeconds(absl::Now() - started), size.pairs, size.samples,
+                      size.log_entries));
   return absl::OkStatus();
 }
 

@@ -589,6 +589,17 @@ void Monitor::Trim(Instant keep_from) {
   }
 }
 
+Monitor::Footprint Monitor::Size() const {
+  Footprint f;
+  f.entities = entities_.size();
+  f.pairs = pairs_.size();
+  for (const auto& [id, e] : entities_) {
+    if (e->motion.sampled()) f.samples += e->motion.samples().size();
+  }
+  for (const auto& [key, p] : pairs_) f.log_entries += p->log.size();
+  return f;
+}
+
 Instant Monitor::OldestNewest() const {
   Instant oldest = kForever;
   for (const Entity* e : moving_) {

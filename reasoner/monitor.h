@@ -191,6 +191,13 @@ class Monitor {
   // The earliest instant among the newest of the sampled entities (+infinity with none): pairs
   // with them are followed up to there at least.
   Instant OldestNewest() const;
+  // What the monitor holds, for logs and to show that it stays bounded as history grows.
+  struct Footprint {
+    std::size_t entities = 0, pairs = 0;
+    std::size_t samples = 0;      // own samples kept, all entities
+    std::size_t log_entries = 0;  // pair log entries kept, all pairs
+  };
+  Footprint Size() const;
 
   // The relation of a to b now known at its frontier, and that frontier; nullopt for unknown
   // ids or a pair not followed yet.

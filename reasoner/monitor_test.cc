@@ -339,5 +339,49 @@ TEST_F(MonitorTest, AnAttachmentFromAnInstantTakesTheChildsPairsBack) {
   EXPECT_EQ(names, (std::vector<std::string>{"onLeave car view"}));
 }
 
+
+// Memory stays bounded as history grows: trimmed to a window, the samples and pair log entries
+// kept are those of the window, however long the car drives in and out; the events are the same
+// as without trimming.
+TEST_F(MonitorTest, TrimmingKeepsMemoryBoundedAndTheFactsTheSame) {
+  ontology::Ontology ontology = DefaultOntology();
+  Monitor untrimmed(&ontology, {});
+  ASSERT_TRUE(
+      untrimmed.AddEntity("garage", "Garage", *geometry::MakeBox({0, 0, 0}, {20, 10, 3})).ok());
+  ASSERT_TRUE(
+      untrimmed.AddEntity("car", "Car", *geometry::MakeBox({-2, -1, 0}, {2, 1, 1.5})).ok());
+  // To and fro through the garage: x from -10 to 30 and back every 16 s, sampled at 10 Hz.
+  auto x = [](Instant t) {
+    const double phase = std::fmod(static_cast<double>(t) / kSecond, 16.0);
+    return phase < 8 ? -10 + 5 * phase : 30 - 5 * (phase - 8);
+  };
+  std::vector<std::size_t> samples, entries;
+  std::size_t events = 0, untrimmed_events = 0;
+  for (int minute = 0; minute < 20; ++minute) {
+    std::vector<std::pair<Instant, Pose>> batch;
+    for (int k = 0; k < 600; ++k) {
+      const Instant t = (minute * 600 + k) * kSecond / 10;
+      batch.push_back({t, At(x(t), 5, 0.1)});
+    }
+    auto a = monitor_.AppendSamples("car", batch);
+    auto b = untrimmed.AppendSamples("car", batch);
+    ASSERT_TRUE(a.ok() && b.ok());
+    events += a->events.size();
+    untrimmed_events += b->events.size();
+    ASSERT_EQ(Names(a->events), Names(b->events)) << "minute " << minute;
+    monitor_.Trim(batch.back().first - 30 * kSecond);
+    samples.push_back(monitor_.Size().samples);
+    entries.push_back(monitor_.Size().log_entries);
+  }
+  EXPECT_EQ(events, untrimmed_events);
+  EXPECT_GT(events, 200u);  // 4 events a pass, 75 passes
+  // 30 s of samples at 10 Hz (and one before), and the states of the passes in 30 s.
+  EXPECT_LE(samples.back(), 302u);
+  EXPECT_EQ(samples.back(), samples[5]);
+  EXPECT_LE(entries.back(), entries[5] + 8);
+  EXPECT_EQ(untrimmed.Size().samples, 12000u);
+  EXPECT_GT(untrimmed.Size().log_entries, 10 * entries.back());
+}
+
 }  // namespace
 }  // namespace qstrr::reasoner
