@@ -100,20 +100,8 @@ int RunCreate(Context& ctx, const ParsedArgs& args) {
   return PrintOne(ctx, resp);
 }
 
-// The input line of the entity a refused batch's error names ("entities[K]..."), as
-// " (FILE:LINE)"; the batch's lines when it names none.
-std::string WhereInInput(const std::string& message, const std::vector<int>& lines,
-                         const std::string& name) {
-  static const std::regex kEntity(R"(entities\[(\d+)\])");
-  std::smatch m;
-  size_t k = 0;
-  if (std::regex_search(message, m, kEntity) && absl::SimpleAtoi(m[1].str(), &k) &&
-      k < lines.size()) {
-    return absl::StrCat(" (", name, ":", lines[k], ")");
-  }
-  if (lines.size() == 1) return absl::StrCat(" (", name, ":", lines.front(), ")");
-  return absl::StrCat(" (the batch of ", name, " lines ", lines.front(), "-", lines.back(), ")");
-}
+// The entity a refused batch's error names: "entities[K]...".
+const std::regex kEntityItem(R"(entities\[(\d+)\])");
 
 // Reads the whole file first (a line that does not parse sends nothing), then creates the
 // entities in batches, each one CreateEntities call: all or nothing per batch.
@@ -170,7 +158,8 @@ int RunImport(Context& ctx, const ParsedArgs& args) {
       }
       const std::vector<int> batch_lines(lines.begin() + begin, lines.begin() + end);
       return ctx.RpcError(grpc::Status(
-          s.error_code(), s.error_message() + WhereInInput(s.error_message(), batch_lines, name)));
+          s.error_code(),
+          s.error_message() + WhereInInput(s.error_message(), kEntityItem, batch_lines, name)));
     }
     ++batches;
     for (Entity& e : *resp.mutable_entities()) *all.add_entities() = std::move(e);

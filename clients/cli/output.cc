@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "clients/cli/values.h"
@@ -97,6 +98,22 @@ std::string ShapeSummary(const qstrr::v1::Shape& shape) {
       break;
   }
   return "-";
+}
+
+std::string WhereInInput(const std::string& message, const std::regex& item,
+                         const std::vector<int>& lines, const std::string& name) {
+  if (lines.empty()) return "";
+  std::smatch m;
+  if (std::regex_search(message, m, item)) {
+    for (size_t g = 1; g < m.size(); ++g) {
+      size_t k = 0;
+      if (m[g].matched && absl::SimpleAtoi(m[g].str(), &k) && k < lines.size()) {
+        return absl::StrCat(" (", name, ":", lines[k], ")");
+      }
+    }
+  }
+  if (lines.size() == 1) return absl::StrCat(" (", name, ":", lines.front(), ")");
+  return absl::StrCat(" (the batch of ", name, " lines ", lines.front(), "-", lines.back(), ")");
 }
 
 }  // namespace qstrr::cli

@@ -4,6 +4,7 @@
 #define QSTRR_CLIENTS_CLI_OUTPUT_H_
 
 #include <ostream>
+#include <regex>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,12 @@ namespace qstrr::cli {
 // Writes `message` as protobuf JSON on one line (lowerCamelCase names, fields with default
 // values included, so that `false` and `0` are visible to scripts), then a newline.
 void PrintJson(const google::protobuf::Message& message, std::ostream& out);
+
+// Where in an input file a server error is about, as " (NAME:LINE)": `item` finds the index of
+// the item the message names (its first matching capture group), `lines` gives each item's line
+// in the file; " (the batch of NAME lines A-B)" when it names none. Empty without lines.
+std::string WhereInInput(const std::string& message, const std::regex& item,
+                         const std::vector<int>& lines, const std::string& name);
 
 // Rows of cells printed with the columns padded to their widest cell, two blanks apart; the
 // last column is not padded. The first row is the header.

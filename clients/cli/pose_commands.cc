@@ -73,21 +73,9 @@ struct StreamState {
   int64_t accepted = 0;
 };
 
-// Names the input line of the sample a server error is about: the failed batch is the oldest
-// one not acknowledged, and the server's message names the sample as "samples[K]" or "sample K".
-std::string WhereInInput(const std::string& message, const std::vector<int>& lines,
-                         const std::string& name) {
-  if (lines.empty()) return "";
-  static const std::regex kSample(R"(samples\[(\d+)\]|\bsample (\d+)\b)");
-  std::smatch m;
-  if (std::regex_search(message, m, kSample)) {
-    size_t k = 0;
-    if (absl::SimpleAtoi(m[1].matched ? m[1].str() : m[2].str(), &k) && k < lines.size())
-      return absl::StrCat(" (", name, ":", lines[k], ")");
-  }
-  if (lines.size() == 1) return absl::StrCat(" (", name, ":", lines.front(), ")");
-  return absl::StrCat(" (the batch of ", name, " lines ", lines.front(), "-", lines.back(), ")");
-}
+// The sample a server error names, "samples[K]" or "sample K" (in the oldest batch not
+// acknowledged: the one that failed).
+const std::regex kSampleItem(R"(samples\[(\d+)\]|\bsample (\d+)\b)");
 
 int RunStream(Context& ctx, const ParsedArgs& args) {
   ArgReader r(&args);
@@ -200,7 +188,7 @@ int RunStream(Context& ctx, const ParsedArgs& args) {
                        code == StatusCode::RESOURCE_EXHAUSTED;
     std::string where = !about_input || state.in_flight.empty()
                             ? ""
-                            : WhereInInput(status.error_message(), state.in_flight.front(), name);
+                            : WhereInInput(status.error_message(), kSampleItem, state.in_flight.front(), name);
     return ctx.RpcError(grpc::Status(status.error_code(), status.error_message() + where));
   }
   if (!input_error.ok()) {
