@@ -162,7 +162,7 @@ int RunScenario(Context& ctx, const ParsedArgs& args) {
     // offset = inverse(parent at start) * (the pivot): the pivot in the parent's frame.
     qstrr::v1::Pose* offset = r->mutable_attachment()->mutable_offset();
     const Scenario::Sample first =
-        FirstSample(*scenario, a.parent).value_or(Scenario::Sample{a.parent, 0, 0, 0, 0, 0});
+        FirstSample(*scenario, a.parent).value_or(Scenario::Sample{a.parent, 0, 0, 0, 0, 0, ""});
     const double c = std::cos(first.yaw), s = std::sin(first.yaw);
     const double dx = a.pivot[0] - first.x, dy = a.pivot[1] - first.y;
     offset->mutable_position()->set_x(c * dx + s * dy);
