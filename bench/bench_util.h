@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
@@ -195,6 +196,26 @@ inline void ReadOnce(grpc::Channel& channel, int i) {
   ev.set_page_size(100);
   qstrr::v1::ListEventsResponse evs;
   qstrr::v1::EventService::NewStub(shared)->ListEvents(&c3, ev, &evs);
+}
+
+// Watches robot `robot`'s events until `ctx` is cancelled: `on_event(seq)` for each; `ready`
+// counts up once the first message (the end of the catch-up) came.
+template <typename OnEvent>
+void WatchRobot(grpc::Channel& channel, grpc::ClientContext* ctx, int robot,
+                std::atomic<int>* ready, OnEvent on_event) {
+  auto stub = qstrr::v1::EventService::NewStub(
+      std::shared_ptr<grpc::Channel>(&channel, [](grpc::Channel*) {}));
+  qstrr::v1::WatchEventsRequest req;
+  req.set_entity_id("robot-" + std::to_string(robot));
+  auto reader = stub->WatchEvents(ctx, req);
+  qstrr::v1::WatchEventsResponse out;
+  bool first = true;
+  while (reader->Read(&out)) {
+    if (first) ++*ready;
+    first = false;
+    for (const auto& e : out.events()) on_event(e.seq());
+  }
+  reader->Finish();
 }
 
 // qstrrd in process on a fresh store holding the lane building (and `cabinets`).

@@ -57,22 +57,12 @@ int Run(int minutes) {
   for (int w = 0; w < kWatchers; ++w) {
     contexts[w] = std::make_unique<grpc::ClientContext>();
     threads.emplace_back([&, w] {
-      auto stub = qstrr::v1::EventService::NewStub(server->channel);
-      qstrr::v1::WatchEventsRequest req;
-      req.set_entity_id("robot-" + std::to_string(w % LaneBuilding::kRobots));
-      auto reader = stub->WatchEvents(contexts[w].get(), req);
-      qstrr::v1::WatchEventsResponse out;
-      bool first = true;
-      while (reader->Read(&out)) {
-        if (first) ++ready;
-        first = false;
-        for (const auto& e : out.events()) {
-          if (e.seq() <= last_seq[w]) ++out_of_order;
-          last_seq[w] = e.seq();
-          ++received[w];
-        }
-      }
-      reader->Finish();
+      qstrr::bench::WatchRobot(*server->channel, contexts[w].get(), w % LaneBuilding::kRobots,
+                               &ready, [&, w](int64_t seq) {
+                                 if (seq <= last_seq[w]) ++out_of_order;
+                                 last_seq[w] = seq;
+                                 ++received[w];
+                               });
     });
   }
   for (int r = 0; r < kReaders; ++r) {

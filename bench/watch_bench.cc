@@ -72,18 +72,8 @@ void BM_IngestBeside(benchmark::State& state) {
     for (int w = 0; w < watchers; ++w) {
       contexts[w] = std::make_unique<grpc::ClientContext>();
       threads.emplace_back([&, w] {
-        auto stub = qstrr::v1::EventService::NewStub(server->channel);
-        qstrr::v1::WatchEventsRequest req;
-        req.set_entity_id("robot-" + std::to_string(w % LaneBuilding::kRobots));
-        auto reader = stub->WatchEvents(contexts[w].get(), req);
-        qstrr::v1::WatchEventsResponse out;
-        bool first = true;
-        while (reader->Read(&out)) {
-          if (first) ++ready;
-          first = false;
-          for (const auto& e : out.events()) seen[w].push_back(e.seq());
-        }
-        reader->Finish();
+        qstrr::bench::WatchRobot(*server->channel, contexts[w].get(), w % LaneBuilding::kRobots,
+                                 &ready, [&, w](int64_t seq) { seen[w].push_back(seq); });
       });
     }
     for (int r = 0; r < readers; ++r) {
