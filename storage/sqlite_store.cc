@@ -67,6 +67,10 @@ absl::Status ConfigureWriter(Connection& c) {
 absl::StatusOr<std::unique_ptr<SqliteStore>> SqliteStore::Open(const std::string& path,
                                                                SqliteOptions options) {
   if (options.env == nullptr) options.env = Env::Default();
+  if (options.max_readers < 1) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("max_readers: must be at least 1, not ", options.max_readers));
+  }
   Env& env = *options.env;
   // Destroyed in reverse order on failure: the connection before the VFS it uses.
   auto lock = LockDatabase(env, path);
@@ -261,23 +265,29 @@ void SqliteStore::CommitGroup(std::vector<WriteOp*>& group) {
 absl::StatusOr<std::unique_ptr<Connection>> SqliteStore::AcquireReader() {
   {
     absl::MutexLock lock(&readers_mutex_);
+    readers_mutex_.Await(absl::Condition(this, &SqliteStore::ReaderAvailableLocked));
     if (!idle_readers_.empty()) {
       auto reader = std::move(idle_readers_.back());
       idle_readers_.pop_back();
       return reader;
     }
+    ++open_readers_;  // opened below, outside the lock
   }
-  auto reader = Connection::Open(path_, SQLITE_OPEN_READONLY, vfs_->name());
-  if (!reader.ok()) return reader.status();
-  if (auto s = (*reader)->Exec("PRAGMA busy_timeout = 5000"); !s.ok()) return s;
+  absl::StatusOr<std::unique_ptr<Connection>> reader =
+      Connection::Open(path_, SQLITE_OPEN_READONLY, vfs_->name());
+  if (reader.ok()) {
+    if (auto s = (*reader)->Exec("PRAGMA busy_timeout = 5000"); !s.ok()) reader = s;
+  }
+  if (!reader.ok()) {
+    absl::MutexLock lock(&readers_mutex_);
+    --open_readers_;
+  }
   return reader;
 }
 
 void SqliteStore::ReleaseReader(std::unique_ptr<Connection> reader) {
   absl::MutexLock lock(&readers_mutex_);
-  if (static_cast<int>(idle_readers_.size()) < options_.max_readers) {
-    idle_readers_.push_back(std::move(reader));
-  }
+  idle_readers_.push_back(std::move(reader));
 }
 
 absl::Status SqliteStore::Read(const std::function<absl::Status(Connection&)>& read) {

@@ -38,8 +38,11 @@ struct SqliteOptions {
   Env* env = nullptr;
   // Most writes committed in one transaction.
   int max_group = 512;
-  // Largest number of reader connections kept open.
-  int max_readers = 8;
+  // Most reads that run at once, each on a reader connection of its own (kept open between
+  // reads); more wait for one to be free. Reads are short (a page, a pose, one answer's rows):
+  // on a machine of a few cores more of them at once only take the CPU from the writer, and a
+  // connection opened per read beyond the pool would parse the schema every time.
+  int max_readers = 4;
 };
 
 class SqliteStore final : public ontology::Store {
@@ -181,6 +184,10 @@ class SqliteStore final : public ontology::Store {
 
   absl::Mutex readers_mutex_;
   std::vector<std::unique_ptr<Connection>> idle_readers_ ABSL_GUARDED_BY(readers_mutex_);
+  int open_readers_ ABSL_GUARDED_BY(readers_mutex_) = 0;  // idle or in use, at most max_readers
+  bool ReaderAvailableLocked() const ABSL_EXCLUSIVE_LOCKS_REQUIRED(readers_mutex_) {
+    return !idle_readers_.empty() || open_readers_ < options_.max_readers;
+  }
 
   std::thread writer_thread_;
 };

@@ -373,6 +373,38 @@ TEST_F(SqliteStoreTest, ConcurrentWritersAreAllCommitted) {
   }
 }
 
+TEST_F(SqliteStoreTest, ReadsBeyondTheReaderPoolWaitTheirTurn) {
+  ASSERT_TRUE(store_->CreateEntity(MakeEntity("chair"), 0).ok());
+  store_.reset();
+  auto store = SqliteStore::Open(path_, {.max_readers = 2});
+  ASSERT_TRUE(store.ok()) << store.status();
+  store_ = *std::move(store);
+  // Eight threads reading at once, beside a writer: every read answers (none is refused for
+  // want of a connection), and the writes all commit.
+  std::vector<std::thread> threads;
+  std::atomic<int> failures = 0;
+  for (int t = 0; t < 8; ++t) {
+    threads.emplace_back([&] {
+      for (int i = 0; i < 50; ++i) {
+        auto v = store_->GetEntity("chair", kTimeMax, {});
+        if (!v.ok()) ++failures;
+      }
+    });
+  }
+  for (int b = 0; b < 50; ++b) {
+    if (!store_->AppendPoses({{Sample("chair", b + 1, b)}}).ok()) ++failures;
+  }
+  for (auto& th : threads) th.join();
+  EXPECT_EQ(failures, 0);
+}
+
+TEST_F(SqliteStoreTest, AReaderPoolOfNoneIsRefused) {
+  store_.reset();
+  auto store = SqliteStore::Open(path_, {.max_readers = 0});
+  EXPECT_EQ(store.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(store.status().message(), HasSubstr("max_readers"));
+}
+
 TEST_F(SqliteStoreTest, AttachmentsAndJointValues) {
   ASSERT_TRUE(store_->CreateEntity(MakeEntity("wall"), 0).ok());
   ASSERT_TRUE(store_->CreateEntity(MakeEntity("door"), 0).ok());
