@@ -12,8 +12,10 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "absl/status/statusor.h"
+#include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
 #include "grpcpp/grpcpp.h"
 #include "qstrr/v1/entity.grpc.pb.h"
@@ -199,7 +201,8 @@ inline void ReadOnce(grpc::Channel& channel, int i) {
 }
 
 // Watches robot `robot`'s events until `ctx` is cancelled: `on_event(seq)` for each; `ready`
-// counts up once the first message (the end of the catch-up) came.
+// counts up once the first message (the end of the catch-up) came. A thread per watcher (the
+// sync API); RobotWatchers is the same without.
 template <typename OnEvent>
 void WatchRobot(grpc::Channel& channel, grpc::ClientContext* ctx, int robot,
                 std::atomic<int>* ready, OnEvent on_event) {
@@ -217,6 +220,89 @@ void WatchRobot(grpc::Channel& channel, grpc::ClientContext* ctx, int robot,
   }
   reader->Finish();
 }
+
+// `count` watchers on `channel`, watcher w following robot w % kRobots, as callback streams:
+// no thread per watcher (how a control room following a thousand things would write it). Each
+// records the seqs it received, in the order received.
+class RobotWatchers {
+ public:
+  RobotWatchers(grpc::Channel& channel, int count)
+      : stub_(qstrr::v1::EventService::NewStub(
+            std::shared_ptr<grpc::Channel>(&channel, [](grpc::Channel*) {}))) {
+    for (int w = 0; w < count; ++w) {
+      watchers_.push_back(std::make_unique<Watcher>(this));
+      watchers_.back()->Start(*stub_, w % LaneBuilding::kRobots);
+    }
+  }
+  ~RobotWatchers() { Stop(); }
+
+  // Until every watcher had its first message (the end of its catch-up).
+  void WaitReady() {
+    absl::MutexLock lock(&mu_);
+    mu_.Await(absl::Condition(
+        +[](RobotWatchers* r) { return r->ready_ == static_cast<int>(r->watchers_.size()); },
+        this));
+  }
+  // How many events watcher w has received so far.
+  std::size_t Received(int w) {
+    absl::MutexLock lock(&watchers_[w]->mu);
+    return watchers_[w]->seqs.size();
+  }
+  // Cancels every stream and waits until each is done.
+  void Stop() {
+    for (auto& w : watchers_) w->ctx.TryCancel();
+    absl::MutexLock lock(&mu_);
+    mu_.Await(absl::Condition(
+        +[](RobotWatchers* r) { return r->done_ == static_cast<int>(r->watchers_.size()); },
+        this));
+  }
+  // After Stop: what watcher w received.
+  const std::vector<int64_t>& Seqs(int w) const { return watchers_[w]->seqs; }
+  int size() const { return static_cast<int>(watchers_.size()); }
+
+ private:
+  struct Watcher final : grpc::ClientReadReactor<qstrr::v1::WatchEventsResponse> {
+    explicit Watcher(RobotWatchers* owner) : owner(owner) {}
+    void Start(qstrr::v1::EventService::Stub& stub, int robot) {
+      request.set_entity_id("robot-" + std::to_string(robot));
+      stub.async()->WatchEvents(&ctx, &request, this);
+      StartRead(&response);
+      StartCall();
+    }
+    void OnReadDone(bool ok) override {
+      if (!ok) return;  // OnDone follows
+      {
+        absl::MutexLock lock(&mu);
+        for (const auto& e : response.events()) seqs.push_back(e.seq());
+      }
+      if (first) {
+        first = false;
+        absl::MutexLock lock(&owner->mu_);
+        ++owner->ready_;
+      }
+      StartRead(&response);
+    }
+    void OnDone(const grpc::Status&) override {
+      absl::MutexLock lock(&owner->mu_);
+      if (first) ++owner->ready_;  // ended before its first message: do not wait for it
+      first = false;
+      ++owner->done_;
+    }
+    RobotWatchers* const owner;
+    grpc::ClientContext ctx;
+    qstrr::v1::WatchEventsRequest request;
+    qstrr::v1::WatchEventsResponse response;
+    bool first = true;
+    absl::Mutex mu;
+    std::vector<int64_t> seqs;
+  };
+
+  std::unique_ptr<qstrr::v1::EventService::Stub> stub_;
+  std::vector<std::unique_ptr<Watcher>> watchers_;
+  absl::Mutex mu_;
+  int ready_ = 0;
+  int done_ = 0;
+};
 
 // qstrrd in process on a fresh store holding the lane building (and `cabinets`).
 inline absl::StatusOr<InProcess> StartWithLaneBuilding(const std::filesystem::path& dir,

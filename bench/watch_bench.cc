@@ -3,13 +3,16 @@
 // monitor on: a robot enters and leaves a room every 10 s) alone (the baseline, measured in the
 // same run), beside state.range(0) WatchEvents streams each following one robot (every event
 // delivered once: checked against ListEvents after the run), and beside state.range(1) reader
-// threads (ListEntities, GetPose, ListEvents in a loop).
+// threads (ListEntities, GetPose, ListEvents in a loop). The watchers are callback streams
+// (RobotWatchers), or with client_threads:1 a blocking thread each: the clients run in this
+// process, on the server's two cores, so that is what a thread per watcher costs the client.
 //
 //   build/bin/watch_bench [--benchmark_filter=...]
 //
 // Targets (issue 13): beside 1,000 watchers at least 80 % of alone; beside 20 readers at least
 // 50 %.
 #include <atomic>
+#include <optional>
 #include <set>
 #include <string>
 #include <thread>
@@ -24,7 +27,7 @@
 
 namespace {
 
-constexpr int kSeconds = 120;  // of the robots' motion: 120,000 samples
+constexpr int kSeconds = 300;  // of the robots' motion: 300,000 samples
 
 using qstrr::bench::FreshDir;
 using qstrr::bench::LaneBuilding;
@@ -52,9 +55,12 @@ std::vector<int64_t> StoredSeqs(qstrr::v1::EventService::Stub& stub, const std::
 void BM_IngestBeside(benchmark::State& state) {
   const int watchers = static_cast<int>(state.range(0));
   const int readers = static_cast<int>(state.range(1));
+  const bool client_threads = state.range(2) != 0;
   std::vector<qstrr::v1::AppendPosesRequest> batches;
   for (int sec = 0; sec < kSeconds; ++sec) batches.push_back(LaneBuilding::Batch(sec));
   int64_t events = 0;
+  std::atomic<int64_t> reads = 0;
+  double read_rate = 0;
   for (auto _ : state) {
     state.PauseTiming();
     auto dir = FreshDir("watch");
@@ -63,27 +69,47 @@ void BM_IngestBeside(benchmark::State& state) {
       state.SkipWithError(std::string(server.status().message()).c_str());
       return;
     }
-    // Watchers, each on its own channel's stream (gRPC shares the connection), and readers.
+    // Watchers, each its own stream on the one channel (gRPC shares the connection), and
+    // readers.
     std::atomic<bool> stop = false;
-    std::vector<std::unique_ptr<grpc::ClientContext>> contexts(watchers);
+    std::optional<qstrr::bench::RobotWatchers> callback_watchers;
+    std::vector<std::unique_ptr<grpc::ClientContext>> contexts;
     std::vector<std::vector<int64_t>> seen(watchers);
+    std::vector<std::atomic<std::size_t>> received(watchers);
     std::atomic<int> ready = 0;
     std::vector<std::thread> threads;
-    for (int w = 0; w < watchers; ++w) {
-      contexts[w] = std::make_unique<grpc::ClientContext>();
-      threads.emplace_back([&, w] {
-        qstrr::bench::WatchRobot(*server->channel, contexts[w].get(), w % LaneBuilding::kRobots,
-                                 &ready, [&, w](int64_t seq) { seen[w].push_back(seq); });
-      });
+    if (client_threads) {
+      for (int w = 0; w < watchers; ++w) contexts.push_back(std::make_unique<grpc::ClientContext>());
+      for (int w = 0; w < watchers; ++w) {
+        threads.emplace_back([&, w] {
+          qstrr::bench::WatchRobot(*server->channel, contexts[w].get(),
+                                   w % LaneBuilding::kRobots, &ready, [&, w](int64_t seq) {
+                                     seen[w].push_back(seq);
+                                     ++received[w];
+                                   });
+        });
+      }
+      while (ready < watchers) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    } else {
+      callback_watchers.emplace(*server->channel, watchers);
+      callback_watchers->WaitReady();
     }
+    auto received_by = [&](int w) {
+      return client_threads ? received[w].load() : callback_watchers->Received(w);
+    };
     for (int r = 0; r < readers; ++r) {
       threads.emplace_back([&, r] {
-        for (int i = r; !stop; ++i) qstrr::bench::ReadOnce(*server->channel, i);
+        for (int i = r; !stop; ++i) {
+          qstrr::bench::ReadOnce(*server->channel, i);
+          ++reads;
+        }
       });
     }
-    while (ready < watchers) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     state.ResumeTiming();
+    const int64_t reads_before = reads;
+    const absl::Time began = absl::Now();
     const int64_t acknowledged = StreamAcknowledged(*server->channel, batches);
+    read_rate += (reads - reads_before) / absl::ToDoubleSeconds(absl::Now() - began);
     state.PauseTiming();
     if (acknowledged != int64_t{kSeconds} * LaneBuilding::kRobots * LaneBuilding::kHz) {
       state.SkipWithError("not every sample acknowledged");
@@ -99,15 +125,17 @@ void BM_IngestBeside(benchmark::State& state) {
     int missing = 0;
     for (int w = 0; w < watchers; ++w) {
       const auto& want = stored[w % LaneBuilding::kRobots];
-      while (seen[w].size() < want.size() && absl::Now() < deadline) {
+      while (received_by(w) < want.size() && absl::Now() < deadline) {
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
       }
-      contexts[w]->TryCancel();
     }
+    for (auto& c : contexts) c->TryCancel();
+    if (callback_watchers) callback_watchers->Stop();
     stop = true;
     for (auto& t : threads) t.join();
     for (int w = 0; w < watchers; ++w) {
-      if (seen[w] != stored[w % LaneBuilding::kRobots]) ++missing;
+      const auto& got = client_threads ? seen[w] : callback_watchers->Seqs(w);
+      if (got != stored[w % LaneBuilding::kRobots]) ++missing;
     }
     if (missing > 0) {
       state.SkipWithError((std::to_string(missing) + " watchers did not see each of their "
@@ -121,14 +149,17 @@ void BM_IngestBeside(benchmark::State& state) {
           state.iterations(),
       benchmark::Counter::kIsRate);
   state.counters["events"] = static_cast<double>(events) / state.iterations();
+  // Rounds of ReadOnce (three calls) per second, all readers together, while the stream ran.
+  if (readers > 0) state.counters["reads_per_second"] = read_rate / state.iterations();
 }
 
 BENCHMARK(BM_IngestBeside)
-    ->ArgNames({"watchers", "readers"})
-    ->Args({0, 0})
-    ->Args({200, 0})
-    ->Args({1'000, 0})
-    ->Args({0, 20})
+    ->ArgNames({"watchers", "readers", "client_threads"})
+    ->Args({0, 0, 0})
+    ->Args({200, 0, 0})
+    ->Args({1'000, 0, 0})
+    ->Args({1'000, 0, 1})
+    ->Args({0, 20, 0})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime()
     ->Iterations(1);

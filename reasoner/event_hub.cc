@@ -25,6 +25,11 @@ void EventHub::Deliver(const EventRef& e, Subscription* s) {
     s->pending_.push_back(e);
   }
   s->ready_.Signal();
+  if (s->on_ready_) {
+    auto on_ready = std::move(s->on_ready_);
+    s->on_ready_ = nullptr;
+    on_ready();
+  }
 }
 
 void EventHub::Publish(std::vector<ontology::Event> events) {
@@ -91,19 +96,40 @@ absl::StatusOr<EventHub::Subscription::Batch> EventHub::Subscription::Next(
   while (pending_.empty() && !overflowed_) {
     if (ready_.WaitWithDeadline(&hub_->mutex_, deadline)) break;  // timed out
   }
-  if (overflowed_) {
+  return hub_->TakeLocked(this, max_events);
+}
+
+absl::StatusOr<EventHub::Subscription::Batch> EventHub::Subscription::Poll(
+    std::size_t max_events, absl::AnyInvocable<void()> on_ready) {
+  absl::MutexLock lock(&hub_->mutex_);
+  on_ready_ = nullptr;
+  auto batch = hub_->TakeLocked(this, max_events);
+  if (batch.ok() && batch->events.empty()) on_ready_ = std::move(on_ready);
+  return batch;
+}
+
+bool EventHub::Subscription::Disarm() {
+  absl::MutexLock lock(&hub_->mutex_);
+  if (!on_ready_) return false;
+  on_ready_ = nullptr;
+  return true;
+}
+
+absl::StatusOr<EventHub::Subscription::Batch> EventHub::TakeLocked(Subscription* s,
+                                                                   std::size_t max_events) {
+  if (s->overflowed_) {
     return absl::ResourceExhaustedError(
-        absl::StrCat("the watcher fell behind (more than ", hub_->options_.backlog,
-                     " events not delivered); resume with after_seq = ", delivered_));
+        absl::StrCat("the watcher fell behind (more than ", options_.backlog,
+                     " events not delivered); resume with after_seq = ", s->delivered_));
   }
-  Batch batch;
-  const std::size_t n = std::min(max_events, pending_.size());
-  batch.events.assign(pending_.begin(), pending_.begin() + n);
-  pending_.erase(pending_.begin(), pending_.begin() + n);
-  if (n > 0) delivered_ = batch.events.back()->seq;
+  Subscription::Batch batch;
+  const std::size_t n = std::min(max_events, s->pending_.size());
+  batch.events.assign(s->pending_.begin(), s->pending_.begin() + n);
+  s->pending_.erase(s->pending_.begin(), s->pending_.begin() + n);
+  if (n > 0) s->delivered_ = batch.events.back()->seq;
   // Every matching event up to the hub's newest is pending: with none left, all was considered.
-  if (pending_.empty()) delivered_ = std::max(delivered_, hub_->latest_);
-  batch.watched_to = delivered_;
+  if (s->pending_.empty()) s->delivered_ = std::max(s->delivered_, latest_);
+  batch.watched_to = s->delivered_;
   return batch;
 }
 

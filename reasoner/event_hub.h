@@ -20,6 +20,7 @@
 #include "absl/base/thread_annotations.h"
 #include "absl/container/flat_hash_map.h"
 #include "absl/container/flat_hash_set.h"
+#include "absl/functional/any_invocable.h"
 #include "absl/status/statusor.h"
 #include "absl/synchronization/mutex.h"
 #include "absl/time/time.h"
@@ -86,6 +87,16 @@ class EventHub {
     // resume from, when the backlog overflowed.
     absl::StatusOr<Batch> Next(absl::Duration timeout, std::size_t max_events = 1000);
 
+    // Next without waiting, for watchers that share threads: when there is nothing to deliver
+    // (events empty), `on_ready` is armed instead and called once, from the publishing thread
+    // and under the hub's lock, when a matching event arrives or the backlog overflows. It must
+    // be quick and must not call into the hub (schedule the next Poll elsewhere). An armed
+    // callback is replaced by the next Poll's.
+    absl::StatusOr<Batch> Poll(std::size_t max_events, absl::AnyInvocable<void()> on_ready);
+    // Takes back an armed on_ready without calling it: true when there was one (then it will
+    // not be called), false when none was armed or it has been called already.
+    bool Disarm();
+
    private:
     friend class EventHub;
     Subscription(EventHub* hub, EventFilter filter, int64_t watched)
@@ -94,6 +105,7 @@ class EventHub {
     const EventFilter filter_;
     // Guarded by hub_->mutex_ (the annotations cannot name another object's mutex).
     absl::CondVar ready_;  // signalled when pending_ grows or the backlog overflows
+    absl::AnyInvocable<void()> on_ready_;  // armed by Poll, called by Deliver
     std::deque<EventRef> pending_;
     int64_t delivered_;  // every event up to here was delivered or left out
     bool overflowed_ = false;
@@ -101,6 +113,9 @@ class EventHub {
 
  private:
   void Deliver(const EventRef& e, Subscription* s) ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
+  // The batch of what `s` has pending (the body of Next and Poll).
+  absl::StatusOr<Subscription::Batch> TakeLocked(Subscription* s, std::size_t max_events)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(mutex_);
   void Remove(Subscription* s);
 
   const EventHubOptions options_;

@@ -52,6 +52,57 @@ TEST(EventHubTest, DeliversWhatMatchesAndSaysHowFarItWatched) {
   EXPECT_EQ(hub.Latest(), 13);
 }
 
+TEST(EventHubTest, PollArmsACallbackThatAMatchingEventCallsOnce) {
+  EventHub hub(0);
+  auto s = hub.Subscribe({"", "car"}, 0);
+  int called = 0;
+  auto b = s->Poll(10, [&] { ++called; });
+  ASSERT_TRUE(b.ok());
+  EXPECT_TRUE(b->events.empty());
+  hub.Publish({Ev(1, "onEnter", "bag", "hall")});  // not the car's: not woken
+  EXPECT_EQ(called, 0);
+  hub.Publish({Ev(2, "onEnter", "car", "hall"), Ev(3, "onLeave", "car", "hall")});
+  EXPECT_EQ(called, 1);  // once, however many came
+  b = s->Poll(10, [&] { ++called; });
+  ASSERT_TRUE(b.ok());
+  EXPECT_THAT(Seqs(*b), ElementsAre(2, 3));
+  EXPECT_EQ(b->watched_to, 3);
+  // Something pending: not armed, so the next event calls nothing.
+  hub.Publish({Ev(4, "onEnter", "car", "bay")});
+  EXPECT_EQ(called, 1);
+}
+
+TEST(EventHubTest, ADisarmedCallbackIsNotCalled) {
+  EventHub hub(0);
+  auto s = hub.Subscribe({}, 0);
+  int called = 0;
+  ASSERT_TRUE(s->Poll(10, [&] { ++called; }).ok());
+  EXPECT_TRUE(s->Disarm());
+  EXPECT_FALSE(s->Disarm());  // nothing armed any more
+  hub.Publish({Ev(1, "onEnter", "car", "hall")});
+  EXPECT_EQ(called, 0);
+  // Once called, there is nothing to take back.
+  auto b = s->Poll(10, [&] { ++called; });
+  EXPECT_THAT(Seqs(*b), ElementsAre(1));
+  ASSERT_TRUE(s->Poll(10, [&] { ++called; }).ok());
+  hub.Publish({Ev(2, "onEnter", "car", "hall")});
+  EXPECT_EQ(called, 1);
+  EXPECT_FALSE(s->Disarm());
+}
+
+TEST(EventHubTest, AnOverflowCallsTheArmedCallbackAndPollSaysWhereToResume) {
+  EventHub hub(0, {.window = 100, .backlog = 2});
+  auto s = hub.Subscribe({}, 0);
+  int called = 0;
+  ASSERT_TRUE(s->Poll(10, [&] { ++called; }).ok());
+  hub.Publish({Ev(1, "onEnter", "car", "hall")});
+  EXPECT_EQ(called, 1);
+  hub.Publish({Ev(2, "onEnter", "car", "hall"), Ev(3, "onEnter", "car", "hall")});
+  auto b = s->Poll(10, [&] { ++called; });
+  EXPECT_EQ(b.status().code(), absl::StatusCode::kResourceExhausted);
+  EXPECT_THAT(b.status().message(), HasSubstr("after_seq = 0"));
+}
+
 TEST(EventHubTest, NothingNewTimesOutWithTheHubsNewest) {
   EventHub hub(5);
   auto s = hub.Subscribe({"", "car"}, 5);
@@ -138,7 +189,9 @@ TEST(EventHubTest, EveryWatcherGetsEveryEventOnceWhilePublishing) {
     ASSERT_EQ(seen[i].size(), static_cast<std::size_t>(kEvents / 8)) << "watcher " << i;
     for (std::size_t k = 0; k < seen[i].size(); ++k) {
       EXPECT_EQ(seen[i][k] % 8, i % 4);
-      if (k > 0) EXPECT_LT(seen[i][k - 1], seen[i][k]);
+      if (k > 0) {
+        EXPECT_LT(seen[i][k - 1], seen[i][k]);
+      }
     }
   }
 }

@@ -6,6 +6,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${QSTRR_DEFAULT_O
 configure_file(default_ontology.cc.in ${CMAKE_CURRENT_BINARY_DIR}/default_ontology.cc @ONLY)
 
 add_library(qstrr_server STATIC
+  call_priority.cc
   convert.cc
   entity_service.cc
   event_service.cc
@@ -19,6 +20,8 @@ add_library(qstrr_server STATIC
   request_limits.cc
   request_limits.h
   status.cc
+  watch_stream.cc
+  work_queue.cc
   ${CMAKE_CURRENT_BINARY_DIR}/default_ontology.cc)
 target_include_directories(qstrr_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qstrr_server
@@ -33,3 +36,4 @@ target_link_libraries(qstrrd PRIVATE qstrr_server absl::flags absl::flags_parse 
 qstrr_add_test(NAME server_request_limits_test SOURCES request_limits_test.cc LIBS qstrr_server)
 qstrr_add_test(NAME server_pose_stream_test SOURCES pose_stream_test.cc LIBS qstrr_server)
 qstrr_add_test(NAME server_status_test SOURCES status_test.cc LIBS qstrr_server)
+qstrr_add_test(NAME server_work_queue_test SOURCES work_queue_test.cc LIBS qstrr_server)

@@ -13,6 +13,7 @@
 #include "server/convert.h"
 #include "server/request_limits.h"
 #include "server/status.h"
+#include "server/watch_stream.h"
 
 namespace qstrr::server {
 
@@ -70,57 +71,9 @@ grpc::Status EventService::GetRelationAt(grpc::ServerContext*, const v1::GetRela
   return grpc::Status::OK;
 }
 
-grpc::Status EventService::WatchEvents(grpc::ServerContext* context,
-                                       const v1::WatchEventsRequest* r,
-                                       grpc::ServerWriter<v1::WatchEventsResponse>* writer) {
-  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
-  if (r->after_seq() < 0) {
-    return ToGrpcStatus(
-        absl::InvalidArgumentError(absl::StrCat("after_seq: must be >= 0, not ", r->after_seq())));
-  }
-  ontology::EventQuery query;
-  if (!r->event_type().empty()) query.types.push_back(r->event_type());
-  query.entity_id = r->entity_id();
-  query.limit = 1000;
-  const reasoner::EventFilter filter{r->event_type(), r->entity_id()};
-  int64_t watched = r->after_seq();  // every event up to here has been considered
-  auto send = [&](const auto& events, int64_t watched_to) {
-    v1::WatchEventsResponse out;
-    for (const auto& e : events) ToProto(*e, out.add_events());
-    out.set_watched_to_seq(watched_to);
-    return writer->Write(out);
-  };
-  // Catch-up from the store, a page at a time, until the hub's window reaches back to where the
-  // watcher is. The first round always reads the store: it checks the filter, and the first
-  // message says where the catch-up ended, events or not.
-  std::unique_ptr<reasoner::EventHub::Subscription> live;
-  bool first = true;
-  while (!context->IsCancelled()) {
-    if (!first && (live = kb_->event_hub().Subscribe(filter, watched))) break;
-    // Read before the page: every event up to it is in the store by then.
-    const int64_t latest = kb_->LatestEventSeq();
-    query.after_seq = watched;
-    auto page = kb_->ListEvents(query);
-    if (!page.ok()) return ToGrpcStatus(page.status());
-    // A last page has seen everything up to `latest` (what the filter left out too).
-    watched = page->next
-                  ? page->events.back().seq
-                  : std::max(latest, page->events.empty() ? watched : page->events.back().seq);
-    if (!page->events.empty() || first) {
-      std::vector<const ontology::Event*> events;
-      for (const ontology::Event& e : page->events) events.push_back(&e);
-      if (!send(events, watched)) return grpc::Status::OK;  // the client has gone
-      first = false;
-    }
-  }
-  // Live, from memory: what matches is pushed to the subscription as it commits.
-  while (live && !context->IsCancelled()) {
-    auto batch = live->Next(absl::Milliseconds(500));
-    if (!batch.ok()) return ToGrpcStatus(batch.status());
-    if (batch->events.empty()) continue;
-    if (!send(batch->events, batch->watched_to)) return grpc::Status::OK;
-  }
-  return grpc::Status::OK;
+grpc::ServerWriteReactor<v1::WatchEventsResponse>* EventService::WatchEvents(
+    grpc::CallbackServerContext* context, const v1::WatchEventsRequest* request) {
+  return NewWatchStream(context, *request, kb_, watch_work_);
 }
 
 grpc::Status EventService::GetCoverage(grpc::ServerContext*, const v1::GetCoverageRequest* r,

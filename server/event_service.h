@@ -6,22 +6,25 @@
 #include "reasoner/knowledge_base.h"
 #include "reasoner/spatial_reasoner.h"
 #include "server/status.h"
+#include "server/work_queue.h"
 
 namespace qstrr::server {
 
-class EventService final : public v1::EventService::Service {
+class EventService final
+    : public v1::EventService::WithCallbackMethod_WatchEvents<v1::EventService::Service> {
  public:
-  // `kb`, `reasoner` and `tokens` are borrowed and outlive the service.
+  // `kb`, `reasoner`, `tokens` and `watch_work` (where the WatchEvents streams run their steps,
+  // server/watch_stream.h) are borrowed and outlive the service.
   EventService(reasoner::KnowledgeBase* kb, reasoner::SpatialReasoner* reasoner,
-               const PageTokens* tokens)
-      : kb_(kb), reasoner_(reasoner), tokens_(tokens) {}
+               const PageTokens* tokens, WorkQueue* watch_work)
+      : kb_(kb), reasoner_(reasoner), tokens_(tokens), watch_work_(watch_work) {}
 
   grpc::Status ListEvents(grpc::ServerContext*, const v1::ListEventsRequest*,
                           v1::ListEventsResponse*) override;
   grpc::Status GetRelationAt(grpc::ServerContext*, const v1::GetRelationAtRequest*,
                              v1::GetRelationAtResponse*) override;
-  grpc::Status WatchEvents(grpc::ServerContext*, const v1::WatchEventsRequest*,
-                           grpc::ServerWriter<v1::WatchEventsResponse>*) override;
+  grpc::ServerWriteReactor<v1::WatchEventsResponse>* WatchEvents(
+      grpc::CallbackServerContext* context, const v1::WatchEventsRequest* request) override;
   grpc::Status GetCoverage(grpc::ServerContext*, const v1::GetCoverageRequest*,
                            v1::GetCoverageResponse*) override;
   grpc::Status GetRelationHistory(grpc::ServerContext*, const v1::GetRelationHistoryRequest*,
@@ -33,6 +36,7 @@ class EventService final : public v1::EventService::Service {
   reasoner::KnowledgeBase* const kb_;
   reasoner::SpatialReasoner* const reasoner_;
   const PageTokens* const tokens_;
+  WorkQueue* const watch_work_;
 };
 
 }  // namespace qstrr::server

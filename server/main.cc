@@ -32,6 +32,16 @@ ABSL_FLAG(int64_t, watch_window, 100'000,
 ABSL_FLAG(int64_t, watch_backlog, 20'000,
           "how many matching events a watcher may leave undelivered before it is ended with "
           "RESOURCE_EXHAUSTED (it resumes from the seq the message names)");
+ABSL_FLAG(int32_t, watch_threads, 2,
+          "the threads all WatchEvents streams share to read catch-up pages and start writes "
+          "(a stream holds none while it waits)");
+ABSL_FLAG(int32_t, max_readers, 4,
+          "the most store reads that run at once, each on a connection of its own; more wait "
+          "their turn (the writer keeps its share of the CPU)");
+ABSL_FLAG(int32_t, call_nice, 10,
+          "added to the nice value of the threads serving calls other than StreamPoses and "
+          "WatchEvents: on a busy machine the ingest stream keeps its share of the CPU; 0: the "
+          "same priority for all");
 ABSL_FLAG(int64_t, checkpoint_every, 50'000,
           "write a checkpoint of the monitor every this many samples followed: reopening the "
           "store replays at most about this many");
@@ -80,6 +90,9 @@ int main(int argc, char** argv) {
   };
   options.watchers.window = std::max<int64_t>(1, absl::GetFlag(FLAGS_watch_window));
   options.watchers.backlog = std::max<int64_t>(1, absl::GetFlag(FLAGS_watch_backlog));
+  options.watch_threads = std::max(1, absl::GetFlag(FLAGS_watch_threads));
+  options.max_readers = absl::GetFlag(FLAGS_max_readers);
+  options.call_nice = std::clamp(absl::GetFlag(FLAGS_call_nice), 0, 19);
   options.max_shape_points = absl::GetFlag(FLAGS_max_shape_points);
   options.max_shape_triangles = absl::GetFlag(FLAGS_max_shape_triangles);
   auto server = qstrr::server::Server::Start(options);

@@ -15,6 +15,7 @@
 #include "ontology/ontology_format.h"
 #include "reasoner/knowledge_base.h"
 #include "reasoner/spatial_reasoner.h"
+#include "server/call_priority.h"
 #include "server/entity_service.h"
 #include "server/event_service.h"
 #include "server/ingest_service.h"
@@ -49,6 +50,8 @@ struct Server::State {
   std::unique_ptr<RelationService> relation_service;
   std::unique_ptr<reasoner::SpatialReasoner> reasoner;
   std::unique_ptr<ReasoningService> reasoning_service;
+  // The WatchEvents streams' steps: drained after the gRPC server, before the knowledge base.
+  std::unique_ptr<WorkQueue> watch_work;
   std::unique_ptr<EventService> event_service;
   std::unique_ptr<ingest::MapIngest> map_ingest;
   std::unique_ptr<IngestService> ingest_service;
@@ -74,7 +77,7 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerOptions& optio
   }
   auto state = std::make_unique<State>();
   const absl::Time opening = absl::Now();
-  auto store = storage::SqliteStore::Open(options.db_path);
+  auto store = storage::SqliteStore::Open(options.db_path, {.max_readers = options.max_readers});
   if (!store.ok()) return store.status();
   state->store = *std::move(store);
   if (options.log) {
@@ -105,8 +108,9 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerOptions& optio
   state->relation_service = std::make_unique<RelationService>(state->kb.get(), tokens);
   state->reasoner = std::make_unique<reasoner::SpatialReasoner>(state->kb.get());
   state->reasoning_service = std::make_unique<ReasoningService>(state->reasoner.get());
-  state->event_service =
-      std::make_unique<EventService>(state->kb.get(), state->reasoner.get(), tokens);
+  state->watch_work = std::make_unique<WorkQueue>(options.watch_threads);
+  state->event_service = std::make_unique<EventService>(state->kb.get(), state->reasoner.get(),
+                                                        tokens, state->watch_work.get());
   state->map_ingest = std::make_unique<ingest::MapIngest>(
       state->store.get(), state->kb.get(), ingest::MapIngestOptions{options.max_map_points});
   state->ingest_service = std::make_unique<IngestService>(state->map_ingest.get(),
@@ -127,6 +131,14 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerOptions& optio
   builder.RegisterService(state->reasoning_service.get());
   builder.RegisterService(state->event_service.get());
   builder.RegisterService(state->ingest_service.get());
+  if (options.call_nice > 0) {
+    std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> creators;
+    creators.push_back(NewCallPriorityFactory(
+        options.call_nice,
+        {absl::StrCat("/", v1::PoseService::service_full_name(), "/StreamPoses"),
+         absl::StrCat("/", v1::EventService::service_full_name(), "/WatchEvents")}));
+    builder.experimental().SetInterceptorCreators(std::move(creators));
+  }
   state->grpc_server = builder.BuildAndStart();
   if (state->grpc_server == nullptr || state->port == 0) {
     return absl::UnavailableError(
@@ -171,6 +183,7 @@ void Server::Wait() {
   state_->grpc_server->Wait();
   // Every call has returned: close the store (finishing its queued writes).
   state_->grpc_server.reset();
+  state_->watch_work.reset();
   state_->kb.reset();
   state_->store.reset();
 }

@@ -27,6 +27,13 @@ struct ServerOptions {
   int64_t max_map_points = 500'000'000;
   // The watchers' window of recent events and each one's backlog (reasoner/event_hub.h).
   reasoner::EventHubOptions watchers;
+  // The most store reads that run at once (storage/sqlite_store.h); more wait their turn.
+  int max_readers = 4;
+  // How much lower the priority (the nice value, added) of the threads serving the calls other
+  // than StreamPoses and WatchEvents is (server/call_priority.h); 0: the same.
+  int call_nice = 10;
+  // The threads every WatchEvents stream shares (server/watch_stream.h).
+  int watch_threads = 2;
   // The monitor's checkpoints and correction window (reasoner/knowledge_base.h).
   int64_t checkpoint_every = 50'000;
   absl::Duration correction_window = absl::Minutes(2);

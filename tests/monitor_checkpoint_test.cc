@@ -150,7 +150,7 @@ struct Config {
   unsigned seed;
   int64_t checkpoint_every;
   int correction_window_s;
-  int reopen_every;  // steps
+  std::size_t reopen_every;  // steps
 };
 
 class MonitorCheckpointTest : public ::testing::TestWithParam<Config> {

@@ -2,9 +2,14 @@
 live from memory or caught up from the store; a watcher that does not read holds up no one."""
 
 import datetime
+import os
 import threading
 
+import grpc
+import pytest
+
 import qstrr
+from qstrr.v1 import event_pb2
 
 T0 = datetime.datetime(2026, 12, 12, 2, 0, 0)
 ROBOTS = 4
@@ -107,3 +112,64 @@ def test_a_watcher_behind_the_window_catches_up_from_the_store(qstrrd_factory):
         rest = Watcher(kb, 10, entity="robot-1", after_seq=middle)
         rest.run()
         assert [e.seq for e in rest.seen] == [e.seq for e in w.seen[6:]]
+
+
+def _threads(pid):
+    return len(os.listdir(f"/proc/{pid}/task"))
+
+
+def _nice_values(pid):
+    """The nice value of each thread of the process (field 19 of /proc/PID/task/TID/stat)."""
+    values = []
+    for tid in os.listdir(f"/proc/{pid}/task"):
+        try:
+            with open(f"/proc/{pid}/task/{tid}/stat") as f:
+                stat = f.read()
+        except FileNotFoundError:
+            continue  # the thread has ended
+        values.append(int(stat.rsplit(")", 1)[1].split()[16]))
+    return values
+
+
+def test_idle_watchers_hold_no_thread_and_end_when_the_server_stops(qstrrd_factory):
+    server = qstrrd_factory(args=["--shutdown_grace_ms=500"])
+    with qstrr.Client(server.address) as kb:
+        bays_and_robots(kb)
+        starts(kb)
+        before = _threads(server.pid)
+        # 300 watchers, each past its catch-up (the first message came) and now waiting.
+        calls = []
+        for i in range(300):
+            call = kb.event_stub.WatchEvents(
+                event_pb2.WatchEventsRequest(entity_id=f"robot-{i % ROBOTS}"))
+            first = next(call)
+            assert first.watched_to_seq >= 0
+            calls.append(call)
+        assert _threads(server.pid) < before + 20, "a thread per waiting watcher"
+        # They are live: a pass reaches each of them.
+        drive(kb, 0, 1)
+        for i, call in enumerate(calls[:20]):
+            got = next(call)
+            assert got.events and all(f"robot-{i % ROBOTS}" in (e.subject_id, e.object_id)
+                                      for e in got.events)
+        # A stop ends every waiting stream within the grace period; qstrrd exits 0.
+        assert server.terminate(timeout=20) == 0
+        for call in calls:
+            with pytest.raises(grpc.RpcError) as e:
+                for _ in call:
+                    pass
+            assert e.value.code() in (grpc.StatusCode.CANCELLED, grpc.StatusCode.UNAVAILABLE)
+
+
+def test_calls_but_the_pose_stream_run_at_a_lower_priority(qstrrd_factory):
+    for nice, want in ((None, 10), ("--call_nice=0", 0)):
+        server = qstrrd_factory(args=[nice] if nice else [])
+        with qstrr.Client(server.address) as kb:
+            bays_and_robots(kb)
+            list(kb.list_entities())
+            kb.append_poses([qstrr.PoseSample("robot-0", T0, (-10, 4, 0.1))])
+            values = _nice_values(server.pid)
+            assert want in values, values
+            assert 0 in values, values  # the stream's, the store writer's and gRPC's own
+            assert max(values) == want
+        server.stop()
