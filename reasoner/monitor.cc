@@ -502,6 +502,12 @@ MonitorCheckpoint Monitor::Checkpoint() const {
   MonitorCheckpoint c;
   c.horizon = horizon_;
   for (const auto& [id, e] : entities_) {
+    // One as it was added (no samples, no joint values, in no pair followed) is left out:
+    // Restore and the loader take an entity the checkpoint does not name for one. A building's
+    // walls and rooms mostly are, and the checkpoint grows with what moved, not with them.
+    if (!e->motion.sampled() && e->motion.joint().values.empty() && e->followed_to == kAlways) {
+      continue;
+    }
     MonitorCheckpoint::EntityState s;
     s.id = id;
     s.sampled = e->motion.sampled();

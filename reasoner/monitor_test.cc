@@ -76,6 +76,32 @@ TEST_F(MonitorTest, ACarDrivingIntoTheGarage) {
   EXPECT_THAT(states, ElementsAre(Rcc8::kEC, Rcc8::kPO, Rcc8::kTPP, Rcc8::kNTPP));
 }
 
+TEST_F(MonitorTest, ACheckpointNamesOnlyWhatMovedOrWasFollowed) {
+  // A shed far from the car's lane: never in a pair, so as it was added.
+  ASSERT_TRUE(
+      monitor_.AddEntity("shed", "Room", *geometry::MakeBox({0, 100, 0}, {5, 105, 3})).ok());
+  ASSERT_TRUE(monitor_.AppendSamples("car", Drive(0, 4 * kSecond, kSecond / 10)).ok());
+  std::vector<std::string> ids;
+  for (const auto& e : monitor_.Checkpoint().entities) ids.push_back(e.id);
+  EXPECT_THAT(ids, ElementsAre("car", "garage"));  // the car sampled, the garage in its pair
+  // Restored from it, a monitor derives what this one does from here on.
+  Monitor restored(&ontology_, {});
+  ASSERT_TRUE(
+      restored.AddEntity("garage", "Garage", *geometry::MakeBox({0, 0, 0}, {20, 10, 3})).ok());
+  ASSERT_TRUE(
+      restored.AddEntity("car", "Car", *geometry::MakeBox({-2, -1, 0}, {2, 1, 1.5})).ok());
+  ASSERT_TRUE(
+      restored.AddEntity("shed", "Room", *geometry::MakeBox({0, 100, 0}, {5, 105, 3})).ok());
+  ASSERT_TRUE(restored.LoadMotion("car", Drive(0, 4 * kSecond, kSecond / 10)).ok());
+  restored.Restore(monitor_.Checkpoint());
+  const auto on = Drive(4 * kSecond + kSecond / 10, 8 * kSecond, kSecond / 10);
+  auto a = monitor_.AppendSamples("car", on);
+  auto b = restored.AppendSamples("car", on);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_THAT(Names(a->events), ElementsAre("onStopInside car garage", "onLeave car garage"));
+  EXPECT_EQ(Names(a->events), Names(b->events));
+}
+
 TEST_F(MonitorTest, UpdatesInPiecesGiveTheSameEventsAsOne) {
   std::vector<MonitorEvent> all;
   for (Instant t = 0; t < 4 * kSecond; t += 2 * kSecond) {
