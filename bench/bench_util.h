@@ -52,13 +52,15 @@ struct InProcess {
   }
 };
 
+// `watch_window`: the server's --watch_window (0: its default).
 inline absl::StatusOr<InProcess> StartServer(const std::filesystem::path& dir,
-                                             bool monitor = true) {
+                                             bool monitor = true, int64_t watch_window = 0) {
   server::TuneProcess();  // as qstrrd does
   server::ServerOptions options;
   options.listen = "127.0.0.1:0";
   options.db_path = (dir / "kb.db").string();
   options.monitor = monitor;
+  if (watch_window > 0) options.watchers.window = watch_window;
   if (std::getenv("QSTRR_BENCH_LOG") != nullptr) {
     options.log = [](absl::string_view m) {
       std::fprintf(stderr, "qstrrd: %.*s\n", static_cast<int>(m.size()), m.data());
@@ -306,8 +308,9 @@ class RobotWatchers {
 
 // qstrrd in process on a fresh store holding the lane building (and `cabinets`).
 inline absl::StatusOr<InProcess> StartWithLaneBuilding(const std::filesystem::path& dir,
-                                                       int cabinets = 0) {
-  auto server = StartServer(dir);
+                                                       int cabinets = 0,
+                                                       int64_t watch_window = 0) {
+  auto server = StartServer(dir, /*monitor=*/true, watch_window);
   if (!server.ok()) return server.status();
   if (auto s = LaneBuilding::Create(*server->channel, cabinets); !s.ok()) return s;
   return server;

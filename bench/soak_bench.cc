@@ -6,7 +6,10 @@
 // It prints, per 5 simulated minutes, the samples/s and the process's resident memory (server
 // and clients: they run in one process); the first window is the baseline of the others.
 //
-//   build/bin/soak_bench [--minutes=60] [--watchers=200] [--readers=8]
+//   build/bin/soak_bench [--minutes=60] [--watchers=200] [--readers=8] [--watch_window=N]
+//
+// --watch_window: the server's window of recent events (default 100,000, about 200 bytes each:
+// an hour of this soak has about 70,000 events, so the window is still filling at its end).
 //
 // Targets (issue 13): throughput flat, memory bounded, restart at the end under 2 s.
 #include <unistd.h>
@@ -34,6 +37,7 @@ using qstrr::bench::StartWithLaneBuilding;
 
 constexpr int kCabinets = 8'000;
 int kWatchers = 200, kReaders = 8;
+int64_t kWatchWindow = 0;  // the server's default
 
 double RssMiB() {
   std::ifstream statm("/proc/self/statm");
@@ -44,7 +48,7 @@ double RssMiB() {
 
 int Run(int minutes) {
   auto dir = FreshDir("soak");
-  auto server = StartWithLaneBuilding(dir, kCabinets);
+  auto server = StartWithLaneBuilding(dir, kCabinets, kWatchWindow);
   if (!server.ok()) {
     std::fprintf(stderr, "start: %s\n", std::string(server.status().message()).c_str());
     return 1;
@@ -128,6 +132,7 @@ int main(int argc, char** argv) {
     if (arg.rfind("--minutes=", 0) == 0) minutes = std::stoi(arg.substr(10));
     if (arg.rfind("--watchers=", 0) == 0) kWatchers = std::stoi(arg.substr(11));
     if (arg.rfind("--readers=", 0) == 0) kReaders = std::stoi(arg.substr(10));
+    if (arg.rfind("--watch_window=", 0) == 0) kWatchWindow = std::stoll(arg.substr(15));
   }
   return Run(minutes);
 }
