@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 #include <tuple>
 
+#include "absl/container/flat_hash_map.h"
 #include "absl/container/flat_hash_set.h"
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
@@ -350,11 +352,52 @@ absl::StatusOr<MonitorUpdate> Monitor::FollowMoved(
       swept[e] = Reach(*e, earliest, newest).Inflated(options_.track.tolerance + 1e-3);
     }
   }
-  auto may_meet = [&](const Entity* m, const Entity* other) {
-    if (!prefilter || m->partners.contains(other->id)) return true;
-    auto a = swept.find(m), b = swept.find(other);
-    if (a == swept.end() || b == swept.end()) return true;
-    return a->second.Intersects(b->second);  // never with an empty one
+  // The swept boxes in an index whose handles are positions in `moving`: a moved entity's moving
+  // candidates come from one query (and its partners, and those without a box), not from a
+  // pass over every moving entity. Without the prefilter, or for a moved entity without a box,
+  // every moving entity is a candidate.
+  std::vector<std::size_t> unboxed;  // positions of moving entities without a swept box
+  std::optional<geometry::SpatialIndex> swept_index;
+  absl::flat_hash_map<absl::string_view, std::size_t> position_of;
+  if (prefilter) {
+    std::vector<std::pair<geometry::SpatialIndex::Handle, geometry::Aabb>> entries;
+    for (std::size_t i = 0; i < moving.size(); ++i) {
+      position_of[moving[i]->id] = i;
+      auto it = swept.find(moving[i]);
+      if (it == swept.end()) {
+        unboxed.push_back(i);
+      } else if (!it->second.Empty()) {
+        entries.push_back({i, it->second});  // an empty box meets nothing
+      }
+    }
+    auto built = geometry::SpatialIndex::Build(std::move(entries));
+    if (built.ok()) swept_index = *std::move(built);  // else (a box not finite): every pair
+  }
+  auto moving_candidates = [&](Entity* m, std::vector<Entity*>* out) {
+    auto box = swept.find(m);
+    if (!swept_index || box == swept.end()) {
+      for (Entity* other : moving) {
+        if (other != m) out->push_back(other);
+      }
+      return;
+    }
+    std::vector<geometry::SpatialIndex::Handle> picked(unboxed.begin(), unboxed.end());
+    swept_index->Query(box->second, &picked);
+    if (m->partners.size() < moving.size()) {
+      for (const std::string& id : m->partners) {
+        if (auto p = position_of.find(id); p != position_of.end()) picked.push_back(p->second);
+      }
+    } else {
+      for (std::size_t i = 0; i < moving.size(); ++i) {
+        if (m->partners.contains(moving[i]->id)) picked.push_back(i);
+      }
+    }
+    // In `moving`'s order (by id), as a pass over it would give them.
+    std::sort(picked.begin(), picked.end());
+    picked.erase(std::unique(picked.begin(), picked.end()), picked.end());
+    for (auto i : picked) {
+      if (moving[i] != m) out->push_back(moving[i]);
+    }
   };
   // Motions are up to date: own samples were appended in place, and an attached motion reads
   // its parent's through a pointer.
@@ -363,9 +406,7 @@ absl::StatusOr<MonitorUpdate> Monitor::FollowMoved(
     // Candidates: the moving entities it may meet, and the static entities within the motion's
     // reach since its previous newest sample (before that every pair with them was followed).
     std::vector<Entity*> candidates;
-    for (Entity* other : moving) {
-      if (other != m && may_meet(m, other)) candidates.push_back(other);
-    }
+    moving_candidates(m, &candidates);
     if (to_m != kForever) {
       std::vector<geometry::SpatialIndex::Handle> near;
       static_index_.Query(Reach(*m, prev, to_m).Inflated(options_.track.tolerance), &near);
