@@ -166,7 +166,15 @@ def test_calls_but_the_pose_stream_run_at_a_lower_priority(qstrrd_factory):
         server = qstrrd_factory(args=[nice] if nice else [])
         with qstrr.Client(server.address) as kb:
             bays_and_robots(kb)
-            list(kb.list_entities())
+            # Calls at once, so that gRPC starts more pool threads (from lowered ones: they
+            # inherit the value, and must not be lowered twice).
+            readers = [threading.Thread(target=lambda: [list(kb.list_entities())
+                                                        for _ in range(20)])
+                       for _ in range(8)]
+            for r in readers:
+                r.start()
+            for r in readers:
+                r.join()
             kb.append_poses([qstrr.PoseSample("robot-0", T0, (-10, 4, 0.1))])
             values = _nice_values(server.pid)
             assert want in values, values
