@@ -101,8 +101,15 @@ struct Entity {
   std::string label;
   PhysicalAttributes attributes;
   Shape shape;
+  // The building (an entity of the concept Building or a subconcept) this one belongs to: the
+  // scope of its relations and events. Empty: the default building, of data that names none.
+  // A Building's own is empty: it is the scope of itself.
+  std::string building_id;
   bool operator==(const Entity&) const = default;
 };
+
+// The concept whose entities are the scopes of the others (Entity::building_id).
+inline constexpr char kBuildingConcept[] = "Building";
 
 // What the store adds to every record.
 struct RecordInfo {

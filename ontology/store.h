@@ -45,6 +45,8 @@ struct EntityQuery {
   std::string after_id;  // page after this id (ids are listed in ascending order)
   int limit = 100;
   bool without_shapes = false;
+  // Only the entities of this building, and the building itself; unset: all.
+  std::optional<std::string> building;
 };
 
 struct EntityPage {

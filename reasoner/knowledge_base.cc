@@ -84,6 +84,20 @@ absl::Status CheckEntityContent(const Ontology& ontology, const ontology::Entity
   return absl::OkStatus();
 }
 
+// The building an entity names: a valid id, and none for a Building (its own scope).
+absl::Status CheckBuildingId(const Ontology& ontology, const ontology::Entity& e) {
+  if (e.building_id.empty()) return absl::OkStatus();
+  if (auto s = ontology::ValidateId(e.building_id); !s.ok()) {
+    return Prefixed("entity.building_id: ", s);
+  }
+  if (ontology.IsA(e.concept_name, ontology::kBuildingConcept)) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("entity.building_id: a ", e.concept_name, " is its own building (its scope); "
+                     "leave building_id empty, not '", e.building_id, "'"));
+  }
+  return absl::OkStatus();
+}
+
 }  // namespace
 
 absl::StatusOr<std::unique_ptr<KnowledgeBase>> KnowledgeBase::Open(ontology::Definitions base,
@@ -176,6 +190,7 @@ absl::Status KnowledgeBase::PrepareNewEntity(ontology::Entity* entity) const {
   {
     absl::ReaderMutexLock lock(&mutex_);
     if (auto s = CheckEntityContent(current_, *entity, EntityFields::All()); !s.ok()) return s;
+    if (auto s = CheckBuildingId(current_, *entity); !s.ok()) return s;
   }
   if (auto s = ValidateAndRepairShape(&entity->shape, &entity->attributes); !s.ok()) {
     return Prefixed("entity.shape.", s);
@@ -188,9 +203,38 @@ absl::Status KnowledgeBase::PrepareNewEntity(ontology::Entity* entity) const {
   return absl::OkStatus();
 }
 
+absl::Status KnowledgeBase::CheckBuildingsAreBuildings(
+    const std::vector<ontology::Entity>& entities, TimeNs valid_from) const {
+  absl::flat_hash_map<absl::string_view, const ontology::Entity*> in_batch;
+  for (const ontology::Entity& e : entities) in_batch[e.id] = &e;
+  absl::flat_hash_map<std::string, std::string> concept_of;  // of the buildings in the store
+  for (std::size_t i = 0; i < entities.size(); ++i) {
+    const std::string& b = entities[i].building_id;
+    if (b.empty()) continue;
+    std::string concept_name;
+    if (auto it = in_batch.find(b); it != in_batch.end()) {
+      concept_name = it->second->concept_name;
+    } else if (auto c = concept_of.find(b); c != concept_of.end()) {
+      concept_name = c->second;
+    } else {
+      auto v = store_->GetEntity(b, valid_from, {});
+      if (!v.ok()) continue;  // the store's check in the write says what is missing
+      concept_name = concept_of[b] = v->entity.concept_name;
+    }
+    absl::ReaderMutexLock lock(&mutex_);
+    if (!current_.IsA(concept_name, ontology::kBuildingConcept)) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          entities.size() > 1 ? absl::StrCat("entities[", i, "].") : std::string("entity."),
+          "building_id: '", b, "' is a ", concept_name, ", not a ", ontology::kBuildingConcept));
+    }
+  }
+  return absl::OkStatus();
+}
+
 absl::StatusOr<EntityVersion> KnowledgeBase::CreateEntity(ontology::Entity entity,
                                                           TimeNs valid_from) {
   if (auto s = PrepareNewEntity(&entity); !s.ok()) return s;
+  if (auto s = CheckBuildingsAreBuildings({entity}, valid_from); !s.ok()) return s;
   auto created = store_->CreateEntity(entity, valid_from);
   if (created.ok()) MonitorEntity(*created);
   return created;
@@ -213,6 +257,7 @@ absl::StatusOr<ontology::EntitiesAndRelations> KnowledgeBase::CreateEntitiesAndR
           "' attaches its subject; attachments are asserted one at a time"));
     }
   }
+  if (auto s = CheckBuildingsAreBuildings(entities, valid_from); !s.ok()) return s;
   auto done = store_->CreateEntitiesAndRelations(entities, valid_from, relations);
   if (done.ok()) {
     for (const EntityVersion& v : done->entities) MonitorEntity(v);
@@ -236,6 +281,15 @@ absl::StatusOr<EntityVersion> KnowledgeBase::UpdateEntity(ontology::Entity entit
     }
   }
   auto updated = store_->UpdateEntity(entity.id, valid_from, [&](ontology::Entity& e) {
+    if (fields.concept_name) {
+      absl::ReaderMutexLock lock(&mutex_);
+      const bool building_now = current_.IsA(e.concept_name, ontology::kBuildingConcept);
+      if (building_now != current_.IsA(entity.concept_name, ontology::kBuildingConcept)) {
+        return absl::FailedPreconditionError(absl::StrCat(
+            "entity.concept_name: '", entity.id, "' is a ", e.concept_name, "; it cannot become a ",
+            entity.concept_name, " (a building is a scope from its creation: create another)"));
+      }
+    }
     if (fields.concept_name) e.concept_name = entity.concept_name;
     if (fields.label) e.label = entity.label;
     if (fields.attributes) e.attributes = entity.attributes;

@@ -281,6 +281,10 @@ class KnowledgeBase {
   std::optional<ontology::TimeNs> ExistsFrom(const std::string& id) const;
   void MonitorEntity(const ontology::EntityVersion& version);
   // CreateEntity's checks, and its id when none is given.
+  // INVALID_ARGUMENT when an entity names as its building one (in `entities` or in the store at
+  // `valid_from`) that is not of the concept Building or a subconcept.
+  absl::Status CheckBuildingsAreBuildings(const std::vector<ontology::Entity>& entities,
+                                          ontology::TimeNs valid_from) const;
   absl::Status PrepareNewEntity(ontology::Entity* entity) const;
   // AssertRelation's checks, and its id when none is given; the kind of joint when the relation
   // attaches its subject.

@@ -231,6 +231,7 @@ absl::StatusOr<Entity> FromProto(const v1::Entity& e) {
   out.id = e.id();
   out.concept_name = e.concept_name();
   out.label = e.label();
+  out.building_id = e.building_id();
   out.attributes = FromProto(e.attributes());
   if (e.has_shape()) {
     auto shape = FromProto(e.shape(), "entity.shape");
@@ -244,6 +245,7 @@ void ToProto(const EntityVersion& v, std::optional<QualitativeType> type, v1::En
   out->set_id(v.entity.id);
   out->set_concept_name(v.entity.concept_name);
   out->set_label(v.entity.label);
+  out->set_building_id(v.entity.building_id);
   ToProto(v.entity.attributes, out->mutable_attributes());
   if (!std::holds_alternative<std::monostate>(v.entity.shape)) {
     ToProto(v.entity.shape, out->mutable_shape());

@@ -8,6 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/strip.h"
 #include "ontology/limits.h"
+#include "ontology/validate.h"
 #include "server/convert.h"
 #include "server/request_limits.h"
 #include "server/status.h"
@@ -202,6 +203,12 @@ grpc::Status EntityService::ListEntities(grpc::ServerContext*, const v1::ListEnt
   }
   if (!r->concept_name().empty()) query.concepts.push_back(r->concept_name());
   query.without_shapes = r->without_shapes();
+  if (!r->building_id().empty()) {
+    if (auto s = ontology::ValidateId(r->building_id()); !s.ok()) {
+      return ToGrpcStatus(ontology::WithField("building_id", s));
+    }
+    query.building = r->building_id();
+  }
   auto page = kb_->ListEntities(std::move(query));
   if (!page.ok()) return ToGrpcStatus(page.status());
   for (const auto& v : page->entities) ToProto(v, out->add_entities());

@@ -222,6 +222,13 @@ CREATE TABLE monitor_checkpoints(
   record_time INTEGER PRIMARY KEY,
   state BLOB NOT NULL);
 )sql",
+    // 8 -> 9: buildings as scopes. Every version names the building its entity belongs to
+    // (the id of a Building entity; '' the default building, which existing data joins).
+    R"sql(
+ALTER TABLE entity_versions ADD COLUMN building TEXT NOT NULL DEFAULT '';
+CREATE INDEX entity_versions_by_building ON entity_versions(building, entity_key)
+  WHERE building <> '';
+)sql",
 };
 
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kSchemaVersion);

@@ -65,12 +65,13 @@ absl::StatusOr<TimeNs> ExistsFrom(Connection& db, int64_t key, TimeNs as_of) {
 namespace {
 
 constexpr const char* kVersionAt =
-    "SELECT version, valid_from, record_time, deleted, concept, label, attributes, shape "
-    "FROM entity_versions WHERE entity_key = ?1 AND record_time <= ?2 AND valid_from <= ?3 "
+    "SELECT version, valid_from, record_time, deleted, concept, label, attributes, shape, "
+    "building FROM entity_versions WHERE entity_key = ?1 AND record_time <= ?2 "
+    "AND valid_from <= ?3 "
     "ORDER BY valid_from DESC, record_time DESC LIMIT 1";
 
-// Reads columns [first, first + 8) of a version row: version, valid_from, record_time, deleted,
-// concept, label, attributes, shape (the shape may be NULL: left out).
+// Reads columns [first, first + 9) of a version row: version, valid_from, record_time, deleted,
+// concept, label, attributes, shape (the shape may be NULL: left out), building.
 absl::StatusOr<EntityVersion> ReadVersion(Statement& stmt, int first, std::string id) {
   EntityVersion v;
   v.entity.id = std::move(id);
@@ -88,6 +89,7 @@ absl::StatusOr<EntityVersion> ReadVersion(Statement& stmt, int first, std::strin
     if (!shape.ok()) return shape.status();
     v.entity.shape = *std::move(shape);
   }
+  v.entity.building_id = stmt.Text(first + 8);
   return v;
 }
 
@@ -109,7 +111,8 @@ absl::StatusOr<std::optional<EntityVersion>> VersionAt(Connection& db, int64_t k
 absl::Status InsertVersion(Connection& db, int64_t key, const EntityVersion& v) {
   auto stmt = db.Prepare(
       "INSERT INTO entity_versions(entity_key, version, valid_from, record_time, deleted, "
-      "concept, label, attributes, shape) VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9)");
+      "concept, label, attributes, shape, building) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
   if (!stmt.ok()) return stmt.status();
   return (*stmt)
       ->Bind(1, key)
@@ -121,6 +124,7 @@ absl::Status InsertVersion(Connection& db, int64_t key, const EntityVersion& v) 
       .Bind(7, v.entity.label)
       .BindBlob(8, EncodeAttributes(v.entity.attributes))
       .BindBlob(9, EncodeShape(v.entity.shape))
+      .Bind(10, v.entity.building_id)
       .Run();
 }
 
@@ -153,6 +157,35 @@ absl::StatusOr<EntityVersion> CurrentForChange(Connection& db, int64_t key, cons
 }  // namespace
 
 namespace internal {
+
+absl::Status CheckBuilding(Connection& db, const EntityVersion& v) {
+  const std::string& building = v.entity.building_id;
+  if (v.deleted || building.empty()) return absl::OkStatus();
+  if (building == v.entity.id) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "entity.building_id: entity '", v.entity.id, "' cannot belong to itself (a Building "
+        "is its own scope: leave its building_id empty)"));
+  }
+  auto key = EntityKey(db, building, kTimeMax);
+  if (absl::IsNotFound(key.status())) {
+    return absl::NotFoundError(
+        absl::StrCat("entity.building_id: no building '", building, "' (entity '",
+                     v.entity.id, "')"));
+  }
+  if (!key.ok()) return key.status();
+  auto at = VersionAt(db, *key, building, v.valid_from, kTimeMax);
+  if (!at.ok()) return at.status();
+  if (!*at || (*at)->deleted) {
+    auto from = ExistsFrom(db, *key, kTimeMax);
+    return absl::FailedPreconditionError(absl::StrCat(
+        "entity.building_id: building '", building, "' does not exist at ",
+        FormatTime(v.valid_from), " (entity '", v.entity.id, "'",
+        from.ok() && !(*at) ? absl::StrCat("; the building exists from ", FormatTime(*from))
+                            : std::string(),
+        ")"));
+  }
+  return absl::OkStatus();
+}
 
 absl::StatusOr<EntityVersion> InsertEntity(Connection& db, const Entity& entity,
                                            TimeNs valid_from, TimeNs record_time) {
@@ -189,6 +222,7 @@ absl::StatusOr<EntityVersion> AppendVersion(
   next->entity.id = id;
   next->valid_from = from;
   next->record = {record_time, version};
+  if (auto s = CheckBuilding(db, *next); !s.ok()) return s;
   if (auto s = InsertVersion(db, *key, *next); !s.ok()) return s;
   return next;
 }
@@ -199,7 +233,8 @@ absl::StatusOr<EntityVersion> SqliteStore::CreateEntity(const Entity& entity, Ti
   absl::StatusOr<EntityVersion> created;
   absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {
     created = internal::InsertEntity(db, entity, valid_from, record_time);
-    return created.status();
+    if (!created.ok()) return created.status();
+    return internal::CheckBuilding(db, *created);
   });
   if (!s.ok()) return s;
   return created;
@@ -254,6 +289,25 @@ absl::Status CheckNothingAfter(Connection& db, const std::string& id, TimeNs end
   return absl::OkStatus();
 }
 
+// FAILED_PRECONDITION when an entity not deleted belongs to building `id` (in its newest
+// version): a building is deleted after what it holds.
+absl::Status CheckNoMembers(Connection& db, const std::string& id) {
+  auto stmt = db.Prepare(
+      "SELECT e.id FROM entities e "
+      "WHERE e.key IN (SELECT entity_key FROM entity_versions WHERE building = ?1) "
+      "AND (SELECT deleted = 0 AND building = ?1 FROM entity_versions WHERE entity_key = e.key "
+      "     ORDER BY valid_from DESC, record_time DESC LIMIT 1) "
+      "ORDER BY e.id LIMIT 1");
+  if (!stmt.ok()) return stmt.status();
+  (*stmt)->Bind(1, id);
+  auto row = (*stmt)->Step();
+  if (!row.ok()) return row.status();
+  if (!*row) return absl::OkStatus();
+  return absl::FailedPreconditionError(absl::StrCat(
+      "building '", id, "' still holds entities (first '", (*stmt)->Text(0),
+      "'): delete them, or move them to another building, first"));
+}
+
 }  // namespace
 
 absl::StatusOr<EntityVersion> SqliteStore::CorrectValidFrom(
@@ -274,6 +328,7 @@ absl::StatusOr<EntityVersion> SqliteStore::CorrectValidFrom(
     if (!earlier.ok()) return earlier.status();
     earlier->valid_from = valid_from;
     earlier->record = {record_time, version};
+    if (auto r = internal::CheckBuilding(db, *earlier); !r.ok()) return r;
     if (auto r = InsertVersion(db, *key, *earlier); !r.ok()) return r;
     return internal::WriteDerived(db, derived, record_time);
   });
@@ -289,6 +344,7 @@ absl::StatusOr<EntityVersion> SqliteStore::DeleteEntity(const std::string& id, T
       return absl::OkStatus();
     });
     if (!tombstone.ok()) return tombstone.status();
+    if (auto r = CheckNoMembers(db, id); !r.ok()) return r;
     return CheckNothingAfter(db, id, tombstone->valid_from);
   });
   if (!s.ok()) return s;
@@ -323,12 +379,13 @@ absl::StatusOr<ontology::EntityPage> SqliteStore::ListEntities(const ontology::E
   absl::Status s = Read([&](Connection& db) -> absl::Status {
     auto stmt = db.Prepare(
         "SELECT e.id, v.version, v.valid_from, v.record_time, v.deleted, v.concept, v.label, "
-        "v.attributes, CASE WHEN ?5 THEN NULL ELSE v.shape END "
+        "v.attributes, CASE WHEN ?5 THEN NULL ELSE v.shape END, v.building "
         "FROM entities e JOIN entity_versions v ON v.entity_key = e.key AND v.version = ("
         "  SELECT version FROM entity_versions WHERE entity_key = e.key AND record_time <= ?1 "
         "  AND valid_from <= ?2 ORDER BY valid_from DESC, record_time DESC LIMIT 1) "
         "WHERE e.id > ?3 AND e.record_time <= ?1 AND v.deleted = 0 "
         "AND (?4 IS NULL OR v.concept IN (SELECT value FROM json_each(?4))) "
+        "AND (?7 IS NULL OR v.building = ?7 OR e.id = ?7) "
         "ORDER BY e.id LIMIT ?6");
     if (!stmt.ok()) return stmt.status();
     (*stmt)->Bind(1, q.read.as_of).Bind(2, q.valid_time).Bind(3, q.after_id);
@@ -338,6 +395,11 @@ absl::StatusOr<ontology::EntityPage> SqliteStore::ListEntities(const ontology::E
       (*stmt)->Bind(4, internal::JsonNames(q.concepts));
     }
     (*stmt)->Bind(5, int64_t{q.without_shapes}).Bind(6, int64_t{q.limit} + 1);
+    if (q.building) {
+      (*stmt)->Bind(7, *q.building);
+    } else {
+      (*stmt)->BindNull(7);
+    }
     return internal::ForEachRow(**stmt, [&](Statement& row) -> absl::StatusOr<bool> {
       if (static_cast<int>(page.entities.size()) == q.limit) {
         page.next_after_id = page.entities.back().entity.id;
@@ -360,8 +422,9 @@ absl::StatusOr<std::vector<EntityVersion>> SqliteStore::EntityHistory(const std:
     auto key = internal::EntityKey(db, id, read.as_of);
     if (!key.ok()) return key.status();
     auto stmt = db.Prepare(
-        "SELECT version, valid_from, record_time, deleted, concept, label, attributes, shape "
-        "FROM entity_versions WHERE entity_key = ?1 AND record_time <= ?2 ORDER BY version");
+        "SELECT version, valid_from, record_time, deleted, concept, label, attributes, shape, "
+        "building FROM entity_versions WHERE entity_key = ?1 AND record_time <= ?2 "
+        "ORDER BY version");
     if (!stmt.ok()) return stmt.status();
     (*stmt)->Bind(1, *key).Bind(2, read.as_of);
     return internal::ForEachRow(**stmt, [&](Statement& row) -> absl::StatusOr<bool> {

@@ -32,6 +32,11 @@ absl::StatusOr<ontology::EntityVersion> InsertEntity(Connection& db,
                                                      const ontology::Entity& entity,
                                                      ontology::TimeNs valid_from,
                                                      ontology::TimeNs record_time);
+// Within the caller's transaction (sqlite_entities.cc): OK unless `v` (not a tombstone) names a
+// building that is unknown (NOT_FOUND), itself (INVALID_ARGUMENT) or does not exist at its
+// valid_from (FAILED_PRECONDITION). Whether the building is of a Building concept is the
+// knowledge base's check: the store does not know the ontology.
+absl::Status CheckBuilding(Connection& db, const ontology::EntityVersion& v);
 // Records an assertion (and its attachment) within the caller's write transaction
 // (sqlite_relations.cc): ALREADY_EXISTS for a used id, NOT_FOUND for an unknown subject or
 // object, FAILED_PRECONDITION for one deleted before the assertion begins. `out` is the

@@ -124,6 +124,12 @@ absl::StatusOr<ontology::EntitiesAndRelations> SqliteStore::CreateEntitiesAndRel
       }
       out.entities.push_back(*std::move(created));
     }
+    // Buildings are checked once all are in: a batch may hold a building and its contents.
+    for (std::size_t i = 0; i < out.entities.size(); ++i) {
+      if (auto r = internal::CheckBuilding(db, out.entities[i]); !r.ok()) {
+        return absl::Status(r.code(), absl::StrCat("entities[", i, "]: ", r.message()));
+      }
+    }
     for (std::size_t i = 0; i < relations.size(); ++i) {
       RelationAssertion asserted;
       if (auto r = internal::InsertAssertion(db, relations[i], record_time, &asserted); !r.ok()) {

@@ -373,6 +373,69 @@ TEST_F(SqliteStoreTest, ConcurrentWritersAreAllCommitted) {
   }
 }
 
+TEST_F(SqliteStoreTest, EntitiesBelongToBuildingsThatExist) {
+  Entity house = MakeEntity("house", "Building");
+  ASSERT_TRUE(store_->CreateEntity(house, 100).ok());
+  Entity kitchen = MakeEntity("kitchen", "Room");
+  kitchen.building_id = "house";
+  ASSERT_TRUE(store_->CreateEntity(kitchen, 200).ok());
+  ASSERT_TRUE(store_->CreateEntity(MakeEntity("yard", "Room"), 200).ok());  // the default one
+  Reopen();
+  EXPECT_EQ(store_->GetEntity("kitchen", kTimeMax, {})->entity.building_id, "house");
+  EXPECT_EQ(store_->GetEntity("yard", kTimeMax, {})->entity.building_id, "");
+  // A listing of the building: its entities and itself.
+  ontology::EntityQuery q;
+  q.building = "house";
+  std::vector<std::string> ids;
+  auto page = store_->ListEntities(q);
+  ASSERT_TRUE(page.ok()) << page.status();
+  for (const auto& v : page->entities) ids.push_back(v.entity.id);
+  EXPECT_THAT(ids, ::testing::ElementsAre("house", "kitchen"));
+  // Updates keep the building.
+  ASSERT_TRUE(store_->UpdateEntity("kitchen", 300, [](Entity& e) {
+                      e.label = "the kitchen";
+                      return absl::OkStatus();
+                    }).ok());
+  EXPECT_EQ(store_->GetEntity("kitchen", kTimeMax, {})->entity.building_id, "house");
+
+  // An unknown building, one that does not exist yet, and oneself are refused, writing nothing.
+  Entity bad = MakeEntity("bath", "Room");
+  bad.building_id = "castle";
+  EXPECT_EQ(store_->CreateEntity(bad, 200).status().code(), absl::StatusCode::kNotFound);
+  bad.building_id = "house";
+  auto early = store_->CreateEntity(bad, 50);
+  EXPECT_EQ(early.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(early.status().message(), HasSubstr("does not exist at"));
+  Entity selfish = MakeEntity("shed", "Building");
+  selfish.building_id = "shed";
+  EXPECT_EQ(store_->CreateEntity(selfish, 200).status().code(),
+            absl::StatusCode::kInvalidArgument);
+  EXPECT_EQ(store_->GetEntity("bath", kTimeMax, {}).status().code(), absl::StatusCode::kNotFound);
+  EXPECT_EQ(store_->GetEntity("shed", kTimeMax, {}).status().code(), absl::StatusCode::kNotFound);
+
+  // A building is deleted after what it holds.
+  auto refused = store_->DeleteEntity("house", 400);
+  EXPECT_EQ(refused.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(refused.status().message(), HasSubstr("'kitchen'"));
+  ASSERT_TRUE(store_->DeleteEntity("kitchen", 400).ok());
+  EXPECT_TRUE(store_->DeleteEntity("house", 400).ok());
+}
+
+TEST_F(SqliteStoreTest, ABatchMayHoldABuildingAfterItsContents) {
+  Entity hall = MakeEntity("hall", "Room");
+  hall.building_id = "museum";
+  auto done = store_->CreateEntitiesAndRelations({hall, MakeEntity("museum", "Building")}, 100,
+                                                 {});
+  ASSERT_TRUE(done.ok()) << done.status();
+  Entity lost = MakeEntity("attic", "Room");
+  lost.building_id = "nowhere";
+  auto refused = store_->CreateEntitiesAndRelations({MakeEntity("cellar", "Room"), lost}, 100, {});
+  EXPECT_EQ(refused.status().code(), absl::StatusCode::kNotFound);
+  EXPECT_THAT(refused.status().message(), HasSubstr("entities[1]"));
+  EXPECT_EQ(store_->GetEntity("cellar", kTimeMax, {}).status().code(),
+            absl::StatusCode::kNotFound);  // all or nothing
+}
+
 TEST_F(SqliteStoreTest, ReadsBeyondTheReaderPoolWaitTheirTurn) {
   ASSERT_TRUE(store_->CreateEntity(MakeEntity("chair"), 0).ok());
   store_.reset();

@@ -35,6 +35,7 @@ void PrintEntity(const Entity& e, std::ostream& out) {
   t.Add({"concept", e.concept_name()});
   t.Add({"type", QualitativeTypeName(e.qualitative_type())});
   t.Add({"label", OrDash(e.label())});
+  if (!e.building_id().empty()) t.Add({"building", e.building_id()});
   t.Add({"valid from", TimeOrDash(e.has_valid_from(), e.valid_from())});
   t.Add({"version", absl::StrCat(e.record().version(), " (recorded ", Recorded(e.record()), ")")});
   t.Add({"shape", ShapeSummary(e.shape())});
@@ -85,6 +86,7 @@ int RunCreate(Context& ctx, const ParsedArgs& args) {
   e->set_concept_name(r.String("--concept"));
   e->set_id(r.String("--id"));
   e->set_label(r.String("--label"));
+  e->set_building_id(r.String("--building"));
   ReadShapeFlags(r, e->mutable_shape());
   if (!ReadAttributeFlags(r, e->mutable_attributes())) e->clear_attributes();
   if (auto t = r.Time("--valid-time")) *req.mutable_valid_time() = *t;
@@ -275,6 +277,7 @@ int RunList(Context& ctx, const ParsedArgs& args) {
   ArgReader r(&args);
   qstrr::v1::ListEntitiesRequest req;
   req.set_concept_name(r.String("--concept"));
+  req.set_building_id(r.String("--building"));
   if (auto t = r.Time("--at")) *req.mutable_valid_time() = *t;
   if (auto t = r.Time("--as-of")) *req.mutable_read()->mutable_as_of() = *t;
   req.set_without_shapes(r.Has("--without-shapes"));
@@ -355,6 +358,8 @@ std::vector<CommandSpec> EntityCommands() {
        Concat(Concat({{"--concept", "C", "the entity's concept", true},
                       {"--id", "ID", "the id ([A-Za-z0-9_.:-], at most 128; default: generated)"},
                       {"--label", "LABEL", "the semantic label"},
+                      {"--building", "ID", "the Building it belongs to (default: the default "
+                                           "building)"},
                       {"--valid-time", "T", "when it began to exist (default: now)"}},
                      ShapeFlags()),
               AttributeFlags()),
@@ -363,7 +368,8 @@ std::vector<CommandSpec> EntityCommands() {
        {{"--batch", "N", "entities per request, each all or nothing (default 1000, at most 10000)"},
         {"--valid-time", "T", "when they began to exist (default: now)"}},
        "create the entities of a JSON-lines file, in batches",
-       "One entity a line, a JSON object: \"id\", \"concept\" (required), \"label\", one shape "
+       "One entity a line, a JSON object: \"id\", \"concept\" (required), \"label\", "
+       "\"building\", one shape "
        "(\"box\": [minx,miny,minz,maxx,maxy,maxz], \"oriented_box\": [cx,cy,cz,qw,qx,qy,qz,hx,hy,"
        "hz], \"mesh\": \"FILE\" relative to the file's folder, or \"shape\": a qstrr.v1.Shape), "
        "\"mass\", \"center_of_mass\", \"inertia\", \"material\", \"friction\", "
@@ -396,6 +402,7 @@ std::vector<CommandSpec> EntityCommands() {
       {"entity", "get", "ID", 1, 1, {at, AsOfFlag()}, "print one entity", "", RunGet},
       {"entity", "list", "", 0, 0,
        {{"--concept", "C", "only entities of C or a subconcept"},
+        {"--building", "ID", "only the entities of building ID, and the building"},
         {"--at", "T", "the entities that existed at valid time T (default: now)"},
         AsOfFlag(),
         {"--without-shapes", "", "leave the shapes out (they can be large)"},

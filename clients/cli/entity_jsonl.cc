@@ -17,9 +17,9 @@ namespace {
 
 using google::protobuf::Value;
 
-const char* const kKeys[] = {"id",     "concept",        "label",   "box",      "oriented_box",
-                             "mesh",   "shape",          "mass",    "center_of_mass",
-                             "inertia", "material",      "friction", "restitution"};
+const char* const kKeys[] = {"id",      "concept",  "label",    "building",      "box",
+                             "oriented_box", "mesh", "shape", "mass", "center_of_mass",
+                             "inertia", "material", "friction", "restitution"};
 const char* const kShapeKeys[] = {"box", "oriented_box", "mesh", "shape"};
 
 absl::Status Wrong(absl::string_view key, absl::string_view expected) {
@@ -111,14 +111,16 @@ absl::StatusOr<bool> ParseEntityLine(absl::string_view line, const std::string& 
                                                  : absl::InvalidArgumentError("\"concept\" is missing");
   if (!concept_name.ok()) return concept_name.status();
   entity->set_concept_name(*concept_name);
-  for (const char* key : {"id", "label"}) {
+  for (const char* key : {"id", "label", "building"}) {
     if (!fields.contains(key)) continue;
     auto s = String(key, fields.at(key));
     if (!s.ok()) return s.status();
     if (key == absl::string_view("id")) {
       entity->set_id(*s);
-    } else {
+    } else if (key == absl::string_view("label")) {
       entity->set_label(*s);
+    } else {
+      entity->set_building_id(*s);
     }
   }
   const char* shape_key = nullptr;

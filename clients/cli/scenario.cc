@@ -295,8 +295,7 @@ absl::StatusOr<Scenario> ParseScenario(absl::string_view text, absl::string_view
       if (newest.contains(tokens[1])) {
         return line.Error(absl::StrCat("'", tokens[1], "' has samples: it cannot be attached"));
       }
-      Scenario::Attachment a{tokens[1], tokens[2], "origins_locked", {}};
-      a.where = line.where();
+      Scenario::Attachment a{tokens[1], tokens[2], "origins_locked", {}, {0, 0, 0}, line.where()};
       if (tokens.size() > 3) {
         if (tokens[3] != "hinge" && tokens[3] != "slider") {
           return line.Error(absl::StrCat("'", tokens[3], "': expected hinge or slider"));

@@ -52,7 +52,7 @@ def _parents(value):
 
 def _entity_proto(concept, id=None, label=None, shape=None, mass=None,  # noqa: A002
                   center_of_mass=None, inertia=None, material=None, friction=None,
-                  restitution=None, attributes=None):
+                  restitution=None, attributes=None, building=None):
     """A qstrr.v1.Entity from create_entity's keywords."""
     loose = dict(mass=mass, center_of_mass=center_of_mass, inertia=inertia,
                  material=material, friction=friction, restitution=restitution)
@@ -61,7 +61,8 @@ def _entity_proto(concept, id=None, label=None, shape=None, mass=None,  # noqa: 
         raise TypeError("give physical attributes as keywords or as attributes=, not both")
     attrs = types.Attributes.of(attributes) if attributes is not None else (
         types.Attributes(**loose) if loose else None)
-    e = entity_pb2.Entity(id=id or "", concept_name=concept, label=label or "")
+    e = entity_pb2.Entity(id=id or "", concept_name=concept, label=label or "",
+                          building_id=building or "")
     if attrs is not None:
         attrs.to_proto(e.attributes)
     if shape is not None:
@@ -215,8 +216,11 @@ class Client(ReasoningMixin, EventsMixin, MotionMixin, IngestMixin):
 
     def create_entity(self, concept, id=None, label=None, shape=None, mass=None,  # noqa: A002
                       center_of_mass=None, inertia=None, material=None, friction=None,
-                      restitution=None, attributes=None, valid_time=None):
+                      restitution=None, attributes=None, valid_time=None, building=None):
         """Creates an entity of ``concept``; the server generates the id when None.
+
+        ``building`` is the id of the Building it belongs to (None: the default building; a
+        Building itself names none).
 
         Physical attributes come as keywords or as ``attributes`` (an Attributes, a dict, or a
         PhysicalAttributes message), not both. ``valid_time`` is when it began to exist (default:
@@ -224,7 +228,8 @@ class Client(ReasoningMixin, EventsMixin, MotionMixin, IngestMixin):
         """
         e = _entity_proto(concept, id=id, label=label, shape=shape, mass=mass,
                           center_of_mass=center_of_mass, inertia=inertia, material=material,
-                          friction=friction, restitution=restitution, attributes=attributes)
+                          friction=friction, restitution=restitution, attributes=attributes,
+                          building=building)
         req = entity_pb2.CreateEntityRequest(entity=e)
         _time.set_time(req, "valid_time", valid_time)
         return types.Entity.from_proto(self._call(self.entity_stub.CreateEntity, req,
@@ -313,12 +318,14 @@ class Client(ReasoningMixin, EventsMixin, MotionMixin, IngestMixin):
         return types.Entity.from_proto(self._call(self.entity_stub.GetEntity, req, "GetEntity"))
 
     def list_entities(self, concept=None, at=None, as_of=None, page_size=None,
-                      without_shapes=False):
+                      without_shapes=False, building=None):
         """Generator of the entities of ``concept`` and its subconcepts (all when None), in id
-        order, following the pages."""
+        order, following the pages; with ``building``, only that building's (and the Building
+        itself)."""
         req = _read(entity_pb2.ListEntitiesRequest(concept_name=concept or "",
                                                    page_size=page_size or 0,
-                                                   without_shapes=without_shapes), as_of)
+                                                   without_shapes=without_shapes,
+                                                   building_id=building or ""), as_of)
         _time.set_time(req, "valid_time", at)
         for m in self._pages(self.entity_stub.ListEntities, req, "ListEntities", "entities"):
             yield types.Entity.from_proto(m)

@@ -221,12 +221,13 @@ class Entity:
     record_time: Optional[_time.Time] = None
     version: int = 0
     deleted: bool = False  # a tombstone (only in entity_history)
+    building: str = ""  # the Building it belongs to; "" the default building (or a Building)
     proto: Any = _proto_field()
 
     @classmethod
     def from_proto(cls, m, deleted=False):
         return cls(
-            id=m.id, concept=m.concept_name, label=m.label,
+            id=m.id, concept=m.concept_name, label=m.label, building=m.building_id,
             shape=m.shape if m.HasField("shape") else None,
             attributes=Attributes.from_proto(m.attributes),
             qualitative_type=_enum_name(ontology_pb2.QualitativeType, m.qualitative_type),

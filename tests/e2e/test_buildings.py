@@ -1,0 +1,76 @@
+"""Buildings as scopes, the first step: every entity names the Building it belongs to (or the
+default one), listings can be limited to a building, and what names a building is checked."""
+
+import datetime
+
+import pytest
+
+import qstrr
+from test_cli import Cli
+
+T0 = datetime.datetime(2026, 12, 1, 8, 0, 0)
+
+
+def test_entities_belong_to_a_building_and_list_by_it(kb):
+    kb.create_entity("Building", id="house", shape=qstrr.box((0, 0, 0), (10, 8, 6)), valid_time=T0)
+    kb.create_entity("Room", id="kitchen", building="house",
+                     shape=qstrr.box((0, 0, 0), (4, 4, 3)), valid_time=T0)
+    kb.create_entities([{"concept": "Room", "id": "hall", "building": "house",
+                         "shape": qstrr.box((4, 0, 0), (10, 4, 3))},
+                        {"concept": "Room", "id": "shed", "shape": qstrr.box((20, 0, 0), (22, 2, 2))}],
+                       valid_time=T0)
+    assert kb.get_entity("kitchen").building == "house"
+    assert kb.get_entity("shed").building == ""  # the default building
+    assert kb.get_entity("house").building == ""  # a Building is its own scope
+    assert [e.id for e in kb.list_entities(building="house")] == ["hall", "house", "kitchen"]
+    assert [e.id for e in kb.list_entities(concept="Room", building="house")] == ["hall", "kitchen"]
+    # A new version keeps the building.
+    kb.update_entity("kitchen", label="the kitchen")
+    assert kb.get_entity("kitchen").building == "house"
+
+
+def test_what_names_a_building_is_checked(kb):
+    kb.create_entity("Building", id="house", valid_time=T0)
+    kb.create_entity("Room", id="kitchen", building="house", valid_time=T0)
+    cases = [
+        (dict(concept="Room", id="bath", building="castle"), "NOT_FOUND", "no building 'castle'"),
+        (dict(concept="Room", id="bath", building="kitchen"), "INVALID_ARGUMENT",
+         "'kitchen' is a Room, not a Building"),
+        (dict(concept="Building", id="annex", building="house"), "INVALID_ARGUMENT",
+         "is its own building"),
+        (dict(concept="Room", id="bath", building="bad id!"), "INVALID_ARGUMENT",
+         "entity.building_id"),
+    ]
+    for kwargs, code, text in cases:
+        with pytest.raises(qstrr.QstrrError) as e:
+            kb.create_entity(valid_time=T0, **kwargs)
+        assert e.value.code.name == code, (kwargs, e.value)
+        assert text in str(e.value), (kwargs, e.value)
+    with pytest.raises(qstrr.QstrrError) as e:
+        kb.create_entity("Room", id="bath", building="house",
+                         valid_time=T0 - datetime.timedelta(days=1))
+    assert e.value.code.name == "FAILED_PRECONDITION" and "does not exist at" in str(e.value)
+    assert [e.id for e in kb.list_entities(concept="Room")] == ["kitchen"]  # nothing written
+    # A building becomes nothing else, and is deleted after what it holds.
+    with pytest.raises(qstrr.QstrrError) as e:
+        kb.update_entity("house", concept="Room")
+    assert e.value.code.name == "FAILED_PRECONDITION"
+    with pytest.raises(qstrr.QstrrError) as e:
+        kb.delete_entity("house")
+    assert e.value.code.name == "FAILED_PRECONDITION" and "'kitchen'" in str(e.value)
+    kb.delete_entity("kitchen")
+    kb.delete_entity("house")
+
+
+def test_the_cli_creates_and_lists_by_building(qstrrd, qstrr_bin):
+    cli = Cli(qstrr_bin, qstrrd.address)
+    cli.run("entity", "create", "--concept", "Building", "--id", "depot")
+    made = cli.out("entity", "create", "--concept", "Room", "--id", "bay-1", "--building", "depot",
+                   "--box", "0,0,0,4,4,3")
+    assert any(line.split()[:2] == ["building", "depot"] for line in made.splitlines()), made
+    cli.run("entity", "create", "--concept", "Room", "--id", "yard")
+    listed = cli.out("entity", "list", "--building", "depot")
+    ids = [line.split()[0] for line in listed.splitlines()[1:]]
+    assert ids == ["bay-1", "depot"], listed
+    err = cli.error("entity", "create", "--concept", "Room", "--building", "castle")
+    assert "no building 'castle'" in err
