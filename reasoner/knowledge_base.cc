@@ -203,6 +203,12 @@ absl::Status KnowledgeBase::PrepareNewEntity(ontology::Entity* entity) const {
   return absl::OkStatus();
 }
 
+std::string KnowledgeBase::ScopeOf(const ontology::Entity& e) const {
+  if (!e.building_id.empty()) return e.building_id;
+  absl::ReaderMutexLock lock(&mutex_);
+  return current_.IsA(e.concept_name, ontology::kBuildingConcept) ? e.id : std::string();
+}
+
 absl::Status KnowledgeBase::CheckBuildingsAreBuildings(
     const std::vector<ontology::Entity>& entities, TimeNs valid_from) const {
   absl::flat_hash_map<absl::string_view, const ontology::Entity*> in_batch;

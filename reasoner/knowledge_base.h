@@ -281,6 +281,9 @@ class KnowledgeBase {
   std::optional<ontology::TimeNs> ExistsFrom(const std::string& id) const;
   void MonitorEntity(const ontology::EntityVersion& version);
   // CreateEntity's checks, and its id when none is given.
+  // The scope the monitor pairs `e` in: its building, itself for a Building, "" for the default
+  // building.
+  std::string ScopeOf(const ontology::Entity& e) const;
   // INVALID_ARGUMENT when an entity names as its building one (in `entities` or in the store at
   // `valid_from`) that is not of the concept Building or a subconcept.
   absl::Status CheckBuildingsAreBuildings(const std::vector<ontology::Entity>& entities,

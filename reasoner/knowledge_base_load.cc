@@ -76,7 +76,7 @@ absl::Status KnowledgeBase::LoadMonitor(bool from_history) {
       const TimeNs begin =
           v.record.version > 1 ? ExistsFrom(v.entity.id).value_or(v.valid_from) : v.valid_from;
       if (auto s = monitor_->AddEntity(v.entity.id, v.entity.concept_name, **std::move(solid),
-                                       rest, begin);
+                                       rest, begin, ScopeOf(v.entity));
           !s.ok()) {
         return s;
       }

@@ -135,7 +135,8 @@ void KnowledgeBase::ApplyEntity(PendingEntity& change) {
   TimeNs begin = version.valid_from;
   if (version.record.version > 1) begin = ExistsFrom(version.entity.id).value_or(begin);
   (void)monitor_->AddEntity(version.entity.id, version.entity.concept_name,
-                            *std::move(change.solid), geometry::Pose::Identity(), begin);
+                            *std::move(change.solid), geometry::Pose::Identity(), begin,
+                            ScopeOf(version.entity));
   // Given a shape after it was attached, or after what hangs on it was: attach them now (their
   // pairs begin at the next update, as a new entity's do).
   std::vector<AttachmentInfo> mine;
@@ -391,7 +392,8 @@ absl::StatusOr<std::vector<KnowledgeBase::OpiOutcome>> KnowledgeBase::IngestOpis
         r.entity.id = ontology::GenerateId(r.entity.concept_name);
         // A new object exists from when it was observed (its first version's valid_from).
         if (auto s = monitor_->AddEntity(r.entity.id, r.entity.concept_name, std::move(solid),
-                                         geometry::Pose::Identity(), r.observed);
+                                         geometry::Pose::Identity(), r.observed,
+                                         ScopeOf(r.entity));
             !s.ok()) {
           return s;
         }

@@ -23,9 +23,11 @@ constexpr Instant kAlways = std::numeric_limits<Instant>::min();
 }  // namespace
 
 struct Monitor::Entity {
-  Entity(std::string id, std::string concept_name, geometry::Solid solid, Pose rest, Instant begin)
+  Entity(std::string id, std::string concept_name, geometry::Solid solid, Pose rest, Instant begin,
+         std::string scope)
       : id(std::move(id)),
         concept_name(std::move(concept_name)),
+        scope(std::move(scope)),
         solid(std::move(solid)),
         radius(geometry::Radius(this->solid.bounds())),
         rest(rest),
@@ -34,6 +36,7 @@ struct Monitor::Entity {
 
   std::string id;
   std::string concept_name;
+  std::string scope;  // its building: only entities of one scope are paired
   geometry::Solid solid;
   double radius = 0;
   Pose rest;
@@ -66,11 +69,13 @@ Monitor::Monitor(const ontology::Ontology* ontology, MonitorOptions options)
 Monitor::~Monitor() = default;
 
 absl::Status Monitor::AddEntity(const std::string& id, const std::string& concept_name,
-                                geometry::Solid solid, Pose pose, Instant begin) {
+                                geometry::Solid solid, Pose pose, Instant begin,
+                                std::string scope) {
   if (entities_.contains(id)) {
     return absl::AlreadyExistsError(absl::StrCat("the monitor follows '", id, "' already"));
   }
-  auto e = std::make_unique<Entity>(id, concept_name, std::move(solid), pose, begin);
+  auto e = std::make_unique<Entity>(id, concept_name, std::move(solid), pose, begin,
+                                    std::move(scope));
   e->handle = by_handle_.size();
   if (auto s = static_index_.Insert(e->handle, geometry::Transformed(e->solid.bounds(), pose));
       !s.ok()) {
@@ -413,6 +418,7 @@ absl::StatusOr<MonitorUpdate> Monitor::FollowMoved(
       for (auto h : near) candidates.push_back(by_handle_[h]);
     }
     for (Entity* other : candidates) {
+      if (other->scope != m->scope) continue;  // another building's: never paired
       Entity* a = m->id < other->id ? m : other;
       Entity* b = a == m ? other : m;
       if (!done.insert({a, b}).second) continue;
@@ -830,6 +836,7 @@ absl::StatusOr<Monitor::Arrival> Monitor::Arrive(const std::string& id, Instant 
     if (other->indexed) others.insert(other);
   }
   others.erase(&e);
+  absl::erase_if(others, [&e](const Entity* o) { return o->scope != e.scope; });
   // Nothing is related to what does not exist yet.
   absl::erase_if(others, [t, &e](const Entity* o) { return o->begin > t || e.begin > t; });
   std::vector<Entity*> sorted(others.begin(), others.end());

@@ -80,11 +80,13 @@ class Monitor {
   ~Monitor();
 
   // Adds an entity with its solid, static at `pose` until samples come, existing from `begin`
-  // (no relation of it is derived before). ALREADY_EXISTS for a known id. Its relations to the
-  // others start at the first update that involves it.
+  // (no relation of it is derived before), in `scope` (its building: entities of different
+  // scopes are never paired). ALREADY_EXISTS for a known id. Its relations to the others start
+  // at the first update that involves it.
   absl::Status AddEntity(const std::string& id, const std::string& concept_name,
                          geometry::Solid solid, geometry::Pose pose = geometry::Pose::Identity(),
-                         Instant begin = std::numeric_limits<Instant>::min());
+                         Instant begin = std::numeric_limits<Instant>::min(),
+                         std::string scope = {});
   // The entity existed from `begin` after all, before what the monitor was told (its
   // valid_from was corrected): its pairs are followed again from there (`rewound` names those
   // whose facts after it the update's replace). NOT_FOUND for an unknown id;

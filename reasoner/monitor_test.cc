@@ -76,6 +76,45 @@ TEST_F(MonitorTest, ACarDrivingIntoTheGarage) {
   EXPECT_THAT(states, ElementsAre(Rcc8::kEC, Rcc8::kPO, Rcc8::kTPP, Rcc8::kNTPP));
 }
 
+TEST(MonitorScopeTest, EntitiesOfDifferentBuildingsAreNeverPaired) {
+  // Two buildings that use the same local coordinates: a garage in each, a car in the first.
+  ontology::Ontology ontology = DefaultOntology();
+  Monitor monitor(&ontology, {});
+  auto box = [](double x0, double x1) { return *geometry::MakeBox({x0, 0, 0}, {x1, 10, 3}); };
+  ASSERT_TRUE(monitor.AddEntity("garage-a", "Garage", box(0, 20), Pose::Identity(),
+                                std::numeric_limits<Instant>::min(), "site-a")
+                  .ok());
+  ASSERT_TRUE(monitor.AddEntity("garage-b", "Garage", box(0, 20), Pose::Identity(),
+                                std::numeric_limits<Instant>::min(), "site-b")
+                  .ok());
+  ASSERT_TRUE(monitor.AddEntity("car", "Car", *geometry::MakeBox({-2, -1, 0}, {2, 1, 1.5}),
+                                Pose::Identity(), std::numeric_limits<Instant>::min(), "site-a")
+                  .ok());
+  // A second car in the other building, driving the same path at the same time.
+  ASSERT_TRUE(monitor.AddEntity("van", "Car", *geometry::MakeBox({-2, -1, 0}, {2, 1, 1.5}),
+                                Pose::Identity(), std::numeric_limits<Instant>::min(), "site-b")
+                  .ok());
+  std::vector<std::pair<Instant, Pose>> path;
+  for (Instant t = 0; t <= 4 * kSecond; t += kSecond / 10) {
+    path.push_back({t, At(-10 + 5.0 * t / kSecond, 5, 0.1)});
+  }
+  auto a = monitor.AppendSamples("car", path);
+  auto b = monitor.AppendSamples("van", path);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_THAT(Names(a->events), ElementsAre("onEnter car garage-a", "onStartInside car garage-a"));
+  EXPECT_THAT(Names(b->events), ElementsAre("onEnter van garage-b", "onStartInside van garage-b"));
+  EXPECT_FALSE(monitor.Current("car", "garage-b").has_value());
+  EXPECT_FALSE(monitor.Current("car", "van").has_value());  // the same place, not the same world
+  // An object that arrives in one building relates only to that building's entities.
+  ASSERT_TRUE(monitor.AddEntity("bag", "Box", *geometry::MakeBox({5, 5, 0}, {5.5, 5.5, 0.5}),
+                                Pose::Identity(), std::numeric_limits<Instant>::min(), "site-b")
+                  .ok());
+  auto arrived = monitor.Arrive("bag", 5 * kSecond);
+  ASSERT_TRUE(arrived.ok()) << arrived.status();
+  ASSERT_EQ(arrived->relations.size(), 1u);
+  EXPECT_EQ(arrived->relations[0].first, "garage-b");
+}
+
 TEST_F(MonitorTest, ACheckpointNamesOnlyWhatMovedOrWasFollowed) {
   // A shed far from the car's lane: never in a pair, so as it was added.
   ASSERT_TRUE(

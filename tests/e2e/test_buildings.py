@@ -74,3 +74,19 @@ def test_the_cli_creates_and_lists_by_building(qstrrd, qstrr_bin):
     assert ids == ["bay-1", "depot"], listed
     err = cli.error("entity", "create", "--concept", "Room", "--building", "castle")
     assert "no building 'castle'" in err
+
+
+def test_events_stay_within_their_building(kb):
+    # Two depots that use the same local coordinates; a robot drives into the bay of the first.
+    for depot in ("north", "south"):
+        kb.create_entity("Building", id=depot, valid_time=T0)
+        kb.create_entity("Room", id=f"bay-{depot}", building=depot,
+                         shape=qstrr.box((0, 0, 0), (20, 10, 3)), valid_time=T0)
+    kb.create_entity("Robot", id="robot", building="north", shape=qstrr.box((-1, -1, 0), (1, 1, 1)),
+                     valid_time=T0)
+    kb.append_poses([qstrr.PoseSample("robot", T0 + datetime.timedelta(seconds=s), (x, 5, 0.1))
+                     for s, x in ((1, -10), (3, 10), (5, -10))])
+    events = [(e.type, e.subject, e.object) for e in kb.events(entity="robot")]
+    assert events, "the robot's own bay gave no events"
+    assert all("bay-north" in (s, o) for _, s, o in events), events
+    assert not [e for e in kb.events() if "bay-south" in (e.subject, e.object)]
