@@ -1,0 +1,29 @@
+# bim/: reading IFC (IFC++) into entities, shapes and relations; runs outside qstrrd (DESIGN.md).
+#
+# Debian's libifcplusplus-dev ships no CMake or pkg-config file: headers in /usr/include/ifcpp and
+# /usr/include/carve, libraries in /usr/lib/ifcplusplus. IFC++ and Carve stay in the .cc files;
+# ifc_geometry.cc (IFC++'s GeometryConverter, header-only) is the one slow translation unit.
+find_path(IFCPP_INCLUDE_DIR ifcpp/model/BuildingModel.h REQUIRED)
+find_library(IFCPP_LIBRARY IfcPlusPlus PATH_SUFFIXES ifcplusplus REQUIRED)
+find_library(CARVE_LIBRARY carve PATH_SUFFIXES ifcplusplus REQUIRED)
+
+add_library(qstrr_bim STATIC ifc_geometry.cc is_closed_manifold.cc read_ifc.cc step_text.cc)
+target_include_directories(qstrr_bim PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(qstrr_bim SYSTEM PRIVATE ${IFCPP_INCLUDE_DIR})
+# IFC++'s headers: deprecated std::wstring_convert, and warnings of their own under -Wall -Wextra.
+target_compile_options(qstrr_bim PRIVATE -Wno-deprecated-declarations)
+target_link_libraries(qstrr_bim
+  PUBLIC qstrr_geometry_core absl::status absl::statusor
+  PRIVATE ${IFCPP_LIBRARY} ${CARVE_LIBRARY} Boost::headers absl::strings absl::flat_hash_map)
+
+# The house of the Karlsruhe Institute of Technology (ArchiCAD 14, IFC2X3), from Debian's
+# assimp-testmodels (scripts/install-deps installs it).
+find_file(QSTRR_FZK_HAUS AC14-FZK-Haus.ifc PATHS /usr/share/assimp/models/IFC NO_DEFAULT_PATH)
+
+qstrr_add_test(NAME bim_read_ifc_test
+               SOURCES read_ifc_test.cc step_text_test.cc
+               LIBS qstrr_bim qstrr_geometry_core absl::strings)
+if(TARGET bim_read_ifc_test)
+  target_compile_definitions(bim_read_ifc_test PRIVATE
+    QSTRR_FZK_HAUS="${QSTRR_FZK_HAUS}")
+endif()
