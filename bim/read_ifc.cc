@@ -5,6 +5,7 @@
 #include "bim/read_ifc.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstring>
 #include <exception>

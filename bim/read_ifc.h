@@ -23,7 +23,8 @@ namespace qstrr::bim {
 //
 // Never throws: whatever IFC++ or Carve throws becomes an INTERNAL status naming the file. Not
 // for concurrent calls from several threads (IFC++ and Carve keep global state, such as Carve's
-// epsilon); it does not touch the process's locale.
+// epsilon, and its parser sets the C library's LC_NUMERIC to "C" while it parses). Needs no
+// installed locale.
 absl::StatusOr<IfcModel> ReadIfc(const std::string& path);
 
 }  // namespace qstrr::bim
