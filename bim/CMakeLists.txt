@@ -27,3 +27,11 @@ if(TARGET bim_read_ifc_test)
   target_compile_definitions(bim_read_ifc_test PRIVATE
     QSTRR_FZK_HAUS="${QSTRR_FZK_HAUS}")
 endif()
+
+add_executable(ifc_dump ifc_dump.cc)
+target_link_libraries(ifc_dump PRIVATE qstrr_bim)
+if(QSTRR_BUILD_TESTS)
+  add_test(NAME bim_ifc_dump COMMAND ifc_dump ${QSTRR_FZK_HAUS})
+  set_tests_properties(bim_ifc_dump PROPERTIES LABELS unit TIMEOUT 60
+                       PASS_REGULAR_EXPRESSION "IfcSpace +7 +closed +7.*92 space boundaries")
+endif()
