@@ -28,6 +28,19 @@ if(TARGET bim_read_ifc_test)
     QSTRR_FZK_HAUS="${QSTRR_FZK_HAUS}")
 endif()
 
+# IfcModel -> the entities and relations of a building (geometry's mesh checks: CGAL).
+add_library(qstrr_bim_import STATIC import_plan.cc)
+target_include_directories(qstrr_bim_import PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(qstrr_bim_import
+  PUBLIC qstrr_bim qstrr_ontology absl::status absl::statusor
+  PRIVATE qstrr_geometry absl::strings absl::flat_hash_map)
+
+qstrr_add_test(NAME bim_import_plan_test SOURCES import_plan_test.cc
+               LIBS qstrr_bim_import qstrr_geometry)
+if(TARGET bim_import_plan_test)
+  target_compile_definitions(bim_import_plan_test PRIVATE QSTRR_FZK_HAUS="${QSTRR_FZK_HAUS}")
+endif()
+
 add_executable(ifc_dump ifc_dump.cc)
 target_link_libraries(ifc_dump PRIVATE qstrr_bim)
 if(QSTRR_BUILD_TESTS)

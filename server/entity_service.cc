@@ -97,7 +97,22 @@ grpc::Status EntityService::CreateEntities(grpc::ServerContext*,
     if (!entity.ok()) return ToGrpcStatus(AtIndex(i, entity.status()));
     entities.push_back(*std::move(entity));
   }
-  auto created = kb_->CreateEntitiesAndRelations(std::move(entities), *valid_from, {});
+  if (r->relations_size() > kMaxRelationsPerBatch) {
+    return ToGrpcStatus(absl::ResourceExhaustedError(absl::StrCat(
+        "relations: ", r->relations_size(), " in one request; at most ", kMaxRelationsPerBatch)));
+  }
+  std::vector<ontology::RelationAssertion> relations;
+  relations.reserve(r->relations_size());
+  for (int i = 0; i < r->relations_size(); ++i) {
+    auto a = FromProto(r->relations(i));
+    if (!a.ok()) {
+      return ToGrpcStatus(absl::Status(a.status().code(),
+                                       absl::StrCat("relations[", i, "]: ", a.status().message())));
+    }
+    relations.push_back(*std::move(a));
+  }
+  auto created =
+      kb_->CreateEntitiesAndRelations(std::move(entities), *valid_from, std::move(relations));
   if (!created.ok()) {
     const int i = IndexOf(created.status());
     return ToGrpcStatus(i < 0 ? created.status() : AtIndex(i, created.status()));
@@ -106,6 +121,9 @@ grpc::Status EntityService::CreateEntities(grpc::ServerContext*,
   for (ontology::EntityVersion& v : created->entities) {
     v.entity.shape = {};  // the request has them; GetEntity reads one back
     ToProto(v, out->add_entities());
+  }
+  for (const ontology::RelationAssertion& a : created->relations) {
+    ::qstrr::server::ToProto(a, out->add_relations());  // not this file's ToProto of an entity
   }
   return grpc::Status::OK;
 }

@@ -11,6 +11,8 @@ namespace qstrr::server {
 
 // The most entities one CreateEntities request may hold (docs/api.md, "Limits").
 inline constexpr int kMaxEntitiesPerBatch = 10'000;
+// Most relations one CreateEntities may assert.
+inline constexpr int kMaxRelationsPerBatch = 100'000;
 
 class EntityService final : public v1::EntityService::Service {
  public:

@@ -42,6 +42,7 @@ add_library(qstrr_cli STATIC
   health_command.cc
   help.cc
   help.h
+  import_command.cc
   map_commands.cc
   ontology_commands.cc
   output.cc
@@ -62,7 +63,8 @@ target_include_directories(qstrr_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qstrr_cli
   PUBLIC qstrr_proto gRPC::grpc++ protobuf::libprotobuf absl::status absl::statusor
          absl::strings absl::time
-  PRIVATE qstrr_cli_health_proto qstrr_geometry qstrr_reasoner absl::str_format Threads::Threads
+  PRIVATE qstrr_cli_health_proto qstrr_geometry qstrr_reasoner qstrr_bim_import absl::str_format
+          Threads::Threads
           ZLIB::ZLIB)
 
 add_executable(qstrr main.cc)

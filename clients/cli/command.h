@@ -141,6 +141,8 @@ std::vector<CommandSpec> ScenarioCommands();
 std::vector<CommandSpec> MapCommands();
 // relate, shape check: computed in the client from mesh files, no server (geometry_commands.cc).
 std::vector<CommandSpec> GeometryCommands();
+// import ifc: a building from an IFC file, read in the client (import_command.cc, bim/).
+std::vector<CommandSpec> ImportCommands();
 std::vector<CommandSpec> ReasonCommands();
 // reason check, infer, inferred, related: the ReasoningService (reasoning_commands.cc).
 std::vector<CommandSpec> ReasoningCommands();

@@ -78,7 +78,8 @@ std::vector<CommandSpec> AllCommands() {
   std::vector<CommandSpec> all;
   for (auto area : {HealthCommands, OntologyCommands, EntityCommands, PoseCommands,
                     RelationCommands, EventCommands, CoverageCommands, ScenarioCommands,
-                    MapCommands, GeometryCommands, ReasonCommands, ReasoningCommands}) {
+                    MapCommands, GeometryCommands, ImportCommands, ReasonCommands,
+                    ReasoningCommands}) {
     for (CommandSpec& c : area()) all.push_back(std::move(c));
   }
   return all;

@@ -23,7 +23,7 @@ import pytest
 
 from conftest import BUILD_DIR, REPO_ROOT
 
-PAGES = ["README.md", "docs/cli.md", "docs/events.md", "docs/reasoning.md"]
+PAGES = ["README.md", "docs/cli.md", "docs/events.md", "docs/reasoning.md", "docs/bim.md"]
 
 SKIPPED = {
     "scripts/run": "starts a qstrrd of its own on the default port",

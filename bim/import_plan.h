@@ -1,0 +1,71 @@
+// What importing an IFC model into qstrr writes: the model read by ReadIfc (bim/ifc_model.h)
+// turned into the entities and relation assertions of one building, all to be created in one
+// transaction (CreateEntities with relations), and a report of what was done and found.
+//
+// Mapping (docs/bim.md): IfcBuilding -> the Building `building_id`; IfcBuildingStorey ->
+// Storey; IfcSpace -> Room; IfcWall(StandardCase) -> Wall; IfcSlab -> Floor; IfcRoof -> Roof;
+// IfcDoor -> Door; IfcWindow -> Window; IfcStair(Flight) -> Stairs; IfcColumn -> Pillar;
+// IfcBeam -> Beam; IfcFurnishingElement -> Furniture. Other classes (openings included) are
+// counted in the report, not imported. Each imported entity's id is `<building_id>:<GlobalId>`
+// with the GlobalId's '$' written '.', so the GlobalId is kept (ExternalId gives it back) and a
+// re-import of the building finds the same ids.
+//
+// Shapes are the IFC geometry in building coordinates, checked as qstrrd checks a mesh. An
+// element whose mesh is an open shell, or fails the check, gets the convex hull of its points
+// instead, and the report says which and why; never silently. Storeys get a box: the building's
+// plan extent, from the storey's elevation to the next one's (the top one to the highest point).
+//
+// Relations (source "ifc"): P (part of) for IfcRelAggregates and
+// IfcRelContainedInSpatialStructure between imported entities; connected_via_joint between a
+// door or window and the wall whose opening it fills; bounded_by for each IfcRelSpaceBoundary
+// with an imported element, whose RCC-8 computed from the two shapes is in the report (a space
+// and what bounds it should be EC; the others are listed as mismatches).
+#ifndef QSTRR_BIM_IMPORT_PLAN_H_
+#define QSTRR_BIM_IMPORT_PLAN_H_
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "absl/status/statusor.h"
+#include "bim/ifc_model.h"
+#include "ontology/instance.h"
+
+namespace qstrr::bim {
+
+struct ImportReport {
+  std::map<std::string, int> entities_by_concept;
+  std::map<std::string, int> skipped_by_class;  // IFC classes not imported
+  struct Hull {
+    std::string entity_id;
+    std::string reason;  // "open shell", or what the mesh check said
+  };
+  std::vector<Hull> hulls;
+  std::vector<std::string> without_shape;  // entity ids: no geometry to take
+  int relations = 0;
+  struct Boundary {
+    std::string space_id, element_id, relation;  // the RCC-8 computed from the shapes
+  };
+  int boundaries_checked = 0;
+  std::vector<Boundary> boundary_mismatches;  // not EC
+};
+
+struct ImportPlan {
+  std::vector<ontology::Entity> entities;  // the Building first
+  // Without ids and valid intervals: the caller sets when they hold.
+  std::vector<ontology::RelationAssertion> relations;
+  ImportReport report;
+};
+
+// The entity id of an IFC object imported into `building_id`.
+std::string EntityIdOf(const std::string& building_id, const std::string& global_id);
+// The GlobalId an entity id of EntityIdOf holds, or "" for another id.
+std::string ExternalId(const std::string& building_id, const std::string& entity_id);
+
+// The plan for `model` as building `building_id` (a valid entity id of at most 100 bytes:
+// INVALID_ARGUMENT otherwise).
+absl::StatusOr<ImportPlan> PlanImport(const IfcModel& model, const std::string& building_id);
+
+}  // namespace qstrr::bim
+
+#endif  // QSTRR_BIM_IMPORT_PLAN_H_

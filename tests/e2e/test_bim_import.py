@@ -1,0 +1,75 @@
+"""qstrr import ifc: the KIT house (AC14-FZK-Haus.ifc, from Debian's assimp-testmodels) read by
+the client and created in qstrrd as one building, all or nothing (issue 14)."""
+
+import pytest
+
+from test_cli import Cli
+
+HOUSE = "/usr/share/assimp/models/IFC/AC14-FZK-Haus.ifc"
+
+
+@pytest.fixture
+def cli(qstrrd, qstrr_bin):
+    return Cli(qstrr_bin, qstrrd.address)
+
+
+def test_the_house_is_imported_as_one_building(cli, kb):
+    out = cli.out("import", "ifc", HOUSE, "--building", "fzk-haus")
+    assert "imported 117 entities and 193 relations into building fzk-haus" in out, out
+    entities = list(kb.list_entities(building="fzk-haus", without_shapes=True))
+    assert len(entities) == 117
+    by_concept = {}
+    for e in entities:
+        by_concept[e.concept] = by_concept.get(e.concept, 0) + 1
+        assert e.building == ("" if e.concept == "Building" else "fzk-haus"), e
+    assert by_concept == {"Building": 1, "Storey": 2, "Room": 7, "Wall": 13, "Floor": 4,
+                          "Door": 5, "Window": 11, "Furniture": 21, "Beam": 51, "Pillar": 1,
+                          "Stairs": 1}
+    rooms = {e.label for e in entities if e.concept == "Room"}
+    assert "Küche" in rooms, rooms
+    # A room has its mesh, or the convex hull the report names with the reason (the gallery,
+    # which the roof clips, comes out of IFC++ self-intersecting).
+    hulled = {line.split(":", 2)[0].strip() + ":" + line.split(":", 2)[1]
+              for line in out.splitlines() if line.startswith("  fzk-haus:") and ": " in line}
+    meshes = 0
+    for e in entities:
+        if e.concept == "Room":
+            kind = kb.get_entity(e.id).kind
+            assert kind == "mesh" or (kind == "convex_hull" and e.id in hulled), (e.id, kind)
+            meshes += kind == "mesh"
+    assert meshes >= 6
+    # Each door is joined to a wall, and part of a storey.
+    doors = [e.id for e in entities if e.concept == "Door"]
+    for door in doors:
+        rels = list(kb.relations(entity=door))
+        assert any(r.relation == "connected_via_joint" for r in rels), (door, rels)
+        assert any(r.relation == "P" and r.subject == door for r in rels), (door, rels)
+    bounded = list(kb.relations(relation="bounded_by"))
+    assert 0 < len(bounded) <= 92
+    assert all(r.source == "ifc" for r in bounded)
+
+
+def test_an_import_is_all_or_nothing_and_a_dry_run_sends_nothing(cli, kb):
+    out = cli.out("import", "ifc", HOUSE, "--building", "fzk-haus", "--dry-run")
+    assert "dry run: nothing sent" in out
+    assert "convex hulls instead of meshes" in out and "open shell" in out
+    assert list(kb.list_entities(building="fzk-haus")) == []
+    cli.run("import", "ifc", HOUSE, "--building", "fzk-haus")
+    # The same building again: refused whole (revisions are a later step), nothing added.
+    err = cli.error("import", "ifc", HOUSE, "--building", "fzk-haus")
+    assert "ALREADY_EXISTS" in err
+    assert len(list(kb.list_entities(building="fzk-haus", without_shapes=True))) == 117
+
+
+def test_bad_files_and_ids_are_refused_before_anything_is_sent(cli, kb, tmp_path):
+    garbage = tmp_path / "garbage.ifc"
+    garbage.write_text("this is not STEP\n")
+    err = cli.error("import", "ifc", str(garbage), "--building", "b", rc=2)
+    assert "garbage.ifc" in err and "nothing sent" in err
+    err = cli.error("import", "ifc", str(tmp_path / "missing.ifc"), "--building", "b", rc=2)
+    assert "missing.ifc" in err
+    err = cli.error("import", "ifc", HOUSE, "--building", "not an id", rc=2)
+    assert "building id" in err
+    err = cli.error("import", "ifc", HOUSE, rc=2)
+    assert "--building" in err
+    assert list(kb.list_entities()) == []
