@@ -32,3 +32,7 @@ target_link_libraries(correction_latency_bench PRIVATE qstrr_server benchmark::b
 # A soak (a time series over a simulated hour, not one figure): a plain program.
 add_executable(soak_bench soak_bench.cc)
 target_link_libraries(soak_bench PRIVATE qstrr_server)
+
+add_executable(ifc_import_bench ifc_import_bench.cc)
+target_link_libraries(ifc_import_bench PRIVATE qstrr_server qstrr_cli qstrr_bim_import
+                                               benchmark::benchmark)

@@ -11,6 +11,7 @@
 #include "bim/import_plan.h"
 #include "bim/read_ifc.h"
 #include "clients/cli/command.h"
+#include "clients/cli/import_request.h"
 #include "clients/cli/output.h"
 #include "clients/cli/values.h"
 #include "qstrr/v1/entity.grpc.pb.h"
@@ -95,29 +96,12 @@ int RunImportIfc(Context& ctx, const ParsedArgs& args) {
     if (!ctx.json()) std::cout << "dry run: nothing sent\n";
     return kExitOk;
   }
-  v1::CreateEntitiesRequest req;
   if (!valid_time) {
     auto now = ToTimestamp(absl::Now());
     if (!now.ok()) return ctx.UsageError(now.status());
     valid_time = *now;
   }
-  *req.mutable_valid_time() = *valid_time;
-  for (const ontology::Entity& e : plan->entities) {
-    v1::Entity* out = req.add_entities();
-    out->set_id(e.id);
-    out->set_concept_name(e.concept_name);
-    out->set_label(e.label);
-    out->set_building_id(e.building_id);
-    if (!std::holds_alternative<std::monostate>(e.shape)) ToProto(e.shape, out->mutable_shape());
-  }
-  for (const ontology::RelationAssertion& a : plan->relations) {
-    v1::RelationAssertion* out = req.add_relations();
-    out->set_subject_id(a.subject_id);
-    out->set_relation(a.relation);
-    out->set_object_id(a.object_id);
-    out->set_source(a.source);
-    *out->mutable_valid()->mutable_begin() = *valid_time;
-  }
+  const v1::CreateEntitiesRequest req = ToCreateEntitiesRequest(*plan, *valid_time);
   auto stub = v1::EntityService::NewStub(ctx.channel());
   v1::CreateEntitiesResponse resp;
   if (auto s = Call(ctx, *stub, &v1::EntityService::Stub::CreateEntities, req, &resp); !s.ok()) {
@@ -133,6 +117,29 @@ int RunImportIfc(Context& ctx, const ParsedArgs& args) {
 }
 
 }  // namespace
+
+v1::CreateEntitiesRequest ToCreateEntitiesRequest(const bim::ImportPlan& plan,
+                                                  const google::protobuf::Timestamp& valid_time) {
+  v1::CreateEntitiesRequest req;
+  *req.mutable_valid_time() = valid_time;
+  for (const ontology::Entity& e : plan.entities) {
+    v1::Entity* out = req.add_entities();
+    out->set_id(e.id);
+    out->set_concept_name(e.concept_name);
+    out->set_label(e.label);
+    out->set_building_id(e.building_id);
+    if (!std::holds_alternative<std::monostate>(e.shape)) ToProto(e.shape, out->mutable_shape());
+  }
+  for (const ontology::RelationAssertion& a : plan.relations) {
+    v1::RelationAssertion* out = req.add_relations();
+    out->set_subject_id(a.subject_id);
+    out->set_relation(a.relation);
+    out->set_object_id(a.object_id);
+    out->set_source(a.source);
+    *out->mutable_valid()->mutable_begin() = valid_time;
+  }
+  return req;
+}
 
 std::vector<CommandSpec> ImportCommands() {
   return {
