@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <utility>
 
+#include "absl/container/flat_hash_map.h"
 #include "absl/container/flat_hash_set.h"
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
@@ -345,6 +346,81 @@ absl::StatusOr<SpatialReasoner::CoverageReport> SpatialReasoner::Coverage(
     out.visible.push_back({seen.range_space, std::move(spans)});
   }
   for (const TimeSpan& s : coverage->blind) out.blind.push_back(interval(s));
+  return out;
+}
+
+absl::StatusOr<std::vector<SpatialReasoner::Reachable>> SpatialReasoner::ReachableRooms(
+    const std::string& room, const ReasoningContext& context) {
+  if (auto s = ontology::ValidateId(room); !s.ok()) {
+    return absl::InvalidArgumentError(absl::StrCat("room: ", s.message()));
+  }
+  auto ontology = kb_->GetOntology(context.read);
+  if (!ontology.ok()) return ontology.status();
+  auto concept_of = [&](const std::string& id) -> absl::StatusOr<std::string> {
+    auto v = kb_->GetEntity(id, context.valid_time, context.read);
+    if (!v.ok()) return v.status();
+    return v->entity.concept_name;
+  };
+  auto start = concept_of(room);
+  if (!start.ok()) return start.status();
+  if (!ontology->IsA(*start, "BuildingSpace")) {
+    return absl::InvalidArgumentError(
+        absl::StrCat("room: '", room, "' is a ", *start, ", not a BuildingSpace"));
+  }
+  // Every bounded_by holding at t: doors and the spaces they bound.
+  absl::flat_hash_map<std::string, std::vector<std::string>> spaces_of_door, doors_of_space;
+  absl::flat_hash_map<std::string, bool> is_door;  // by element id
+  ontology::RelationQuery query;
+  query.relations = {"bounded_by"};
+  query.window = {context.valid_time, context.valid_time + 1};
+  query.read = context.read;
+  query.limit = 1000;
+  while (true) {
+    auto page = kb_->ListRelations(query);
+    if (!page.ok()) return page.status();
+    for (const ontology::RelationAssertion& a : page->assertions) {
+      auto door = is_door.find(a.object_id);
+      if (door == is_door.end()) {
+        auto c = concept_of(a.object_id);
+        door = is_door.emplace(a.object_id, c.ok() && ontology->IsA(*c, "Door")).first;
+      }
+      if (!door->second) continue;
+      spaces_of_door[a.object_id].push_back(a.subject_id);
+      doors_of_space[a.subject_id].push_back(a.object_id);
+    }
+    if (page->next_after_id.empty()) break;
+    query.after_id = page->next_after_id;
+  }
+  // Breadth first, the doors and spaces of each step in id order: the same graph gives the same
+  // answer.
+  for (auto* m : {&spaces_of_door, &doors_of_space}) {
+    for (auto& [id, list] : *m) {
+      std::sort(list.begin(), list.end());
+      list.erase(std::unique(list.begin(), list.end()), list.end());
+    }
+  }
+  absl::flat_hash_map<std::string, std::vector<std::string>> way{{room, {}}};
+  std::vector<std::string> frontier{room};
+  std::vector<Reachable> out;
+  while (!frontier.empty()) {
+    std::vector<std::string> next;
+    for (const std::string& space : frontier) {
+      auto doors = doors_of_space.find(space);
+      if (doors == doors_of_space.end()) continue;
+      for (const std::string& door : doors->second) {
+        for (const std::string& other : spaces_of_door[door]) {
+          if (way.contains(other)) continue;
+          std::vector<std::string> path = way[space];
+          path.push_back(door);
+          way[other] = path;
+          next.push_back(other);
+        }
+      }
+    }
+    std::sort(next.begin(), next.end());
+    for (const std::string& space : next) out.push_back({space, way[space]});
+    frontier = std::move(next);
+  }
   return out;
 }
 

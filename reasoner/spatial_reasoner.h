@@ -133,6 +133,18 @@ class SpatialReasoner {
                                        const std::string& concept_name, bool entity_is_subject,
                                        const ReasoningContext& context);
 
+  // The room graph: the spaces (BuildingSpace and its subconcepts) that can be reached from
+  // `room` at t through doors, nearest first (then by id), each with the doors of one shortest
+  // way there. Two spaces are joined by a door when both are bounded_by it (an asserted
+  // relation, as `qstrr import ifc` makes from IFC's space boundaries). NOT_FOUND for an unknown
+  // room, INVALID_ARGUMENT for an entity that is not a BuildingSpace.
+  struct Reachable {
+    std::string room;
+    std::vector<std::string> doors;  // from `room` on
+  };
+  absl::StatusOr<std::vector<Reachable>> ReachableRooms(const std::string& room,
+                                                        const ReasoningContext& context);
+
   // The CCTV evaluation over [begin, end): the spans in which the subject's interior overlaps
   // each range space (`range_spaces`; every entity of concept RangeSpace and its subconcepts
   // when empty), and the blind spots, when it overlaps none (reasoner/coverage.h; to within

@@ -161,4 +161,21 @@ grpc::Status ReasoningService::QueryRelated(grpc::ServerContext*, const v1::Quer
   return grpc::Status::OK;
 }
 
+grpc::Status ReasoningService::ReachableRooms(grpc::ServerContext*,
+                                              const v1::ReachableRoomsRequest* r,
+                                              v1::ReachableRoomsResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
+  if (auto s = CheckEntity("room_id", r->room_id()); !s.ok()) return ToGrpcStatus(s);
+  auto context = FromProto(r->context(), r->has_context());
+  if (!context.ok()) return ToGrpcStatus(context.status());
+  auto rooms = reasoner_->ReachableRooms(r->room_id(), *context);
+  if (!rooms.ok()) return ToGrpcStatus(rooms.status());
+  for (const auto& room : *rooms) {
+    v1::ReachableRoom* p = out->add_rooms();
+    p->set_room_id(room.room);
+    for (const std::string& d : room.doors) p->add_door_ids(d);
+  }
+  return grpc::Status::OK;
+}
+
 }  // namespace qstrr::server

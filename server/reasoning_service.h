@@ -22,6 +22,8 @@ class ReasoningService final : public v1::ReasoningService::Service {
                             v1::ListInferredResponse*) override;
   grpc::Status QueryRelated(grpc::ServerContext*, const v1::QueryRelatedRequest*,
                             v1::QueryRelatedResponse*) override;
+  grpc::Status ReachableRooms(grpc::ServerContext*, const v1::ReachableRoomsRequest*,
+                              v1::ReachableRoomsResponse*) override;
 
  private:
   reasoner::SpatialReasoner* const reasoner_;

@@ -170,6 +170,27 @@ int RunRelated(Context& ctx, const ParsedArgs& args) {
   return kExitOk;
 }
 
+int RunReachable(Context& ctx, const ParsedArgs& args) {
+  ArgReader r(&args);
+  qstrr::v1::ReachableRoomsRequest req;
+  req.set_room_id(r.Positional(0));
+  ReadContext(r, req.mutable_context());
+  if (!r.ok()) return ctx.UsageError(r.status());
+  qstrr::v1::ReachableRoomsResponse resp;
+  auto stub = Stub(ctx);
+  if (auto s = Call(ctx, *stub, &ReasoningService::Stub::ReachableRooms, req, &resp); !s.ok()) {
+    return ctx.RpcError(s);
+  }
+  if (ctx.json()) {
+    PrintJson(resp, std::cout);
+    return kExitOk;
+  }
+  for (const auto& room : resp.rooms()) {
+    std::cout << room.room_id() << " through " << absl::StrJoin(room.door_ids(), ", ") << "\n";
+  }
+  return kExitOk;
+}
+
 }  // namespace
 
 std::vector<CommandSpec> ReasoningCommands() {
@@ -195,6 +216,11 @@ std::vector<CommandSpec> ReasoningCommands() {
        "the entities x with RELATION(x, ENTITY), expanding the relation and concept hierarchies",
        "  qstrr reason related room-2 P --concept Furniture   # a chair NTPP of room-2 is found",
        RunRelated},
+      {"reason", "reachable", "ROOM", 1, 1, ContextFlags(),
+       "the rooms that can be reached from ROOM through doors, nearest first, with the doors",
+       "Prints \"ROOM through DOOR, DOOR, ...\": one shortest way to each. Two spaces are joined "
+       "by a door both are bounded_by (as `qstrr import ifc` asserts from IFC's space "
+       "boundaries).", RunReachable},
   };
   // clang-format on
 }

@@ -73,3 +73,27 @@ def test_bad_files_and_ids_are_refused_before_anything_is_sent(cli, kb, tmp_path
     err = cli.error("import", "ifc", HOUSE, rc=2)
     assert "--building" in err
     assert list(kb.list_entities()) == []
+
+
+def test_the_room_graph_joins_the_rooms_through_their_doors(cli, kb):
+    cli.run("import", "ifc", HOUSE, "--building", "fzk-haus")
+    entities = list(kb.list_entities(building="fzk-haus", without_shapes=True))
+    room = {e.label: e.id for e in entities if e.concept == "Room"}
+    door = {e.label: e.id for e in entities if e.concept == "Door"}
+    # The hall (Flur) opens onto the bathroom, the office and the bedroom through the three
+    # interior doors; the front door and the terrace door lead outside, to no room.
+    assert kb.reachable_rooms(room["Flur"]) == [
+        (r, (d,)) for r, d in sorted([(room["Bad"], door["Innentuer-2"]),
+                                      (room["Buero"], door["Innentuer-3"]),
+                                      (room["Schlafzimmer"], door["Innentuer-1"])])]
+    from_bath = dict(kb.reachable_rooms(room["Bad"]))
+    assert from_bath[room["Flur"]] == (door["Innentuer-2"],)
+    assert from_bath[room["Buero"]] == (door["Innentuer-2"], door["Innentuer-3"])
+    assert room["Küche"] not in from_bath and room["Wohnen"] not in from_bath
+    assert kb.reachable_rooms(room["Küche"]) == []
+    out = cli.out("reason", "reachable", room["Flur"])
+    assert f"{room['Bad']} through {door['Innentuer-2']}" in out, out
+    err = cli.error("reason", "reachable", door["Haustuer"])
+    assert "INVALID_ARGUMENT" in err and "not a BuildingSpace" in err
+    err = cli.error("reason", "reachable", "fzk-haus:nothing")
+    assert "NOT_FOUND" in err
