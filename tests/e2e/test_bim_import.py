@@ -1,8 +1,11 @@
 """qstrr import ifc: the KIT house (AC14-FZK-Haus.ifc, from Debian's assimp-testmodels) read by
 the client and created in qstrrd as one building, all or nothing (issue 14)."""
 
+import datetime
+
 import pytest
 
+import qstrr
 from test_cli import Cli
 
 HOUSE = "/usr/share/assimp/models/IFC/AC14-FZK-Haus.ifc"
@@ -97,3 +100,26 @@ def test_the_room_graph_joins_the_rooms_through_their_doors(cli, kb):
     assert "INVALID_ARGUMENT" in err and "not a BuildingSpace" in err
     err = cli.error("reason", "reachable", "fzk-haus:nothing")
     assert "NOT_FOUND" in err
+
+
+def test_a_visitor_walking_from_the_hall_into_the_bathroom(cli, kb):
+    """Through Innentuer-2 (x 5.22 - 6.10 in the wall between the hall, y up to 5.75, and the
+    bathroom, from y 5.99): a person 0.4 m deep walks along y at 1 m/s from y = 4.6, so its
+    front reaches the hall's wall at 0.95 s and the bathroom's at 1.19 s, its back leaves the
+    hall at 1.35 s and is inside the bathroom at 1.59 s."""
+    cli.run("import", "ifc", HOUSE, "--building", "fzk-haus")
+    label = {e.id: e.label for e in kb.list_entities(building="fzk-haus", without_shapes=True)}
+    t0 = datetime.datetime(2027, 1, 4, 9, 0, 0, tzinfo=datetime.timezone.utc)
+    kb.create_entity("Person", id="visitor", building="fzk-haus",
+                     shape=qstrr.box((-0.2, -0.2, 0.1), (0.2, 0.2, 1.8)),
+                     valid_time=t0 - datetime.timedelta(seconds=1))
+    kb.append_poses([qstrr.PoseSample("visitor", t0, (5.66, 4.6, 0)),
+                     qstrr.PoseSample("visitor", t0 + datetime.timedelta(seconds=3.4),
+                                      (5.66, 8.0, 0))])
+    got = [(e.type, label[e.object], (e.time - t0).total_seconds())
+           for e in kb.events(entity="visitor")]
+    want = [("onStopInside", "Flur", 0.95), ("onEnter", "Bad", 1.19),
+            ("onLeave", "Flur", 1.35), ("onStartInside", "Bad", 1.59)]
+    assert [(t, room) for t, room, _ in got] == [(t, room) for t, room, _ in want], got
+    for (_, _, at), (_, _, expected) in zip(got, want):
+        assert abs(at - expected) < 0.002, got
