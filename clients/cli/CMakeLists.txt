@@ -71,5 +71,6 @@ add_executable(qstrr main.cc)
 target_link_libraries(qstrr PRIVATE qstrr_cli absl::strings)
 
 qstrr_add_test(NAME qstrr_cli_test
-  SOURCES command_line_test.cc entity_jsonl_test.cc point_cloud_io_test.cc shape_flags_test.cc values_test.cc
+  SOURCES command_line_test.cc entity_jsonl_test.cc output_test.cc point_cloud_io_test.cc
+          shape_flags_test.cc values_test.cc
   LIBS qstrr_cli)
