@@ -233,7 +233,10 @@ TEST(ReadIfcTest, WallsAreClosedAndMostFurnitureIsAnOpenShell) {
     }
   }
   EXPECT_EQ(walls, 13);
-  EXPECT_GE(walls_edge_manifold, 12);  // one wall's Carve faces pass a vertex twice
+  // One wall's Carve faces pass a vertex twice. Which faces Carve makes of the walls with
+  // openings varies from run to run (about 1 in 12 a second wall is not edge-manifold): IFC++
+  // visits some of its containers in pointer order.
+  EXPECT_GE(walls_edge_manifold, 11);
   EXPECT_EQ(open_furniture, 18);
 }
 

@@ -335,10 +335,11 @@ absl::StatusOr<ontology::EntityPage> KnowledgeBase::ListEntities(ontology::Entit
   return store_->ListEntities(query);
 }
 
-absl::StatusOr<std::vector<std::string>> KnowledgeBase::EntityIds(const std::string& concept_name,
-                                                                  TimeNs valid_time,
-                                                                  ontology::ReadOptions read) {
+absl::StatusOr<std::vector<std::string>> KnowledgeBase::EntityIds(
+    const std::string& concept_name, TimeNs valid_time, ontology::ReadOptions read,
+    std::optional<std::string> building) {
   ontology::EntityQuery q;
+  q.building = std::move(building);
   if (!concept_name.empty()) q.concepts = {concept_name};
   q.valid_time = valid_time;
   q.read = read;

@@ -110,10 +110,11 @@ class KnowledgeBase {
   // `query.concepts` holds at most one concept: it is expanded to its subconcepts here.
   absl::StatusOr<ontology::EntityPage> ListEntities(ontology::EntityQuery query);
   // The ids of every entity of `concept_name` and its subconcepts (any when empty) as of
-  // `valid_time` (kTimeMax: the latest versions), every page. Errors as ListEntities.
-  absl::StatusOr<std::vector<std::string>> EntityIds(const std::string& concept_name,
-                                                     ontology::TimeNs valid_time,
-                                                     ontology::ReadOptions read);
+  // `valid_time` (kTimeMax: the latest versions), of `building` when given (EntityQuery), every
+  // page. Errors as ListEntities.
+  absl::StatusOr<std::vector<std::string>> EntityIds(
+      const std::string& concept_name, ontology::TimeNs valid_time, ontology::ReadOptions read,
+      std::optional<std::string> building = std::nullopt);
   absl::StatusOr<std::vector<ontology::EntityVersion>> EntityHistory(const std::string& id,
                                                                      ontology::ReadOptions read);
 
@@ -247,6 +248,10 @@ class KnowledgeBase {
   // `query.relations` holds at most one relation type: it is expanded to its specialisations.
   absl::StatusOr<ontology::RelationPage> ListRelations(ontology::RelationQuery query);
 
+  // The scope of `e` (the monitor pairs, and coverage sees, only within one): its building, itself for a Building, "" for the default
+  // building.
+  std::string ScopeOf(const ontology::Entity& e) const;
+
  private:
   KnowledgeBase(ontology::Definitions base, ontology::Ontology current, ontology::Store* store)
       : base_(std::move(base)), store_(store), current_(std::move(current)) {}
@@ -281,9 +286,6 @@ class KnowledgeBase {
   std::optional<ontology::TimeNs> ExistsFrom(const std::string& id) const;
   void MonitorEntity(const ontology::EntityVersion& version);
   // CreateEntity's checks, and its id when none is given.
-  // The scope the monitor pairs `e` in: its building, itself for a Building, "" for the default
-  // building.
-  std::string ScopeOf(const ontology::Entity& e) const;
   // INVALID_ARGUMENT when an entity names as its building one (in `entities` or in the store at
   // `valid_from`) that is not of the concept Building or a subconcept.
   absl::Status CheckBuildingsAreBuildings(const std::vector<ontology::Entity>& entities,

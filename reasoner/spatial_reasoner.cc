@@ -321,11 +321,30 @@ absl::StatusOr<SpatialReasoner::CoverageReport> SpatialReasoner::Coverage(
   }
   auto who = LoadMoving(kb_, "subject_id", subject, begin, end, read);
   if (!who.ok()) return who.status();
+  // Only range spaces of the subject's building see it: by default those, and a range space of
+  // another building named is refused.
+  auto scope_at_end = [&](const std::string& id) -> absl::StatusOr<std::string> {
+    auto v = kb_->GetEntity(id, end - 1, read);
+    if (!v.ok()) return v.status();
+    return kb_->ScopeOf(v->entity);
+  };
+  auto scope = scope_at_end(subject);
+  if (!scope.ok()) return ontology::WithField("subject_id", scope.status());
   std::vector<std::string> ids = range_spaces;
   if (ids.empty()) {
-    auto all = kb_->EntityIds("RangeSpace", end - 1, read);
+    auto all = kb_->EntityIds("RangeSpace", end - 1, read, *scope);
     if (!all.ok()) return all.status();
     ids = *std::move(all);
+  }
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    auto other = scope_at_end(ids[i]);
+    if (!other.ok() || *other == *scope) continue;  // LoadMoving below says what is missing
+    auto name = [](const std::string& s) {
+      return s.empty() ? std::string("the default building") : absl::StrCat("building '", s, "'");
+    };
+    return absl::InvalidArgumentError(absl::StrCat(
+        "range_space_ids[", i, "]: '", ids[i], "' is in ", name(*other), ", the subject '",
+        subject, "' in ", name(*scope), ": only range spaces of one building see what is in it"));
   }
   std::vector<Moving> spaces;
   spaces.reserve(ids.size());

@@ -147,7 +147,8 @@ class SpatialReasoner {
 
   // The CCTV evaluation over [begin, end): the spans in which the subject's interior overlaps
   // each range space (`range_spaces`; every entity of concept RangeSpace and its subconcepts
-  // when empty), and the blind spots, when it overlaps none (reasoner/coverage.h; to within
+  // of the subject's building when empty; INVALID_ARGUMENT for one of another building), and
+  // the blind spots, when it overlaps none (reasoner/coverage.h; to within
   // 1 ms). Motions are the entities' pose samples (static without samples). NOT_FOUND for an
   // unknown id, INVALID_ARGUMENT for an empty window or an entity without a shape, or a subject
   // that has no pose in the window.

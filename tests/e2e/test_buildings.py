@@ -90,3 +90,22 @@ def test_events_stay_within_their_building(kb):
     assert events, "the robot's own bay gave no events"
     assert all("bay-north" in (s, o) for _, s, o in events), events
     assert not [e for e in kb.events() if "bay-south" in (e.subject, e.object)]
+
+
+def test_coverage_sees_only_with_the_range_spaces_of_the_subjects_building(kb):
+    for depot in ("north", "south"):
+        kb.create_entity("Building", id=depot, valid_time=T0)
+        # The same view in both, in their own coordinates.
+        kb.create_entity("CameraRangeSpace", id=f"view-{depot}", building=depot,
+                         shape=qstrr.box((0, 0, 0), (10, 10, 3)), valid_time=T0)
+    kb.create_entity("Robot", id="robot", building="north", shape=qstrr.box((-1, -1, 0), (1, 1, 1)),
+                     valid_time=T0)
+    kb.append_poses([qstrr.PoseSample("robot", T0 + datetime.timedelta(seconds=s), (x, 5, 0.1))
+                     for s, x in ((1, 5), (3, 5))])
+    begin, end = T0 + datetime.timedelta(seconds=1), T0 + datetime.timedelta(seconds=3)
+    report = kb.coverage("robot", begin, end)
+    assert set(report.visible) == {"view-north"}, report.visible
+    with pytest.raises(qstrr.QstrrError) as e:
+        kb.coverage("robot", begin, end, range_spaces=["view-north", "view-south"])
+    assert e.value.code.name == "INVALID_ARGUMENT"
+    assert "range_space_ids[1]" in str(e.value) and "building 'south'" in str(e.value)

@@ -90,8 +90,8 @@ class EventsMixin:
             call.cancel()
 
     def coverage(self, subject, begin, end, range_spaces=(), as_of=None):
-        """When ``subject`` is seen by the range spaces (default: every RangeSpace entity) over
-        [begin, end), and its blind spots: a Coverage of qstrr.Time pairs."""
+        """When ``subject`` is seen by the range spaces (default: every RangeSpace entity of its
+        building) over [begin, end), and its blind spots: a Coverage of qstrr.Time pairs."""
         req = event_pb2.GetCoverageRequest(subject_id=subject, range_space_ids=list(range_spaces))
         _time.set_time(req.window, "begin", begin)
         _time.set_time(req.window, "end", end)
