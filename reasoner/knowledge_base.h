@@ -176,9 +176,11 @@ class KnowledgeBase {
 
   // Events the monitor derived, by valid time: `query.types` holds at most one event type;
   // `concept_name` (unless empty) keeps the events whose subject or object is of that concept or
-  // a subconcept.
+  // a subconcept; `building` (unless empty) those of that building (the monitor pairs only
+  // within one, so an event whose subject or object is in it is the building's).
   absl::StatusOr<ontology::EventPage> ListEvents(ontology::EventQuery query,
-                                                 const std::string& concept_name = "");
+                                                 const std::string& concept_name = "",
+                                                 const std::string& building = "");
 
   // The relation of a to b over `window` as the monitor derived it: consecutive spans, the first
   // clipped to the window's begin, the last open (it holds as far as the pair was followed).

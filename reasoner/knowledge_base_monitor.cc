@@ -434,9 +434,16 @@ absl::StatusOr<std::vector<KnowledgeBase::OpiOutcome>> KnowledgeBase::IngestOpis
 }
 
 absl::StatusOr<ontology::EventPage> KnowledgeBase::ListEvents(ontology::EventQuery query,
-                                                              const std::string& concept_name) {
-  if (!concept_name.empty()) {
-    auto ids = EntityIds(concept_name, ontology::kTimeMax, query.read);
+                                                              const std::string& concept_name,
+                                                              const std::string& building) {
+  if (!building.empty()) {
+    if (auto s = ontology::ValidateId(building); !s.ok()) {
+      return absl::Status(s.code(), absl::StrCat("building_id: ", s.message()));
+    }
+  }
+  if (!concept_name.empty() || !building.empty()) {
+    auto ids = EntityIds(concept_name, ontology::kTimeMax, query.read,
+                         building.empty() ? std::nullopt : std::optional<std::string>(building));
     if (!ids.ok()) return ids.status();
     query.among = *std::move(ids);
   }

@@ -43,7 +43,7 @@ grpc::Status EventService::ListEvents(grpc::ServerContext*, const v1::ListEvents
     }
     query.after = std::make_pair(t, seq);
   }
-  auto page = kb_->ListEvents(std::move(query), r->concept_name());
+  auto page = kb_->ListEvents(std::move(query), r->concept_name(), r->building_id());
   if (!page.ok()) return ToGrpcStatus(page.status());
   for (const ontology::Event& e : page->events) ToProto(e, out->add_events());
   if (page->next) {

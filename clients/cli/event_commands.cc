@@ -22,6 +22,7 @@ int RunList(Context& ctx, const ParsedArgs& args) {
   req.set_event_type(r.String("--type"));
   req.set_entity_id(r.String("--entity"));
   req.set_concept_name(r.String("--concept"));
+  req.set_building_id(r.String("--building"));
   const bool audit = r.Has("--include-superseded");
   req.set_include_superseded(audit);
   if (auto t = r.Time("--from")) *req.mutable_window()->mutable_begin() = *t;
@@ -91,6 +92,7 @@ std::vector<CommandSpec> EventCommands() {
         {"--type", "E", "only events of type E (onEnter, onLeave, ...)"},
         {"--entity", "ID", "only events whose subject or object is ID"},
         {"--concept", "C", "only events whose subject or object is of concept C (or below)"},
+        {"--building", "ID", "only the events of building ID"},
         {"--include-superseded", "", "also the events corrections superseded, and the records "
                                      "that superseded them (SUPERSEDES names the event)"},
         AsOfFlag(),

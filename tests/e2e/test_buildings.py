@@ -90,6 +90,10 @@ def test_events_stay_within_their_building(kb):
     assert events, "the robot's own bay gave no events"
     assert all("bay-north" in (s, o) for _, s, o in events), events
     assert not [e for e in kb.events() if "bay-south" in (e.subject, e.object)]
+    # Listed by building: the north depot's are the robot's; the south depot has none.
+    assert [e.seq for e in kb.events(building="north")] == [e.seq for e in kb.events()]
+    assert list(kb.events(building="south")) == []
+    assert list(kb.events(building="south", concept="Room")) == []
 
 
 def test_coverage_sees_only_with_the_range_spaces_of_the_subjects_building(kb):

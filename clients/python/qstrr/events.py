@@ -55,14 +55,16 @@ class EventsMixin:
     """The EventService methods of qstrr.Client (which sets ``event_stub``)."""
 
     def events(self, begin=None, end=None, type=None, entity=None,  # noqa: A002
-               concept=None, as_of=None, page_size=None, include_superseded=False):
+               concept=None, as_of=None, page_size=None, include_superseded=False,
+               building=None):
         """Generator of the events with valid time in [begin, end), of ``type``, whose subject
-        or object is ``entity`` (or of ``concept`` or a subconcept), by valid time; with
-        ``include_superseded`` also those corrections superseded, and the supersession
-        records."""
+        or object is ``entity`` (or of ``concept`` or a subconcept), of ``building``, by valid
+        time; with ``include_superseded`` also those corrections superseded, and the
+        supersession records."""
         req = event_pb2.ListEventsRequest(event_type=type or "", entity_id=entity or "",
                                           concept_name=concept or "", page_size=page_size or 0,
-                                          include_superseded=include_superseded)
+                                          include_superseded=include_superseded,
+                                          building_id=building or "")
         _time.set_time(req.window, "begin", begin)
         _time.set_time(req.window, "end", end)
         if as_of is not None:
