@@ -184,6 +184,9 @@ struct RelationQuery {
   bool include_retracted = false;
   std::string after_id;
   int limit = 100;
+  // Only assertions whose subject or object belongs to (some version of) this building, or is
+  // it; unset: all.
+  std::optional<std::string> building;
 };
 
 struct RelationPage {

@@ -1,5 +1,6 @@
 #include "server/relation_service.h"
 
+#include "ontology/validate.h"
 #include "server/convert.h"
 #include "server/request_limits.h"
 #include "server/status.h"
@@ -33,6 +34,12 @@ grpc::Status RelationService::ListRelations(grpc::ServerContext*, const v1::List
   if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   ontology::RelationQuery query;
   query.entity_id = r->entity_id();
+  if (!r->building_id().empty()) {
+    if (auto s = ontology::ValidateId(r->building_id()); !s.ok()) {
+      return ToGrpcStatus(ontology::WithField("building_id", s));
+    }
+    query.building = r->building_id();
+  }
   if (!r->relation().empty()) query.relations.push_back(r->relation());
   auto window = FromProto(r->window(), r->has_window(), /*begin_required=*/false, "window");
   if (!window.ok()) return ToGrpcStatus(window.status());

@@ -193,6 +193,8 @@ absl::StatusOr<ontology::RelationPage> SqliteStore::ListRelations(
         "AND (?4 IS NULL OR a.relation IN (SELECT value FROM json_each(?4))) "
         "AND a.valid_begin < ?6 AND (a.valid_end IS NULL OR a.valid_end > ?5) "
         "AND (?7 OR r.record_time IS NULL) "
+        "AND (?9 IS NULL OR s.id = ?9 OR o.id = ?9 OR EXISTS (SELECT 1 FROM entity_versions v "
+        "     WHERE v.building = ?9 AND v.entity_key IN (a.subject_key, a.object_key))) "
         "ORDER BY a.id LIMIT ?8");
     if (!stmt.ok()) return stmt.status();
     (*stmt)->Bind(1, q.read.as_of).Bind(2, q.after_id).Bind(3, entity_key);
@@ -203,6 +205,11 @@ absl::StatusOr<ontology::RelationPage> SqliteStore::ListRelations(
     }
     (*stmt)->Bind(5, q.window.begin).Bind(6, q.window.EndOrMax());
     (*stmt)->Bind(7, int64_t{q.include_retracted}).Bind(8, int64_t{q.limit} + 1);
+    if (q.building) {
+      (*stmt)->Bind(9, *q.building);
+    } else {
+      (*stmt)->BindNull(9);
+    }
     return internal::ForEachRow(**stmt, [&](Statement& row) -> absl::StatusOr<bool> {
       if (static_cast<int>(page.assertions.size()) == q.limit) {
         page.next_after_id = page.assertions.back().id;

@@ -117,6 +117,7 @@ int RunList(Context& ctx, const ParsedArgs& args) {
   ArgReader r(&args);
   qstrr::v1::ListRelationsRequest req;
   req.set_entity_id(r.String("--entity"));
+  req.set_building_id(r.String("--building"));
   req.set_relation(r.String("--relation"));
   if (auto t = r.Time("--from")) *req.mutable_window()->mutable_begin() = *t;
   if (auto t = r.Time("--to")) *req.mutable_window()->mutable_end() = *t;
@@ -188,6 +189,7 @@ std::vector<CommandSpec> RelationCommands() {
        "retract an assertion (history keeps it)", "", RunRetract},
       {"relation", "list", "", 0, 0,
        {{"--entity", "E", "assertions whose subject or object is E"},
+        {"--building", "ID", "assertions whose subject or object belongs to building ID"},
         {"--relation", "R", "only R and its specialisations (P finds TPP)"},
         {"--from", "T", "only assertions that hold at some time at or after T"},
         {"--to", "T", "only assertions that hold at some time before T"},

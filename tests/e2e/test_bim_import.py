@@ -50,6 +50,10 @@ def test_the_house_is_imported_as_one_building(cli, kb):
     bounded = list(kb.relations(relation="bounded_by"))
     assert 0 < len(bounded) <= 92
     assert all(r.source == "ifc" for r in bounded)
+    # Listed by building: every assertion of the import is the house's; another has none.
+    assert len(list(kb.relations(building="fzk-haus"))) == 193
+    kb.create_entity("Building", id="shed")
+    assert list(kb.relations(building="shed")) == []
 
 
 def test_an_import_is_all_or_nothing_and_a_dry_run_sends_nothing(cli, kb):

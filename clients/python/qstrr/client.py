@@ -449,12 +449,14 @@ class Client(ReasoningMixin, EventsMixin, MotionMixin, IngestMixin):
         return _time.field_time(r, "record_time")
 
     def relations(self, entity=None, relation=None, begin=None, end=None, as_of=None,
-                  include_retracted=False, page_size=None):
-        """Generator of assertions whose subject or object is ``entity``, of ``relation`` or one
-        of its specialisations (P finds TPP), whose interval meets [begin, end)."""
+                  include_retracted=False, page_size=None, building=None):
+        """Generator of assertions whose subject or object is ``entity`` (belongs to
+        ``building``), of ``relation`` or one of its specialisations (P finds TPP), whose
+        interval meets [begin, end)."""
         req = _read(relation_pb2.ListRelationsRequest(
             entity_id=entity or "", relation=relation or "",
-            include_retracted=include_retracted, page_size=page_size or 0), as_of)
+            include_retracted=include_retracted, page_size=page_size or 0,
+            building_id=building or ""), as_of)
         _time.set_time(req.window, "begin", begin)
         _time.set_time(req.window, "end", end)
         for m in self._pages(self.relation_stub.ListRelations, req, "ListRelations",
