@@ -204,8 +204,12 @@ absl::Status KnowledgeBase::PrepareNewEntity(ontology::Entity* entity) const {
 }
 
 std::string KnowledgeBase::ScopeOf(const ontology::Entity& e) const {
-  if (!e.building_id.empty()) return e.building_id;
   absl::ReaderMutexLock lock(&mutex_);
+  return ScopeOfLocked(e);
+}
+
+std::string KnowledgeBase::ScopeOfLocked(const ontology::Entity& e) const {
+  if (!e.building_id.empty()) return e.building_id;
   return current_.IsA(e.concept_name, ontology::kBuildingConcept) ? e.id : std::string();
 }
 

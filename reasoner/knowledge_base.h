@@ -252,9 +252,11 @@ class KnowledgeBase {
 
   // The scope of `e` (the monitor pairs, and coverage sees, only within one): its building, itself for a Building, "" for the default
   // building.
-  std::string ScopeOf(const ontology::Entity& e) const;
+  std::string ScopeOf(const ontology::Entity& e) const ABSL_LOCKS_EXCLUDED(mutex_);
 
  private:
+  // ScopeOf for a caller that holds mutex_ (absl's reader locks are not reentrant).
+  std::string ScopeOfLocked(const ontology::Entity& e) const ABSL_SHARED_LOCKS_REQUIRED(mutex_);
   KnowledgeBase(ontology::Definitions base, ontology::Ontology current, ontology::Store* store)
       : base_(std::move(base)), store_(store), current_(std::move(current)) {}
 

@@ -393,7 +393,7 @@ absl::StatusOr<std::vector<KnowledgeBase::OpiOutcome>> KnowledgeBase::IngestOpis
         // A new object exists from when it was observed (its first version's valid_from).
         if (auto s = monitor_->AddEntity(r.entity.id, r.entity.concept_name, std::move(solid),
                                          geometry::Pose::Identity(), r.observed,
-                                         ScopeOf(r.entity));
+                                         ScopeOfLocked(r.entity));  // ontology_lock is held
             !s.ok()) {
           return s;
         }
