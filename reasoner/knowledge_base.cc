@@ -290,15 +290,28 @@ absl::StatusOr<EntityVersion> KnowledgeBase::UpdateEntity(ontology::Entity entit
       return Prefixed("entity.shape.", s);
     }
   }
-  auto updated = store_->UpdateEntity(entity.id, valid_from, [&](ontology::Entity& e) {
-    if (fields.concept_name) {
+  // No entity becomes a Building or stops being one. Checked here, not in the store's callback:
+  // that runs on the store's writer thread, which must not wait for mutex_ (Extend holds it
+  // while it waits for the writer). The callback only checks the concept is still the one.
+  std::string checked_concept;
+  if (fields.concept_name) {
+    auto before = store_->GetEntity(entity.id, valid_from, {});
+    if (before.ok() && !before->deleted) {
       absl::ReaderMutexLock lock(&mutex_);
-      const bool building_now = current_.IsA(e.concept_name, ontology::kBuildingConcept);
-      if (building_now != current_.IsA(entity.concept_name, ontology::kBuildingConcept)) {
+      const bool was = current_.IsA(before->entity.concept_name, ontology::kBuildingConcept);
+      if (was != current_.IsA(entity.concept_name, ontology::kBuildingConcept)) {
         return absl::FailedPreconditionError(absl::StrCat(
-            "entity.concept_name: '", entity.id, "' is a ", e.concept_name, "; it cannot become a ",
-            entity.concept_name, " (a building is a scope from its creation: create another)"));
+            "entity.concept_name: '", entity.id, "' is a ", before->entity.concept_name,
+            "; it cannot become a ", entity.concept_name,
+            " (a building is a scope from its creation: create another)"));
       }
+      checked_concept = before->entity.concept_name;
+    }
+  }
+  auto updated = store_->UpdateEntity(entity.id, valid_from, [&](ontology::Entity& e) {
+    if (!checked_concept.empty() && e.concept_name != checked_concept) {
+      return absl::AbortedError(absl::StrCat("entity '", entity.id,
+                                             "' changed its concept meanwhile; retry the update"));
     }
     if (fields.concept_name) e.concept_name = entity.concept_name;
     if (fields.label) e.label = entity.label;
