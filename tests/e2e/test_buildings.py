@@ -76,16 +76,23 @@ def test_the_cli_creates_and_lists_by_building(qstrrd, qstrr_bin):
     assert "no building 'castle'" in err
 
 
-def test_events_stay_within_their_building(kb):
-    # Two depots that use the same local coordinates; a robot drives into the bay of the first.
+def two_depots_and_a_robot(kb, concept, prefix, shape, path):
+    """Depots north and south, each with an entity `prefix-DEPOT` of `concept` at the same local
+    coordinates; a robot in the north depot driving along y = 5 through `path` ((s, x), ...)."""
     for depot in ("north", "south"):
         kb.create_entity("Building", id=depot, valid_time=T0)
-        kb.create_entity("Room", id=f"bay-{depot}", building=depot,
-                         shape=qstrr.box((0, 0, 0), (20, 10, 3)), valid_time=T0)
+        kb.create_entity(concept, id=f"{prefix}-{depot}", building=depot, shape=shape,
+                         valid_time=T0)
     kb.create_entity("Robot", id="robot", building="north", shape=qstrr.box((-1, -1, 0), (1, 1, 1)),
                      valid_time=T0)
     kb.append_poses([qstrr.PoseSample("robot", T0 + datetime.timedelta(seconds=s), (x, 5, 0.1))
-                     for s, x in ((1, -10), (3, 10), (5, -10))])
+                     for s, x in path])
+
+
+def test_events_stay_within_their_building(kb):
+    # The robot drives into the bay of its depot and out again.
+    two_depots_and_a_robot(kb, "Room", "bay", qstrr.box((0, 0, 0), (20, 10, 3)),
+                           ((1, -10), (3, 10), (5, -10)))
     events = [(e.type, e.subject, e.object) for e in kb.events(entity="robot")]
     assert events, "the robot's own bay gave no events"
     assert all("bay-north" in (s, o) for _, s, o in events), events
@@ -97,15 +104,9 @@ def test_events_stay_within_their_building(kb):
 
 
 def test_coverage_sees_only_with_the_range_spaces_of_the_subjects_building(kb):
-    for depot in ("north", "south"):
-        kb.create_entity("Building", id=depot, valid_time=T0)
-        # The same view in both, in their own coordinates.
-        kb.create_entity("CameraRangeSpace", id=f"view-{depot}", building=depot,
-                         shape=qstrr.box((0, 0, 0), (10, 10, 3)), valid_time=T0)
-    kb.create_entity("Robot", id="robot", building="north", shape=qstrr.box((-1, -1, 0), (1, 1, 1)),
-                     valid_time=T0)
-    kb.append_poses([qstrr.PoseSample("robot", T0 + datetime.timedelta(seconds=s), (x, 5, 0.1))
-                     for s, x in ((1, 5), (3, 5))])
+    # The same view in both depots; the robot stands in the north one's.
+    two_depots_and_a_robot(kb, "CameraRangeSpace", "view", qstrr.box((0, 0, 0), (10, 10, 3)),
+                           ((1, 5), (3, 5)))
     begin, end = T0 + datetime.timedelta(seconds=1), T0 + datetime.timedelta(seconds=3)
     report = kb.coverage("robot", begin, end)
     assert set(report.visible) == {"view-north"}, report.visible
