@@ -29,14 +29,14 @@ if(TARGET bim_read_ifc_test)
 endif()
 
 # IfcModel -> the entities and relations of a building (geometry's mesh checks: CGAL).
-add_library(qstrr_bim_import STATIC import_plan.cc)
+add_library(qstrr_bim_import STATIC import_plan.cc revision.cc)
 target_include_directories(qstrr_bim_import PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qstrr_bim_import
   PUBLIC qstrr_bim qstrr_ontology absl::status absl::statusor
   PRIVATE qstrr_geometry absl::strings absl::flat_hash_map)
 
-qstrr_add_test(NAME bim_import_plan_test SOURCES import_plan_test.cc
-               LIBS qstrr_bim_import qstrr_geometry)
+qstrr_add_test(NAME bim_import_plan_test SOURCES import_plan_test.cc revision_test.cc
+               LIBS qstrr_bim_import qstrr_geometry absl::strings)
 if(TARGET bim_import_plan_test)
   target_compile_definitions(bim_import_plan_test PRIVATE QSTRR_FZK_HAUS="${QSTRR_FZK_HAUS}")
 endif()

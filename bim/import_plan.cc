@@ -62,7 +62,7 @@ Shaped ShapeOf(const IfcElement& e, const std::string& id, ImportReport* report)
   if (e.shell == IfcShell::kClosed) {
     auto solid = geometry::SolidFromMesh(e.mesh);
     if (solid.ok()) {
-      out.shape = ToMeshShape(e.mesh);
+      out.shape = ToMeshShape(solid->mesh());  // oriented outward, as qstrrd would store it
       out.solid = *std::move(solid);
       return out;
     }

@@ -4,7 +4,9 @@
 #include <set>
 #include <string>
 
+#include "absl/strings/str_cat.h"
 #include "bim/read_ifc.h"
+#include "bim/revision.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "ontology/validate.h"
@@ -104,6 +106,24 @@ TEST(ImportPlanErrors, ABadBuildingIdIsRefused) {
   EXPECT_THAT(PlanImport(model, "no spaces").status().message(), HasSubstr("building id"));
   EXPECT_THAT(PlanImport(model, std::string(101, 'b')).status().message(), HasSubstr("at most 100"));
   EXPECT_EQ(ExternalId("b", "other:thing"), "");
+}
+
+TEST_F(ImportPlanTest, TheHouseReadAgainIsNoRevision) {
+  auto model = ReadIfc(QSTRR_FZK_HAUS);
+  ASSERT_TRUE(model.ok()) << model.status();
+  auto again = PlanImport(*model, "fzk-haus");
+  ASSERT_TRUE(again.ok()) << again.status();
+  StoredBuilding stored;
+  for (const ontology::Entity& e : plan_->entities) stored.entities.push_back({e, 10, {10, 1}});
+  for (ontology::RelationAssertion a : plan_->relations) {
+    a.id = absl::StrCat("r", stored.relations.size());
+    a.valid.begin = 10;
+    stored.relations.push_back(std::move(a));
+  }
+  auto revision = PlanRevision(*again, stored, "fzk-haus", 20);
+  ASSERT_TRUE(revision.ok()) << revision.status();
+  EXPECT_TRUE(revision->empty()) << revision->updates.size() << " updates, "
+                                 << revision->creates.size() << " creations";
 }
 
 }  // namespace

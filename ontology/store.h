@@ -301,10 +301,36 @@ struct OpiResult {
   bool duplicate = false;    // applied before: nothing written
 };
 
-// What CreateEntitiesAndRelations wrote, in the order given.
-struct EntitiesAndRelations {
-  std::vector<EntityVersion> entities;
+// One change of a ChangeSet to an entity.
+struct EntityChange {
+  enum class Kind { kCreate, kUpdate, kDelete };
+  Kind kind = Kind::kCreate;
+  // kCreate: the entity, as CreateEntity takes it. kUpdate: the new version's content (concept,
+  // label, attributes, shape; the id names the entity, whose building_id it must repeat: the
+  // building is fixed at creation). kDelete: only the id counts.
+  Entity entity;
+  // kUpdate, kDelete: refused with ABORTED unless the entity's newest version (record.version)
+  // is this one, so that a change computed from a read does not overwrite a change made since.
+  // 0: whatever version.
+  int64_t expected_version = 0;
+};
+
+// Changes written together in one transaction: all or nothing. The order within: the
+// retractions, the entities' changes in the order given, then the relations (they may name the
+// created entities, and end when a deleted one ends); a deletion is checked last, against the
+// facts as the set leaves them (as DeleteEntity: nothing after it, no members left).
+struct ChangeSet {
+  TimeNs valid_from = kTimeMax;  // of every entity change; kTimeMax: the record time
+  std::vector<EntityChange> entities;
+  std::vector<std::string> retractions;     // assertion ids, as RetractRelation takes them
+  std::vector<RelationAssertion> relations;  // as AssertRelation, none an attachment
+};
+
+// What a ChangeSet wrote, in the order given.
+struct ChangeSetResult {
+  std::vector<EntityVersion> entities;  // the new versions (a tombstone for a deletion)
   std::vector<RelationAssertion> relations;
+  TimeNs record_time = 0;
 };
 
 struct Observation {
@@ -415,12 +441,11 @@ class Store {
   virtual absl::StatusOr<RelationAssertion> AssertRelation(const RelationAssertion& assertion,
                                                            const DerivedFacts& derived) = 0;
 
-  // Creates entities (valid from `valid_from`, as CreateEntity) and asserts relations among
-  // them or others (as AssertRelation, none an attachment), all in one transaction: all or
-  // nothing. Errors name the entity or relation by its index.
-  virtual absl::StatusOr<EntitiesAndRelations> CreateEntitiesAndRelations(
-      const std::vector<Entity>& entities, TimeNs valid_from,
-      const std::vector<RelationAssertion>& relations) = 0;
+  // Applies a ChangeSet in one transaction: all or nothing. Each change fails as its own
+  // method would (CreateEntity, UpdateEntity, DeleteEntity, RetractRelation, AssertRelation);
+  // errors name the change by its place: "entities[i]: ", "retractions[i]: ",
+  // "relations[i]: ".
+  virtual absl::StatusOr<ChangeSetResult> ApplyChanges(const ChangeSet& changes) = 0;
 
   // Retracts an assertion (a tombstone; history keeps it). NOT_FOUND for an unknown id,
   // FAILED_PRECONDITION for one already retracted. Returns the record time.

@@ -250,27 +250,100 @@ absl::StatusOr<EntityVersion> KnowledgeBase::CreateEntity(ontology::Entity entit
   return created;
 }
 
-absl::StatusOr<ontology::EntitiesAndRelations> KnowledgeBase::CreateEntitiesAndRelations(
+absl::StatusOr<ontology::ChangeSetResult> KnowledgeBase::CreateEntitiesAndRelations(
     std::vector<ontology::Entity> entities, TimeNs valid_from,
     std::vector<ontology::RelationAssertion> relations) {
-  for (std::size_t i = 0; i < entities.size(); ++i) {
-    if (auto s = PrepareNewEntity(&entities[i]); !s.ok()) {
-      return Prefixed(absl::StrCat("entities[", i, "]: "), s);
+  ontology::ChangeSet set;
+  set.valid_from = valid_from;
+  set.entities.reserve(entities.size());
+  for (ontology::Entity& e : entities) {
+    set.entities.push_back({ontology::EntityChange::Kind::kCreate, std::move(e)});
+  }
+  set.relations = std::move(relations);
+  return ApplyChanges(std::move(set));
+}
+
+absl::Status KnowledgeBase::PrepareUpdate(ontology::Entity* entity, TimeNs valid_from) const {
+  if (auto s = ontology::ValidateId(entity->id); !s.ok()) return Prefixed("entity.id: ", s);
+  {
+    absl::ReaderMutexLock lock(&mutex_);
+    if (auto s = CheckEntityContent(current_, *entity, EntityFields::All()); !s.ok()) return s;
+    if (auto s = CheckBuildingId(current_, *entity); !s.ok()) return s;
+  }
+  if (auto s = ValidateAndRepairShape(&entity->shape, &entity->attributes); !s.ok()) {
+    return Prefixed("entity.shape.", s);
+  }
+  return CheckStaysInScope(entity->id, entity->concept_name, valid_from, nullptr);
+}
+
+absl::Status KnowledgeBase::CheckStaysInScope(const std::string& id,
+                                              const std::string& concept_name, TimeNs valid_from,
+                                              std::string* checked_concept) const {
+  auto before = store_->GetEntity(id, valid_from, {});
+  if (!before.ok() || before->deleted) return absl::OkStatus();  // the store says what is wrong
+  absl::ReaderMutexLock lock(&mutex_);
+  const bool was = current_.IsA(before->entity.concept_name, ontology::kBuildingConcept);
+  if (was != current_.IsA(concept_name, ontology::kBuildingConcept)) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "entity.concept_name: '", id, "' is a ", before->entity.concept_name,
+        "; it cannot become a ", concept_name,
+        " (a building is a scope from its creation: create another)"));
+  }
+  if (checked_concept != nullptr) *checked_concept = before->entity.concept_name;
+  return absl::OkStatus();
+}
+
+absl::StatusOr<ontology::ChangeSetResult> KnowledgeBase::ApplyChanges(ontology::ChangeSet set) {
+  using Kind = ontology::EntityChange::Kind;
+  // For the check of the buildings they name, in the set's order (a deletion names none).
+  std::vector<ontology::Entity> named(set.entities.size());
+  for (std::size_t i = 0; i < set.entities.size(); ++i) {
+    ontology::EntityChange& c = set.entities[i];
+    absl::Status s;
+    switch (c.kind) {
+      case Kind::kCreate:
+        s = PrepareNewEntity(&c.entity);
+        named[i] = c.entity;
+        break;
+      case Kind::kUpdate:
+        s = PrepareUpdate(&c.entity, set.valid_from);
+        named[i] = c.entity;
+        break;
+      case Kind::kDelete:
+        s = ontology::ValidateId(c.entity.id);
+        if (!s.ok()) s = Prefixed("entity.id: ", s);
+        break;
+    }
+    if (c.expected_version < 0) {
+      s = absl::InvalidArgumentError(
+          absl::StrCat("expected_version: ", c.expected_version, " is negative"));
+    }
+    if (!s.ok()) return Prefixed(absl::StrCat("entities[", i, "]: "), s);
+  }
+  for (std::size_t i = 0; i < set.retractions.size(); ++i) {
+    if (auto s = CheckRetractable(set.retractions[i]); !s.ok()) {
+      return Prefixed(absl::StrCat("retractions[", i, "]: "), s);
     }
   }
-  for (std::size_t i = 0; i < relations.size(); ++i) {
-    auto kind = PrepareAssertion(&relations[i]);
+  for (std::size_t i = 0; i < set.relations.size(); ++i) {
+    auto kind = PrepareAssertion(&set.relations[i]);
     if (!kind.ok()) return Prefixed(absl::StrCat("relations[", i, "]: "), kind.status());
     if (*kind) {
       return absl::InvalidArgumentError(absl::StrCat(
-          "relations[", i, "]: '", relations[i].relation,
+          "relations[", i, "]: '", set.relations[i].relation,
           "' attaches its subject; attachments are asserted one at a time"));
     }
   }
-  if (auto s = CheckBuildingsAreBuildings(entities, valid_from); !s.ok()) return s;
-  auto done = store_->CreateEntitiesAndRelations(entities, valid_from, relations);
+  if (auto s = CheckBuildingsAreBuildings(named, set.valid_from); !s.ok()) return s;
+  auto done = store_->ApplyChanges(set);
   if (done.ok()) {
-    for (const EntityVersion& v : done->entities) MonitorEntity(v);
+    for (const EntityVersion& v : done->entities) {
+      if (v.deleted) {
+        ForgetEntity(v.entity.id);
+      } else {
+        MonitorEntity(v);
+      }
+    }
   }
   return done;
 }
@@ -295,17 +368,9 @@ absl::StatusOr<EntityVersion> KnowledgeBase::UpdateEntity(ontology::Entity entit
   // while it waits for the writer). The callback only checks the concept is still the one.
   std::string checked_concept;
   if (fields.concept_name) {
-    auto before = store_->GetEntity(entity.id, valid_from, {});
-    if (before.ok() && !before->deleted) {
-      absl::ReaderMutexLock lock(&mutex_);
-      const bool was = current_.IsA(before->entity.concept_name, ontology::kBuildingConcept);
-      if (was != current_.IsA(entity.concept_name, ontology::kBuildingConcept)) {
-        return absl::FailedPreconditionError(absl::StrCat(
-            "entity.concept_name: '", entity.id, "' is a ", before->entity.concept_name,
-            "; it cannot become a ", entity.concept_name,
-            " (a building is a scope from its creation: create another)"));
-      }
-      checked_concept = before->entity.concept_name;
+    if (auto s = CheckStaysInScope(entity.id, entity.concept_name, valid_from, &checked_concept);
+        !s.ok()) {
+      return s;
     }
   }
   auto updated = store_->UpdateEntity(entity.id, valid_from, [&](ontology::Entity& e) {
@@ -526,18 +591,21 @@ absl::StatusOr<ontology::RelationAssertion> KnowledgeBase::AssertRelation(
   return store_->AssertRelation(a, {});
 }
 
-absl::StatusOr<TimeNs> KnowledgeBase::RetractRelation(const std::string& id) {
+absl::Status KnowledgeBase::CheckRetractable(const std::string& id) const {
   if (auto s = ontology::ValidateId(id); !s.ok()) return Prefixed("id: ", s);
-  {
-    absl::MutexLock lock(&attachments_mutex_);
-    for (const auto& [child, a] : attachments_) {
-      if (a.assertion_id == id) {
-        return absl::FailedPreconditionError(absl::StrCat(
-            "relation assertion '", id, "' attaches '", child, "' to '", a.parent,
-            "': detaching is not supported (delete the child to take it away)"));
-      }
+  absl::MutexLock lock(&attachments_mutex_);
+  for (const auto& [child, a] : attachments_) {
+    if (a.assertion_id == id) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          "relation assertion '", id, "' attaches '", child, "' to '", a.parent,
+          "': detaching is not supported (delete the child to take it away)"));
     }
   }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<TimeNs> KnowledgeBase::RetractRelation(const std::string& id) {
+  if (auto s = CheckRetractable(id); !s.ok()) return s;
   return store_->RetractRelation(id);
 }
 

@@ -91,9 +91,14 @@ class KnowledgeBase {
   // Creates entities and asserts relations (none an attachment) in one transaction: all or
   // nothing, each checked as CreateEntity and AssertRelation check it; errors name the entity
   // or relation by its index (a map's segmentation, MapIngest::SegmentMap).
-  absl::StatusOr<ontology::EntitiesAndRelations> CreateEntitiesAndRelations(
+  absl::StatusOr<ontology::ChangeSetResult> CreateEntitiesAndRelations(
       std::vector<ontology::Entity> entities, ontology::TimeNs valid_from,
       std::vector<ontology::RelationAssertion> relations);
+  // Creates, updates (every field but the building, fixed at creation) and deletes entities,
+  // retracts and asserts relations (none an attachment), in one transaction (Store::ChangeSet):
+  // all or nothing, each change checked as its own method checks it; errors name the change by
+  // its place ("entities[i]: ", "retractions[i]: ", "relations[i]: "). A revision of a design.
+  absl::StatusOr<ontology::ChangeSetResult> ApplyChanges(ontology::ChangeSet changes);
   // Replaces `fields` of the entity `entity.id` with those of `entity`.
   absl::StatusOr<ontology::EntityVersion> UpdateEntity(ontology::Entity entity, EntityFields fields,
                                                        ontology::TimeNs valid_from);
@@ -295,6 +300,17 @@ class KnowledgeBase {
   absl::Status CheckBuildingsAreBuildings(const std::vector<ontology::Entity>& entities,
                                           ontology::TimeNs valid_from) const;
   absl::Status PrepareNewEntity(ontology::Entity* entity) const;
+  // The checks of an update replacing every field of an entity at `valid_from`.
+  absl::Status PrepareUpdate(ontology::Entity* entity, ontology::TimeNs valid_from) const;
+  // FAILED_PRECONDITION when the entity `id` (as it is at `valid_from`) would become a Building
+  // with `concept_name`, or stop being one: a building is a scope from its creation. Sets
+  // `checked_concept` (when given) to its concept then. Checked before the store's write, whose
+  // callbacks run on its writer thread and must not wait for mutex_ (Extend holds it while it
+  // waits for the writer).
+  absl::Status CheckStaysInScope(const std::string& id, const std::string& concept_name,
+                                 ontology::TimeNs valid_from, std::string* checked_concept) const;
+  // RetractRelation's checks: a valid id, not of an attachment.
+  absl::Status CheckRetractable(const std::string& id) const;
   // AssertRelation's checks, and its id when none is given; the kind of joint when the relation
   // attaches its subject.
   absl::StatusOr<std::optional<geometry::Joint::Kind>> PrepareAssertion(

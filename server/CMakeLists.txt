@@ -5,9 +5,15 @@ file(READ ${QSTRR_DEFAULT_ONTOLOGY} QSTRR_DEFAULT_ONTOLOGY_TEXT)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${QSTRR_DEFAULT_ONTOLOGY})
 configure_file(default_ontology.cc.in ${CMAKE_CURRENT_BINARY_DIR}/default_ontology.cc @ONLY)
 
+# Conversion between the proto messages and the domain types: also the command-line client's
+# (qstrr import reads the stored building it revises), so a library of its own that needs
+# nothing of qstrrd.
+add_library(qstrr_convert STATIC convert.cc)
+target_include_directories(qstrr_convert PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(qstrr_convert PUBLIC qstrr_proto qstrr_ontology PRIVATE absl::strings)
+
 add_library(qstrr_server STATIC
   call_priority.cc
-  convert.cc
   entity_service.cc
   event_service.cc
   ingest_service.cc
@@ -25,7 +31,7 @@ add_library(qstrr_server STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/default_ontology.cc)
 target_include_directories(qstrr_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qstrr_server
-  PUBLIC qstrr_proto qstrr_reasoner qstrr_ingest qstrr_storage qstrr_ontology absl::time
+  PUBLIC qstrr_convert qstrr_proto qstrr_reasoner qstrr_ingest qstrr_storage qstrr_ontology absl::time
   PRIVATE gRPC::grpc++_reflection absl::strings OpenSSL::Crypto)
 
 add_executable(qstrrd main.cc)

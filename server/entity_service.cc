@@ -128,6 +128,82 @@ grpc::Status EntityService::CreateEntities(grpc::ServerContext*,
   return grpc::Status::OK;
 }
 
+grpc::Status EntityService::ApplyChanges(grpc::ServerContext*, const v1::ApplyChangesRequest* r,
+                                         v1::ApplyChangesResponse* out) {
+  using Kind = ontology::EntityChange::Kind;
+  if (r->entities_size() > kMaxEntitiesPerBatch) {
+    return ToGrpcStatus(absl::ResourceExhaustedError(absl::StrCat(
+        "entities: ", r->entities_size(), " in one request; at most ", kMaxEntitiesPerBatch)));
+  }
+  for (const auto& [name, n] : {std::pair<const char*, int>{"retractions", r->retractions_size()},
+                                {"relations", r->relations_size()}}) {
+    if (n > kMaxRelationsPerBatch) {
+      return ToGrpcStatus(absl::ResourceExhaustedError(
+          absl::StrCat(name, ": ", n, " in one request; at most ", kMaxRelationsPerBatch)));
+    }
+  }
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
+  auto valid_from = ValidTime(r->has_valid_time(), r->valid_time(), "valid_time");
+  if (!valid_from.ok()) return ToGrpcStatus(valid_from.status());
+  ontology::ChangeSet set;
+  set.valid_from = *valid_from;
+  set.entities.reserve(r->entities_size());
+  for (int i = 0; i < r->entities_size(); ++i) {
+    const v1::EntityChange& c = r->entities(i);
+    ontology::EntityChange change;
+    change.expected_version = c.expected_version();
+    if (c.has_create() || c.has_update()) {
+      const v1::Entity& e = c.has_create() ? c.create() : c.update();
+      if (auto s = CheckShapeSize(e.shape(), shape_limits_, absl::StrCat("entities[", i, "].shape"));
+          !s.ok()) {
+        return ToGrpcStatus(s);
+      }
+      auto entity = FromProto(e);
+      if (!entity.ok()) return ToGrpcStatus(AtIndex(i, entity.status()));
+      change.kind = c.has_create() ? Kind::kCreate : Kind::kUpdate;
+      change.entity = *std::move(entity);
+    } else if (c.change_case() == v1::EntityChange::kDeleteId) {
+      change.kind = Kind::kDelete;
+      change.entity.id = c.delete_id();
+    } else {
+      return ToGrpcStatus(absl::InvalidArgumentError(
+          absl::StrCat("entities[", i, "]: none of create, update, delete_id is set")));
+    }
+    if (change.kind == Kind::kCreate && change.expected_version != 0) {
+      return ToGrpcStatus(absl::InvalidArgumentError(absl::StrCat(
+          "entities[", i, "].expected_version: a created entity has no version to expect")));
+    }
+    set.entities.push_back(std::move(change));
+  }
+  set.retractions.assign(r->retractions().begin(), r->retractions().end());
+  set.relations.reserve(r->relations_size());
+  for (int i = 0; i < r->relations_size(); ++i) {
+    auto a = FromProto(r->relations(i));
+    if (!a.ok()) {
+      return ToGrpcStatus(absl::Status(a.status().code(),
+                                       absl::StrCat("relations[", i, "]: ", a.status().message())));
+    }
+    set.relations.push_back(*std::move(a));
+  }
+  auto done = kb_->ApplyChanges(std::move(set));
+  if (!done.ok()) {
+    const int i = IndexOf(done.status());
+    return ToGrpcStatus(i < 0 ? done.status() : AtIndex(i, done.status()));
+  }
+  out->mutable_entities()->Reserve(done->entities.size());
+  for (ontology::EntityVersion& v : done->entities) {
+    v.entity.shape = {};  // the request has them; GetEntity reads one back
+    v1::EntityVersion* version = out->add_entities();
+    ToProto(v, version->mutable_entity());
+    version->set_deleted(v.deleted);
+  }
+  for (const ontology::RelationAssertion& a : done->relations) {
+    ::qstrr::server::ToProto(a, out->add_relations());  // not this file's ToProto of an entity
+  }
+  *out->mutable_record_time() = ::qstrr::server::ToProto(done->record_time);
+  return grpc::Status::OK;
+}
+
 grpc::Status EntityService::UpdateEntity(grpc::ServerContext*, const v1::UpdateEntityRequest* r,
                                          v1::Entity* out) {
   if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;

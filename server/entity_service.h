@@ -25,6 +25,8 @@ class EntityService final : public v1::EntityService::Service {
   // All or nothing in one transaction; errors name the entity by its index (entities[i].field).
   grpc::Status CreateEntities(grpc::ServerContext*, const v1::CreateEntitiesRequest*,
                               v1::CreateEntitiesResponse*) override;
+  grpc::Status ApplyChanges(grpc::ServerContext*, const v1::ApplyChangesRequest*,
+                            v1::ApplyChangesResponse*) override;
   grpc::Status UpdateEntity(grpc::ServerContext*, const v1::UpdateEntityRequest*,
                             v1::Entity*) override;
   grpc::Status DeleteEntity(grpc::ServerContext*, const v1::DeleteEntityRequest*,

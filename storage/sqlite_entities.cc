@@ -16,6 +16,7 @@ namespace qstrr::storage {
 using ontology::Entity;
 using ontology::EntityVersion;
 using ontology::FormatTime;
+using ontology::RelationAssertion;
 using ontology::kTimeMax;
 using ontology::TimeNs;
 
@@ -349,6 +350,96 @@ absl::StatusOr<EntityVersion> SqliteStore::DeleteEntity(const std::string& id, T
   });
   if (!s.ok()) return s;
   return tombstone;
+}
+
+namespace {
+
+// Prefixes a status with the place of the change it comes from ("entities[3]: ").
+absl::Status At(absl::string_view list, std::size_t i, const absl::Status& s) {
+  return absl::Status(s.code(), absl::StrCat(list, "[", i, "]: ", s.message()));
+}
+
+absl::Status CheckExpectedVersion(const EntityVersion& written, int64_t expected) {
+  const int64_t newest = written.record.version - 1;  // the one the change was appended to
+  if (expected == 0 || expected == newest) return absl::OkStatus();
+  return absl::AbortedError(absl::StrCat(
+      "entity '", written.entity.id, "' is at version ", newest, ", not ", expected,
+      " as the change expects: it changed since it was read (read it again)"));
+}
+
+// One entity change of a ChangeSet, within its transaction.
+absl::StatusOr<EntityVersion> ApplyEntityChange(Connection& db, const ontology::EntityChange& c,
+                                                TimeNs valid_from, TimeNs record_time) {
+  using Kind = ontology::EntityChange::Kind;
+  if (c.kind == Kind::kCreate) {
+    return internal::InsertEntity(db, c.entity, valid_from, record_time);
+  }
+  auto written = internal::AppendVersion(
+      db, c.entity.id, valid_from, record_time, [&](EntityVersion& v) -> absl::Status {
+        if (c.kind == Kind::kDelete) {
+          v.deleted = true;
+          return absl::OkStatus();
+        }
+        if (c.entity.building_id != v.entity.building_id) {
+          return absl::InvalidArgumentError(absl::StrCat(
+              "entity.building_id: entity '", c.entity.id, "' belongs to ",
+              v.entity.building_id.empty() ? std::string("the default building")
+                                           : absl::StrCat("building '", v.entity.building_id, "'"),
+              ", not '", c.entity.building_id, "' (the building is fixed at creation)"));
+        }
+        v.entity = c.entity;
+        return absl::OkStatus();
+      });
+  if (!written.ok()) return written.status();
+  if (auto s = CheckExpectedVersion(*written, c.expected_version); !s.ok()) return s;
+  return written;
+}
+
+}  // namespace
+
+absl::StatusOr<ontology::ChangeSetResult> SqliteStore::ApplyChanges(
+    const ontology::ChangeSet& changes) {
+  using Kind = ontology::EntityChange::Kind;
+  ontology::ChangeSetResult out;
+  absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {
+    out = {};
+    out.record_time = record_time;
+    for (std::size_t i = 0; i < changes.retractions.size(); ++i) {
+      if (auto r = internal::Retract(db, changes.retractions[i], record_time); !r.ok()) {
+        return At("retractions", i, r);
+      }
+    }
+    for (std::size_t i = 0; i < changes.entities.size(); ++i) {
+      auto v = ApplyEntityChange(db, changes.entities[i], changes.valid_from, record_time);
+      if (!v.ok()) return At("entities", i, v.status());
+      out.entities.push_back(*std::move(v));
+    }
+    // Buildings are checked once all are in: a set may hold a building and its contents.
+    for (std::size_t i = 0; i < out.entities.size(); ++i) {
+      if (auto r = internal::CheckBuilding(db, out.entities[i]); !r.ok()) {
+        return At("entities", i, r);
+      }
+    }
+    for (std::size_t i = 0; i < changes.relations.size(); ++i) {
+      RelationAssertion asserted;
+      if (auto r = internal::InsertAssertion(db, changes.relations[i], record_time, &asserted);
+          !r.ok()) {
+        return At("relations", i, r);
+      }
+      out.relations.push_back(std::move(asserted));
+    }
+    for (std::size_t i = 0; i < out.entities.size(); ++i) {
+      if (changes.entities[i].kind != Kind::kDelete) continue;
+      const EntityVersion& tombstone = out.entities[i];
+      if (auto r = CheckNoMembers(db, tombstone.entity.id); !r.ok()) return At("entities", i, r);
+      if (auto r = CheckNothingAfter(db, tombstone.entity.id, tombstone.valid_from); !r.ok()) {
+        return At("entities", i, r);
+      }
+    }
+    return absl::OkStatus();
+  });
+  if (!s.ok()) return s;
+  return out;
 }
 
 absl::StatusOr<EntityVersion> SqliteStore::GetEntity(const std::string& id, TimeNs valid_time,

@@ -43,6 +43,9 @@ absl::Status CheckBuilding(Connection& db, const ontology::EntityVersion& v);
 // assertion as recorded.
 absl::Status InsertAssertion(Connection& db, const ontology::RelationAssertion& a,
                              ontology::TimeNs record_time, ontology::RelationAssertion* out);
+// Retracts assertion `id` within the caller's write transaction (sqlite_relations.cc):
+// NOT_FOUND for an unknown id, FAILED_PRECONDITION for one retracted already.
+absl::Status Retract(Connection& db, const std::string& id, ontology::TimeNs record_time);
 // Appends the version `change` makes of the one holding at `valid_from` (kTimeMax: the record
 // time), within the caller's write transaction.
 absl::StatusOr<ontology::EntityVersion> AppendVersion(

@@ -10,7 +10,6 @@ namespace qstrr::storage {
 using ontology::FormatTime;
 using ontology::kTimeMax;
 using ontology::RelationAssertion;
-using ontology::Entity;
 using ontology::TimeNs;
 
 namespace internal {
@@ -110,62 +109,37 @@ absl::StatusOr<RelationAssertion> SqliteStore::AssertRelation(
   return out;
 }
 
-absl::StatusOr<ontology::EntitiesAndRelations> SqliteStore::CreateEntitiesAndRelations(
-    const std::vector<Entity>& entities, TimeNs valid_from,
-    const std::vector<RelationAssertion>& relations) {
-  ontology::EntitiesAndRelations out;
-  absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {
-    out = {};
-    for (std::size_t i = 0; i < entities.size(); ++i) {
-      auto created = internal::InsertEntity(db, entities[i], valid_from, record_time);
-      if (!created.ok()) {
-        return absl::Status(created.status().code(),
-                            absl::StrCat("entities[", i, "]: ", created.status().message()));
-      }
-      out.entities.push_back(*std::move(created));
-    }
-    // Buildings are checked once all are in: a batch may hold a building and its contents.
-    for (std::size_t i = 0; i < out.entities.size(); ++i) {
-      if (auto r = internal::CheckBuilding(db, out.entities[i]); !r.ok()) {
-        return absl::Status(r.code(), absl::StrCat("entities[", i, "]: ", r.message()));
-      }
-    }
-    for (std::size_t i = 0; i < relations.size(); ++i) {
-      RelationAssertion asserted;
-      if (auto r = internal::InsertAssertion(db, relations[i], record_time, &asserted); !r.ok()) {
-        return absl::Status(r.code(), absl::StrCat("relations[", i, "]: ", r.message()));
-      }
-      out.relations.push_back(std::move(asserted));
-    }
-    return absl::OkStatus();
-  });
-  if (!s.ok()) return s;
-  return out;
+namespace internal {
+
+absl::Status Retract(Connection& db, const std::string& id, TimeNs record_time) {
+  auto find = db.Prepare(
+      "SELECT a.key, r.record_time FROM relation_assertions a "
+      "LEFT JOIN relation_retractions r ON r.assertion_key = a.key WHERE a.id = ?1");
+  if (!find.ok()) return find.status();
+  (*find)->Bind(1, id);
+  auto row = (*find)->Step();
+  if (!row.ok()) return row.status();
+  if (!*row) {
+    return absl::NotFoundError(absl::StrCat("relation assertion '", id, "' does not exist"));
+  }
+  if (!(*find)->IsNull(1)) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "relation assertion '", id, "' was already retracted at ", FormatTime((*find)->Int(1))));
+  }
+  int64_t key = (*find)->Int(0);
+  auto insert =
+      db.Prepare("INSERT INTO relation_retractions(assertion_key, record_time) VALUES (?1, ?2)");
+  if (!insert.ok()) return insert.status();
+  return (*insert)->Bind(1, key).Bind(2, record_time).Run();
 }
+
+}  // namespace internal
 
 absl::StatusOr<TimeNs> SqliteStore::RetractRelation(const std::string& id) {
   TimeNs retracted = 0;
   absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {
-    auto find = db.Prepare(
-        "SELECT a.key, r.record_time FROM relation_assertions a "
-        "LEFT JOIN relation_retractions r ON r.assertion_key = a.key WHERE a.id = ?1");
-    if (!find.ok()) return find.status();
-    (*find)->Bind(1, id);
-    auto row = (*find)->Step();
-    if (!row.ok()) return row.status();
-    if (!*row) {
-      return absl::NotFoundError(absl::StrCat("relation assertion '", id, "' does not exist"));
-    }
-    if (!(*find)->IsNull(1)) {
-      return absl::FailedPreconditionError(absl::StrCat(
-          "relation assertion '", id, "' was already retracted at ", FormatTime((*find)->Int(1))));
-    }
-    int64_t key = (*find)->Int(0);
-    auto insert =
-        db.Prepare("INSERT INTO relation_retractions(assertion_key, record_time) VALUES (?1, ?2)");
-    if (!insert.ok()) return insert.status();
     retracted = record_time;
-    return (*insert)->Bind(1, key).Bind(2, record_time).Run();
+    return internal::Retract(db, id, record_time);
   });
   if (!s.ok()) return s;
   return retracted;

@@ -97,9 +97,8 @@ class SqliteStore final : public ontology::Store {
   absl::StatusOr<ontology::RelationAssertion> AssertRelation(
       const ontology::RelationAssertion& assertion,
       const ontology::DerivedFacts& derived) override;
-  absl::StatusOr<ontology::EntitiesAndRelations> CreateEntitiesAndRelations(
-      const std::vector<ontology::Entity>& entities, ontology::TimeNs valid_from,
-      const std::vector<ontology::RelationAssertion>& relations) override;
+  absl::StatusOr<ontology::ChangeSetResult> ApplyChanges(
+      const ontology::ChangeSet& changes) override;
   absl::StatusOr<ontology::TimeNs> RetractRelation(const std::string& id) override;
   absl::StatusOr<ontology::RelationPage> ListRelations(
       const ontology::RelationQuery& query) override;

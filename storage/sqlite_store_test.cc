@@ -45,6 +45,16 @@ class SqliteStoreTest : public ::testing::Test {
     ASSERT_TRUE(store.ok()) << store.status();
     store_ = *std::move(store);
   }
+  // A ChangeSet creating `entities` from `valid_from` and asserting `relations`.
+  absl::StatusOr<ontology::ChangeSetResult> Create(const std::vector<Entity>& entities,
+                                                   TimeNs valid_from,
+                                                   const std::vector<RelationAssertion>& relations) {
+    ontology::ChangeSet set;
+    set.valid_from = valid_from;
+    for (const Entity& e : entities) set.entities.push_back({ontology::EntityChange::Kind::kCreate, e});
+    set.relations = relations;
+    return store_->ApplyChanges(set);
+  }
   static Entity MakeEntity(const std::string& id, const std::string& concept_name = "Chair") {
     Entity e;
     e.id = id;
@@ -424,12 +434,12 @@ TEST_F(SqliteStoreTest, EntitiesBelongToBuildingsThatExist) {
 TEST_F(SqliteStoreTest, ABatchMayHoldABuildingAfterItsContents) {
   Entity hall = MakeEntity("hall", "Room");
   hall.building_id = "museum";
-  auto done = store_->CreateEntitiesAndRelations({hall, MakeEntity("museum", "Building")}, 100,
+  auto done = Create({hall, MakeEntity("museum", "Building")}, 100,
                                                  {});
   ASSERT_TRUE(done.ok()) << done.status();
   Entity lost = MakeEntity("attic", "Room");
   lost.building_id = "nowhere";
-  auto refused = store_->CreateEntitiesAndRelations({MakeEntity("cellar", "Room"), lost}, 100, {});
+  auto refused = Create({MakeEntity("cellar", "Room"), lost}, 100, {});
   EXPECT_EQ(refused.status().code(), absl::StatusCode::kNotFound);
   EXPECT_THAT(refused.status().message(), HasSubstr("entities[1]"));
   EXPECT_EQ(store_->GetEntity("cellar", kTimeMax, {}).status().code(),
@@ -529,19 +539,19 @@ TEST_F(SqliteStoreTest, EntitiesAndRelationsAreCreatedTogetherOrNotAtAll) {
   bad.id = "table-in-nowhere";
   bad.subject_id = "table";
   bad.object_id = "nowhere";
-  auto refused = store_->CreateEntitiesAndRelations({MakeEntity("chair"), MakeEntity("table")},
+  auto refused = Create({MakeEntity("chair"), MakeEntity("table")},
                                                     10, {in_room, bad});
   EXPECT_EQ(refused.status().code(), absl::StatusCode::kNotFound);
   EXPECT_THAT(refused.status().message(), ::testing::HasSubstr("relations[1]: object"));
   EXPECT_EQ(store_->GetEntity("chair", kTimeMax, {}).status().code(),
             absl::StatusCode::kNotFound);
   // A used id: the second entity is refused, the first is not written either.
-  refused = store_->CreateEntitiesAndRelations({MakeEntity("chair"), MakeEntity("room")}, 10, {});
+  refused = Create({MakeEntity("chair"), MakeEntity("room")}, 10, {});
   EXPECT_EQ(refused.status().code(), absl::StatusCode::kAlreadyExists);
   EXPECT_THAT(refused.status().message(), ::testing::HasSubstr("entities[1]"));
   EXPECT_FALSE(store_->GetEntity("chair", kTimeMax, {}).ok());
 
-  auto done = store_->CreateEntitiesAndRelations({MakeEntity("chair"), MakeEntity("table")}, 10,
+  auto done = Create({MakeEntity("chair"), MakeEntity("table")}, 10,
                                                  {in_room});
   ASSERT_TRUE(done.ok()) << done.status();
   ASSERT_EQ(done->entities.size(), 2u);
@@ -551,6 +561,84 @@ TEST_F(SqliteStoreTest, EntitiesAndRelationsAreCreatedTogetherOrNotAtAll) {
   ontology::RelationQuery q;
   q.entity_id = "room";
   EXPECT_EQ(store_->ListRelations(q)->assertions.size(), 1u);
+}
+
+TEST_F(SqliteStoreTest, AChangeSetUpdatesDeletesAndEndsRelationsInOneTransaction) {
+  using Kind = ontology::EntityChange::Kind;
+  ASSERT_TRUE(Create({MakeEntity("room", "Room"), MakeEntity("chair"), MakeEntity("lamp")}, 10,
+                     {})
+                  .ok());
+  RelationAssertion lamp_in_room;
+  lamp_in_room.id = "lamp-in-room";
+  lamp_in_room.subject_id = "lamp";
+  lamp_in_room.relation = "NTPP";
+  lamp_in_room.object_id = "room";
+  lamp_in_room.valid = {10, std::nullopt};
+  auto asserted = store_->AssertRelation(lamp_in_room, {});
+  ASSERT_TRUE(asserted.ok()) << asserted.status();
+  const TimeNs before = asserted->record.record_time;
+
+  // At 50: the chair relabelled, the lamp gone and its relation ended then, a table new.
+  ontology::ChangeSet set;
+  set.valid_from = 50;
+  Entity chair = MakeEntity("chair");
+  chair.label = "an armchair";
+  set.entities.push_back({Kind::kUpdate, chair, 1});
+  set.entities.push_back({Kind::kDelete, MakeEntity("lamp"), 1});
+  set.entities.push_back({Kind::kCreate, MakeEntity("table")});
+  set.retractions = {"lamp-in-room"};
+  RelationAssertion ended = lamp_in_room;
+  ended.id = "lamp-in-room-2";
+  ended.valid.end = 50;
+  set.relations = {ended};
+
+  // A version expected that is not the newest: ABORTED, nothing written.
+  ontology::ChangeSet stale = set;
+  stale.entities[0].expected_version = 2;
+  auto refused = store_->ApplyChanges(stale);
+  EXPECT_EQ(refused.status().code(), absl::StatusCode::kAborted);
+  EXPECT_THAT(refused.status().message(), HasSubstr("entities[0]: entity 'chair' is at version 1"));
+  // A relation asserted past the lamp's deletion: refused, nothing written.
+  ontology::ChangeSet late = set;
+  late.relations[0].valid = {60, std::nullopt};
+  refused = store_->ApplyChanges(late);
+  EXPECT_EQ(refused.status().code(), absl::StatusCode::kFailedPrecondition) << refused.status();
+  EXPECT_THAT(refused.status().message(), HasSubstr("relations[0]: subject 'lamp' was deleted"));
+  // Moving to another building is not an update.
+  ontology::ChangeSet moved = set;
+  moved.entities[0].entity.building_id = "elsewhere";
+  refused = store_->ApplyChanges(moved);
+  EXPECT_EQ(refused.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(refused.status().message(), HasSubstr("fixed at creation"));
+  // A retraction of an unknown assertion names its place.
+  ontology::ChangeSet unknown = set;
+  unknown.retractions.push_back("no-such");
+  refused = store_->ApplyChanges(unknown);
+  EXPECT_EQ(refused.status().code(), absl::StatusCode::kNotFound);
+  EXPECT_THAT(refused.status().message(), HasSubstr("retractions[1]: "));
+  EXPECT_EQ(store_->GetEntity("chair", kTimeMax, {})->record.version, 1);
+  EXPECT_FALSE(store_->GetEntity("table", kTimeMax, {}).ok());
+
+  auto done = store_->ApplyChanges(set);
+  ASSERT_TRUE(done.ok()) << done.status();
+  ASSERT_EQ(done->entities.size(), 3u);
+  EXPECT_EQ(done->entities[0].record.version, 2);
+  EXPECT_TRUE(done->entities[1].deleted);
+  EXPECT_EQ(done->entities[2].entity.id, "table");
+  EXPECT_EQ(store_->GetEntity("chair", 60, {})->entity.label, "an armchair");
+  EXPECT_EQ(store_->GetEntity("chair", 40, {})->entity.label, "a Chair");  // the design before
+  EXPECT_EQ(store_->GetEntity("lamp", 60, {}).status().code(), absl::StatusCode::kNotFound);
+  EXPECT_TRUE(store_->GetEntity("lamp", 40, {}).ok());
+  ontology::RelationQuery q;
+  q.entity_id = "room";
+  auto now = store_->ListRelations(q);
+  ASSERT_EQ(now->assertions.size(), 1u);
+  EXPECT_EQ(now->assertions[0].valid.end, 50);
+  q.read.as_of = before;  // as recorded before the change set: the open one
+  auto then = store_->ListRelations(q);
+  ASSERT_EQ(then->assertions.size(), 1u);
+  EXPECT_EQ(then->assertions[0].id, "lamp-in-room");
+  EXPECT_FALSE(then->assertions[0].valid.end.has_value());
 }
 
 TEST_F(SqliteStoreTest, RelationsAssertRetractAndAsOf) {

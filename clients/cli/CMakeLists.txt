@@ -63,7 +63,7 @@ target_include_directories(qstrr_cli PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qstrr_cli
   PUBLIC qstrr_proto gRPC::grpc++ protobuf::libprotobuf absl::status absl::statusor
          absl::strings absl::time
-  PRIVATE qstrr_cli_health_proto qstrr_geometry qstrr_reasoner qstrr_bim_import absl::str_format
+  PRIVATE qstrr_cli_health_proto qstrr_convert qstrr_geometry qstrr_reasoner qstrr_bim_import absl::str_format
           Threads::Threads
           ZLIB::ZLIB)
 

@@ -1,6 +1,7 @@
 // qstrr import ifc: a building from an IFC file (bim/). The file is read here, in the client,
-// never in qstrrd (a malformed or hostile file cannot take the service down); the building goes
-// to the server as one CreateEntities with its relations: one transaction, all or nothing.
+// never in qstrrd (a malformed or hostile file cannot take the service down); a new building goes
+// to the server as one CreateEntities with its relations, a revision of a stored one as one
+// ApplyChanges holding what changed (bim/revision.h): one transaction, all or nothing.
 #include <iostream>
 #include <string>
 #include <variant>
@@ -10,33 +11,19 @@
 #include "absl/time/clock.h"
 #include "bim/import_plan.h"
 #include "bim/read_ifc.h"
+#include "bim/revision.h"
 #include "clients/cli/command.h"
 #include "clients/cli/import_request.h"
 #include "clients/cli/output.h"
 #include "clients/cli/values.h"
 #include "qstrr/v1/entity.grpc.pb.h"
+#include "qstrr/v1/relation.grpc.pb.h"
+#include "server/convert.h"
 
 namespace qstrr::cli {
 namespace {
 
 constexpr int kMaxEntities = 10'000;  // CreateEntities' limit
-
-void ToProto(const ontology::Shape& shape, v1::Shape* out) {
-  if (const auto* m = std::get_if<ontology::MeshShape>(&shape)) {
-    out->mutable_mesh()->mutable_vertices_f64()->Add(m->vertices.begin(), m->vertices.end());
-    out->mutable_mesh()->mutable_indices()->Add(m->indices.begin(), m->indices.end());
-  } else if (const auto* h = std::get_if<ontology::ConvexHullShape>(&shape)) {
-    out->mutable_convex_hull()->mutable_points()->Add(h->points.begin(), h->points.end());
-  } else if (const auto* b = std::get_if<ontology::BoxShape>(&shape)) {
-    v1::Box* box = out->mutable_box();
-    box->mutable_min()->set_x(b->min.x);
-    box->mutable_min()->set_y(b->min.y);
-    box->mutable_min()->set_z(b->min.z);
-    box->mutable_max()->set_x(b->max.x);
-    box->mutable_max()->set_y(b->max.y);
-    box->mutable_max()->set_z(b->max.z);
-  }
-}
 
 void PrintReport(const std::string& path, const bim::IfcModel& model,
                  const bim::ImportReport& report, std::ostream& out) {
@@ -68,6 +55,185 @@ void PrintReport(const std::string& path, const bim::IfcModel& model,
   }
 }
 
+// An imported entity as a request carries it.
+void EntityToProto(const ontology::Entity& e, v1::Entity* out) {
+  out->set_id(e.id);
+  out->set_concept_name(e.concept_name);
+  out->set_label(e.label);
+  out->set_building_id(e.building_id);
+  server::ToProto(e.attributes, out->mutable_attributes());
+  if (!std::holds_alternative<std::monostate>(e.shape)) {
+    server::ToProto(e.shape, out->mutable_shape());
+  }
+}
+
+// An assertion of `a`'s subject, relation, object and source over [begin, end), for a request
+// (no id: the server gives one).
+void RelationToProto(ontology::RelationAssertion a, ontology::TimeNs begin,
+                     std::optional<ontology::TimeNs> end, v1::RelationAssertion* out) {
+  a.id.clear();
+  a.valid = {begin, end};
+  server::ToProto(a, out);
+  out->clear_record();
+}
+
+// The building as stored: its members' newest versions (with shapes) and its relations.
+absl::StatusOr<bim::StoredBuilding> ReadStored(Context& ctx, const std::string& building,
+                                               grpc::Status* rpc) {
+  bim::StoredBuilding stored;
+  auto entities = v1::EntityService::NewStub(ctx.channel());
+  std::string token;
+  do {
+    v1::ListEntitiesRequest req;
+    req.set_building_id(building);
+    req.set_page_size(1000);
+    req.set_page_token(token);
+    v1::ListEntitiesResponse page;
+    *rpc = Call(ctx, *entities, &v1::EntityService::Stub::ListEntities, req, &page);
+    if (!rpc->ok()) return absl::UnavailableError("ListEntities");
+    for (const v1::Entity& e : page.entities()) {
+      auto entity = server::FromProto(e);
+      auto valid_from = server::FromProto(e.valid_from(), "valid_from");
+      if (!entity.ok()) return entity.status();
+      if (!valid_from.ok()) return valid_from.status();
+      stored.entities.push_back({*std::move(entity), *valid_from, {0, e.record().version()}});
+    }
+    token = page.next_page_token();
+  } while (!token.empty());
+  auto relations = v1::RelationService::NewStub(ctx.channel());
+  do {
+    v1::ListRelationsRequest req;
+    req.set_building_id(building);
+    req.set_page_size(1000);
+    req.set_page_token(token);
+    v1::ListRelationsResponse page;
+    *rpc = Call(ctx, *relations, &v1::RelationService::Stub::ListRelations, req, &page);
+    if (!rpc->ok()) return absl::UnavailableError("ListRelations");
+    for (const v1::RelationAssertion& a : page.assertions()) {
+      auto assertion = server::FromProto(a);
+      if (!assertion.ok()) return assertion.status();
+      stored.relations.push_back(*std::move(assertion));
+    }
+    token = page.next_page_token();
+  } while (!token.empty());
+  return stored;
+}
+
+std::string Describe(const ontology::Entity& e) {
+  return absl::StrCat(e.id, "  ", e.concept_name, " '", e.label, "'");
+}
+
+std::string Describe(const ontology::RelationAssertion& a) {
+  return absl::StrCat(a.subject_id, " ", a.relation, " ", a.object_id);
+}
+
+void PrintRevision(const std::string& building, const google::protobuf::Timestamp& valid_time,
+                   const bim::Revision& r, const bim::StoredBuilding& stored, std::ostream& out) {
+  out << "revision of building " << building << " from " << FormatTimestamp(valid_time) << ": "
+      << r.creates.size() << " created, " << r.updates.size() << " changed, "
+      << r.deletions.size() << " deleted; relations: " << r.asserts.size() << " asserted, "
+      << r.ends.size() << " ended\n";
+  auto before = [&](const std::string& id) -> const ontology::Entity* {
+    for (const auto& v : stored.entities) {
+      if (v.entity.id == id) return &v.entity;
+    }
+    return nullptr;
+  };
+  for (const auto& e : r.creates) out << "  + " << Describe(e) << "\n";
+  for (const auto& u : r.updates) {
+    const ontology::Entity* was = before(u.entity.id);
+    std::vector<std::string> what;
+    for (const std::string& field : u.changed) {
+      if (field == "label" && was != nullptr) {
+        what.push_back(absl::StrCat("label '", was->label, "' -> '", u.entity.label, "'"));
+      } else if (field == "concept_name" && was != nullptr) {
+        what.push_back(absl::StrCat("concept ", was->concept_name, " -> ", u.entity.concept_name));
+      } else {
+        what.push_back(field);
+      }
+    }
+    out << "  ~ " << Describe(u.entity) << ": " << absl::StrJoin(what, ", ") << "\n";
+  }
+  for (const auto& d : r.deletions) {
+    const ontology::Entity* was = before(d.id);
+    out << "  - " << (was != nullptr ? Describe(*was) : d.id) << "\n";
+  }
+  for (const auto& a : r.asserts) out << "  + relation " << Describe(a) << "\n";
+  for (const auto& a : r.ends) out << "  - relation " << Describe(a) << " (" << a.id << ")\n";
+}
+
+// The ApplyChanges request of a revision from `valid_time` on.
+v1::ApplyChangesRequest ToApplyChangesRequest(const bim::Revision& r,
+                                              const google::protobuf::Timestamp& valid_time,
+                                              ontology::TimeNs valid_ns) {
+  v1::ApplyChangesRequest req;
+  *req.mutable_valid_time() = valid_time;
+  for (const auto& e : r.creates) EntityToProto(e, req.add_entities()->mutable_create());
+  for (const auto& u : r.updates) {
+    v1::EntityChange* c = req.add_entities();
+    EntityToProto(u.entity, c->mutable_update());
+    c->set_expected_version(u.expected_version);
+  }
+  for (const auto& d : r.deletions) {
+    v1::EntityChange* c = req.add_entities();
+    c->set_delete_id(d.id);
+    c->set_expected_version(d.expected_version);
+  }
+  for (const auto& a : r.asserts) RelationToProto(a, valid_ns, std::nullopt, req.add_relations());
+  for (const auto& a : r.ends) {
+    req.add_retractions(a.id);
+    if (a.valid.begin >= valid_ns) continue;  // began at the revision: it never held
+    RelationToProto(a, a.valid.begin, valid_ns, req.add_relations());
+  }
+  return req;
+}
+
+int Revise(Context& ctx, const std::string& building, const bim::ImportPlan& plan,
+           const google::protobuf::Timestamp& valid_time, bool dry_run) {
+  auto valid_ns = server::FromProto(valid_time, "--valid-time");
+  if (!valid_ns.ok()) return ctx.UsageError(valid_ns.status());
+  grpc::Status rpc;
+  auto stored = ReadStored(ctx, building, &rpc);
+  if (!rpc.ok()) return ctx.RpcError(rpc);
+  if (!stored.ok()) {
+    std::cerr << "qstrr: the stored building " << building << ": " << stored.status().message()
+              << " (nothing sent)\n";
+    return kExitRpcError;
+  }
+  auto revision = bim::PlanRevision(plan, *stored, building, *valid_ns);
+  if (!revision.ok()) {
+    std::cerr << "qstrr: " << revision.status().message() << " (nothing sent)\n";
+    return kExitRpcError;
+  }
+  if (revision->empty()) {
+    if (ctx.json()) {
+      PrintJson(v1::ApplyChangesResponse(), std::cout);
+    } else {
+      std::cout << "no changes: building " << building << " is as the file describes it\n";
+    }
+    return kExitOk;
+  }
+  if (!ctx.json()) PrintRevision(building, valid_time, *revision, *stored, std::cout);
+  if (dry_run) {
+    if (!ctx.json()) std::cout << "dry run: nothing sent\n";
+    return kExitOk;
+  }
+  const v1::ApplyChangesRequest req = ToApplyChangesRequest(*revision, valid_time, *valid_ns);
+  auto stub = v1::EntityService::NewStub(ctx.channel());
+  v1::ApplyChangesResponse resp;
+  if (auto s = Call(ctx, *stub, &v1::EntityService::Stub::ApplyChanges, req, &resp); !s.ok()) {
+    return ctx.RpcError(s);
+  }
+  if (ctx.json()) {
+    PrintJson(resp, std::cout);
+  } else {
+    std::cout << "revised building " << building << ": " << resp.entities_size()
+              << " entity versions and " << resp.relations_size() << " relation assertions written"
+              << " at " << FormatTimestamp(resp.record_time()) << "\n";
+  }
+  return kExitOk;
+}
+
 int RunImportIfc(Context& ctx, const ParsedArgs& args) {
   ArgReader r(&args);
   const std::string path = r.Positional(0);
@@ -92,17 +258,38 @@ int RunImportIfc(Context& ctx, const ParsedArgs& args) {
               << ") (nothing sent)\n";
     return kExitUsage;
   }
-  if (dry_run) {
-    if (!ctx.json()) std::cout << "dry run: nothing sent\n";
-    return kExitOk;
-  }
   if (!valid_time) {
     auto now = ToTimestamp(absl::Now());
     if (!now.ok()) return ctx.UsageError(now.status());
     valid_time = *now;
   }
-  const v1::CreateEntitiesRequest req = ToCreateEntitiesRequest(*plan, *valid_time);
+  // A building stored already is revised; a new one created.
   auto stub = v1::EntityService::NewStub(ctx.channel());
+  v1::GetEntityRequest get;
+  get.set_id(building);
+  v1::Entity stored_building;
+  grpc::Status found = Call(ctx, *stub, &v1::EntityService::Stub::GetEntity, get, &stored_building);
+  if (found.ok()) return Revise(ctx, building, *plan, *valid_time, dry_run);
+  if (found.error_code() != grpc::StatusCode::NOT_FOUND) {
+    if (dry_run && found.error_code() == grpc::StatusCode::UNAVAILABLE) {
+      if (!ctx.json()) {
+        std::cout << "dry run: qstrrd at " << ctx.server()
+                  << " is not reachable, so what the file changes in a stored building is not "
+                     "shown; nothing sent\n";
+      }
+      return kExitOk;
+    }
+    return ctx.RpcError(found);
+  }
+  if (dry_run) {
+    if (!ctx.json()) {
+      std::cout << "dry run: building " << building << " is new; " << plan->entities.size()
+                << " entities and " << plan->relations.size()
+                << " relations would be created; nothing sent\n";
+    }
+    return kExitOk;
+  }
+  const v1::CreateEntitiesRequest req = ToCreateEntitiesRequest(*plan, *valid_time);
   v1::CreateEntitiesResponse resp;
   if (auto s = Call(ctx, *stub, &v1::EntityService::Stub::CreateEntities, req, &resp); !s.ok()) {
     return ctx.RpcError(s);
@@ -122,21 +309,11 @@ v1::CreateEntitiesRequest ToCreateEntitiesRequest(const bim::ImportPlan& plan,
                                                   const google::protobuf::Timestamp& valid_time) {
   v1::CreateEntitiesRequest req;
   *req.mutable_valid_time() = valid_time;
-  for (const ontology::Entity& e : plan.entities) {
-    v1::Entity* out = req.add_entities();
-    out->set_id(e.id);
-    out->set_concept_name(e.concept_name);
-    out->set_label(e.label);
-    out->set_building_id(e.building_id);
-    if (!std::holds_alternative<std::monostate>(e.shape)) ToProto(e.shape, out->mutable_shape());
-  }
+  // valid_time is a checked one (ArgReader::Time, ToTimestamp), so begin holds a value.
+  const auto begin = server::FromProto(valid_time, "valid_time");
+  for (const ontology::Entity& e : plan.entities) EntityToProto(e, req.add_entities());
   for (const ontology::RelationAssertion& a : plan.relations) {
-    v1::RelationAssertion* out = req.add_relations();
-    out->set_subject_id(a.subject_id);
-    out->set_relation(a.relation);
-    out->set_object_id(a.object_id);
-    out->set_source(a.source);
-    *out->mutable_valid()->mutable_begin() = valid_time;
+    RelationToProto(a, begin.value_or(0), std::nullopt, req.add_relations());
   }
   return req;
 }
@@ -145,14 +322,16 @@ std::vector<CommandSpec> ImportCommands() {
   return {
       {"import", "ifc", "FILE", 1, 1,
        {{"--building", "ID", "the id of the Building the file becomes", true},
-        {"--valid-time", "T", "when it began to exist (default: now)"},
-        {"--dry-run", "", "read the file and print what would be imported; send nothing"}},
-       "import a building from an IFC file (IFC2X3 or IFC4), all or nothing",
-       "The file is read by the client (IFC++), and the building sent as one CreateEntities with "
-       "its relations: one transaction. Prints what was read and imported: the entities by "
-       "concept, the IFC classes left out, the elements that got the convex hull of their points "
-       "(open shells) and the space boundaries whose shapes are not EC. docs/bim.md has the "
-       "mapping.",
+        {"--valid-time", "T", "when it, or the revision, began to hold (default: now)"},
+        {"--dry-run", "", "print what would be imported or changed; send nothing"}},
+       "import a building from an IFC file (IFC2X3 or IFC4), or a revision of it, all or nothing",
+       "The file is read by the client (IFC++). A new building is sent as one CreateEntities with "
+       "its relations; for a building stored already, only what changed is sent, as one "
+       "ApplyChanges (entities matched by GlobalId: new versions from --valid-time, deletions, "
+       "relations asserted and ended), and the changes are printed; the same file twice changes "
+       "nothing. Either is one transaction. Prints what was read: the entities by concept, the "
+       "IFC classes left out, the elements that got the convex hull of their points (open "
+       "shells) and the space boundaries whose shapes are not EC. docs/bim.md has the mapping.",
        RunImportIfc},
   };
 }

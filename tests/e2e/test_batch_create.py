@@ -169,3 +169,60 @@ def test_entity_import_errors_name_the_line(cli, kb, tmp_path):
     assert all_ids(kb) == ["a", "b"]
     p = cli.run("entity", "import", str(tmp_path / "missing.jsonl"), rc=2)
     assert "cannot open" in p.stderr
+
+
+def test_apply_changes_revises_a_design_in_one_transaction(kb):
+    kb.create_entity("Building", id="depot", valid_time=at(0))
+    kb.create_entities([
+        {"concept": "Room", "id": "store", "building": "depot",
+         "shape": qstrr.box((0, 0, 0), (10, 10, 3))},
+        {"concept": "Chair", "id": "stool", "label": "stool", "building": "depot"},
+        {"concept": "Chair", "id": "bench", "building": "depot"},
+    ], valid_time=at(0))
+    old = kb.assert_relation("bench", "P", "store", begin=at(0), source="plan")
+
+    def revision(stool_version=1, store_building="depot"):
+        return dict(
+            update=[{"concept": "Chair", "id": "stool", "label": "tall stool", "building": "depot",
+                     "expected_version": stool_version},
+                    {"concept": "Room", "id": "store", "building": store_building,
+                     "shape": qstrr.box((0, 0, 0), (12, 10, 3))}],
+            create=[{"concept": "Chair", "id": "crate", "building": "depot"}],
+            delete=[("bench", 1)],
+            retract=[old.id],
+            relations=[{"subject": "bench", "relation": "P", "object": "store", "begin": at(0),
+                        "end": at(60), "source": "plan"},
+                       {"subject": "crate", "relation": "P", "object": "store", "begin": at(60)}],
+            valid_time=at(60))
+
+    # Refused whole, each naming the change: a stale version, a building changed, an unknown
+    # retraction, an update of an entity that does not exist.
+    message = raises(C.ABORTED, kb.apply_changes, **revision(stool_version=7))
+    assert "entities[1]" in message and "'stool' is at version 1, not 7" in message, message
+    message = raises(C.INVALID_ARGUMENT, kb.apply_changes, **revision(store_building="other"))
+    assert "entities[2].building_id" in message and "fixed at creation" in message, message
+    bad = revision()
+    bad["retract"] = [old.id, "no-such"]
+    message = raises(C.NOT_FOUND, kb.apply_changes, **bad)
+    assert message.startswith("retractions[1]: "), message
+    bad = revision()
+    bad["update"][0]["id"] = "ghost"
+    message = raises(C.NOT_FOUND, kb.apply_changes, **bad)
+    assert "entities[1]" in message and "ghost" in message, message
+    assert kb.get_entity("stool").label == "stool"
+    assert all_ids(kb) == ["bench", "depot", "stool", "store"]
+    assert [r.id for r in kb.relations(entity="bench")] == [old.id]
+
+    entities, relations = kb.apply_changes(**revision())
+    assert [(e.id, e.deleted) for e in entities] == [
+        ("crate", False), ("stool", False), ("store", False), ("bench", True)]
+    assert entities[1].version == 2 and len(relations) == 2
+    assert kb.get_entity("stool", at=at(30)).label == "stool"
+    assert kb.get_entity("stool", at=at(90)).label == "tall stool"
+    raises(C.NOT_FOUND, kb.get_entity, "bench", at=at(90))
+    ended = list(kb.relations(entity="bench"))
+    assert len(ended) == 1 and ended[0].end == at(60).replace(tzinfo=datetime.timezone.utc), ended
+    then = list(kb.relations(entity="bench", as_of=old.record_time))  # as recorded before
+    assert [(r.id, r.end) for r in then] == [(old.id, None)], then
+    with pytest.raises(TypeError, match="update\\[0\\] has no id"):
+        kb.apply_changes(update=[{"concept": "Chair"}])

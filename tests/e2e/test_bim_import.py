@@ -2,6 +2,7 @@
 the client and created in qstrrd as one building, all or nothing (issue 14)."""
 
 import datetime
+import re
 
 import pytest
 
@@ -58,14 +59,85 @@ def test_the_house_is_imported_as_one_building(cli, kb):
 
 def test_an_import_is_all_or_nothing_and_a_dry_run_sends_nothing(cli, kb):
     out = cli.out("import", "ifc", HOUSE, "--building", "fzk-haus", "--dry-run")
-    assert "dry run: nothing sent" in out
+    assert "dry run: building fzk-haus is new; 117 entities and 193 relations would be " \
+        "created; nothing sent" in out, out
     assert "convex hulls instead of meshes" in out and "open shell" in out
     assert list(kb.list_entities(building="fzk-haus")) == []
-    cli.run("import", "ifc", HOUSE, "--building", "fzk-haus")
-    # The same building again: refused whole (revisions are a later step), nothing added.
+    # One of the house's ids taken already: the whole import is refused, the Building too.
+    kb.create_entity("Chair", id="fzk-haus:2pk5.TMeTAfP.Cf.5S2PfR")
     err = cli.error("import", "ifc", HOUSE, "--building", "fzk-haus")
-    assert "ALREADY_EXISTS" in err
-    assert len(list(kb.list_entities(building="fzk-haus", without_shapes=True))) == 117
+    assert "ALREADY_EXISTS" in err and "fzk-haus:2pk5.TMeTAfP.Cf.5S2PfR" in err, err
+    assert list(kb.list_entities(building="fzk-haus")) == []
+    with pytest.raises(qstrr.QstrrError):
+        kb.get_entity("fzk-haus")
+
+
+def _revised_house(tmp_path):
+    """The house with the living room renamed, a kitchen cabinet moved 20 cm along x and another
+    taken out (with the references to it)."""
+    text = open(HOUSE, encoding="latin-1").read()
+    renamed = text.replace("#199855,#199844,'Wohnen',", "#199855,#199844,'Wohnzimmer',")
+    moved = renamed.replace("#32177= IFCCARTESIANPOINT((0.86952141,-3.1944967,0.));",
+                            "#32177= IFCCARTESIANPOINT((1.06952141,-3.1944967,0.));")
+    lines = [line for line in moved.splitlines()
+             if not line.startswith(("#26790= ", "#26822= "))]
+    out = re.sub(r"#26790,|,#26790(?=\))", "", "\n".join(lines))
+    assert not re.search(r"#26790\b", out) and renamed != text and moved != renamed
+    path = tmp_path / "haus-revised.ifc"
+    path.write_text(out + "\n", encoding="latin-1")
+    return str(path)
+
+
+def test_a_revision_writes_only_what_changed_and_the_design_before_stays_readable(
+        cli, kb, tmp_path):
+    t1, t2, t3 = "2026-05-01T08:00:00Z", "2026-06-01T08:00:00Z", "2026-07-01T08:00:00Z"
+    june, july = (datetime.datetime(2026, m, 1, 8, tzinfo=datetime.timezone.utc) for m in (6, 7))
+    cli.run("import", "ifc", HOUSE, "--building", "fzk-haus", "--valid-time", t1)
+    living = "fzk-haus:1LT6zcWS5FfeefomsyGq7a"
+    moved = "fzk-haus:167KXdKof41x8LiwyqdgRN"
+    removed = "fzk-haus:2pk5.TMeTAfP.Cf.5S2PfR"
+    before_shape = kb.get_entity(moved).shape
+
+    # The same file again changes nothing: no version is written.
+    out = cli.out("import", "ifc", HOUSE, "--building", "fzk-haus", "--valid-time", t2)
+    assert "no changes: building fzk-haus is as the file describes it" in out, out
+    assert len(kb.entity_history(living)) == 1
+
+    revised = _revised_house(tmp_path)
+    out = cli.out("import", "ifc", revised, "--building", "fzk-haus", "--valid-time", t3,
+                  "--dry-run")
+    assert "0 created, 2 changed, 1 deleted" in out and "dry run: nothing sent" in out, out
+    assert len(kb.entity_history(living)) == 1
+
+    out = cli.out("import", "ifc", revised, "--building", "fzk-haus", "--valid-time", t3)
+    assert "revision of building fzk-haus from 2026-07-01T08:00:00Z: 0 created, 2 changed, " \
+        "1 deleted" in out, out
+    assert f"~ {living}  Room 'Wohnzimmer': label 'Wohnen' -> 'Wohnzimmer'" in out, out
+    assert f"~ {moved}  Furniture 'Kuechenschra...': shape" in out, out
+    assert f"- {removed}  Furniture 'Kuechenschra...'" in out, out
+    ended = [line for line in out.splitlines() if line.startswith("  - relation ")]
+    assert ended and all(removed in line for line in ended), out
+
+    # From t3 on, the revised design; at t2, the one before.
+    assert kb.get_entity(living, at=july).label == "Wohnzimmer"
+    assert kb.get_entity(living, at=june).label == "Wohnen"
+    assert len(kb.entity_history(living)) == 2
+    assert kb.get_entity(moved, at=june).shape == before_shape
+    assert kb.get_entity(moved, at=july).shape != before_shape
+    assert kb.get_entity(removed, at=june).concept == "Furniture"
+    with pytest.raises(qstrr.QstrrError) as gone:
+        kb.get_entity(removed, at=july)
+    assert gone.value.code.name == "NOT_FOUND"
+    # Its relations held until t3, and hold no more.
+    held = list(kb.relations(entity=removed, begin=june, end=june + datetime.timedelta(days=1)))
+    assert held and all(r.end == july for r in held), held
+    assert list(kb.relations(entity=removed, begin=july)) == []
+    # The revised file again: nothing more.
+    out = cli.out("import", "ifc", revised, "--building", "fzk-haus", "--valid-time", t3)
+    assert "no changes" in out, out
+    # A revision before the design it revises is refused, nothing sent.
+    err = cli.error("import", "ifc", HOUSE, "--building", "fzk-haus", "--valid-time", t2)
+    assert "after the revision's valid time" in err and "nothing sent" in err, err
 
 
 def test_bad_files_and_ids_are_refused_before_anything_is_sent(cli, kb, tmp_path):

@@ -260,6 +260,69 @@ class Client(ReasoningMixin, EventsMixin, MotionMixin, IngestMixin):
         resp = self._call(self.entity_stub.CreateEntities, req, "CreateEntities")
         return [types.Entity.from_proto(e) for e in resp.entities]
 
+    def apply_changes(self, create=(), update=(), delete=(), retract=(), relations=(),
+                      valid_time=None):
+        """A revision of a design in one call and one transaction: all of it, or nothing.
+
+        ``create``: entities as create_entities takes them. ``update``: dicts of
+        create_entity's keywords with the ``id`` (concept, label, shape and attributes all
+        replaced; the building is the entity's, fixed at creation), or Entity messages; a dict
+        may hold ``expected_version``, the version it was computed from (ABORTED when the entity
+        changed since). ``delete``: ids, or (id, expected_version) pairs. ``retract``: relation
+        assertion ids. ``relations``: dicts of assert_relation's keywords. Applied in the order
+        retract, create, update, delete, relations; a relation that stops holding is ended by
+        retracting it and asserting it again with its end. ``valid_time`` is when the entity
+        changes hold from (default: the record time). Returns (entities, relations): the new
+        versions in the order create, update, delete (a deletion's with ``.deleted``), and the
+        asserted Relations. A refusal names the change: ``entities[i]`` (counted in that
+        order), ``retractions[i]``, ``relations[i]``."""
+        req = entity_pb2.ApplyChangesRequest()
+        for what, items in (("create", create), ("update", update)):
+            for i, item in enumerate(items):
+                change = req.entities.add()
+                target = getattr(change, what)
+                if isinstance(item, entity_pb2.Entity):
+                    target.CopyFrom(item)
+                elif isinstance(item, dict):
+                    item = dict(item)
+                    expected = item.pop("expected_version", 0)
+                    if what == "create" and expected:
+                        raise TypeError(f"apply_changes: create[{i}]: a new entity has no "
+                                        "expected_version")
+                    if what == "update" and not item.get("id"):
+                        raise TypeError(f"apply_changes: update[{i}] has no id")
+                    try:
+                        target.CopyFrom(_entity_proto(**item))
+                    except TypeError as e:
+                        raise TypeError(f"apply_changes: {what}[{i}]: {e}") from None
+                    change.expected_version = int(expected)
+                else:
+                    raise TypeError(f"apply_changes: {what}[{i}] is a {type(item).__name__}, "
+                                    "not a dict or a qstrr.v1.Entity")
+        for item in delete:
+            change = req.entities.add()
+            if isinstance(item, str):
+                change.delete_id = item
+            else:
+                change.delete_id, change.expected_version = item[0], int(item[1])
+        req.retractions.extend(retract)
+        for i, item in enumerate(relations):
+            item = dict(item)
+            try:
+                a = req.relations.add(subject_id=item.pop("subject"), relation=item.pop("relation"),
+                                      object_id=item.pop("object"), id=item.pop("id", None) or "",
+                                      source=item.pop("source", None) or "")
+            except KeyError as e:
+                raise TypeError(f"apply_changes: relations[{i}] has no {e}") from None
+            _time.set_time(a.valid, "begin", item.pop("begin", None))
+            _time.set_time(a.valid, "end", item.pop("end", None))
+            if item:
+                raise TypeError(f"apply_changes: relations[{i}]: unknown keys {sorted(item)}")
+        _time.set_time(req, "valid_time", valid_time)
+        resp = self._call(self.entity_stub.ApplyChanges, req, "ApplyChanges")
+        return ([types.Entity.from_proto(v.entity, deleted=v.deleted) for v in resp.entities],
+                [types.Relation.from_proto(a) for a in resp.relations])
+
     def update_entity(self, id, concept=_UNSET, label=_UNSET, shape=_UNSET,  # noqa: A002
                       attributes=_UNSET, valid_time=None):
         """Appends a new version of an entity with the given parts replaced; the others are kept.
