@@ -28,6 +28,7 @@ const char* ConceptOf(const std::string& ifc_class) {
       {"IfcWindow", "Window"},       {"IfcStair", "Stairs"},
       {"IfcStairFlight", "Stairs"},  {"IfcColumn", "Pillar"},
       {"IfcBeam", "Beam"},           {"IfcFurnishingElement", "Furniture"},
+      {"IfcVirtualElement", "Opening"},
   };
   for (const auto& [ifc, concept_name] : kConcepts) {
     if (ifc_class == ifc) return concept_name;
@@ -153,7 +154,11 @@ absl::StatusOr<ImportPlan> PlanImport(const IfcModel& model, const std::string& 
     entity.concept_name = concept_name;
     entity.label = LabelOf(e.object);
     entity.building_id = building_id;
-    Shaped shaped = ShapeOf(e, entity.id, &report);
+    // A virtual element (an opening between two spaces) has no body: no shape, and none missed.
+    const bool virtual_element = e.ifc_class == "IfcVirtualElement";
+    if (virtual_element && entity.label.empty()) entity.label = "opening";
+    Shaped shaped = virtual_element && e.mesh.triangles.empty() ? Shaped{}
+                                                                 : ShapeOf(e, entity.id, &report);
     entity.shape = std::move(shaped.shape);
     if (shaped.solid) solid_of.emplace(entity.id, *std::move(shaped.solid));
     id_of[e.object.global_id] = entity.id;

@@ -5,7 +5,8 @@
 // Mapping (docs/bim.md): IfcBuilding -> the Building `building_id`; IfcBuildingStorey ->
 // Storey; IfcSpace -> Room; IfcWall(StandardCase) -> Wall; IfcSlab -> Floor; IfcRoof -> Roof;
 // IfcDoor -> Door; IfcWindow -> Window; IfcStair(Flight) -> Stairs; IfcColumn -> Pillar;
-// IfcBeam -> Beam; IfcFurnishingElement -> Furniture. Other classes (openings included) are
+// IfcBeam -> Beam; IfcFurnishingElement -> Furniture; IfcVirtualElement (a virtual space
+// boundary: an opening between two spaces without a door) -> Opening, without a shape. Other classes (openings included) are
 // counted in the report, not imported. Each imported entity's id is `<building_id>:<GlobalId>`
 // with the GlobalId's '$' written '.', so the GlobalId is kept (ExternalId gives it back) and a
 // re-import of the building finds the same ids.

@@ -40,6 +40,16 @@ TEST_F(ImportPlanTest, TheHouseBecomesTheEntitiesOfOneBuilding) {
   EXPECT_EQ(by.at("Door"), 5);
   EXPECT_EQ(by.at("Window"), 11);
   EXPECT_EQ(by.at("Furniture"), 21);
+  // The three virtual space boundaries: openings without a body, and none reported missing.
+  EXPECT_EQ(by.at("Opening"), 3);
+  for (const ontology::Entity& e : plan_->entities) {
+    if (e.concept_name != "Opening") continue;
+    EXPECT_TRUE(std::holds_alternative<std::monostate>(e.shape)) << e.id;
+    EXPECT_EQ(e.label, "opening");
+    EXPECT_EQ(std::count(plan_->report.without_shape.begin(), plan_->report.without_shape.end(),
+                         e.id),
+              0);
+  }
   EXPECT_TRUE(plan_->report.skipped_by_class.contains("IfcOpeningElement"));
   ASSERT_FALSE(plan_->entities.empty());
   EXPECT_EQ(plan_->entities[0].id, "fzk-haus");

@@ -26,6 +26,7 @@
 #include <ifcpp/IFC4/include/IfcLengthMeasure.h>
 #include <ifcpp/IFC4/include/IfcOpeningElement.h>
 #include <ifcpp/IFC4/include/IfcPhysicalOrVirtualEnum.h>
+#include <ifcpp/IFC4/include/IfcVirtualElement.h>
 #include <ifcpp/IFC4/include/IfcProject.h>
 #include <ifcpp/IFC4/include/IfcRelAggregates.h>
 #include <ifcpp/IFC4/include/IfcRelContainedInSpatialStructure.h>
@@ -83,7 +84,7 @@ bool IsImportedElement(const shared_ptr<BuildingEntity>& e) {
          dynamic_pointer_cast<IfcDoor>(e) || dynamic_pointer_cast<IfcWindow>(e) ||
          dynamic_pointer_cast<IfcStair>(e) || dynamic_pointer_cast<IfcColumn>(e) ||
          dynamic_pointer_cast<IfcBeam>(e) || dynamic_pointer_cast<IfcFurnishingElement>(e) ||
-         dynamic_pointer_cast<IfcOpeningElement>(e);
+         dynamic_pointer_cast<IfcOpeningElement>(e) || dynamic_pointer_cast<IfcVirtualElement>(e);
 }
 
 // Collects IFC++'s parse errors and warnings.

@@ -386,7 +386,8 @@ absl::StatusOr<std::vector<SpatialReasoner::Reachable>> SpatialReasoner::Reachab
     return absl::InvalidArgumentError(
         absl::StrCat("room: '", room, "' is a ", *start, ", not a BuildingSpace"));
   }
-  // Every bounded_by holding at t: doors and the spaces they bound.
+  // Every bounded_by holding at t: doors and openings (a passage without a door), and the
+  // spaces they bound.
   absl::flat_hash_map<std::string, std::vector<std::string>> spaces_of_door, doors_of_space;
   absl::flat_hash_map<std::string, bool> is_door;  // by element id
   ontology::RelationQuery query;
@@ -401,7 +402,9 @@ absl::StatusOr<std::vector<SpatialReasoner::Reachable>> SpatialReasoner::Reachab
       auto door = is_door.find(a.object_id);
       if (door == is_door.end()) {
         auto c = concept_of(a.object_id);
-        door = is_door.emplace(a.object_id, c.ok() && ontology->IsA(*c, "Door")).first;
+        door = is_door.emplace(a.object_id, c.ok() && (ontology->IsA(*c, "Door") ||
+                                                      ontology->IsA(*c, "Opening")))
+                   .first;
       }
       if (!door->second) continue;
       spaces_of_door[a.object_id].push_back(a.subject_id);

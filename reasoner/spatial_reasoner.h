@@ -134,13 +134,14 @@ class SpatialReasoner {
                                        const ReasoningContext& context);
 
   // The room graph: the spaces (BuildingSpace and its subconcepts) that can be reached from
-  // `room` at t through doors, nearest first (then by id), each with the doors of one shortest
-  // way there. Two spaces are joined by a door when both are bounded_by it (an asserted
-  // relation, as `qstrr import ifc` makes from IFC's space boundaries). NOT_FOUND for an unknown
+  // `room` at t through doors and openings, nearest first (then by id), each with the doors and
+  // openings of one shortest way there. Two spaces are joined by a Door or an Opening (a passage
+  // without a door) when both are bounded_by it (an asserted relation, as `qstrr import ifc`
+  // makes from IFC's space boundaries, virtual ones included). NOT_FOUND for an unknown
   // room, INVALID_ARGUMENT for an entity that is not a BuildingSpace.
   struct Reachable {
     std::string room;
-    std::vector<std::string> doors;  // from `room` on
+    std::vector<std::string> doors;  // and openings, from `room` on
   };
   absl::StatusOr<std::vector<Reachable>> ReachableRooms(const std::string& room,
                                                         const ReasoningContext& context);

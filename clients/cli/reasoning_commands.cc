@@ -217,10 +217,10 @@ std::vector<CommandSpec> ReasoningCommands() {
        "  qstrr reason related room-2 P --concept Furniture   # a chair NTPP of room-2 is found",
        RunRelated},
       {"reason", "reachable", "ROOM", 1, 1, ContextFlags(),
-       "the rooms that can be reached from ROOM through doors, nearest first, with the doors",
+       "the rooms that can be reached from ROOM through doors and openings, nearest first",
        "Prints \"ROOM through DOOR, DOOR, ...\": one shortest way to each. Two spaces are joined "
-       "by a door both are bounded_by (as `qstrr import ifc` asserts from IFC's space "
-       "boundaries).", RunReachable},
+       "by a Door, or an Opening without a door, that both are bounded_by (as `qstrr import "
+       "ifc` asserts from IFC's space boundaries, virtual ones included).", RunReachable},
   };
   // clang-format on
 }

@@ -19,16 +19,16 @@ def cli(qstrrd, qstrr_bin):
 
 def test_the_house_is_imported_as_one_building(cli, kb):
     out = cli.out("import", "ifc", HOUSE, "--building", "fzk-haus")
-    assert "imported 117 entities and 193 relations into building fzk-haus" in out, out
+    assert "imported 120 entities and 199 relations into building fzk-haus" in out, out
     entities = list(kb.list_entities(building="fzk-haus", without_shapes=True))
-    assert len(entities) == 117
+    assert len(entities) == 120
     by_concept = {}
     for e in entities:
         by_concept[e.concept] = by_concept.get(e.concept, 0) + 1
         assert e.building == ("" if e.concept == "Building" else "fzk-haus"), e
     assert by_concept == {"Building": 1, "Storey": 2, "Room": 7, "Wall": 13, "Floor": 4,
                           "Door": 5, "Window": 11, "Furniture": 21, "Beam": 51, "Pillar": 1,
-                          "Stairs": 1}
+                          "Stairs": 1, "Opening": 3}
     rooms = {e.label for e in entities if e.concept == "Room"}
     assert "Küche" in rooms, rooms
     # A room has its mesh, or the convex hull the report names with the reason (the gallery,
@@ -52,14 +52,14 @@ def test_the_house_is_imported_as_one_building(cli, kb):
     assert 0 < len(bounded) <= 92
     assert all(r.source == "ifc" for r in bounded)
     # Listed by building: every assertion of the import is the house's; another has none.
-    assert len(list(kb.relations(building="fzk-haus"))) == 193
+    assert len(list(kb.relations(building="fzk-haus"))) == 199
     kb.create_entity("Building", id="shed")
     assert list(kb.relations(building="shed")) == []
 
 
 def test_an_import_is_all_or_nothing_and_a_dry_run_sends_nothing(cli, kb):
     out = cli.out("import", "ifc", HOUSE, "--building", "fzk-haus", "--dry-run")
-    assert "dry run: building fzk-haus is new; 117 entities and 193 relations would be " \
+    assert "dry run: building fzk-haus is new; 120 entities and 199 relations would be " \
         "created; nothing sent" in out, out
     assert "convex hulls instead of meshes" in out and "open shell" in out
     assert list(kb.list_entities(building="fzk-haus")) == []
@@ -154,22 +154,34 @@ def test_bad_files_and_ids_are_refused_before_anything_is_sent(cli, kb, tmp_path
     assert list(kb.list_entities()) == []
 
 
-def test_the_room_graph_joins_the_rooms_through_their_doors(cli, kb):
+def test_the_room_graph_joins_the_rooms_through_their_doors_and_openings(cli, kb):
     cli.run("import", "ifc", HOUSE, "--building", "fzk-haus")
     entities = list(kb.list_entities(building="fzk-haus", without_shapes=True))
     room = {e.label: e.id for e in entities if e.concept == "Room"}
     door = {e.label: e.id for e in entities if e.concept == "Door"}
+    openings = sorted(e.id for e in entities if e.concept == "Opening")
+    assert len(openings) == 3
     # The hall (Flur) opens onto the bathroom, the office and the bedroom through the three
-    # interior doors; the front door and the terrace door lead outside, to no room.
-    assert kb.reachable_rooms(room["Flur"]) == [
-        (r, (d,)) for r, d in sorted([(room["Bad"], door["Innentuer-2"]),
-                                      (room["Buero"], door["Innentuer-3"]),
-                                      (room["Schlafzimmer"], door["Innentuer-1"])])]
+    # interior doors, and onto the living room (Wohnen) through an opening without a door (a
+    # virtual space boundary); the kitchen and the gallery above lie beyond the living room,
+    # each through an opening of its own. The front and terrace doors lead outside, to no room.
+    reached = kb.reachable_rooms(room["Flur"])
+    first = {r: ds for r, ds in reached if len(ds) == 1}
+    assert first == {room["Bad"]: (door["Innentuer-2"],), room["Buero"]: (door["Innentuer-3"],),
+                     room["Schlafzimmer"]: (door["Innentuer-1"],),
+                     room["Wohnen"]: first[room["Wohnen"]]}, reached
+    via_living = first[room["Wohnen"]][0]
+    assert via_living in openings
+    beyond = {r: ds for r, ds in reached if len(ds) == 2}
+    assert set(beyond) == {room["Küche"], room["Galerie"]}, reached
+    assert all(ds[0] == via_living and ds[1] in openings for ds in beyond.values()), reached
+    assert [r for r, _ in reached][:4] == sorted(first), reached  # nearest first, then by id
     from_bath = dict(kb.reachable_rooms(room["Bad"]))
     assert from_bath[room["Flur"]] == (door["Innentuer-2"],)
     assert from_bath[room["Buero"]] == (door["Innentuer-2"], door["Innentuer-3"])
-    assert room["Küche"] not in from_bath and room["Wohnen"] not in from_bath
-    assert kb.reachable_rooms(room["Küche"]) == []
+    assert from_bath[room["Küche"]] == (door["Innentuer-2"],) + beyond[room["Küche"]]
+    from_kitchen = dict(kb.reachable_rooms(room["Küche"]))
+    assert from_kitchen[room["Wohnen"]] == (beyond[room["Küche"]][1],)
     out = cli.out("reason", "reachable", room["Flur"])
     assert f"{room['Bad']} through {door['Innentuer-2']}" in out, out
     err = cli.error("reason", "reachable", door["Haustuer"])

@@ -192,9 +192,10 @@ class ReasoningMixin:
         return Related.from_proto(r)
 
     def reachable_rooms(self, room, at=None, as_of=None):
-        """The room graph: the spaces that can be reached from ``room`` through doors, nearest
-        first, as a list of (space id, (door ids of one shortest way there)). Two spaces are
-        joined by a door both are ``bounded_by`` (as ``qstrr import ifc`` asserts them)."""
+        """The room graph: the spaces that can be reached from ``room`` through doors and
+        openings, nearest first, as a list of (space id, (door and opening ids of one shortest
+        way there)). Two spaces are joined by a Door, or an Opening without a door, that both
+        are ``bounded_by`` (as ``qstrr import ifc`` asserts them from IFC's space boundaries)."""
         req = _context(reasoning_pb2.ReachableRoomsRequest(room_id=room), at, as_of, 0.0, ())
         r = self._call(self.reasoning_stub.ReachableRooms, req, "ReachableRooms")
         return [(x.room_id, tuple(x.door_ids)) for x in r.rooms]
