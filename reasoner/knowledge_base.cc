@@ -241,6 +241,43 @@ absl::Status KnowledgeBase::CheckBuildingsAreBuildings(
   return absl::OkStatus();
 }
 
+absl::Status KnowledgeBase::CheckWithinOneBuilding(
+    const std::vector<ontology::RelationAssertion>& relations,
+    const std::vector<ontology::Entity>& batch) const {
+  absl::flat_hash_map<std::string, std::pair<std::string, bool>> known;  // scope, is a Building
+  for (const ontology::Entity& e : batch) {
+    if (e.id.empty()) continue;
+    absl::ReaderMutexLock lock(&mutex_);
+    known[e.id] = {ScopeOfLocked(e), current_.IsA(e.concept_name, ontology::kBuildingConcept)};
+  }
+  auto scope_of = [&](const std::string& id) -> std::optional<std::pair<std::string, bool>> {
+    if (auto it = known.find(id); it != known.end()) return it->second;
+    auto v = store_->GetEntity(id, ontology::kTimeMax, {});
+    if (!v.ok() || v->deleted) return std::nullopt;  // the store's write says what is missing
+    absl::ReaderMutexLock lock(&mutex_);
+    return known[id] = {ScopeOfLocked(v->entity),
+                        current_.IsA(v->entity.concept_name, ontology::kBuildingConcept)};
+  };
+  auto name = [](const std::string& scope) {
+    return scope.empty() ? std::string("the default building")
+                         : absl::StrCat("building '", scope, "'");
+  };
+  for (std::size_t i = 0; i < relations.size(); ++i) {
+    const ontology::RelationAssertion& a = relations[i];
+    const auto s = scope_of(a.subject_id);
+    const auto o = scope_of(a.object_id);
+    if (!s || !o || s->first == o->first) continue;
+    if (s->second && o->second) continue;  // two buildings, related on their site
+    return absl::FailedPreconditionError(absl::StrCat(
+        relations.size() > 1 || !batch.empty() ? absl::StrCat("relations[", i, "]: ")
+                                               : std::string(),
+        "'", a.subject_id, "' belongs to ", name(s->first), " and '", a.object_id, "' to ",
+        name(o->first), ": relations hold between entities of one building (or between two "
+        "buildings)"));
+  }
+  return absl::OkStatus();
+}
+
 absl::StatusOr<EntityVersion> KnowledgeBase::CreateEntity(ontology::Entity entity,
                                                           TimeNs valid_from) {
   if (auto s = PrepareNewEntity(&entity); !s.ok()) return s;
@@ -335,6 +372,19 @@ absl::StatusOr<ontology::ChangeSetResult> KnowledgeBase::ApplyChanges(ontology::
     }
   }
   if (auto s = CheckBuildingsAreBuildings(named, set.valid_from); !s.ok()) return s;
+  // The scope of an updated entity is the stored one (its building is fixed; the store refuses
+  // an update that names another).
+  if (!set.relations.empty()) {
+    std::vector<ontology::Entity> created;
+    for (const ontology::EntityChange& c : set.entities) {
+      if (c.kind != Kind::kCreate) continue;
+      ontology::Entity& e = created.emplace_back();  // what the check reads, not the shape
+      e.id = c.entity.id;
+      e.concept_name = c.entity.concept_name;
+      e.building_id = c.entity.building_id;
+    }
+    if (auto s = CheckWithinOneBuilding(set.relations, created); !s.ok()) return s;
+  }
   auto done = store_->ApplyChanges(set);
   if (done.ok()) {
     for (const EntityVersion& v : done->entities) {
@@ -587,6 +637,7 @@ absl::StatusOr<ontology::RelationAssertion> KnowledgeBase::AssertRelation(
     ontology::RelationAssertion a) {
   auto kind = PrepareAssertion(&a);
   if (!kind.ok()) return kind.status();
+  if (auto s = CheckWithinOneBuilding({a}, {}); !s.ok()) return s;
   if (*kind) return Attach(std::move(a), **kind);
   return store_->AssertRelation(a, {});
 }

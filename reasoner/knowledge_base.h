@@ -309,6 +309,11 @@ class KnowledgeBase {
   // waits for the writer).
   absl::Status CheckStaysInScope(const std::string& id, const std::string& concept_name,
                                  ontology::TimeNs valid_from, std::string* checked_concept) const;
+  // FAILED_PRECONDITION when a relation names entities of two buildings (entities of `batch`,
+  // being written with them, or stored), unless both are Buildings (related on their site):
+  // relations, asserted or derived, hold within one building.
+  absl::Status CheckWithinOneBuilding(const std::vector<ontology::RelationAssertion>& relations,
+                                      const std::vector<ontology::Entity>& batch) const;
   // RetractRelation's checks: a valid id, not of an attachment.
   absl::Status CheckRetractable(const std::string& id) const;
   // AssertRelation's checks, and its id when none is given; the kind of joint when the relation

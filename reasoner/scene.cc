@@ -155,6 +155,7 @@ absl::StatusOr<std::unique_ptr<PlacedEntity>> Scene::Place(const std::string& id
   if (version != nullptr) {
     placed->exists = true;
     placed->concept_name = version->entity.concept_name;
+    placed->scope = kb_->ScopeOf(version->entity);
     auto solid = ToSolid(version->entity.shape);
     if (solid.ok()) placed->solid = *std::move(solid);
   }
@@ -218,6 +219,7 @@ std::vector<std::string> Scene::RequirementEntities() const {
 
 absl::StatusOr<std::optional<Rcc8>> Scene::Measured(const PlacedEntity& a, const PlacedEntity& b) {
   if (!a.measured() || !b.measured()) return std::nullopt;
+  if (a.scope != b.scope) return std::nullopt;
   if (!a.frame.empty() && !b.frame.empty() && a.frame != b.frame) return std::nullopt;
   const double tol = context_.tolerance;
   if (!a.world_bounds.Inflated(tol).Intersects(b.world_bounds)) return Rcc8::kDC;

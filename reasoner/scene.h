@@ -35,6 +35,9 @@ struct PlacedEntity {
   geometry::Pose pose;
   std::string frame;  // empty when static
   geometry::Aabb world_bounds;
+  // Its building (KnowledgeBase::ScopeOf): entities of two buildings are never measured against
+  // each other, as their coordinates are their buildings' own.
+  std::string scope;
 
   bool measured() const { return solid.has_value() && placed; }
 };

@@ -168,6 +168,7 @@ absl::StatusOr<SpatialReasoner::Inferred> SpatialReasoner::ListInferred(
   if (!everything.ok()) return everything.status();
   for (const PlacedEntity* other : *everything) {
     if (network->net.Find(other->id) || !other->measured()) continue;
+    if (other->scope != (*e)->scope) continue;  // another building's
     if ((*e)->measured()) {
       auto r = (*scene)->Measured(**e, *other);
       if (!r.ok()) return r.status();
@@ -206,6 +207,9 @@ absl::StatusOr<SpatialReasoner::Related> SpatialReasoner::QueryRelated(
   }
   auto candidates = (*scene)->Entities(concept_name);
   if (!candidates.ok()) return candidates.status();
+  // Only the entity's building: relations never pair entities of two buildings.
+  const std::string scope = (*(*scene)->Entity(entity))->scope;
+  std::erase_if(*candidates, [&](const PlacedEntity* c) { return c->scope != scope; });
   Related out;
   // The other end of a relation of `entity`, in the asked direction.
   auto other_of = [&](const std::string& s, const std::string& o) -> const std::string& {

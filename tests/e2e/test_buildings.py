@@ -114,3 +114,40 @@ def test_coverage_sees_only_with_the_range_spaces_of_the_subjects_building(kb):
         kb.coverage("robot", begin, end, range_spaces=["view-north", "view-south"])
     assert e.value.code.name == "INVALID_ARGUMENT"
     assert "range_space_ids[1]" in str(e.value) and "building 'south'" in str(e.value)
+
+
+def test_reasoning_stays_within_a_building_and_relations_do_not_cross_one(kb):
+    """Two depots with a shelf each at the same local coordinates and a crate in the north one's
+    shelf: the crate is related to the north shelf only, and no assertion joins the depots."""
+    for depot in ("north", "south"):
+        kb.create_entity("Building", id=depot, valid_time=T0)
+        kb.create_entity("Shelf", id=f"shelf-{depot}", building=depot,
+                         shape=qstrr.box((0, 0, 0), (4, 2, 3)), valid_time=T0)
+    kb.create_entity("Box", id="crate", building="north",
+                     shape=qstrr.box((1, 0.5, 1), (2, 1.5, 2)), valid_time=T0)
+    at = T0 + datetime.timedelta(seconds=1)
+    related = kb.related("crate", "P", concept="Shelf", entity_is_subject=True, at=at)
+    assert list(related) == ["shelf-north"], related
+    topological, _ = kb.inferred("crate", at=at)
+    assert {t.object for t in topological} == {"shelf-north"}, topological
+    # Two entities of two buildings have no measured relation: nothing is known of them.
+    inference = kb.infer_relation("crate", "shelf-south", at=at)
+    assert inference.basis != "MEASURED" and len(inference.relations) == 8, inference
+
+    with pytest.raises(qstrr.QstrrError) as refused:
+        kb.assert_relation("crate", "NTPP", "shelf-south", begin=T0)
+    assert refused.value.code.name == "FAILED_PRECONDITION"
+    assert "'crate' belongs to building 'north' and 'shelf-south' to building 'south'" in \
+        str(refused.value), refused.value
+    with pytest.raises(qstrr.QstrrError) as refused:
+        kb.apply_changes(create=[{"concept": "Box", "id": "bin", "building": "south"}],
+                         relations=[{"subject": "bin", "relation": "P", "object": "shelf-north",
+                                     "begin": at}], valid_time=at)
+    assert refused.value.code.name == "FAILED_PRECONDITION"
+    assert "relations[0]: 'bin' belongs to building 'south'" in str(refused.value), refused.value
+    with pytest.raises(qstrr.QstrrError):
+        kb.get_entity("bin")  # nothing written
+    # Two buildings may be related on their site; and within one building all is as before.
+    kb.assert_relation("north", "DC", "south", begin=T0)
+    kb.assert_relation("crate", "NTPP", "shelf-north", begin=T0)
+    assert kb.check_consistency(at=at)
