@@ -182,18 +182,26 @@ absl::StatusOr<ImportPlan> PlanImport(const IfcModel& model, const std::string& 
     auto it = id_of.find(global_id);
     return it == id_of.end() ? nullptr : &it->second;
   };
+  // The spatial structure and the assemblies are semantic relations, not RCC-8 ones: an element
+  // of a storey may reach below its elevation (a ground slab) or into the storey above.
+  auto spatial = [&](const std::string& id) {
+    if (id == building_id) return true;
+    auto c = concept_of.find(id);
+    return c == concept_of.end() ? true : c->second == std::string("Room");  // storeys: no entry
+  };
   for (const IfcAggregation& a : model.aggregations) {
     const std::string* whole = imported(a.whole_id);
     if (whole == nullptr) continue;
+    const char* relation = spatial(*whole) ? "contained_in" : "component_of";
     for (const std::string& part : a.part_ids) {
-      if (const std::string* p = imported(part)) assert_relation(*p, "P", *whole);
+      if (const std::string* p = imported(part)) assert_relation(*p, relation, *whole);
     }
   }
   for (const IfcContainment& c : model.containments) {
     const std::string* structure = imported(c.structure_id);
     if (structure == nullptr) continue;
     for (const std::string& element : c.element_ids) {
-      if (const std::string* e = imported(element)) assert_relation(*e, "P", *structure);
+      if (const std::string* e = imported(element)) assert_relation(*e, "contained_in", *structure);
     }
   }
   // A door or window fills an opening that voids a wall.

@@ -16,8 +16,10 @@
 // instead, and the report says which and why; never silently. Storeys get a box: the building's
 // plan extent, from the storey's elevation to the next one's (the top one to the highest point).
 //
-// Relations (source "ifc"): P (part of) for IfcRelAggregates and
-// IfcRelContainedInSpatialStructure between imported entities; connected_via_joint between a
+// Relations (source "ifc"), semantic ones where IFC's are (the spatial structure is not RCC-8:
+// a storey's slab may reach below its elevation): contained_in for
+// IfcRelContainedInSpatialStructure and for IfcRelAggregates of a spatial whole (building,
+// storey, space), component_of for IfcRelAggregates of an element (a roof of slabs); connected_via_joint between a
 // door or window and the wall whose opening it fills; bounded_by for each IfcRelSpaceBoundary
 // with an imported element, whose RCC-8 computed from the two shapes is in the report (a space
 // and what bounds it should be EC; the others are listed as mismatches).

@@ -98,7 +98,8 @@ TEST_F(ImportPlanTest, RelationsComeFromTheFilesRelationships) {
     EXPECT_TRUE(ids.contains(r.subject_id)) << r.subject_id;
     EXPECT_TRUE(ids.contains(r.object_id)) << r.object_id;
     EXPECT_EQ(r.source, "ifc");
-    if (r.relation == "P") ++part_of;
+    if (r.relation == "contained_in") ++part_of;
+    EXPECT_NE(r.relation, "P");  // the spatial structure is not a topological claim
     if (r.relation == "connected_via_joint") ++joints;
     if (r.relation == "bounded_by") ++bounded;
   }

@@ -42,12 +42,12 @@ def test_the_house_is_imported_as_one_building(cli, kb):
             assert kind == "mesh" or (kind == "convex_hull" and e.id in hulled), (e.id, kind)
             meshes += kind == "mesh"
     assert meshes >= 6
-    # Each door is joined to a wall, and part of a storey.
+    # Each door is joined to a wall, and contained in a storey.
     doors = [e.id for e in entities if e.concept == "Door"]
     for door in doors:
         rels = list(kb.relations(entity=door))
         assert any(r.relation == "connected_via_joint" for r in rels), (door, rels)
-        assert any(r.relation == "P" and r.subject == door for r in rels), (door, rels)
+        assert any(r.relation == "contained_in" and r.subject == door for r in rels), (door, rels)
     bounded = list(kb.relations(relation="bounded_by"))
     assert 0 < len(bounded) <= 92
     assert all(r.source == "ifc" for r in bounded)
@@ -211,3 +211,83 @@ def test_a_visitor_walking_from_the_hall_into_the_bathroom(cli, kb):
     assert [(t, room) for t, room, _ in got] == [(t, room) for t, room, _ in want], got
     for (_, _, at), (_, _, expected) in zip(got, want):
         assert abs(at - expected) < 0.002, got
+
+
+def _step_records(path):
+    """The file's instances: {#id: (CLASS, argument text)}."""
+    records = {}
+    for line in open(path, encoding="latin-1"):
+        m = re.match(r"#(\d+)= ?([A-Z0-9]+)\((.*)\);\s*$", line)
+        if m:
+            records[int(m.group(1))] = (m.group(2), m.group(3))
+    return records
+
+
+def _extrusion_volumes(path):
+    """Each IfcSpace's GlobalId -> the volume of its extruded body, computed from the file
+    itself (profile polyline area by the shoelace formula, times the depth), or None for a body
+    that is not a plain extrusion (the gallery, clipped by the roof)."""
+    records = _step_records(path)
+    refs = lambda text: [int(x) for x in re.findall(r"#(\d+)", text)]  # noqa: E731
+    volumes = {}
+    for cls, args in records.values():
+        if cls != "IFCSPACE":
+            continue
+        global_id = re.match(r"'([^']*)'", args).group(1)
+        shape = refs(args)[2]  # OwnerHistory, ObjectPlacement, Representation
+        body = None
+        for rep in refs(records[shape][1]):
+            if "'Body'" in records[rep][1]:
+                items = refs(records[rep][1])[1:]
+                body = records[items[0]] if len(items) == 1 else None
+        if body is None or body[0] != "IFCEXTRUDEDAREASOLID":
+            volumes[global_id] = None
+            continue
+        profile = records[refs(body[1])[0]]
+        polyline = records[refs(profile[1])[0]]
+        assert profile[0] == "IFCARBITRARYCLOSEDPROFILEDEF" and polyline[0] == "IFCPOLYLINE"
+        points = [tuple(float(v) for v in records[p][1].strip("()").split(","))
+                  for p in refs(polyline[1])]
+        area = abs(sum(x0 * y1 - x1 * y0 for (x0, y0), (x1, y1) in zip(points, points[1:]))) / 2
+        depth = float(body[1].rsplit(",", 1)[1])
+        volumes[global_id] = area * depth
+    return volumes
+
+
+def _mesh_volume(shape):
+    v, idx = shape.mesh.vertices_f64, shape.mesh.indices
+    total = 0.0
+    for i in range(0, len(idx), 3):
+        a, b, c = (v[3 * k:3 * k + 3] for k in idx[i:i + 3])
+        total += (a[0] * (b[1] * c[2] - b[2] * c[1]) - a[1] * (b[0] * c[2] - b[2] * c[0])
+                  + a[2] * (b[0] * c[1] - b[1] * c[0]))
+    return total / 6
+
+
+def test_each_space_has_the_volume_of_its_extrusion_and_each_piece_of_furniture_a_room(cli, kb):
+    cli.run("import", "ifc", HOUSE, "--building", "fzk-haus")
+    expected = _extrusion_volumes(HOUSE)
+    assert len(expected) == 7 and sum(v is not None for v in expected.values()) == 6, expected
+    rooms = [e for e in kb.list_entities(building="fzk-haus", concept="Room")]
+    assert len(rooms) == 7
+    for room in rooms:
+        global_id = room.id.split(":", 1)[1].replace(".", "$")
+        volume = expected[global_id]
+        if volume is None:
+            continue  # the gallery: clipped by the roof, a hull in the report
+        assert room.proto.shape.HasField("mesh"), room.id
+        assert _mesh_volume(room.proto.shape) == pytest.approx(volume, rel=1e-6), room.label
+    # Every furnishing element lies in a room: TPP or NTPP of one, measured from the shapes with
+    # the 5 mm the import checks space boundaries with (a bath, a bed, a desk and a WC stand
+    # flush against walls and floor; exactly, their hulls come out a few ulps beyond them: PO).
+    furniture = {e.id for e in kb.list_entities(building="fzk-haus", concept="Furniture",
+                                               without_shapes=True)}
+    assert len(furniture) == 21
+    placed = {}
+    for room in rooms:
+        found = kb.related(room.id, "P", concept="Furniture", tolerance=0.005)
+        for t in found.topological:
+            assert set(t.relations) <= {"TPP", "NTPP"}, t
+            placed.setdefault(t.subject, []).append(room.label)
+    assert set(placed) == furniture, sorted(furniture - set(placed))
+    assert all(len(r) == 1 for r in placed.values()), placed
