@@ -39,6 +39,8 @@ add_library(qstrr_cli STATIC
   scenario.cc
   scenario_command.cc
   geometry_commands.cc
+  json_object.cc
+  json_object.h
   health_command.cc
   help.cc
   help.h

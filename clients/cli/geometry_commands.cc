@@ -3,7 +3,6 @@
 // mesh before they create an entity with it. Unlike the other commands these call the geometry
 // library (qstrr_geometry) directly; the exit codes keep their meaning (0 success, 1 the work
 // failed: an unreadable or invalid mesh, a relation that could not be computed; 2 usage).
-#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <optional>
@@ -20,6 +19,7 @@
 #include "absl/strings/str_split.h"
 #include "absl/strings/string_view.h"
 #include "clients/cli/command.h"
+#include "clients/cli/json_object.h"
 #include "clients/cli/output.h"
 #include "clients/cli/values.h"
 #include "geometry/mass_properties.h"
@@ -165,43 +165,6 @@ int RunRelate(Context& ctx, const ParsedArgs& args) {
 
 // FormatDouble, with -0 (a product of inertia of a symmetric solid) as 0.
 std::string FormatNumber(double v) { return FormatDouble(v == 0 ? 0.0 : v); }
-
-// A JSON object written in the order its members are added (the keys are ours, the strings
-// are escaped).
-class JsonObject {
- public:
-  void Add(absl::string_view key, std::string json_value) {
-    members_.push_back(absl::StrCat(Quote(key), ":", json_value));
-  }
-  void AddString(absl::string_view key, absl::string_view value) { Add(key, Quote(value)); }
-  void AddBool(absl::string_view key, bool value) { Add(key, value ? "true" : "false"); }
-  void AddNumber(absl::string_view key, double value) { Add(key, Number(value)); }
-  void AddNumbers(absl::string_view key, const std::vector<double>& values) {
-    std::vector<std::string> items;
-    for (double v : values) items.push_back(Number(v));
-    Add(key, absl::StrCat("[", absl::StrJoin(items, ","), "]"));
-  }
-  std::string ToString() const { return absl::StrCat("{", absl::StrJoin(members_, ","), "}"); }
-
-  static std::string Number(double v) { return std::isfinite(v) ? FormatNumber(v) : "null"; }
-  static std::string Quote(absl::string_view s) {
-    std::string out = "\"";
-    for (char c : s) {
-      if (c == '"' || c == '\\') {
-        absl::StrAppend(&out, "\\", std::string(1, c));
-      } else if (static_cast<unsigned char>(c) < 0x20) {
-        constexpr char kHex[] = "0123456789abcdef";
-        absl::StrAppend(&out, "\\u00", std::string(1, kHex[c >> 4]), std::string(1, kHex[c & 15]));
-      } else {
-        out += c;
-      }
-    }
-    return out + "\"";
-  }
-
- private:
-  std::vector<std::string> members_;
-};
 
 std::vector<double> Values(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
