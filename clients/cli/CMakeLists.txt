@@ -30,15 +30,21 @@ add_library(qstrr_cli STATIC
   command.h
   command_line.cc
   command_line.h
+  atomic_file.cc
+  atomic_file.h
   entity_commands.cc
   entity_jsonl.cc
   entity_jsonl.h
   event_commands.cc
+  export_scene.cc
+  export_scene.h
   coverage_chart.cc
   coverage_command.cc
   scenario.cc
   scenario_command.cc
   geometry_commands.cc
+  gltf_writer.cc
+  gltf_writer.h
   json_object.cc
   json_object.h
   health_command.cc
@@ -46,6 +52,8 @@ add_library(qstrr_cli STATIC
   help.h
   import_command.cc
   map_commands.cc
+  obj_writer.cc
+  obj_writer.h
   ontology_commands.cc
   output.cc
   output.h
@@ -73,6 +81,7 @@ add_executable(qstrr main.cc)
 target_link_libraries(qstrr PRIVATE qstrr_cli absl::strings)
 
 qstrr_add_test(NAME qstrr_cli_test
-  SOURCES command_line_test.cc entity_jsonl_test.cc output_test.cc point_cloud_io_test.cc
-          shape_flags_test.cc values_test.cc
-  LIBS qstrr_cli)
+  SOURCES atomic_file_test.cc command_line_test.cc entity_jsonl_test.cc gltf_writer_test.cc
+          obj_writer_test.cc output_test.cc point_cloud_io_test.cc shape_flags_test.cc
+          values_test.cc
+  LIBS qstrr_cli qstrr_geometry)
