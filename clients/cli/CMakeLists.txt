@@ -36,6 +36,7 @@ add_library(qstrr_cli STATIC
   entity_jsonl.cc
   entity_jsonl.h
   event_commands.cc
+  export_command.cc
   export_scene.cc
   export_scene.h
   coverage_chart.cc

@@ -143,6 +143,8 @@ std::vector<CommandSpec> MapCommands();
 std::vector<CommandSpec> GeometryCommands();
 // import ifc: a building from an IFC file, read in the client (import_command.cc, bim/).
 std::vector<CommandSpec> ImportCommands();
+// export gltf, export obj: a building's shapes in a file (export_command.cc).
+std::vector<CommandSpec> ExportCommands();
 std::vector<CommandSpec> ReasonCommands();
 // reason check, infer, inferred, related: the ReasoningService (reasoning_commands.cc).
 std::vector<CommandSpec> ReasoningCommands();

@@ -78,7 +78,7 @@ std::vector<CommandSpec> AllCommands() {
   std::vector<CommandSpec> all;
   for (auto area : {HealthCommands, OntologyCommands, EntityCommands, PoseCommands,
                     RelationCommands, EventCommands, CoverageCommands, ScenarioCommands,
-                    MapCommands, GeometryCommands, ImportCommands, ReasonCommands,
+                    MapCommands, GeometryCommands, ImportCommands, ExportCommands, ReasonCommands,
                     ReasoningCommands}) {
     for (CommandSpec& c : area()) all.push_back(std::move(c));
   }
