@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "absl/time/clock.h"
 #include "clients/cli/atomic_file.h"
 #include "clients/cli/command.h"
 #include "clients/cli/export_scene.h"
@@ -19,6 +20,7 @@
 #include "clients/cli/values.h"
 #include "qstrr/v1/entity.grpc.pb.h"
 #include "qstrr/v1/ontology.grpc.pb.h"
+#include "qstrr/v1/pose.grpc.pb.h"
 #include "reasoner/shape_solid.h"
 #include "server/convert.h"
 
@@ -100,6 +102,47 @@ absl::StatusOr<ExportScene> ToScene(const std::string& building,
   return scene;
 }
 
+// Sets the pose at `at` of each entity that moves (PoseService.GetPose: its samples, or its
+// parent's and its joint's for an attached one) as its ExportedEntity::pose, whatever the
+// pose's frame: an entity without samples keeps its shape where it is given, in building
+// coordinates. An entity that has samples but no pose at `at` (its first sample is later, or
+// the samples around `at` are in two frames) is left out and counted in *without_pose.
+grpc::Status PlaceEntities(Context& ctx, const google::protobuf::Timestamp& at,
+                           ExportScene* scene, int64_t* without_pose) {
+  auto stub = v1::PoseService::NewStub(ctx.channel());
+  std::vector<ExportedEntity> placed;
+  for (ExportedEntity& e : scene->entities) {
+    v1::GetPoseRequest get;
+    get.set_entity_id(e.id);
+    *get.mutable_time() = at;
+    v1::GetPoseResponse pose;
+    grpc::Status s = Call(ctx, *stub, &v1::PoseService::Stub::GetPose, get, &pose);
+    bool keep = s.ok();
+    if (s.ok()) {
+      e.pose = reasoner::ToGeometryPose(server::FromProto(pose.sample().pose()));
+    } else if (s.error_code() == grpc::StatusCode::OUT_OF_RANGE) {
+      // No sample at or before `at`: static when it has none at all.
+      v1::ListPosesRequest list;
+      list.set_entity_id(e.id);
+      list.set_page_size(1);
+      v1::ListPosesResponse samples;
+      if (auto l = Call(ctx, *stub, &v1::PoseService::Stub::ListPoses, list, &samples); !l.ok()) {
+        return l;
+      }
+      keep = samples.samples().empty();
+    } else if (s.error_code() != grpc::StatusCode::FAILED_PRECONDITION) {
+      return s;
+    }
+    if (keep) {
+      placed.push_back(std::move(e));
+    } else {
+      ++*without_pose;
+    }
+  }
+  scene->entities = std::move(placed);
+  return grpc::Status::OK;
+}
+
 // The MTL file beside an OBJ file: its name with the extension .mtl.
 std::string MtlPath(const std::string& obj_path) {
   return std::filesystem::path(obj_path).replace_extension(".mtl").string();
@@ -148,10 +191,18 @@ int RunExport(Context& ctx, const ParsedArgs& args, Format format) {
   int64_t without_shape = 0;
   auto scene = ToScene(building, listed, &without_shape);
   if (!scene.ok()) return Failure(scene.status().message());
+  // The latest versions are placed where they are now.
+  auto pose_time = at ? absl::StatusOr<google::protobuf::Timestamp>(*at) : ToTimestamp(absl::Now());
+  if (!pose_time.ok()) return Failure(pose_time.status().message());
+  int64_t without_pose = 0;
+  if (grpc::Status st = PlaceEntities(ctx, *pose_time, &*scene, &without_pose); !st.ok()) {
+    return ctx.RpcError(st);
+  }
   if (scene->entities.empty()) {
-    return Failure(absl::StrCat("building ", building, " has no entities with shapes", When(at),
-                                " (", without_shape, " without a shape): nothing to export; ",
-                                out, " not written"));
+    return Failure(absl::StrCat(
+        "building ", building, " has no entities with shapes", When(at), " (", without_shape,
+        " without a shape", without_pose > 0 ? absl::StrCat(", ", without_pose, " without a pose") : "",
+        "): nothing to export; ", out, " not written"));
   }
   if (format == Format::kGltf) {
     const GltfDocument doc = BuildGltf(*scene);
@@ -175,14 +226,15 @@ int RunExport(Context& ctx, const ParsedArgs& args, Format format) {
     o.AddString("building", building);
     o.AddInt("entities", static_cast<int64_t>(scene->entities.size()));
     o.AddInt("withoutShape", without_shape);
+    o.AddInt("withoutPose", without_pose);
     o.AddInt("vertices", static_cast<int64_t>(vertices));
     o.AddInt("triangles", static_cast<int64_t>(triangles));
     std::cout << o.ToString() << "\n";
   } else {
     std::cout << "wrote " << out << (mtl.empty() ? "" : absl::StrCat(" and ", mtl)) << ": "
-              << scene->entities.size() << " entities (" << without_shape
-              << " without a shape left out), " << vertices << " vertices, " << triangles
-              << " triangles\n";
+              << scene->entities.size() << " entities (" << without_shape << " without a shape"
+              << (without_pose > 0 ? absl::StrCat(", ", without_pose, " without a pose then") : "")
+              << " left out), " << vertices << " vertices, " << triangles << " triangles\n";
   }
   return kExitOk;
 }
@@ -210,7 +262,9 @@ std::vector<CommandSpec> ExportCommands() {
        "One node per entity with a shape, named by its id, with extras {id, concept, label, "
        "building}; one mesh each (float32 positions, uint32 indices); one material per concept "
        "(spaces translucent). qstrr's Z-up coordinates become glTF's Y-up: (x, y, z) -> (x, z, "
-       "-y), in the vertices. Entities without a shape are left out and counted. The file is "
+       "-y), in the vertices. An entity that moves is placed by its pose at T (the node's "
+       "transform). Entities without a shape, or with pose samples but none at T, are left out "
+       "and counted. The file is "
        "written beside its target under a temporary name and renamed, so a failed export "
        "leaves no half file. docs/bim.md has more.",
        RunExportGltf},
@@ -219,7 +273,8 @@ std::vector<CommandSpec> ExportCommands() {
        "write a building's entities and their shapes as Wavefront OBJ with an MTL file",
        "One object (o ID) per entity with a shape, its concept and label in a comment, usemtl "
        "CONCEPT; the MTL file beside it has one material per concept. Coordinates as qstrr has "
-       "them: metres, Z up. Entities without a shape are left out and counted.",
+       "them: metres, Z up; an entity that moves is moved to its pose at T. Entities without a "
+       "shape, or with pose samples but none at T, are left out and counted.",
        RunExportObj},
   };
 }

@@ -162,7 +162,7 @@ def test_the_house_exports_as_valid_glb_and_obj(cli, kb, out_dir):
     summary = cli.json("export", "obj", "--building", "fzk-haus", "--out", str(obj))
     assert summary == {"file": str(obj), "materials": str(out_dir / "fzk-haus.mtl"),
                        "format": "obj", "building": "fzk-haus", "entities": len(shaped),
-                       "withoutShape": without,
+                       "withoutShape": without, "withoutPose": 0,
                        "vertices": sum(len(o["v"]) for o in objects.values()),
                        "triangles": sum(len(o["f"]) for o in objects.values())}
     assert sorted(os.listdir(out_dir)) == ["fzk-haus.glb", "fzk-haus.mtl", "fzk-haus.obj"]
@@ -191,6 +191,38 @@ def test_at_shows_the_design_before_a_revision(cli, kb, out_dir):
     assert before == [4, 2.5, 0] and after == latest == [6, 2.5, 0]  # Y-up: (x, z, -y)
     assert before_obj == [(0, 4), (0, 3), (0, 2.5)]
     assert after_obj == [(0, 6), (0, 3), (0, 2.5)]
+
+
+def test_a_robot_is_placed_by_its_pose_at_the_time(cli, kb, out_dir):
+    kb.create_entity("Building", id="shed", valid_time=T0)
+    kb.create_entity("Room", id="shed:store", building="shed",
+                     shape=qstrr.box((0, 0, 0), (4, 3, 2.5)), valid_time=T0)
+    kb.create_entity("Robot", id="shed:robot", building="shed",
+                     shape=qstrr.box((-0.5, -0.5, 0), (0.5, 0.5, 1)), valid_time=T0)
+    hour = datetime.timedelta(hours=1)
+    kb.append_poses([qstrr.PoseSample("shed:robot", T0 + hour, (1, 1, 0)),
+                     qstrr.PoseSample("shed:robot", T0 + 3 * hour, (3, 1, 0))])
+    glb, obj = out_dir / "shed.glb", out_dir / "shed.obj"
+
+    def export(at):
+        printed = cli.out("export", "gltf", "--building", "shed", "--out", str(glb),
+                          "--at", iso(at))
+        cli.out("export", "obj", "--building", "shed", "--out", str(obj), "--at", iso(at))
+        doc, _ = read_glb(glb)
+        objects, _ = read_obj(obj)
+        return printed, {n["name"]: n for n in doc["nodes"]}, objects
+
+    # Half way between its samples: interpolated, as the node's transform in Y-up.
+    printed, nodes, objects = export(T0 + 2 * hour)
+    assert validate(glb)["issues"]["numErrors"] == 0
+    assert nodes["shed:robot"]["translation"] == [2, 0, -1]
+    assert nodes["shed:robot"]["rotation"] == [0, 0, 0, 1]
+    assert "translation" not in nodes["shed:store"]  # no samples: where its shape is
+    assert extent(objects["shed:robot"]["v"]) == [(1.5, 2.5), (0.5, 1.5), (0, 1)]
+    # Before its first sample the robot is nowhere: left out, and said so.
+    printed, nodes, objects = export(T0 + hour / 2)
+    assert "2 entities" not in printed and "1 without a pose then left out" in printed, printed
+    assert set(nodes) == set(objects) == {"shed:store"}
 
 
 def test_bad_input_is_named_and_writes_nothing(cli, kb, out_dir):
