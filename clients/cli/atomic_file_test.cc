@@ -16,9 +16,10 @@ namespace fs = std::filesystem;
 class AtomicFileTest : public testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("atomic_file_test-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-            "-" + testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ =
+        fs::temp_directory_path() /
+        ("atomic_file_test-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+         "-" + testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
@@ -48,7 +49,10 @@ TEST_F(AtomicFileTest, CommitReplacesTheTargetWhole) {
 }
 
 TEST_F(AtomicFileTest, AFileNotCommittedLeavesNothing) {
-  { auto file = AtomicFile::Create((dir_ / "out.glb").string()); ASSERT_TRUE(file.ok()); }
+  {
+    auto file = AtomicFile::Create((dir_ / "out.glb").string());
+    ASSERT_TRUE(file.ok());
+  }
   EXPECT_EQ(Entries(), 0u);
 }
 

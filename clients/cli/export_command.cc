@@ -107,8 +107,8 @@ absl::StatusOr<ExportScene> ToScene(const std::string& building,
 // pose's frame: an entity without samples keeps its shape where it is given, in building
 // coordinates. An entity that has samples but no pose at `at` (its first sample is later, or
 // the samples around `at` are in two frames) is left out and counted in *without_pose.
-grpc::Status PlaceEntities(Context& ctx, const google::protobuf::Timestamp& at,
-                           ExportScene* scene, int64_t* without_pose) {
+grpc::Status PlaceEntities(Context& ctx, const google::protobuf::Timestamp& at, ExportScene* scene,
+                           int64_t* without_pose) {
   auto stub = v1::PoseService::NewStub(ctx.channel());
   std::vector<ExportedEntity> placed;
   for (ExportedEntity& e : scene->entities) {
@@ -163,8 +163,10 @@ int RunExport(Context& ctx, const ParsedArgs& args, Format format) {
   for (const std::string& path : {out, mtl}) {
     if (path.empty()) continue;
     auto file = AtomicFile::Create(path);
-    if (!file.ok()) return ctx.UsageError(absl::InvalidArgumentError(
-                        absl::StrCat("--out: ", file.status().message())));
+    if (!file.ok()) {
+      return ctx.UsageError(
+          absl::InvalidArgumentError(absl::StrCat("--out: ", file.status().message())));
+    }
     files.push_back(*std::move(file));
   }
 
@@ -199,10 +201,11 @@ int RunExport(Context& ctx, const ParsedArgs& args, Format format) {
     return ctx.RpcError(st);
   }
   if (scene->entities.empty()) {
-    return Failure(absl::StrCat(
-        "building ", building, " has no entities with shapes", When(at), " (", without_shape,
-        " without a shape", without_pose > 0 ? absl::StrCat(", ", without_pose, " without a pose") : "",
-        "): nothing to export; ", out, " not written"));
+    return Failure(
+        absl::StrCat("building ", building, " has no entities with shapes", When(at), " (",
+                     without_shape, " without a shape",
+                     without_pose > 0 ? absl::StrCat(", ", without_pose, " without a pose") : "",
+                     "): nothing to export; ", out, " not written"));
   }
   if (format == Format::kGltf) {
     const GltfDocument doc = BuildGltf(*scene);

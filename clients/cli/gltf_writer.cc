@@ -26,9 +26,9 @@ constexpr int kArrayBuffer = 34962;
 constexpr int kElementArrayBuffer = 34963;
 constexpr int kTriangles = 4;
 
-constexpr uint32_t kGlbMagic = 0x46546C67;      // "glTF"
-constexpr uint32_t kChunkJson = 0x4E4F534A;     // "JSON"
-constexpr uint32_t kChunkBin = 0x004E4942;      // "BIN\0"
+constexpr uint32_t kGlbMagic = 0x46546C67;   // "glTF"
+constexpr uint32_t kChunkJson = 0x4E4F534A;  // "JSON"
+constexpr uint32_t kChunkBin = 0x004E4942;   // "BIN\0"
 
 void AppendU32(uint32_t v, std::string* out) {
   for (int i = 0; i < 4; ++i) out->push_back(static_cast<char>((v >> (8 * i)) & 0xFF));
@@ -49,8 +49,8 @@ const Eigen::Quaterniond& YUpRotation() {
 }
 
 std::string Floats(const std::array<float, 3>& v) {
-  return JsonObject::Array({JsonObject::Number(v[0]), JsonObject::Number(v[1]),
-                            JsonObject::Number(v[2])});
+  return JsonObject::Array(
+      {JsonObject::Number(v[0]), JsonObject::Number(v[1]), JsonObject::Number(v[2])});
 }
 
 std::string Numbers(std::initializer_list<double> values) {
@@ -204,8 +204,8 @@ absl::StatusOr<std::string> PackGlb(absl::string_view json, absl::string_view bi
   const size_t bin_length = padded(bin.size());
   const size_t total = 12 + 8 + json_length + (bin.empty() ? 0 : 8 + bin_length);
   if (total > std::numeric_limits<uint32_t>::max()) {
-    return absl::OutOfRangeError(absl::StrCat("the GLB file would have ", total,
-                                              " bytes; the format holds at most 4 GiB"));
+    return absl::OutOfRangeError(
+        absl::StrCat("the GLB file would have ", total, " bytes; the format holds at most 4 GiB"));
   }
   std::string out;
   out.reserve(total);

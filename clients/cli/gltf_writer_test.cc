@@ -5,9 +5,9 @@
 #include <string>
 
 #include "Eigen/Geometry"
+#include "gmock/gmock.h"
 #include "google/protobuf/struct.pb.h"
 #include "google/protobuf/util/json_util.h"
-#include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
 namespace qstrr::cli {
@@ -18,7 +18,8 @@ using google::protobuf::Value;
 
 uint32_t U32At(const std::string& bytes, size_t offset) {
   uint32_t v = 0;
-  for (int i = 0; i < 4; ++i) v |= static_cast<uint32_t>(static_cast<uint8_t>(bytes[offset + i])) << (8 * i);
+  for (int i = 0; i < 4; ++i)
+    v |= static_cast<uint32_t>(static_cast<uint8_t>(bytes[offset + i])) << (8 * i);
   return v;
 }
 
@@ -65,21 +66,21 @@ ExportScene House() {
   scene.building_id = "house";
   scene.entities.push_back({"house:kitchen", "Room", "Küche", true, Tetrahedron(), std::nullopt});
   scene.entities.push_back({"house:wall-1", "Wall", "", false, Tetrahedron(), std::nullopt});
-  scene.entities.push_back({"house:wall-2", "Wall", "a \"quoted\" label", false, Tetrahedron(),
-                            std::nullopt});
+  scene.entities.push_back(
+      {"house:wall-2", "Wall", "a \"quoted\" label", false, Tetrahedron(), std::nullopt});
   return scene;
 }
 
 TEST(PackGlb, HeaderAndChunksArePaddedTo4Bytes) {
-  const std::string json = "{\"a\":1}";  // 7 bytes: one blank of padding
+  const std::string json = "{\"a\":1}";              // 7 bytes: one blank of padding
   const std::string bin("\x01\x02\x03\x04\x05", 5);  // 3 zero bytes of padding
   const absl::StatusOr<std::string> glb = PackGlb(json, bin);
   ASSERT_TRUE(glb.ok()) << glb.status();
   ASSERT_EQ(glb->size(), 12u + 8 + 8 + 8 + 8);
   EXPECT_EQ(glb->substr(0, 4), "glTF");
-  EXPECT_EQ(U32At(*glb, 4), 2u);              // version
-  EXPECT_EQ(U32At(*glb, 8), glb->size());     // total length
-  EXPECT_EQ(U32At(*glb, 12), 8u);             // JSON chunk length, padded
+  EXPECT_EQ(U32At(*glb, 4), 2u);           // version
+  EXPECT_EQ(U32At(*glb, 8), glb->size());  // total length
+  EXPECT_EQ(U32At(*glb, 12), 8u);          // JSON chunk length, padded
   EXPECT_EQ(glb->substr(16, 4), "JSON");
   EXPECT_EQ(glb->substr(20, 8), json + " ");  // padded with a blank
   EXPECT_EQ(U32At(*glb, 28), 8u);             // BIN chunk length, padded
@@ -109,8 +110,8 @@ TEST(BuildGltf, AssetSceneAndOneNodeAndMeshPerEntity) {
   EXPECT_EQ(Field(Item(gltf, "buffers", 0), "byteLength").number_value(), doc.bin.size());
   // Per entity 4 vertices of 3 floats and 4 triangles of 3 uint32.
   EXPECT_EQ(doc.bin.size(), 3u * (4 * 12 + 4 * 12));
-  const Struct& primitive = Field(Item(gltf, "meshes", 2), "primitives").list_value().values(0)
-                                .struct_value();
+  const Struct& primitive =
+      Field(Item(gltf, "meshes", 2), "primitives").list_value().values(0).struct_value();
   EXPECT_EQ(Field(primitive, "mode").number_value(), 4);  // TRIANGLES
   EXPECT_EQ(Field(Field(primitive, "attributes").struct_value(), "POSITION").number_value(), 4);
   EXPECT_EQ(Field(primitive, "indices").number_value(), 5);
@@ -169,14 +170,18 @@ TEST(BuildGltf, OneMaterialPerConceptSpacesBlended) {
   const Struct& wall = Item(gltf, "materials", 1);
   EXPECT_EQ(Field(room, "name").string_value(), "Room");
   EXPECT_EQ(Field(room, "alphaMode").string_value(), "BLEND");
-  EXPECT_EQ(Numbers(Field(Field(room, "pbrMetallicRoughness").struct_value(),
-                          "baseColorFactor"))[3],
-            kSpaceAlpha);
+  EXPECT_EQ(
+      Numbers(Field(Field(room, "pbrMetallicRoughness").struct_value(), "baseColorFactor"))[3],
+      kSpaceAlpha);
   EXPECT_EQ(Field(wall, "name").string_value(), "Wall");
   EXPECT_FALSE(wall.fields().contains("alphaMode"));
   auto material = [&](int mesh) {
-    return Field(Field(Item(gltf, "meshes", mesh), "primitives").list_value().values(0)
-                     .struct_value(), "material").number_value();
+    return Field(Field(Item(gltf, "meshes", mesh), "primitives")
+                     .list_value()
+                     .values(0)
+                     .struct_value(),
+                 "material")
+        .number_value();
   };
   EXPECT_EQ(material(0), 0);
   EXPECT_EQ(material(1), 1);

@@ -39,13 +39,14 @@ TEST(BuildObj, ObjectsFacesWithRunningOffsetsAndMaterials) {
               testing::ElementsAre("o house:kitchen", "o house:wall"));
   EXPECT_THAT(LinesStartingWith(files.obj, "usemtl "),
               testing::ElementsAre("usemtl Room", "usemtl Wall"));
-  EXPECT_THAT(LinesStartingWith(files.obj, "# concept "),
-              testing::ElementsAre("# concept Room, label 'Küche new'", "# concept Wall, label ''"));
+  EXPECT_THAT(
+      LinesStartingWith(files.obj, "# concept "),
+      testing::ElementsAre("# concept Room, label 'Küche new'", "# concept Wall, label ''"));
   EXPECT_THAT(LinesStartingWith(files.obj, "f "), testing::ElementsAre("f 1 2 3", "f 4 5 6"));
   // Z up as it is; the wall moved by its pose.
-  EXPECT_THAT(LinesStartingWith(files.obj, "v "),
-              testing::ElementsAre("v 0 0 0", "v 1 0 0", "v 0 1 0", "v 0 0 2.5", "v 1 0 2.5",
-                                   "v 0 1 2.5"));
+  EXPECT_THAT(
+      LinesStartingWith(files.obj, "v "),
+      testing::ElementsAre("v 0 0 0", "v 1 0 0", "v 0 1 0", "v 0 0 2.5", "v 1 0 2.5", "v 0 1 2.5"));
   EXPECT_THAT(LinesStartingWith(files.mtl, "newmtl "),
               testing::ElementsAre("newmtl Room", "newmtl Wall"));
   EXPECT_EQ(LinesStartingWith(files.mtl, "Kd ").size(), 2u);
