@@ -452,7 +452,32 @@ absl::StatusOr<EntityVersion> KnowledgeBase::GetEntity(const std::string& id, Ti
   return store_->GetEntity(id, valid_time, read);
 }
 
+absl::Status KnowledgeBase::CheckBuildingFilter(const std::string& building,
+                                                ontology::ReadOptions read) const {
+  if (building.empty()) return absl::OkStatus();  // the default building
+  if (auto s = ontology::ValidateId(building); !s.ok()) {
+    return absl::Status(s.code(), absl::StrCat("building_id: ", s.message()));
+  }
+  // Its history, not its version now: a building deleted since still lists what it held.
+  auto history = store_->EntityHistory(building, read);
+  if (absl::IsNotFound(history.status()) || (history.ok() && history->empty())) {
+    return absl::NotFoundError(absl::StrCat("building_id: no building '", building, "'"));
+  }
+  if (!history.ok()) return history.status();
+  const std::string& concept_name = history->front().entity.concept_name;
+  absl::ReaderMutexLock lock(&mutex_);
+  if (!current_.IsA(concept_name, ontology::kBuildingConcept)) {
+    return absl::InvalidArgumentError(absl::StrCat("building_id: '", building, "' is a ",
+                                                   concept_name, ", not a ",
+                                                   ontology::kBuildingConcept));
+  }
+  return absl::OkStatus();
+}
+
 absl::StatusOr<ontology::EntityPage> KnowledgeBase::ListEntities(ontology::EntityQuery query) {
+  if (query.building) {
+    if (auto s = CheckBuildingFilter(*query.building, query.read); !s.ok()) return s;
+  }
   if (query.concepts.size() > 1) {
     return absl::InvalidArgumentError("at most one concept filter");
   }
@@ -666,6 +691,9 @@ absl::StatusOr<ontology::RelationPage> KnowledgeBase::ListRelations(ontology::Re
   }
   if (query.window.end && *query.window.end < query.window.begin) {
     return absl::InvalidArgumentError("window: end precedes begin");
+  }
+  if (query.building) {
+    if (auto s = CheckBuildingFilter(*query.building, query.read); !s.ok()) return s;
   }
   if (query.relations.size() > 1) return absl::InvalidArgumentError("at most one relation filter");
   if (!query.relations.empty()) {

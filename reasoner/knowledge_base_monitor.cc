@@ -437,9 +437,7 @@ absl::StatusOr<ontology::EventPage> KnowledgeBase::ListEvents(ontology::EventQue
                                                               const std::string& concept_name,
                                                               const std::string& building) {
   if (!building.empty()) {
-    if (auto s = ontology::ValidateId(building); !s.ok()) {
-      return absl::Status(s.code(), absl::StrCat("building_id: ", s.message()));
-    }
+    if (auto s = CheckBuildingFilter(building, query.read); !s.ok()) return s;
   }
   if (!concept_name.empty() || !building.empty()) {
     auto ids = EntityIds(concept_name, ontology::kTimeMax, query.read,

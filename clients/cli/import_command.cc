@@ -80,42 +80,47 @@ void RelationToProto(ontology::RelationAssertion a, ontology::TimeNs begin,
 // The building as stored: its members' newest versions (with shapes) and its relations.
 absl::StatusOr<bim::StoredBuilding> ReadStored(Context& ctx, const std::string& building,
                                                grpc::Status* rpc) {
-  bim::StoredBuilding stored;
   auto entities = v1::EntityService::NewStub(ctx.channel());
-  std::string token;
-  do {
-    v1::ListEntitiesRequest req;
-    req.set_building_id(building);
-    req.set_page_size(1000);
-    req.set_page_token(token);
-    v1::ListEntitiesResponse page;
-    *rpc = Call(ctx, *entities, &v1::EntityService::Stub::ListEntities, req, &page);
-    if (!rpc->ok()) return absl::UnavailableError("ListEntities");
-    for (const v1::Entity& e : page.entities()) {
-      auto entity = server::FromProto(e);
-      auto valid_from = server::FromProto(e.valid_from(), "valid_from");
-      if (!entity.ok()) return entity.status();
-      if (!valid_from.ok()) return valid_from.status();
-      stored.entities.push_back({*std::move(entity), *valid_from, {0, e.record().version()}});
-    }
-    token = page.next_page_token();
-  } while (!token.empty());
+  v1::ListEntitiesRequest list_entities;
+  list_entities.set_building_id(building);
+  v1::ListEntitiesResponse all_entities;
+  *rpc = FetchAll(
+      std::nullopt, 1000, "",
+      [&](int32_t page_size, const std::string& token, v1::ListEntitiesResponse* page) {
+        list_entities.set_page_size(page_size == 0 ? 1000 : page_size);
+        list_entities.set_page_token(token);
+        return Call(ctx, *entities, &v1::EntityService::Stub::ListEntities, list_entities, page);
+      },
+      [](v1::ListEntitiesResponse& resp) { return resp.mutable_entities(); }, &all_entities);
+  if (!rpc->ok()) return absl::UnavailableError("ListEntities");
   auto relations = v1::RelationService::NewStub(ctx.channel());
-  do {
-    v1::ListRelationsRequest req;
-    req.set_building_id(building);
-    req.set_page_size(1000);
-    req.set_page_token(token);
-    v1::ListRelationsResponse page;
-    *rpc = Call(ctx, *relations, &v1::RelationService::Stub::ListRelations, req, &page);
-    if (!rpc->ok()) return absl::UnavailableError("ListRelations");
-    for (const v1::RelationAssertion& a : page.assertions()) {
-      auto assertion = server::FromProto(a);
-      if (!assertion.ok()) return assertion.status();
-      stored.relations.push_back(*std::move(assertion));
-    }
-    token = page.next_page_token();
-  } while (!token.empty());
+  v1::ListRelationsRequest list_relations;
+  list_relations.set_building_id(building);
+  v1::ListRelationsResponse all_relations;
+  *rpc = FetchAll(
+      std::nullopt, 1000, "",
+      [&](int32_t page_size, const std::string& token, v1::ListRelationsResponse* page) {
+        list_relations.set_page_size(page_size == 0 ? 1000 : page_size);
+        list_relations.set_page_token(token);
+        return Call(ctx, *relations, &v1::RelationService::Stub::ListRelations, list_relations,
+                    page);
+      },
+      [](v1::ListRelationsResponse& resp) { return resp.mutable_assertions(); }, &all_relations);
+  if (!rpc->ok()) return absl::UnavailableError("ListRelations");
+
+  bim::StoredBuilding stored;
+  for (const v1::Entity& e : all_entities.entities()) {
+    auto entity = server::FromProto(e);
+    if (!entity.ok()) return entity.status();
+    auto valid_from = server::FromProto(e.valid_from(), "valid_from");
+    if (!valid_from.ok()) return valid_from.status();
+    stored.entities.push_back({*std::move(entity), *valid_from, {0, e.record().version()}});
+  }
+  for (const v1::RelationAssertion& a : all_relations.assertions()) {
+    auto assertion = server::FromProto(a);
+    if (!assertion.ok()) return assertion.status();
+    stored.relations.push_back(*std::move(assertion));
+  }
   return stored;
 }
 

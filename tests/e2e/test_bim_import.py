@@ -62,14 +62,15 @@ def test_an_import_is_all_or_nothing_and_a_dry_run_sends_nothing(cli, kb):
     assert "dry run: building fzk-haus is new; 120 entities and 199 relations would be " \
         "created; nothing sent" in out, out
     assert "convex hulls instead of meshes" in out and "open shell" in out
-    assert list(kb.list_entities(building="fzk-haus")) == []
+    assert list(kb.list_entities()) == []
     # One of the house's ids taken already: the whole import is refused, the Building too.
     kb.create_entity("Chair", id="fzk-haus:2pk5.TMeTAfP.Cf.5S2PfR")
     err = cli.error("import", "ifc", HOUSE, "--building", "fzk-haus")
     assert "ALREADY_EXISTS" in err and "fzk-haus:2pk5.TMeTAfP.Cf.5S2PfR" in err, err
-    assert list(kb.list_entities(building="fzk-haus")) == []
-    with pytest.raises(qstrr.QstrrError):
+    assert [e.id for e in kb.list_entities()] == ["fzk-haus:2pk5.TMeTAfP.Cf.5S2PfR"]
+    with pytest.raises(qstrr.QstrrError) as no_building:
         kb.get_entity("fzk-haus")
+    assert no_building.value.code.name == "NOT_FOUND"
 
 
 def _revised_house(tmp_path):

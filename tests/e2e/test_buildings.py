@@ -151,3 +151,17 @@ def test_reasoning_stays_within_a_building_and_relations_do_not_cross_one(kb):
     kb.assert_relation("north", "DC", "south", begin=T0)
     kb.assert_relation("crate", "NTPP", "shelf-north", begin=T0)
     assert kb.check_consistency(at=at)
+
+
+def test_a_listing_by_building_names_a_building(kb):
+    kb.create_entity("Building", id="depot", valid_time=T0)
+    kb.create_entity("Room", id="bay", building="depot", valid_time=T0)
+    for listing in (kb.list_entities, kb.relations, kb.events):
+        with pytest.raises(qstrr.QstrrError) as e:
+            list(listing(building="bay"))
+        assert e.value.code.name == "INVALID_ARGUMENT", listing
+        assert "building_id: 'bay' is a Room, not a Building" in str(e.value), e.value
+        with pytest.raises(qstrr.QstrrError) as e:
+            list(listing(building="castle"))
+        assert e.value.code.name == "NOT_FOUND" and "no building 'castle'" in str(e.value)
+    assert [x.id for x in kb.list_entities(building="depot")] == ["bay", "depot"]
