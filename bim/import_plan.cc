@@ -82,6 +82,30 @@ Shaped ShapeOf(const IfcElement& e, const std::string& id, ImportReport* report)
   return out;
 }
 
+// Where a door turns: a vertical axis through the jamb at the lower end of the door's longer
+// horizontal extent (the door's plane), halfway through its thickness, at its sill. The side
+// comes from the geometry alone: the file's OperationType (left or right hand) is not read.
+ontology::Vec3 HingeOf(const geometry::Aabb& door) {
+  const Eigen::Vector3d c = 0.5 * (door.min + door.max);
+  if (door.max.x() - door.min.x() >= door.max.y() - door.min.y()) {
+    return {door.min.x(), c.y(), door.min.z()};
+  }
+  return {c.x(), door.min.y(), door.min.z()};
+}
+
+// The points of a shape moved by -origin: the shape in a frame at `origin`.
+void MoveToFrame(ontology::Shape* shape, const ontology::Vec3& origin) {
+  auto shift = [&](std::vector<double>& xyz) {
+    for (std::size_t i = 0; i + 2 < xyz.size(); i += 3) {
+      xyz[i] -= origin.x;
+      xyz[i + 1] -= origin.y;
+      xyz[i + 2] -= origin.z;
+    }
+  };
+  if (auto* m = std::get_if<ontology::MeshShape>(shape)) shift(m->vertices);
+  if (auto* h = std::get_if<ontology::ConvexHullShape>(shape)) shift(h->points);
+}
+
 }  // namespace
 
 std::string EntityIdOf(const std::string& building_id, const std::string& global_id) {
@@ -204,7 +228,8 @@ absl::StatusOr<ImportPlan> PlanImport(const IfcModel& model, const std::string& 
       if (const std::string* e = imported(element)) assert_relation(*e, "contained_in", *structure);
     }
   }
-  // A door or window fills an opening that voids a wall.
+  // A door or window fills an opening that voids a wall; a door turns on a hinge in it.
+  std::vector<std::pair<std::string, std::string>> hinged;  // door, wall
   absl::flat_hash_map<std::string, std::string> wall_of_opening;
   for (const IfcVoids& v : model.voids) wall_of_opening[v.opening_id] = v.element_id;
   for (const IfcFills& f : model.fills) {
@@ -212,7 +237,10 @@ absl::StatusOr<ImportPlan> PlanImport(const IfcModel& model, const std::string& 
     if (wall == wall_of_opening.end()) continue;
     const std::string* filler = imported(f.element_id);
     const std::string* w = imported(wall->second);
-    if (filler != nullptr && w != nullptr) assert_relation(*filler, "connected_via_joint", *w);
+    if (filler != nullptr && w != nullptr) {
+      assert_relation(*filler, "connected_via_joint", *w);
+      if (concept_of[*filler] == std::string("Door")) hinged.emplace_back(*filler, *w);
+    }
   }
   for (const IfcSpaceBoundary& b : model.space_boundaries) {
     const std::string* space = imported(b.space_id);
@@ -229,6 +257,29 @@ absl::StatusOr<ImportPlan> PlanImport(const IfcModel& model, const std::string& 
     if (!r.ok() || *r != geometry::Rcc8::kEC) {
       report.boundary_mismatches.push_back({*space, *element, relation});
     }
+  }
+  // The hinges, after the boundary checks (which take the shapes in building coordinates): the
+  // door's shape goes into the hinge's frame, which the attachment's offset places on the wall.
+  absl::flat_hash_map<std::string, ontology::Entity*> entity_of;
+  for (ontology::Entity& e : plan.entities) entity_of[e.id] = &e;
+  for (const auto& [door, wall] : hinged) {
+    auto d = solid_of.find(door);
+    if (d == solid_of.end() || !solid_of.contains(wall)) {
+      report.unhinged.push_back(door);  // without a shape, nothing to turn
+      continue;
+    }
+    const ontology::Vec3 hinge = HingeOf(d->second.bounds());
+    ontology::RelationAssertion a;
+    a.subject_id = door;
+    a.relation = "free_rotation_around_axis";
+    a.object_id = wall;
+    a.source = "ifc";
+    ontology::Attachment& at = a.attachment.emplace();
+    at.offset = ontology::Pose{hinge, {}};
+    at.axis = ontology::Vec3{0, 0, 1};
+    plan.relations.push_back(std::move(a));
+    MoveToFrame(&entity_of[door]->shape, hinge);
+    ++report.hinges;
   }
   report.relations = static_cast<int>(plan.relations.size());
   return plan;

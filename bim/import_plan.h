@@ -19,10 +19,13 @@
 // Relations (source "ifc"), semantic ones where IFC's are (the spatial structure is not RCC-8:
 // a storey's slab may reach below its elevation): contained_in for
 // IfcRelContainedInSpatialStructure and for IfcRelAggregates of a spatial whole (building,
-// storey, space), component_of for IfcRelAggregates of an element (a roof of slabs); connected_via_joint between a
-// door or window and the wall whose opening it fills; bounded_by for each IfcRelSpaceBoundary
-// with an imported element, whose RCC-8 computed from the two shapes is in the report (a space
-// and what bounds it should be EC; the others are listed as mismatches).
+// storey, space), component_of for IfcRelAggregates of an element (a roof of slabs);
+// connected_via_joint between a door or window and the wall whose opening it fills, and for a
+// door free_rotation_around_axis to that wall (an attachment: a hinge about a vertical axis
+// through the door's jamb at the lower end of its plane's extent; the door's shape is then in
+// the hinge's frame, which the attachment's offset places); bounded_by for each
+// IfcRelSpaceBoundary with an imported element, whose RCC-8 computed from the two shapes is in
+// the report (a space and what bounds it should be EC; the others are listed as mismatches).
 #ifndef QSTRR_BIM_IMPORT_PLAN_H_
 #define QSTRR_BIM_IMPORT_PLAN_H_
 
@@ -45,6 +48,8 @@ struct ImportReport {
   };
   std::vector<Hull> hulls;
   std::vector<std::string> without_shape;  // entity ids: no geometry to take
+  int hinges = 0;                          // doors attached to their walls by a hinge
+  std::vector<std::string> unhinged;       // doors in a wall, not hinged (a shape missing)
   int relations = 0;
   struct Boundary {
     std::string space_id, element_id, relation;  // the RCC-8 computed from the shapes

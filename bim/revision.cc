@@ -174,20 +174,34 @@ absl::StatusOr<Revision> PlanRevision(const ImportPlan& plan, const StoredBuildi
     holding.push_back(&a);
   }
   std::sort(holding.begin(), holding.end(), [](const auto* a, const auto* b) { return a->id < b->id; });
+  absl::flat_hash_map<std::string, bool> deleted, created;
+  for (const Revision::Deletion& d : out.deletions) deleted[d.id] = true;
+  for (const ontology::Entity& e : out.creates) created[e.id] = true;
   for (const ontology::RelationAssertion* a : holding) {
     auto it = wanted.find(KeyOf(*a));
     if (it != wanted.end() && it->second > 0) {
       --it->second;  // holds, and the file still has it
-    } else {
+    } else if (!a->attachment) {
       out.ends.push_back(*a);
+    } else if (!deleted.contains(a->subject_id)) {
+      // An attachment ends only with its child (detaching is not supported).
+      return absl::FailedPreconditionError(absl::StrCat(
+          "'", a->subject_id, "' is attached to '", a->object_id, "' (", a->relation,
+          ", assertion '", a->id, "'), which the file no longer says: an attachment cannot be "
+          "ended (delete the element in one revision, and import it under a new GlobalId)"));
     }
   }
   for (const ontology::RelationAssertion& a : plan.relations) {
     auto it = wanted.find(KeyOf(a));
-    if (it->second > 0) {
-      --it->second;
-      out.asserts.push_back(a);
+    if (it->second == 0) continue;
+    --it->second;
+    if (a.attachment && !created.contains(a.subject_id)) {
+      return absl::FailedPreconditionError(absl::StrCat(
+          "the file attaches '", a.subject_id, "' to '", a.object_id, "' (", a.relation,
+          "), but the stored '", a.subject_id, "' is not: only an element the revision creates "
+          "can be attached (the building was imported without it)"));
     }
+    out.asserts.push_back(a);
   }
   return out;
 }

@@ -12,7 +12,9 @@
 // Relations from the import (source "ifc") are matched by (subject, relation, object): a
 // relation of the file not holding at the revision's time is asserted from then; a stored one
 // holding then that the file no longer has is ended then (retracted, and asserted again with its
-// interval ending at the revision's time: history keeps the first).
+// interval ending at the revision's time: history keeps the first). An attachment (a door's
+// hinge) ends only with its child, deleted; one the file drops from an element it keeps, or
+// adds to a stored element, is FAILED_PRECONDITION (attachments are not changed).
 //
 // Two meshes are the same shape when they have the same vertices and triangles, whatever the
 // triangles' orientation, or the same vertices (to the micrometre, in any order) bounding the

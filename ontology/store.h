@@ -323,7 +323,7 @@ struct ChangeSet {
   TimeNs valid_from = kTimeMax;  // of every entity change; kTimeMax: the record time
   std::vector<EntityChange> entities;
   std::vector<std::string> retractions;     // assertion ids, as RetractRelation takes them
-  std::vector<RelationAssertion> relations;  // as AssertRelation, none an attachment
+  std::vector<RelationAssertion> relations;  // as AssertRelation (an attachment: offset set)
 };
 
 // What a ChangeSet wrote, in the order given.

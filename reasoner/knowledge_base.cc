@@ -362,14 +362,23 @@ absl::StatusOr<ontology::ChangeSetResult> KnowledgeBase::ApplyChanges(ontology::
       return Prefixed(absl::StrCat("retractions[", i, "]: "), s);
     }
   }
+  // Attachments may attach the entities the set creates (doors on their walls, as an import
+  // makes them); each kept with its joint's kind, to be followed once written.
+  absl::flat_hash_map<std::string, const ontology::Entity*> created_by_id;
+  for (const ontology::EntityChange& c : set.entities) {
+    if (c.kind == Kind::kCreate) created_by_id[c.entity.id] = &c.entity;
+  }
+  absl::flat_hash_map<std::string, std::string> parent_of;
+  std::vector<std::pair<std::size_t, geometry::Joint::Kind>> attachments;
   for (std::size_t i = 0; i < set.relations.size(); ++i) {
     auto kind = PrepareAssertion(&set.relations[i]);
     if (!kind.ok()) return Prefixed(absl::StrCat("relations[", i, "]: "), kind.status());
-    if (*kind) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          "relations[", i, "]: '", set.relations[i].relation,
-          "' attaches its subject; attachments are asserted one at a time"));
+    if (!*kind) continue;
+    if (auto s = PrepareBatchAttachment(set.relations[i], **kind, created_by_id, &parent_of);
+        !s.ok()) {
+      return Prefixed(absl::StrCat("relations[", i, "]: "), s);
     }
+    attachments.emplace_back(i, **kind);
   }
   if (auto s = CheckBuildingsAreBuildings(named, set.valid_from); !s.ok()) return s;
   // The scope of an updated entity is the stored one (its building is fixed; the store refuses
@@ -386,6 +395,16 @@ absl::StatusOr<ontology::ChangeSetResult> KnowledgeBase::ApplyChanges(ontology::
     if (auto s = CheckWithinOneBuilding(set.relations, created); !s.ok()) return s;
   }
   auto done = store_->ApplyChanges(set);
+  if (done.ok()) {
+    // Known before the monitor takes the entities: adding the child (or its parent) attaches
+    // them there (ApplyEntity).
+    absl::MutexLock lock(&attachments_mutex_);
+    for (const auto& [i, kind] : attachments) {
+      const ontology::RelationAssertion& a = done->relations[i];
+      attachments_[a.subject_id] = {a.id,          a.subject_id, a.object_id,      *a.attachment,
+                                    kind,          a.valid.begin, done->record_time};
+    }
+  }
   if (done.ok()) {
     for (const EntityVersion& v : done->entities) {
       if (v.deleted) {

@@ -88,16 +88,18 @@ class KnowledgeBase {
   // valid_from kTimeMax means the record time.
   absl::StatusOr<ontology::EntityVersion> CreateEntity(ontology::Entity entity,
                                                        ontology::TimeNs valid_from);
-  // Creates entities and asserts relations (none an attachment) in one transaction: all or
-  // nothing, each checked as CreateEntity and AssertRelation check it; errors name the entity
-  // or relation by its index (a map's segmentation, MapIngest::SegmentMap).
+  // Creates entities and asserts relations (an attachment only of a created entity) in one
+  // transaction: all or nothing, each checked as CreateEntity and AssertRelation check it;
+  // errors name the entity or relation by its index (a map's segmentation,
+  // MapIngest::SegmentMap).
   absl::StatusOr<ontology::ChangeSetResult> CreateEntitiesAndRelations(
       std::vector<ontology::Entity> entities, ontology::TimeNs valid_from,
       std::vector<ontology::RelationAssertion> relations);
   // Creates, updates (every field but the building, fixed at creation) and deletes entities,
-  // retracts and asserts relations (none an attachment), in one transaction (Store::ChangeSet):
-  // all or nothing, each change checked as its own method checks it; errors name the change by
-  // its place ("entities[i]: ", "retractions[i]: ", "relations[i]: "). A revision of a design.
+  // retracts and asserts relations (attachments only of entities it creates: a door on its
+  // wall), in one transaction (Store::ChangeSet): all or nothing, each change checked as its own
+  // method checks it; errors name the change by its place ("entities[i]: ", "retractions[i]: ",
+  // "relations[i]: "). A revision of a design.
   absl::StatusOr<ontology::ChangeSetResult> ApplyChanges(ontology::ChangeSet changes);
   // Replaces `fields` of the entity `entity.id` with those of `entity`.
   absl::StatusOr<ontology::EntityVersion> UpdateEntity(ontology::Entity entity, EntityFields fields,
@@ -388,6 +390,23 @@ class KnowledgeBase {
   // and fills in its offset.
   absl::Status PrepareAttachment(ontology::RelationAssertion& a, geometry::Joint::Kind kind)
       ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
+  // An attachment in a batch (ApplyChanges): its child is one of `created` (the batch's new
+  // entities, by id), its parent one of them or stored; no child twice, no cycle through the
+  // batch's attachments (`parent_of`, child -> parent, which it extends) and the stored ones.
+  // The offset defaults as PrepareAttachment's (the identity for a parent the batch creates).
+  absl::Status PrepareBatchAttachment(
+      ontology::RelationAssertion& a, geometry::Joint::Kind kind,
+      const absl::flat_hash_map<std::string, const ontology::Entity*>& created,
+      absl::flat_hash_map<std::string, std::string>* parent_of);
+  // The checks of an attachment's own fields: no end, not to itself, the axis (normalised) as
+  // its joint needs, a valid offset when given.
+  static absl::Status CheckJointSpec(ontology::RelationAssertion& a, geometry::Joint::Kind kind);
+  // FAILED_PRECONDITION when attaching a.subject_id to a.object_id would close a cycle, or nest
+  // deeper than allowed, through `batch`'s attachments (child -> parent) and the stored ones.
+  absl::Status CheckChain(const ontology::RelationAssertion& a,
+                          const absl::flat_hash_map<std::string, std::string>& batch) const;
+  // Sets an unset offset to where the child is: the parent's pose at the begin, inverted.
+  absl::Status SetDefaultOffset(ontology::RelationAssertion& a);
   absl::StatusOr<ontology::RelationAssertion> Attach(ontology::RelationAssertion a,
                                                      geometry::Joint::Kind kind);
   std::optional<AttachmentInfo> AttachmentOf(const std::string& child,

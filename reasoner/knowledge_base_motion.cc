@@ -106,7 +106,7 @@ std::optional<KnowledgeBase::AttachmentInfo> KnowledgeBase::AttachmentOf(
   return it->second;
 }
 
-absl::Status KnowledgeBase::PrepareAttachment(ontology::RelationAssertion& a, Joint::Kind kind) {
+absl::Status KnowledgeBase::CheckJointSpec(ontology::RelationAssertion& a, Joint::Kind kind) {
   if (a.valid.end) {
     return absl::InvalidArgumentError(
         "valid.end: an attachment holds for good (detaching is not supported): leave it unset");
@@ -139,6 +139,27 @@ absl::Status KnowledgeBase::PrepareAttachment(ontology::RelationAssertion& a, Jo
       return WithField("attachment.offset", s);
     }
   }
+  return absl::OkStatus();
+}
+
+absl::Status KnowledgeBase::SetDefaultOffset(ontology::RelationAssertion& a) {
+  ontology::Attachment& at = *a.attachment;
+  if (at.offset) return absl::OkStatus();
+  // Where the child is: at its shape as given (it has no samples), so the offset undoes the
+  // parent's pose when the attachment begins.
+  auto parent = MotionOf(a.object_id, a.valid.begin, a.valid.begin, {});
+  if (!parent.ok()) return WithField("object_id", parent.status());
+  at.offset = FromGeometryPose(geometry::Inverse(parent->trajectory().At(a.valid.begin)));
+  for (double* v : {&at.offset->position.x, &at.offset->position.y, &at.offset->position.z,
+                    &at.offset->orientation.w, &at.offset->orientation.x,
+                    &at.offset->orientation.y, &at.offset->orientation.z}) {
+    *v += 0.0;  // no negative zeros from inverting an identity
+  }
+  return absl::OkStatus();
+}
+
+absl::Status KnowledgeBase::PrepareAttachment(ontology::RelationAssertion& a, Joint::Kind kind) {
+  if (auto s = CheckJointSpec(a, kind); !s.ok()) return s;
   // The entities: both exist, the parent of a child with a shape has one too (the monitor
   // follows entities with shapes), the child has no samples of its own and no parent yet, and
   // no cycle closes.
@@ -170,11 +191,26 @@ absl::Status KnowledgeBase::PrepareAttachment(ontology::RelationAssertion& a, Jo
         "'", a.subject_id, "' has pose samples of its own (the first at ",
         FormatTime(own->samples[0].valid_time), "): only an entity without them can be attached"));
   }
+  if (auto s = CheckChain(a, {}); !s.ok()) return s;
+  return SetDefaultOffset(a);
+}
+
+absl::Status KnowledgeBase::CheckChain(
+    const ontology::RelationAssertion& a,
+    const absl::flat_hash_map<std::string, std::string>& batch) const {
   std::vector<std::string> chain = {a.subject_id, a.object_id};
-  for (std::optional<AttachmentInfo> up = AttachmentOf(a.object_id, {}); up;
-       up = AttachmentOf(up->parent, {})) {
-    chain.push_back(up->parent);
-    if (up->parent == a.subject_id) {
+  std::string up = a.object_id;
+  while (true) {
+    std::string next;
+    if (auto in_batch = batch.find(up); in_batch != batch.end()) {
+      next = in_batch->second;
+    } else if (auto stored = AttachmentOf(up, {})) {
+      next = stored->parent;
+    } else {
+      return absl::OkStatus();
+    }
+    chain.push_back(next);
+    if (next == a.subject_id) {
       return absl::FailedPreconditionError(
           absl::StrCat("attaching '", a.subject_id, "' to '", a.object_id,
                        "' would close a cycle of attachments: ", absl::StrJoin(chain, " -> ")));
@@ -183,20 +219,50 @@ absl::Status KnowledgeBase::PrepareAttachment(ontology::RelationAssertion& a, Jo
       return absl::FailedPreconditionError(
           absl::StrCat("attachments nest at most ", kMaxDepth, " deep"));
     }
+    up = next;
   }
-  if (!at.offset) {
-    // Where the child is: at its shape as given (it has no samples), so the offset undoes the
-    // parent's pose when the attachment begins.
-    auto parent = MotionOf(a.object_id, a.valid.begin, a.valid.begin, {});
+}
+
+absl::Status KnowledgeBase::PrepareBatchAttachment(
+    ontology::RelationAssertion& a, Joint::Kind kind,
+    const absl::flat_hash_map<std::string, const ontology::Entity*>& created,
+    absl::flat_hash_map<std::string, std::string>* parent_of) {
+  if (auto s = CheckJointSpec(a, kind); !s.ok()) return s;
+  auto child = created.find(a.subject_id);
+  if (child == created.end()) {
+    return absl::InvalidArgumentError(absl::StrCat(
+        "'", a.relation, "' attaches its subject: in a batch, only an entity the batch creates "
+        "can be attached ('", a.subject_id, "' is not one; attach it with AssertRelation)"));
+  }
+  if (auto twice = parent_of->find(a.subject_id); twice != parent_of->end()) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "'", a.subject_id, "' is attached twice in the batch (to '", twice->second, "' too)"));
+  }
+  bool parent_shaped = false;
+  const bool parent_created = created.contains(a.object_id);
+  if (parent_created) {
+    parent_shaped =
+        !std::holds_alternative<std::monostate>(created.at(a.object_id)->shape);
+  } else {
+    auto parent = store_->GetEntity(a.object_id, ontology::kTimeMax, {});
     if (!parent.ok()) return WithField("object_id", parent.status());
-    at.offset = FromGeometryPose(geometry::Inverse(parent->trajectory().At(a.valid.begin)));
-    for (double* v : {&at.offset->position.x, &at.offset->position.y, &at.offset->position.z,
-                      &at.offset->orientation.w, &at.offset->orientation.x,
-                      &at.offset->orientation.y, &at.offset->orientation.z}) {
-      *v += 0.0;  // no negative zeros from inverting an identity
-    }
+    parent_shaped = !std::holds_alternative<std::monostate>(parent->entity.shape);
   }
-  return absl::OkStatus();
+  if (!std::holds_alternative<std::monostate>(child->second->shape) && !parent_shaped) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        "object_id: entity '", a.object_id, "' has no shape, and only entities with shapes are ",
+        "followed as they move, so '", a.subject_id, "' could not move with it: give it one ",
+        "(its bounding box will do)"));
+  }
+  // Up from the parent: through the batch's attachments, then the stored ones.
+  if (auto s = CheckChain(a, *parent_of); !s.ok()) return s;
+  (*parent_of)[a.subject_id] = a.object_id;
+  // A parent the batch creates has no samples yet: the child's shape is where it is.
+  if (parent_created && !a.attachment->offset) {
+    a.attachment->offset = ontology::Pose{};
+    return absl::OkStatus();
+  }
+  return SetDefaultOffset(a);
 }
 
 absl::StatusOr<MonitorUpdate> KnowledgeBase::AttachInMonitor(

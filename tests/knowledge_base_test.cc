@@ -202,21 +202,27 @@ TEST_F(KnowledgeBaseTest, EntitiesAndRelationsAreCheckedWholeAndWrittenTogether)
       {Entity("room", "Room"), Entity("chair", "Unicorn")}, 100, {in_room});
   EXPECT_EQ(refused.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(refused.status().message(), HasSubstr("entities[1]: "));
-  // An attachment is asserted on its own (AssertRelation), not in a batch.
+  // A batch attaches only what it creates: a stored entity is attached with AssertRelation.
+  ASSERT_TRUE(kb_->CreateEntity(Entity("lamp", "Light"), 100).ok());
   ontology::RelationAssertion locked = in_room;
+  locked.subject_id = "lamp";
   locked.relation = "origins_locked";
   refused = kb_->CreateEntitiesAndRelations({Entity("room", "Room"), Entity("chair", "Chair")},
                                             100, {in_room, locked});
   EXPECT_EQ(refused.status().code(), absl::StatusCode::kInvalidArgument);
   EXPECT_THAT(refused.status().message(), HasSubstr("relations[1]: 'origins_locked' attaches"));
-  EXPECT_EQ(kb_->ListEntities({})->entities.size(), 0u);
+  EXPECT_THAT(refused.status().message(), HasSubstr("'lamp' is not one"));
+  EXPECT_EQ(kb_->ListEntities({})->entities.size(), 1u);
 
+  locked.subject_id = "chair";  // one it creates: attached with it, where it is
   auto done = kb_->CreateEntitiesAndRelations(
-      {Entity("room", "Room"), Entity("chair", "Chair")}, 100, {in_room});
+      {Entity("room", "Room"), Entity("chair", "Chair")}, 100, {in_room, locked});
   ASSERT_TRUE(done.ok()) << done.status();
-  ASSERT_EQ(done->relations.size(), 1u);
+  ASSERT_EQ(done->relations.size(), 2u);
   EXPECT_THAT(done->relations[0].id, ::testing::StartsWith("ntpp-"));  // generated
-  EXPECT_EQ(kb_->ListEntities({})->entities.size(), 2u);
+  ASSERT_TRUE(done->relations[1].attachment.has_value());
+  EXPECT_EQ(done->relations[1].attachment->offset, ontology::Pose{});
+  EXPECT_EQ(kb_->ListEntities({})->entities.size(), 3u);
   ontology::RelationQuery q;
   q.relations = {"P"};
   EXPECT_EQ(kb_->ListRelations(q)->assertions.size(), 1u);

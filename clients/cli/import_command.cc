@@ -40,7 +40,11 @@ void PrintReport(const std::string& path, const bim::IfcModel& model,
     parts.push_back(absl::StrCat(ifc_class, " ", n));
   }
   if (!parts.empty()) out << "not imported: " << absl::StrJoin(parts, ", ") << "\n";
-  out << "relations: " << report.relations << "\n";
+  out << "relations: " << report.relations << " (doors hinged to their walls: " << report.hinges
+      << ")\n";
+  if (!report.unhinged.empty()) {
+    out << "doors not hinged (no shape to turn): " << absl::StrJoin(report.unhinged, ", ") << "\n";
+  }
   if (!report.hulls.empty()) {
     out << "convex hulls instead of meshes: " << report.hulls.size() << "\n";
     for (const auto& h : report.hulls) out << "  " << h.entity_id << ": " << h.reason << "\n";

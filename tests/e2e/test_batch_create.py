@@ -4,6 +4,7 @@ from Python (Client.create_entities) and from the command line (qstrr entity imp
 
 import datetime
 import json
+import math
 
 import grpc
 import pytest
@@ -226,3 +227,45 @@ def test_apply_changes_revises_a_design_in_one_transaction(kb):
     assert [(r.id, r.end) for r in then] == [(old.id, None)], then
     with pytest.raises(TypeError, match="update\\[0\\] has no id"):
         kb.apply_changes(update=[{"concept": "Chair"}])
+
+
+def test_apply_changes_attaches_only_what_it_creates(kb):
+    wall = qstrr.box((0, 0, 0), (4, 0.2, 2.5))
+    kb.create_entity("Wall", id="wall", shape=wall, valid_time=at(0))
+    kb.create_entity("Door", id="old-door", shape=qstrr.box((0, 0, 0), (0.9, 0.05, 2)),
+                     valid_time=at(0))
+    hinge = {"relation": "free_rotation_around_axis", "begin": at(10), "axis": (0, 0, 2),
+             "offset": ((1, 0.1, 0), (1, 0, 0, 0))}
+    door = {"concept": "Door", "id": "door", "shape": qstrr.box((0, -0.025, 0), (0.9, 0.025, 2))}
+
+    # A stored entity is attached with AssertRelation, not in a batch.
+    message = raises(C.INVALID_ARGUMENT, kb.apply_changes,
+                     relations=[dict(hinge, subject="old-door", object="wall")])
+    assert message.startswith("relations[0]: ") and "'old-door' is not one" in message, message
+    # Twice in one batch; a cycle; a rigid attachment with an axis.
+    message = raises(C.FAILED_PRECONDITION, kb.apply_changes, create=[door],
+                     relations=[dict(hinge, subject="door", object="wall"),
+                                dict(hinge, subject="door", object="old-door")],
+                     valid_time=at(10))
+    assert "relations[1]: 'door' is attached twice in the batch" in message, message
+    message = raises(C.FAILED_PRECONDITION, kb.apply_changes,
+                     create=[door, dict(door, id="leaf")],
+                     relations=[dict(hinge, subject="door", object="leaf"),
+                                dict(hinge, subject="leaf", object="door")], valid_time=at(10))
+    assert "would close a cycle of attachments: leaf -> door -> leaf" in message, message
+    message = raises(C.INVALID_ARGUMENT, kb.apply_changes, create=[door],
+                     relations=[{"subject": "door", "relation": "origins_locked",
+                                 "object": "wall", "begin": at(10), "axis": (0, 0, 1)}],
+                     valid_time=at(10))
+    assert "rigid attachment; it has no axis" in message, message
+    assert all_ids(kb) == ["old-door", "wall"]
+
+    _, relations = kb.apply_changes(create=[door], relations=[
+        dict(hinge, subject="door", object="wall", source="plan")], valid_time=at(10))
+    axis = relations[0].proto.attachment.axis
+    assert (axis.x, axis.y, axis.z) == (0, 0, 1)  # normalised
+    assert kb.pose_at("door", at(11)).position == pytest.approx((1, 0.1, 0))
+    kb.append_joint_values([("door", at(20), math.pi)])
+    turned = kb.pose_at("door", at(20))
+    assert turned.position == pytest.approx((1, 0.1, 0))
+    assert turned.orientation == pytest.approx((0, 0, 0, 1), abs=1e-12)

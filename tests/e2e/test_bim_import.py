@@ -2,6 +2,7 @@
 the client and created in qstrrd as one building, all or nothing (issue 14)."""
 
 import datetime
+import math
 import re
 
 import pytest
@@ -19,7 +20,7 @@ def cli(qstrrd, qstrr_bin):
 
 def test_the_house_is_imported_as_one_building(cli, kb):
     out = cli.out("import", "ifc", HOUSE, "--building", "fzk-haus")
-    assert "imported 120 entities and 199 relations into building fzk-haus" in out, out
+    assert "imported 120 entities and 204 relations into building fzk-haus" in out, out
     entities = list(kb.list_entities(building="fzk-haus", without_shapes=True))
     assert len(entities) == 120
     by_concept = {}
@@ -52,14 +53,14 @@ def test_the_house_is_imported_as_one_building(cli, kb):
     assert 0 < len(bounded) <= 92
     assert all(r.source == "ifc" for r in bounded)
     # Listed by building: every assertion of the import is the house's; another has none.
-    assert len(list(kb.relations(building="fzk-haus"))) == 199
+    assert len(list(kb.relations(building="fzk-haus"))) == 204
     kb.create_entity("Building", id="shed")
     assert list(kb.relations(building="shed")) == []
 
 
 def test_an_import_is_all_or_nothing_and_a_dry_run_sends_nothing(cli, kb):
     out = cli.out("import", "ifc", HOUSE, "--building", "fzk-haus", "--dry-run")
-    assert "dry run: building fzk-haus is new; 120 entities and 199 relations would be " \
+    assert "dry run: building fzk-haus is new; 120 entities and 204 relations would be " \
         "created; nothing sent" in out, out
     assert "convex hulls instead of meshes" in out and "open shell" in out
     assert list(kb.list_entities()) == []
@@ -292,3 +293,46 @@ def test_each_space_has_the_volume_of_its_extrusion_and_each_piece_of_furniture_
             placed.setdefault(t.subject, []).append(room.label)
     assert set(placed) == furniture, sorted(furniture - set(placed))
     assert all(len(r) == 1 for r in placed.values()), placed
+
+
+def test_doors_turn_on_hinges_in_their_walls(cli, kb):
+    t0 = datetime.datetime(2026, 5, 1, 8, tzinfo=datetime.timezone.utc)
+    cli.run("import", "ifc", HOUSE, "--building", "fzk-haus", "--valid-time", "2026-05-01T08:00:00Z")
+    entities = list(kb.list_entities(building="fzk-haus", without_shapes=True))
+    concept = {e.id: e.concept for e in entities}
+    room = {e.label: e.id for e in entities if e.concept == "Room"}
+    door = {e.label: e.id for e in entities if e.concept == "Door"}
+    hinges = list(kb.relations(building="fzk-haus", relation="free_rotation_around_axis"))
+    assert len(hinges) == 5 and {h.subject for h in hinges} == set(door.values()), hinges
+    joints = {(r.subject, r.object) for r in kb.relations(relation="connected_via_joint")}
+    for h in hinges:
+        assert concept[h.object] == "Wall" and (h.subject, h.object) in joints, h
+        axis = h.proto.attachment.axis
+        assert (axis.x, axis.y, axis.z) == (0, 0, 1), h
+    # The bathroom door (Innentuer-2, in the wall between the hall and the bathroom): its shape
+    # is in its hinge's frame, from the jamb on; the hinge places it at x 5.2175, where the
+    # opening begins, so it stands where the file put it, closed: EC with the hall.
+    bath_door = door["Innentuer-2"]
+    hinge = next(h for h in hinges if h.subject == bath_door)
+    offset = hinge.proto.attachment.offset.position
+    assert (offset.x, offset.y) == pytest.approx((5.2175, 5.8)), offset
+    closed = kb.pose_at(bath_door, t0 + datetime.timedelta(seconds=1))
+    assert closed.position == pytest.approx((offset.x, offset.y, offset.z))
+    assert closed.orientation == pytest.approx((1, 0, 0, 0))
+    at = t0 + datetime.timedelta(seconds=1)
+    assert kb.infer_relation(bath_door, room["Flur"], at=at).relations == ("EC",)
+    assert kb.infer_relation(bath_door, room["Bad"], at=at).relations == ("DC",)
+    # Opened a quarter turn over ten seconds, it turns about the jamb into the bathroom: the
+    # monitor derives its onEnter, about a second after it starts to turn.
+    kb.append_joint_values([(bath_door, t0 + datetime.timedelta(seconds=10), 0.0),
+                            (bath_door, t0 + datetime.timedelta(seconds=20), math.pi / 2)])
+    opened = kb.pose_at(bath_door, t0 + datetime.timedelta(seconds=20))
+    assert opened.position == pytest.approx((offset.x, offset.y, offset.z))
+    assert opened.orientation == pytest.approx((math.sqrt(0.5), 0, 0, math.sqrt(0.5)))
+    at = t0 + datetime.timedelta(seconds=20)
+    assert kb.infer_relation(bath_door, room["Bad"], at=at).relations == ("PO",)
+    events = [(e.type, e.object) for e in kb.events(entity=bath_door)]
+    assert events == [("onEnter", room["Bad"])], events
+    # The same file again: the hinges hold, nothing changes.
+    out = cli.out("import", "ifc", HOUSE, "--building", "fzk-haus")
+    assert "no changes" in out, out

@@ -25,7 +25,7 @@ from qstrr._std import health_pb2, health_pb2_grpc
 from qstrr.errors import QstrrError
 from qstrr.events import EventsMixin
 from qstrr.ingest import IngestMixin
-from qstrr.motion import MotionMixin
+from qstrr.motion import MotionMixin, set_attachment
 from qstrr.reasoning import ReasoningMixin
 from qstrr.v1 import (entity_pb2, entity_pb2_grpc, event_pb2_grpc, ingest_pb2_grpc,
                       ontology_pb2, ontology_pb2_grpc, pose_pb2, pose_pb2_grpc,
@@ -269,7 +269,9 @@ class Client(ReasoningMixin, EventsMixin, MotionMixin, IngestMixin):
         replaced; the building is the entity's, fixed at creation), or Entity messages; a dict
         may hold ``expected_version``, the version it was computed from (ABORTED when the entity
         changed since). ``delete``: ids, or (id, expected_version) pairs. ``retract``: relation
-        assertion ids. ``relations``: dicts of assert_relation's keywords. Applied in the order
+        assertion ids. ``relations``: dicts of assert_relation's keywords; one with ``offset``
+        or ``axis`` (as attach takes them), or ``attach=True``, attaches an entity ``create``
+        makes (a door hinged to its wall). Applied in the order
         retract, create, update, delete, relations; a relation that stops holding is ended by
         retracting it and asserting it again with its end. ``valid_time`` is when the entity
         changes hold from (default: the record time). Returns (entities, relations): the new
@@ -316,6 +318,8 @@ class Client(ReasoningMixin, EventsMixin, MotionMixin, IngestMixin):
                 raise TypeError(f"apply_changes: relations[{i}] has no {e}") from None
             _time.set_time(a.valid, "begin", item.pop("begin", None))
             _time.set_time(a.valid, "end", item.pop("end", None))
+            if item.pop("attach", False) or "offset" in item or "axis" in item:
+                set_attachment(a, item.pop("offset", None), item.pop("axis", None))
             if item:
                 raise TypeError(f"apply_changes: relations[{i}]: unknown keys {sorted(item)}")
         _time.set_time(req, "valid_time", valid_time)

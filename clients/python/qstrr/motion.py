@@ -34,6 +34,21 @@ class JointValue:
                    _time.field_time(m, "record_time"))
 
 
+def set_attachment(assertion, offset=None, axis=None):
+    """Makes ``assertion`` (a qstrr.v1.RelationAssertion) an attachment with ``offset`` (a
+    qstrr.pose or (position, orientation); None: where the child is) and ``axis`` (x, y, z)."""
+    assertion.attachment.SetInParent()
+    if offset is not None:
+        if isinstance(offset, tuple) and len(offset) == 2 and len(offset[0]) == 3:
+            _pose(offset[0], offset[1], out=assertion.attachment.offset)
+        else:
+            _pose(offset, out=assertion.attachment.offset)
+    if axis is not None:
+        x, y, z = (float(v) for v in axis)
+        assertion.attachment.axis.x, assertion.attachment.axis.y = x, y
+        assertion.attachment.axis.z = z
+
+
 class MotionMixin:
     """The attachment, joint and path methods of qstrr.Client."""
 
@@ -48,15 +63,7 @@ class MotionMixin:
         a = relation_pb2.RelationAssertion(id=id or "", subject_id=child, relation=relation,
                                            object_id=parent, source=source or "")
         _time.set_time(a.valid, "begin", begin if begin is not None else _time.now())
-        a.attachment.SetInParent()
-        if offset is not None:
-            if isinstance(offset, tuple) and len(offset) == 2 and len(offset[0]) == 3:
-                _pose(offset[0], offset[1], out=a.attachment.offset)
-            else:
-                _pose(offset, out=a.attachment.offset)
-        if axis is not None:
-            x, y, z = (float(v) for v in axis)
-            a.attachment.axis.x, a.attachment.axis.y, a.attachment.axis.z = x, y, z
+        set_attachment(a, offset, axis)
         r = self._call(self.relation_stub.AssertRelation,
                        relation_pb2.AssertRelationRequest(assertion=a), "AssertRelation")
         return types.Relation.from_proto(r)
