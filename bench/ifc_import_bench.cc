@@ -5,16 +5,25 @@
 // whole house at offsets of its height (state.range(0) copies: 2 storeys each), so their read
 // stage is the house's read (one file) and the rest grows with them.
 //
+// Then the revisions, as `qstrr import ifc` makes them of the stored building: reading it back
+// (every member with its shape, every relation), planning the revision, and (for a changed
+// design: one element in ten relabelled, one piece of furniture in five taken out, with its
+// relations ended) the ApplyChanges commit. The
+// same design again must plan no change at all.
+//
 //   build/bin/ifc_import_bench [--benchmark_filter=...]
 //
 // Targets (issue 14): the house under 3 s; 50 storeys (about 2,900 entities) under 60 s.
 #include <string>
 
+#include "absl/strings/str_cat.h"
 #include "absl/time/clock.h"
 #include "bench/bench_util.h"
 #include "benchmark/benchmark.h"
 #include "bim/import_plan.h"
 #include "bim/read_ifc.h"
+#include "bim/revision.h"
+#include "clients/cli/command.h"
 #include "clients/cli/import_request.h"
 #include "grpcpp/grpcpp.h"
 #include "qstrr/v1/entity.grpc.pb.h"
@@ -88,7 +97,8 @@ qstrr::bim::IfcModel Stack(const qstrr::bim::IfcModel& house, int copies) {
 void BM_ImportIfc(benchmark::State& state) {
   const int copies = static_cast<int>(state.range(0));
   double read_s = 0, plan_s = 0, commit_s = 0;
-  int64_t entities = 0, relations = 0;
+  double stored_s = 0, same_s = 0, changed_s = 0, apply_s = 0;
+  int64_t entities = 0, relations = 0, changes = 0, updates = 0, deletions = 0, ended = 0;
   for (auto _ : state) {
     state.PauseTiming();
     auto dir = qstrr::bench::FreshDir("ifc");
@@ -122,12 +132,65 @@ void BM_ImportIfc(benchmark::State& state) {
       return;
     }
     absl::Time t3 = absl::Now();
+
+    // The revisions: the same design, then a changed one, a second later.
+    qstrr::cli::Context cli(absl::StrCat("127.0.0.1:", server->server->port()), false,
+                            absl::Minutes(5));
+    grpc::Status rpc;
+    auto stored = qstrr::cli::ReadStoredBuilding(cli, "tower", &rpc);
+    if (!stored.ok()) {
+      state.SkipWithError(rpc.ok() ? std::string(stored.status().message()).c_str()
+                                   : rpc.error_message().c_str());
+      return;
+    }
+    absl::Time t4 = absl::Now();
+    const qstrr::ontology::TimeNs revised_ns = 1'700'000'001'000'000'000;
+    auto same = qstrr::bim::PlanRevision(*plan, *stored, "tower", revised_ns);
+    if (!same.ok() || !same->empty()) {
+      state.SkipWithError("the same design planned a change");
+      return;
+    }
+    absl::Time t5 = absl::Now();
+    qstrr::bim::ImportPlan next = *plan;
+    std::vector<qstrr::ontology::Entity> kept;
+    int furniture = 0;
+    for (std::size_t i = 0; i < next.entities.size(); ++i) {
+      qstrr::ontology::Entity& e = next.entities[i];
+      if (e.concept_name == "Furniture" && ++furniture % 5 == 0) continue;  // taken out
+      if (i % 10 == 0) e.label += " (revised)";
+      kept.push_back(std::move(e));
+    }
+    next.entities = std::move(kept);
+    auto changed = qstrr::bim::PlanRevision(next, *stored, "tower", revised_ns);
+    if (!changed.ok()) {
+      state.SkipWithError(std::string(changed.status().message()).c_str());
+      return;
+    }
+    google::protobuf::Timestamp revised;
+    revised.set_seconds(1'700'000'001);
+    const auto apply = qstrr::cli::ToApplyChangesRequest(*changed, revised, revised_ns);
+    absl::Time t6 = absl::Now();
+    grpc::ClientContext apply_ctx;
+    qstrr::v1::ApplyChangesResponse applied;
+    if (grpc::Status s = stub->ApplyChanges(&apply_ctx, apply, &applied); !s.ok()) {
+      state.SkipWithError(s.error_message().c_str());
+      return;
+    }
+    absl::Time t7 = absl::Now();
     state.PauseTiming();
     read_s += absl::ToDoubleSeconds(t1 - t0);
     plan_s += absl::ToDoubleSeconds(t2 - t1);
     commit_s += absl::ToDoubleSeconds(t3 - t2);
+    stored_s += absl::ToDoubleSeconds(t4 - t3);
+    same_s += absl::ToDoubleSeconds(t5 - t4);
+    changed_s += absl::ToDoubleSeconds(t6 - t5);
+    apply_s += absl::ToDoubleSeconds(t7 - t6);
     entities = resp.entities_size();
     relations = resp.relations_size();
+    changes = applied.entities_size() + applied.relations_size();
+    updates = static_cast<int64_t>(changed->updates.size());
+    deletions = static_cast<int64_t>(changed->deletions.size());
+    ended = static_cast<int64_t>(changed->ends.size());
     server->Stop(dir);
     state.ResumeTiming();
   }
@@ -138,6 +201,14 @@ void BM_ImportIfc(benchmark::State& state) {
   state.counters["read_s"] = read_s / n;
   state.counters["plan_s"] = plan_s / n;
   state.counters["commit_s"] = commit_s / n;
+  state.counters["rev_read_s"] = stored_s / n;
+  state.counters["rev_same_s"] = same_s / n;
+  state.counters["rev_plan_s"] = changed_s / n;
+  state.counters["rev_commit_s"] = apply_s / n;
+  state.counters["rev_writes"] = static_cast<double>(changes);
+  state.counters["rev_updated"] = static_cast<double>(updates);
+  state.counters["rev_deleted"] = static_cast<double>(deletions);
+  state.counters["rev_ended"] = static_cast<double>(ended);
 }
 
 BENCHMARK(BM_ImportIfc)

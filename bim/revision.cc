@@ -177,13 +177,17 @@ absl::StatusOr<Revision> PlanRevision(const ImportPlan& plan, const StoredBuildi
   absl::flat_hash_map<std::string, bool> deleted, created;
   for (const Revision::Deletion& d : out.deletions) deleted[d.id] = true;
   for (const ontology::Entity& e : out.creates) created[e.id] = true;
+  auto gone_with = [&](const ontology::RelationAssertion& a) {
+    return deleted.contains(a.subject_id) || deleted.contains(a.object_id);
+  };
   for (const ontology::RelationAssertion* a : holding) {
     auto it = wanted.find(KeyOf(*a));
-    if (it != wanted.end() && it->second > 0) {
+    if (a->attachment && deleted.contains(a->subject_id)) continue;  // ends with its child
+    if (it != wanted.end() && it->second > 0 && !gone_with(*a)) {
       --it->second;  // holds, and the file still has it
     } else if (!a->attachment) {
       out.ends.push_back(*a);
-    } else if (!deleted.contains(a->subject_id)) {
+    } else {
       // An attachment ends only with its child (detaching is not supported).
       return absl::FailedPreconditionError(absl::StrCat(
           "'", a->subject_id, "' is attached to '", a->object_id, "' (", a->relation,
@@ -193,7 +197,7 @@ absl::StatusOr<Revision> PlanRevision(const ImportPlan& plan, const StoredBuildi
   }
   for (const ontology::RelationAssertion& a : plan.relations) {
     auto it = wanted.find(KeyOf(a));
-    if (it->second == 0) continue;
+    if (it->second == 0 || gone_with(a)) continue;
     --it->second;
     if (a.attachment && !created.contains(a.subject_id)) {
       return absl::FailedPreconditionError(absl::StrCat(

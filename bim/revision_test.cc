@@ -143,6 +143,37 @@ TEST(RevisionTest, ARelationOfAnEarlierDesignComesBackAsANewAssertion) {
   EXPECT_TRUE(revision->ends.empty());
 }
 
+TEST(RevisionTest, TheRelationsOfADeletedElementEndEvenWhereThePlanStillNamesThem) {
+  ImportPlan next = FirstDesign();
+  next.entities.pop_back();  // the door out; its relation left in the plan
+  auto revision = PlanRevision(next, Stored(FirstDesign()), "house", kRevised);
+  ASSERT_TRUE(revision.ok()) << revision.status();
+  ASSERT_EQ(revision->deletions.size(), 1u);
+  ASSERT_EQ(revision->ends.size(), 1u);
+  EXPECT_EQ(revision->ends[0].subject_id, "house:door");
+  EXPECT_TRUE(revision->asserts.empty());
+}
+
+TEST(RevisionTest, AHingeEndsOnlyWithItsDoor) {
+  ImportPlan first = FirstDesign();
+  ontology::RelationAssertion hinge = Relation("house:door", "free_rotation_around_axis",
+                                               "house:wall");
+  hinge.attachment.emplace().axis = ontology::Vec3{0, 0, 1};
+  first.relations.push_back(hinge);
+  const StoredBuilding stored = Stored(first);
+  ImportPlan unhinged = first;
+  unhinged.relations.pop_back();
+  auto refused = PlanRevision(unhinged, stored, "house", kRevised);
+  EXPECT_EQ(refused.status().code(), absl::StatusCode::kFailedPrecondition);
+  EXPECT_THAT(refused.status().message(), HasSubstr("an attachment cannot be ended"));
+  ImportPlan without_door = first;
+  without_door.entities.pop_back();
+  auto revision = PlanRevision(without_door, stored, "house", kRevised);
+  ASSERT_TRUE(revision.ok()) << revision.status();
+  ASSERT_EQ(revision->ends.size(), 1u);  // connected_via_joint; the hinge goes with the door
+  EXPECT_EQ(revision->ends[0].relation, "connected_via_joint");
+}
+
 TEST(RevisionTest, ARevisionBeforeTheDesignItRevisesIsRefused) {
   const ImportPlan plan = FirstDesign();
   auto revision = PlanRevision(plan, Stored(plan), "house", kImported - 1);

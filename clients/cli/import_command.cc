@@ -81,9 +81,10 @@ void RelationToProto(ontology::RelationAssertion a, ontology::TimeNs begin,
   out->clear_record();
 }
 
-// The building as stored: its members' newest versions (with shapes) and its relations.
-absl::StatusOr<bim::StoredBuilding> ReadStored(Context& ctx, const std::string& building,
-                                               grpc::Status* rpc) {
+}  // namespace
+
+absl::StatusOr<bim::StoredBuilding> ReadStoredBuilding(Context& ctx, const std::string& building,
+                                                       grpc::Status* rpc) {
   auto entities = v1::EntityService::NewStub(ctx.channel());
   v1::ListEntitiesRequest list_entities;
   list_entities.set_building_id(building);
@@ -128,6 +129,8 @@ absl::StatusOr<bim::StoredBuilding> ReadStored(Context& ctx, const std::string& 
   return stored;
 }
 
+namespace {
+
 std::string Describe(const ontology::Entity& e) {
   return absl::StrCat(e.id, "  ", e.concept_name, " '", e.label, "'");
 }
@@ -171,7 +174,8 @@ void PrintRevision(const std::string& building, const google::protobuf::Timestam
   for (const auto& a : r.ends) out << "  - relation " << Describe(a) << " (" << a.id << ")\n";
 }
 
-// The ApplyChanges request of a revision from `valid_time` on.
+}  // namespace
+
 v1::ApplyChangesRequest ToApplyChangesRequest(const bim::Revision& r,
                                               const google::protobuf::Timestamp& valid_time,
                                               ontology::TimeNs valid_ns) {
@@ -197,12 +201,14 @@ v1::ApplyChangesRequest ToApplyChangesRequest(const bim::Revision& r,
   return req;
 }
 
+namespace {
+
 int Revise(Context& ctx, const std::string& building, const bim::ImportPlan& plan,
            const google::protobuf::Timestamp& valid_time, bool dry_run) {
   auto valid_ns = server::FromProto(valid_time, "--valid-time");
   if (!valid_ns.ok()) return ctx.UsageError(valid_ns.status());
   grpc::Status rpc;
-  auto stored = ReadStored(ctx, building, &rpc);
+  auto stored = ReadStoredBuilding(ctx, building, &rpc);
   if (!rpc.ok()) return ctx.RpcError(rpc);
   if (!stored.ok()) {
     std::cerr << "qstrr: the stored building " << building << ": " << stored.status().message()
