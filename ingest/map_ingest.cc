@@ -436,10 +436,28 @@ absl::StatusOr<std::vector<reasoner::KnowledgeBase::OpiOutcome>> MapIngest::Repo
   for (const absl::Status& s : status) {
     if (!s.ok()) return s;  // the first report refused, in order
   }
+  // An OPI belongs to the building of the robot that saw it: the entity whose id is its
+  // session's robot_id (the default building when there is none).
+  absl::flat_hash_map<std::string, std::string> building_of_session;
+  for (ontology::OpiRecord& r : records) {
+    auto [it, added] = building_of_session.try_emplace(r.session_id);
+    if (added) {
+      auto session = store_->GetSession(r.session_id);
+      if (!session.ok()) return session.status();
+      it->second = BuildingOfRobot(session->robot_id);
+    }
+    r.entity.building_id = it->second;
+  }
   std::vector<geometry::Solid> built;
   built.reserve(solids.size());
   for (auto& solid : solids) built.push_back(*std::move(solid));
   return kb_->IngestOpis(std::move(records), std::move(built));
+}
+
+std::string MapIngest::BuildingOfRobot(const std::string& robot_id) {
+  auto robot = kb_->GetEntity(robot_id, ontology::kTimeMax, {});
+  if (!robot.ok() || robot->deleted) return {};
+  return robot->entity.building_id;
 }
 
 absl::StatusOr<MapIngest::SegmentResult> MapIngest::SegmentMap(const std::string& map_id,
@@ -470,6 +488,7 @@ absl::StatusOr<MapIngest::SegmentResult> MapIngest::SegmentMap(const std::string
   // All of it or nothing, under ids made from the map's (a map's segmentation is committed
   // once: again, whatever the options, its first segment's id exists and nothing is written).
   const ontology::TimeNs from = info->header.acquisition_time;
+  const std::string building = BuildingOfRobot(info->robot_id);  // where the robot mapped
   std::vector<ontology::Entity> entities;
   for (std::size_t k = 0; k < out.segmentation.segments.size(); ++k) {
     const Segment& seg = out.segmentation.segments[k];
@@ -477,6 +496,7 @@ absl::StatusOr<MapIngest::SegmentResult> MapIngest::SegmentMap(const std::string
     e.id = absl::StrCat(map_id, ":segment-", k);
     e.concept_name = seg.concept_name;
     e.label = absl::StrCat(absl::AsciiStrToLower(seg.concept_name), " of map ", map_id);
+    e.building_id = building;
     ontology::ConvexHullShape shape;
     for (const auto& v : seg.mesh.vertices) {
       shape.points.insert(shape.points.end(), {v.x(), v.y(), v.z()});

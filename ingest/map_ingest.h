@@ -86,7 +86,9 @@ class MapIngest {
   // OPI reports (docs/ingest.md), applied atomically: the label names the concept, the
   // points' convex hull is the shape. INVALID_ARGUMENT naming the report and field (unknown
   // label, confidence outside [0, 1], fewer than 4 points or all in one plane, numbers that are
-  // not finite, a bad sensor pose); NOT_FOUND for an unknown scan; the session's errors.
+  // not finite, a bad sensor pose); NOT_FOUND for an unknown scan; the session's errors. An
+  // OPI belongs to the building of its session's robot (BuildingOfRobot), and is merged only
+  // with an object of that building.
   struct OpiReport {
     std::string session_id;
     int64_t seq = 0;
@@ -107,7 +109,8 @@ class MapIngest {
 
   // The planes of a map, labelled (ingest/segment.h); with `commit`, created as entities valid
   // from the map's acquisition time (`entity_ids`, one a segment) with their relations asserted
-  // (`assertion_ids`, one a relation). NOT_FOUND for an unknown map.
+  // (`assertion_ids`, one a relation), in the building of the robot that mapped it
+  // (BuildingOfRobot). NOT_FOUND for an unknown map.
   struct SegmentResult {
     Segmentation segmentation;
     std::vector<std::string> entity_ids;
@@ -117,6 +120,10 @@ class MapIngest {
                                            const SegmentOptions& options, bool commit);
 
  private:
+  // The building of the entity whose id is `robot_id` (a mapping worker's robot): where what
+  // it reports belongs. The default building ("") when there is no such entity.
+  std::string BuildingOfRobot(const std::string& robot_id);
+
   struct Reference {
     std::string map_id;
     double radius = 0;

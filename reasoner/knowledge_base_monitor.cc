@@ -366,7 +366,8 @@ absl::StatusOr<std::vector<KnowledgeBase::OpiOutcome>> KnowledgeBase::IngestOpis
         continue;
       }
       absl::ReaderMutexLock ontology_lock(&mutex_);
-      auto overlapping = monitor_->Overlapping(solid, r.entity.concept_name);
+      auto overlapping =
+          monitor_->Overlapping(solid, r.entity.concept_name, ScopeOfLocked(r.entity));
       if (!overlapping.ok()) return overlapping.status();
       // Only an object reported before is seen again (not a wall or a floor an OPI's label
       // happens to name): the first in id order, observed before this.

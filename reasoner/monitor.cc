@@ -879,13 +879,15 @@ absl::StatusOr<Monitor::Arrival> Monitor::Arrive(const std::string& id, Instant 
 }
 
 absl::StatusOr<std::vector<std::string>> Monitor::Overlapping(
-    const geometry::Solid& solid, const std::string& concept_name) const {
+    const geometry::Solid& solid, const std::string& concept_name,
+    const std::string& scope) const {
   std::vector<geometry::SpatialIndex::Handle> near;
   static_index_.Query(solid.bounds(), &near);
   std::vector<std::string> out;
   for (auto h : near) {
     const Entity* other = by_handle_[h];
     if (other == nullptr || other->concept_name != concept_name) continue;
+    if (other->scope != scope) continue;  // another building's, at the same coordinates
     auto r = geometry::Relate(solid, Pose::Identity(), other->solid, other->rest,
                               {.tolerance = options_.track.tolerance});
     if (!r.ok()) return r.status();

@@ -163,10 +163,11 @@ class Monitor {
   };
   absl::StatusOr<Arrival> Arrive(const std::string& id, Instant t);
 
-  // The entities at rest of the concept `concept_name` whose solids overlap `solid` (placed
-  // as given): a relation of O (PO, EQ, TPP, TPPi, NTPP, NTPPi). By id.
+  // The entities at rest of the concept `concept_name` in `scope` (a building) whose solids
+  // overlap `solid` (placed as given): a relation of O (PO, EQ, TPP, TPPi, NTPP, NTPPi). By id.
   absl::StatusOr<std::vector<std::string>> Overlapping(const geometry::Solid& solid,
-                                                       const std::string& concept_name) const;
+                                                       const std::string& concept_name,
+                                                       const std::string& scope = {}) const;
 
   // Checkpoints (reasoner/monitor_checkpoint.h). The state to restore later: every entity's
   // newest instants and every pair.

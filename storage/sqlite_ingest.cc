@@ -584,6 +584,9 @@ absl::StatusOr<std::vector<ontology::OpiResult>> SqliteStore::AppendOpiReports(
         if (!v.ok()) {
           return absl::Status(v.status().code(), absl::StrCat(where, v.status().message()));
         }
+        if (auto b = internal::CheckBuilding(db, *v); !b.ok()) {
+          return absl::Status(b.code(), absl::StrCat(where, b.message()));
+        }
       }
       auto entity_key = internal::EntityKey(db, r.entity.id, ontology::kTimeMax);
       if (!entity_key.ok()) return entity_key.status();

@@ -380,3 +380,23 @@ def test_a_map_segmented_into_floor_ceiling_and_walls(qstrrd, qstrr_bin, tmp_pat
     assert [s["conceptName"] for s in doc["segments"]][:2] == ["Floor", "Ceiling"]
     err = cli.error("map", "segment", "map-nope")
     assert "NOT_FOUND" in err
+
+
+def test_a_map_is_segmented_into_the_building_of_the_robot_that_mapped_it(qstrrd, qstrr_bin,
+                                                                          tmp_path):
+    from test_cli import Cli
+
+    cli = Cli(qstrr_bin, qstrrd.address)
+    with qstrr.Client(qstrrd.address) as kb:
+        kb.create_entity("Building", id="depot")
+        kb.create_entity("Robot", id="robot-7", building="depot")
+    (tmp_path / "room.xyz").write_text("".join(f"{x:.3f} {y:.3f} {z:.3f}\n"
+                                               for x, y, z in room_points()))
+    out = cli.out("map", "upload", str(tmp_path / "room.xyz"), "--worker", "mapper-7", "--robot",
+                  "robot-7", "--frame", "map", "--sensor-position", "3,2,1.5")
+    doc = cli.json("map", "segment", out.split()[1].rstrip(":"), "--min-points", "50",
+                   "--commit")
+    with qstrr.Client(qstrrd.address) as kb:
+        segments = {e.id for e in kb.list_entities(building="depot", without_shapes=True)}
+        assert {s["entityId"] for s in doc["segments"]} <= segments
+        assert len(list(kb.relations(building="depot"))) == len(doc["relations"])

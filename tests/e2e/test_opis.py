@@ -247,3 +247,33 @@ def test_an_opi_is_not_merged_into_a_building_part(kb):
     out, = send(kb, report(s, 1, "wall", cube(10, 19.7)))
     assert not out.merged and out.entity_id != "wall-north"
     assert kb.get_entity("wall-north").shape.WhichOneof("kind") == "box"
+
+
+def test_an_opi_belongs_to_the_building_of_the_robot_that_saw_it(kb):
+    """Two depots with a hall each at the same local coordinates; robot-1 drives in the north
+    one. Its backpack is the north depot's: related to the north hall only, and a backpack of
+    the south depot at the same coordinates is another object, never merged with it."""
+    for depot in ("north", "south"):
+        kb.create_entity("Building", id=depot, valid_time=BEFORE)
+        kb.create_entity("Hall", id=f"hall-{depot}", building=depot,
+                         shape=qstrr.box((0, 0, 0), (30, 20, 5)), valid_time=BEFORE)
+        kb.create_entity("Robot", id=f"robot-{depot}", building=depot,
+                         shape=qstrr.box((0, 0, 0), (0.5, 0.5, 0.5)), valid_time=BEFORE)
+    north = kb.register_worker("mapper-1", "robot-north", "map")
+    south = kb.register_worker("mapper-2", "robot-south", "map")
+    seen, = send(kb, report(north, 1, "backpack", cube(10, 10)))
+    assert {(r.entity_id, r.relation) for r in seen.relations} == {("hall-north", "NTPP")}
+    assert kb.get_entity(seen.entity_id).building == "north"
+    assert [e.object for e in kb.events(entity=seen.entity_id)] == ["hall-north"] * 2
+    other, = send(kb, report(south, 1, "backpack", cube(10, 10)))
+    assert not other.merged and other.entity_id != seen.entity_id
+    assert kb.get_entity(other.entity_id).building == "south"
+    assert {(r.entity_id, r.relation) for r in other.relations} == {("hall-south", "NTPP")}
+    # Seen again by the north robot: merged with the north one.
+    again, = send(kb, report(north, 2, "backpack", cube(10.1, 10),
+                             at=T1 + datetime.timedelta(minutes=5)))
+    assert again.merged and again.entity_id == seen.entity_id
+    # A robot that is no entity reports into the default building, as before buildings.
+    lost = kb.register_worker("mapper-3", "robot-x", "map")
+    loose, = send(kb, report(lost, 1, "backpack", cube(10, 10)))
+    assert kb.get_entity(loose.entity_id).building == "" and not loose.relations
