@@ -76,6 +76,9 @@ struct Event {
   // record's record time on (a correction recomputed it); the record repeats its type, entities
   // and valid time.
   int64_t supersedes = 0;
+  // Not stored: the building of its entities, set on the events published to watchers (an
+  // event's two entities are always of one building).
+  std::string scope;
 };
 
 // The relation changes and events of a pair (either order) with valid time after `after` that

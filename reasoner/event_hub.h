@@ -40,9 +40,11 @@ struct EventHubOptions {
 struct EventFilter {
   std::string type;
   std::string entity_id;  // subject or object
+  std::string building;   // the events of this building's entities (Event::scope)
   bool Matches(const ontology::Event& e) const {
     return (type.empty() || e.type == type) &&
-           (entity_id.empty() || e.subject == entity_id || e.object == entity_id);
+           (entity_id.empty() || e.subject == entity_id || e.object == entity_id) &&
+           (building.empty() || e.scope == building);
   }
 };
 

@@ -238,6 +238,11 @@ absl::StatusOr<TimeNs> KnowledgeBase::Commit(
       if (page->events.empty()) break;
       query.after_seq = page->events.back().seq;
       const bool more = page->next.has_value();
+      for (ontology::Event& e : page->events) {  // for the watchers of one building
+        std::optional<std::string> scope = monitor_->ScopeOf(e.subject);
+        if (!scope) scope = monitor_->ScopeOf(e.object);
+        if (scope) e.scope = *std::move(scope);
+      }
       events_->Publish(std::move(page->events));
       if (!more) break;
     }

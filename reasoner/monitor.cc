@@ -89,6 +89,12 @@ absl::Status Monitor::AddEntity(const std::string& id, const std::string& concep
 
 bool Monitor::Contains(const std::string& id) const { return entities_.contains(id); }
 
+std::optional<std::string> Monitor::ScopeOf(const std::string& id) const {
+  auto it = entities_.find(id);
+  if (it == entities_.end()) return std::nullopt;
+  return it->second->scope;
+}
+
 std::optional<Instant> Monitor::Newest(const std::string& id) const {
   auto it = entities_.find(id);
   if (it == entities_.end()) return std::nullopt;

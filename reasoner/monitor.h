@@ -93,6 +93,8 @@ class Monitor {
   // FAILED_PRECONDITION for a begin after the one known (existence is only moved back).
   absl::StatusOr<MonitorUpdate> ExistedFrom(const std::string& id, Instant begin);
   bool Contains(const std::string& id) const;
+  // The scope (building) a followed entity was added in; nullopt for an unknown id.
+  std::optional<std::string> ScopeOf(const std::string& id) const;
   // The newest instant of its motion (its own samples, or its parent's); nullopt for an
   // unknown id or an entity at rest.
   std::optional<Instant> Newest(const std::string& id) const;

@@ -29,7 +29,7 @@ class WatchStream final : public grpc::ServerWriteReactor<Response> {
       : context_(context),
         kb_(kb),
         work_(work),
-        filter_{request.event_type(), request.entity_id()},
+        filter_{request.event_type(), request.entity_id(), request.building_id()},
         watched_(request.after_seq()) {
     if (grpc::Status s = CheckRequest(request); !s.ok()) {
       Finish(s);
@@ -101,6 +101,16 @@ class WatchStream final : public grpc::ServerWriteReactor<Response> {
     }
     // Read before the page: every event up to it is in the store by then.
     const int64_t latest = kb_->LatestEventSeq();
+    if (!filter_.building.empty()) {
+      // The store keeps no building with an event: its entities name it. Listed again each
+      // page, for the entities the building gained meanwhile.
+      auto ids = kb_->EntityIds("", ontology::kTimeMax, {}, filter_.building);
+      if (!ids.ok()) {
+        End(ToGrpcStatus(ids.status()));  // it names building_id
+        return;
+      }
+      query_.among = *std::move(ids);
+    }
     query_.after_seq = watched_;
     auto page = kb_->ListEvents(query_);
     if (!page.ok()) {

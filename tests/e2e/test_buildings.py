@@ -165,3 +165,49 @@ def test_a_listing_by_building_names_a_building(kb):
             list(listing(building="castle"))
         assert e.value.code.name == "NOT_FOUND" and "no building 'castle'" in str(e.value)
     assert [x.id for x in kb.list_entities(building="depot")] == ["bay", "depot"]
+
+
+def test_a_control_room_watches_the_events_of_its_building(kb):
+    """A watcher of the north depot gets its events, stored and then live; never the south's,
+    though the two depots' bays and robots are at the same local coordinates."""
+    import threading
+
+    for depot in ("north", "south"):
+        kb.create_entity("Building", id=depot, valid_time=T0)
+        kb.create_entity("Room", id=f"bay-{depot}", building=depot,
+                         shape=qstrr.box((0, 0, 0), (20, 10, 3)), valid_time=T0)
+        kb.create_entity("Robot", id=f"robot-{depot}", building=depot,
+                         shape=qstrr.box((-1, -1, 0), (1, 1, 1)), valid_time=T0)
+
+    def drive(first, last):
+        for s in range(first, last):
+            x = 10 if s % 2 else -10
+            kb.append_poses([qstrr.PoseSample(f"robot-{d}", T0 + datetime.timedelta(seconds=s),
+                                              (x, 5, 0.1)) for d in ("north", "south")])
+
+    drive(1, 4)  # in, out, in: stored before the watch begins
+    stored = [e.seq for e in kb.events(building="north")]
+    assert stored and all(e.subject == "robot-north" for e in kb.events(building="north"))
+    seen, target = [], []
+    stream = kb.watch_events(building="north")
+
+    def watch():
+        for e in stream:
+            seen.append(e)
+            if target and len(seen) >= target[0]:
+                break
+    thread = threading.Thread(target=watch, daemon=True)
+    thread.start()
+    drive(4, 7)  # out, in, out: live
+    everything = [e.seq for e in kb.events(building="north")]
+    assert len(everything) > len(stored)
+    target.append(len(everything))
+    drive(7, 8)  # in once more: the watcher, up to date, sees it and stops
+    thread.join(timeout=20)
+    assert not thread.is_alive(), (len(seen), len(everything), [e.seq for e in seen])
+    stream.close()
+    assert [e.seq for e in seen][:len(everything)] == everything
+    assert all(e.subject == "robot-north" and e.object == "bay-north" for e in seen), seen
+    with pytest.raises(qstrr.QstrrError) as e:
+        next(kb.watch_events(building="bay-north"))
+    assert e.value.code.name == "INVALID_ARGUMENT" and "not a Building" in str(e.value)

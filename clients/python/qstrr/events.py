@@ -72,14 +72,14 @@ class EventsMixin:
         for m in self._pages(self.event_stub.ListEvents, req, "ListEvents", "events"):
             yield Event.from_proto(m)
 
-    def watch_events(self, type=None, entity=None, after_seq=0):  # noqa: A002
+    def watch_events(self, type=None, entity=None, after_seq=0, building=None):  # noqa: A002
         """Generator of the stored events after ``after_seq`` (0: all), then of new ones as they
         are stored, in sequence order, until closed (``close()`` on the generator cancels the
-        call). To resume after a disconnect, pass the ``seq`` of the last event received: nothing
+        call); with ``building``, only that building's. To resume after a disconnect, pass the ``seq`` of the last event received: nothing
         is lost or repeated. A watcher that falls too far behind gets QstrrError
         RESOURCE_EXHAUSTED, whose message names the sequence number to resume after."""
         req = event_pb2.WatchEventsRequest(event_type=type or "", entity_id=entity or "",
-                                           after_seq=after_seq)
+                                           after_seq=after_seq, building_id=building or "")
         call = self.event_stub.WatchEvents(req)
         try:
             for r in call:
