@@ -124,6 +124,9 @@ class KnowledgeBase {
       std::optional<std::string> building = std::nullopt);
   absl::StatusOr<std::vector<ontology::EntityVersion>> EntityHistory(const std::string& id,
                                                                      ontology::ReadOptions read);
+  // A listing's building filter ("" the default building): NOT_FOUND for no entity of that id
+  // (as of `read`), INVALID_ARGUMENT for one that is not a Building.
+  absl::Status CheckBuildingFilter(const std::string& building, ontology::ReadOptions read) const;
 
   // Checks and normalises the samples (ids, frames, finite positions, unit quaternions,
   // increasing valid times per entity) and appends them atomically, with the relation changes
@@ -316,9 +319,6 @@ class KnowledgeBase {
   // relations, asserted or derived, hold within one building.
   absl::Status CheckWithinOneBuilding(const std::vector<ontology::RelationAssertion>& relations,
                                       const std::vector<ontology::Entity>& batch) const;
-  // A listing's building filter ("" the default building): NOT_FOUND for no entity of that id
-  // (as of `read`), INVALID_ARGUMENT for one that is not a Building.
-  absl::Status CheckBuildingFilter(const std::string& building, ontology::ReadOptions read) const;
   // RetractRelation's checks: a valid id, not of an attachment.
   absl::Status CheckRetractable(const std::string& id) const;
   // AssertRelation's checks, and its id when none is given; the kind of joint when the relation

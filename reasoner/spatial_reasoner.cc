@@ -96,12 +96,38 @@ std::vector<std::string> HoldingRelations(const ontology::Ontology& ontology, Rc
 }
 
 absl::StatusOr<ConsistencyReport> SpatialReasoner::CheckConsistency(
-    const ReasoningContext& context) {
+    const ReasoningContext& context, const std::optional<std::string>& building) {
+  if (building) {
+    if (auto s = kb_->CheckBuildingFilter(*building, context.read); !s.ok()) return s;
+  }
   auto scene = Load(kb_, context, {});
   if (!scene.ok()) return scene.status();
   std::vector<std::string> ids = (*scene)->RequirementEntities();
   ids.insert(ids.end(), context.entity_ids.begin(), context.entity_ids.end());
-  return (*scene)->Check(ids);
+  if (!building) return (*scene)->Check(ids);
+  // The building's entities, and what requirements connect them to (planned entities without a
+  // version; requirements never join two buildings).
+  std::vector<std::string> seeds;
+  for (const std::string& id : ids) {
+    auto e = (*scene)->Entity(id);
+    if (e.ok() && (*e)->exists && (*e)->scope == *building) seeds.push_back(id);
+  }
+  std::vector<std::string> mine = seeds.empty() ? seeds : (*scene)->Component(seeds);
+  auto report = (*scene)->Check(mine);
+  if (!report.ok()) return report;
+  absl::flat_hash_set<std::string> in_building(mine.begin(), mine.end());
+  absl::flat_hash_set<std::string> of_building;  // assertion ids
+  for (const ontology::RelationAssertion& a : (*scene)->assertions()) {
+    if (in_building.contains(a.subject_id) || in_building.contains(a.object_id)) {
+      of_building.insert(a.id);
+    }
+  }
+  std::erase_if(report->violations, [&](const AxiomViolation& v) {
+    return std::none_of(v.assertion_ids.begin(), v.assertion_ids.end(),
+                        [&](const std::string& id) { return of_building.contains(id); });
+  });
+  report->consistent = report->conflicts.empty() && report->violations.empty();
+  return report;
 }
 
 absl::StatusOr<SpatialReasoner::Inference> SpatialReasoner::InferRelation(

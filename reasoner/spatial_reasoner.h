@@ -94,7 +94,10 @@ class SpatialReasoner {
   // scenario is a conflict, reported with a minimal set (QuickXplain, cut short past 64 checks
   // and then marked not minimal) of earlier assertions and measured relations it contradicts,
   // and left out of what follows. The others against their axioms.
-  absl::StatusOr<ConsistencyReport> CheckConsistency(const ReasoningContext& context);
+  // With `building`, only the requirements of that building's entities (and the planned
+  // entities they connect to): NOT_FOUND / INVALID_ARGUMENT for an id that is no Building.
+  absl::StatusOr<ConsistencyReport> CheckConsistency(
+      const ReasoningContext& context, const std::optional<std::string>& building = std::nullopt);
 
   // The relation of subject to object at t: measured when both are (a fact, given whatever the
   // requirements say), otherwise the minimal label (every base relation that some consistent

@@ -85,7 +85,8 @@ grpc::Status ReasoningService::CheckConsistency(grpc::ServerContext*,
   if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
   auto context = FromProto(r->context(), r->has_context());
   if (!context.ok()) return ToGrpcStatus(context.status());
-  auto report = reasoner_->CheckConsistency(*context);
+  auto report = reasoner_->CheckConsistency(
+      *context, r->building_id().empty() ? std::nullopt : std::optional<std::string>(r->building_id()));
   if (!report.ok()) return ToGrpcStatus(report.status());
   out->set_consistent(report->consistent);
   for (const reasoner::Conflict& c : report->conflicts) {

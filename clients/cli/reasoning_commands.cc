@@ -78,6 +78,7 @@ int RunCheck(Context& ctx, const ParsedArgs& args) {
   ArgReader r(&args);
   qstrr::v1::CheckConsistencyRequest req;
   ReadContext(r, req.mutable_context());
+  req.set_building_id(r.String("--building"));
   if (!r.ok()) return ctx.UsageError(r.status());
   qstrr::v1::CheckConsistencyResponse resp;
   auto stub = Stub(ctx);
@@ -196,11 +197,13 @@ int RunReachable(Context& ctx, const ParsedArgs& args) {
 std::vector<CommandSpec> ReasoningCommands() {
   // clang-format off
   return {
-      {"reason", "check", "", 0, 0, ContextFlags(),
+      {"reason", "check", "", 0, 0,
+       ContextFlags({{"--building", "ID", "only the requirements of that building's entities"}}),
        "check the asserted requirements against each other and the measured geometry",
        "Prints \"consistent\" or \"inconsistent\" with the size of the check, then one line per "
        "conflict (the assertion that breaks, and the earlier assertions and measured relations it "
        "contradicts) and per broken axiom of the other relations. Exits 0 either way.\n"
+       "With --building, only that building's requirements.\n"
        "  qstrr reason check --at 2026-12-12T08:00:00Z", RunCheck},
       {"reason", "infer", "SUBJECT OBJECT", 2, 2, ContextFlags(),
        "the RCC-8 relation of SUBJECT to OBJECT as refined by everything known",

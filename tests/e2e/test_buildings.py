@@ -211,3 +211,27 @@ def test_a_control_room_watches_the_events_of_its_building(kb):
     with pytest.raises(qstrr.QstrrError) as e:
         next(kb.watch_events(building="bay-north"))
     assert e.value.code.name == "INVALID_ARGUMENT" and "not a Building" in str(e.value)
+
+
+def test_a_consistency_check_of_one_building(kb, qstrrd, qstrr_bin):
+    """The north depot's requirements contradict its geometry; the south's hold: checked
+    building by building, only the north one is inconsistent."""
+    for depot in ("north", "south"):
+        kb.create_entity("Building", id=depot, valid_time=T0)
+        kb.create_entity("Shelf", id=f"shelf-{depot}", building=depot,
+                         shape=qstrr.box((0, 0, 0), (4, 2, 3)), valid_time=T0)
+        kb.create_entity("Box", id=f"crate-{depot}", building=depot,
+                         shape=qstrr.box((1, 0.5, 1), (2, 1.5, 2)), valid_time=T0)
+    kb.assert_relation("crate-north", "DC", "shelf-north", begin=T0)  # it is inside: wrong
+    kb.assert_relation("crate-south", "NTPP", "shelf-south", begin=T0)
+    at = T0 + datetime.timedelta(seconds=1)
+    assert not kb.check_consistency(at=at)
+    north = kb.check_consistency(at=at, building="north")
+    assert not north and all("crate-north" in c.message for c in north.conflicts), north
+    assert kb.check_consistency(at=at, building="south")
+    out = Cli(qstrr_bin, qstrrd.address).out("reason", "check", "--building", "south", "--at",
+                                              "2026-12-01T08:00:01Z")
+    assert out.startswith("consistent"), out
+    with pytest.raises(qstrr.QstrrError) as e:
+        kb.check_consistency(at=at, building="shelf-north")
+    assert e.value.code.name == "INVALID_ARGUMENT"

@@ -152,11 +152,13 @@ def _context(message, at, as_of, tolerance, entities):
 class ReasoningMixin:
     """The ReasoningService methods of qstrr.Client (which sets ``reasoning_stub``)."""
 
-    def check_consistency(self, at=None, as_of=None, tolerance=0.0, entities=()):
+    def check_consistency(self, at=None, as_of=None, tolerance=0.0, entities=(), building=None):
         """The asserted requirements valid at ``at`` checked against each other and against the
         relations measured from geometry: a ConsistencyReport (true when consistent) whose
-        conflicts say which assertion breaks which measured relation."""
-        req = _context(reasoning_pb2.CheckConsistencyRequest(), at, as_of, tolerance, entities)
+        conflicts say which assertion breaks which measured relation; with ``building``, only
+        that building's requirements."""
+        req = _context(reasoning_pb2.CheckConsistencyRequest(building_id=building or ""), at,
+                       as_of, tolerance, entities)
         r = self._call(self.reasoning_stub.CheckConsistency, req, "CheckConsistency")
         return ConsistencyReport.from_proto(r)
 
