@@ -136,6 +136,12 @@ absl::StatusOr<ImportPlan> PlanImport(const IfcModel& model, const std::string& 
   building.id = building_id;
   building.concept_name = ontology::kBuildingConcept;
   building.label = LabelOf(model.building);
+  // Its placement on the site: where the file puts the building's frame, in which every shape
+  // below is.
+  const geometry::Pose& at = model.building_in_site;
+  building.placement = ontology::Pose{
+      {at.translation.x(), at.translation.y(), at.translation.z()},
+      {at.rotation.w(), at.rotation.x(), at.rotation.y(), at.rotation.z()}};
   plan.entities.push_back(std::move(building));
   ++report.entities_by_concept[ontology::kBuildingConcept];
   // IFC object -> entity id, for the relations; the building's GlobalId names the Building.

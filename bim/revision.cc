@@ -93,6 +93,18 @@ RelationKey KeyOf(const ontology::RelationAssertion& a) {
   return {a.subject_id, a.relation, a.object_id};
 }
 
+// To the micrometre and the micro-radian, as the file gives them (an unset one is the origin).
+bool SamePlacement(const std::optional<ontology::Pose>& a, const std::optional<ontology::Pose>& b) {
+  const ontology::Pose pa = a.value_or(ontology::Pose{}), pb = b.value_or(ontology::Pose{});
+  const double dq = std::abs(pa.orientation.w * pb.orientation.w +
+                             pa.orientation.x * pb.orientation.x +
+                             pa.orientation.y * pb.orientation.y +
+                             pa.orientation.z * pb.orientation.z);  // q and -q: one rotation
+  return std::abs(pa.position.x - pb.position.x) < 1e-6 &&
+         std::abs(pa.position.y - pb.position.y) < 1e-6 &&
+         std::abs(pa.position.z - pb.position.z) < 1e-6 && dq > 1 - 1e-12;
+}
+
 }  // namespace
 
 bool SameShape(const ontology::Shape& a, const ontology::Shape& b) {
@@ -141,6 +153,7 @@ absl::StatusOr<Revision> PlanRevision(const ImportPlan& plan, const StoredBuildi
     if (before.entity.concept_name != e.concept_name) update.changed.push_back("concept_name");
     if (before.entity.label != e.label) update.changed.push_back("label");
     if (!SameShape(before.entity.shape, e.shape)) update.changed.push_back("shape");
+    if (!SamePlacement(before.entity.placement, e.placement)) update.changed.push_back("placement");
     if (update.changed.empty()) continue;
     update.entity = e;
     update.entity.attributes = before.entity.attributes;

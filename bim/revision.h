@@ -7,7 +7,8 @@
 // own imported entities are the Building and the members whose ids EntityIdOf made; every
 // other member (a robot, a camera placed by a designer) is left alone. An imported entity:
 // - in the file, not stored: created;
-// - in both, with another concept, label or shape: updated (its attributes kept);
+// - in both, with another concept, label, shape or placement (the Building's, on the site):
+//   updated (its attributes kept);
 // - stored, no longer in the file: deleted, with the relations it is in ended.
 // Relations from the import (source "ifc") are matched by (subject, relation, object): a
 // relation of the file not holding at the revision's time is asserted from then; a stored one
@@ -49,7 +50,7 @@ struct Revision {
   struct Update {
     ontology::Entity entity;       // the new content
     int64_t expected_version = 0;  // the stored version it was computed from
-    std::vector<std::string> changed;  // "concept_name", "label", "shape"
+    std::vector<std::string> changed;  // "concept_name", "label", "shape", "placement"
   };
   struct Deletion {
     std::string id;

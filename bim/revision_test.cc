@@ -174,6 +174,21 @@ TEST(RevisionTest, AHingeEndsOnlyWithItsDoor) {
   EXPECT_EQ(revision->ends[0].relation, "connected_via_joint");
 }
 
+TEST(RevisionTest, ABuildingMovedOnItsSiteIsAChangeOfItsPlacement) {
+  const ImportPlan first = FirstDesign();
+  ImportPlan moved = first;
+  moved.entities[0].placement = ontology::Pose{{0, 0, 0}, {-1, 0, 0, 0}};  // q and -q: the same
+  auto same = PlanRevision(moved, Stored(first), "house", kRevised);
+  ASSERT_TRUE(same.ok()) << same.status();
+  EXPECT_TRUE(same->empty());
+  moved.entities[0].placement = ontology::Pose{{12.5, 0, 0}, {}};
+  auto revision = PlanRevision(moved, Stored(first), "house", kRevised);
+  ASSERT_TRUE(revision.ok()) << revision.status();
+  ASSERT_EQ(revision->updates.size(), 1u);
+  EXPECT_EQ(revision->updates[0].entity.id, "house");
+  EXPECT_THAT(revision->updates[0].changed, ElementsAre("placement"));
+}
+
 TEST(RevisionTest, ARevisionBeforeTheDesignItRevisesIsRefused) {
   const ImportPlan plan = FirstDesign();
   auto revision = PlanRevision(plan, Stored(plan), "house", kImported - 1);

@@ -105,6 +105,9 @@ struct Entity {
   // scope of its relations and events. Empty: the default building, of data that names none.
   // A Building's own is empty: it is the scope of itself.
   std::string building_id;
+  // A Building's placement on the site: where its frame (the coordinates of its entities)
+  // lies in the site's. Unset: at the site's origin. Only a Building has one.
+  std::optional<Pose> placement;
   bool operator==(const Entity&) const = default;
 };
 

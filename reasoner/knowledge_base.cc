@@ -84,6 +84,21 @@ absl::Status CheckEntityContent(const Ontology& ontology, const ontology::Entity
   return absl::OkStatus();
 }
 
+// Only a Building has a placement on the site (its frame), a valid pose (normalised here);
+// `concept_name` is the entity's.
+absl::Status CheckPlacement(const Ontology& ontology, ontology::Entity* entity,
+                            const std::string& concept_name) {
+  const ontology::Entity& e = *entity;
+  if (!e.placement) return absl::OkStatus();
+  if (auto s = ontology::ValidatePose(*entity->placement); !s.ok()) {
+    return Prefixed("entity.placement: ", s);
+  }
+  if (ontology.IsA(concept_name, ontology::kBuildingConcept)) return absl::OkStatus();
+  return absl::InvalidArgumentError(absl::StrCat(
+      "entity.placement: only a ", ontology::kBuildingConcept, " has a placement on the site ('",
+      e.id, "' is a ", concept_name, "): the others are placed in their building's frame"));
+}
+
 // The building an entity names: a valid id, and none for a Building (its own scope).
 absl::Status CheckBuildingId(const Ontology& ontology, const ontology::Entity& e) {
   if (e.building_id.empty()) return absl::OkStatus();
@@ -191,6 +206,7 @@ absl::Status KnowledgeBase::PrepareNewEntity(ontology::Entity* entity) const {
     absl::ReaderMutexLock lock(&mutex_);
     if (auto s = CheckEntityContent(current_, *entity, EntityFields::All()); !s.ok()) return s;
     if (auto s = CheckBuildingId(current_, *entity); !s.ok()) return s;
+    if (auto s = CheckPlacement(current_, entity, entity->concept_name); !s.ok()) return s;
   }
   if (auto s = ValidateAndRepairShape(&entity->shape, &entity->attributes); !s.ok()) {
     return Prefixed("entity.shape.", s);
@@ -306,6 +322,7 @@ absl::Status KnowledgeBase::PrepareUpdate(ontology::Entity* entity, TimeNs valid
     absl::ReaderMutexLock lock(&mutex_);
     if (auto s = CheckEntityContent(current_, *entity, EntityFields::All()); !s.ok()) return s;
     if (auto s = CheckBuildingId(current_, *entity); !s.ok()) return s;
+    if (auto s = CheckPlacement(current_, entity, entity->concept_name); !s.ok()) return s;
   }
   if (auto s = ValidateAndRepairShape(&entity->shape, &entity->attributes); !s.ok()) {
     return Prefixed("entity.shape.", s);
@@ -442,6 +459,18 @@ absl::StatusOr<EntityVersion> KnowledgeBase::UpdateEntity(ontology::Entity entit
       return s;
     }
   }
+  if (fields.placement && entity.placement) {
+    // Whether it is a Building does not change (above), so its concept now tells.
+    std::string concept_name = entity.concept_name;
+    if (!fields.concept_name) {
+      auto before = store_->GetEntity(entity.id, valid_from, {});
+      if (before.ok()) concept_name = before->entity.concept_name;  // else the store says why
+    }
+    if (!concept_name.empty()) {
+      absl::ReaderMutexLock lock(&mutex_);
+      if (auto s = CheckPlacement(current_, &entity, concept_name); !s.ok()) return s;
+    }
+  }
   auto updated = store_->UpdateEntity(entity.id, valid_from, [&](ontology::Entity& e) {
     if (!checked_concept.empty() && e.concept_name != checked_concept) {
       return absl::AbortedError(absl::StrCat("entity '", entity.id,
@@ -451,6 +480,7 @@ absl::StatusOr<EntityVersion> KnowledgeBase::UpdateEntity(ontology::Entity entit
     if (fields.label) e.label = entity.label;
     if (fields.attributes) e.attributes = entity.attributes;
     if (fields.shape) e.shape = entity.shape;
+    if (fields.placement) e.placement = entity.placement;
     return absl::OkStatus();
   });
   if (updated.ok() && fields.shape) MonitorEntity(*updated);

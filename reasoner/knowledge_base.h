@@ -37,8 +37,9 @@ struct EntityFields {
   bool label = false;
   bool attributes = false;
   bool shape = false;
+  bool placement = false;  // a Building's placement on the site
 
-  static EntityFields All() { return {true, true, true, true}; }
+  static EntityFields All() { return {true, true, true, true, true}; }
 };
 
 struct PoseAt {

@@ -232,6 +232,7 @@ absl::StatusOr<Entity> FromProto(const v1::Entity& e) {
   out.concept_name = e.concept_name();
   out.label = e.label();
   out.building_id = e.building_id();
+  if (e.has_placement()) out.placement = FromProto(e.placement());
   out.attributes = FromProto(e.attributes());
   if (e.has_shape()) {
     auto shape = FromProto(e.shape(), "entity.shape");
@@ -246,6 +247,7 @@ void ToProto(const EntityVersion& v, std::optional<QualitativeType> type, v1::En
   out->set_concept_name(v.entity.concept_name);
   out->set_label(v.entity.label);
   out->set_building_id(v.entity.building_id);
+  if (v.entity.placement) ToProto(*v.entity.placement, out->mutable_placement());
   ToProto(v.entity.attributes, out->mutable_attributes());
   if (!std::holds_alternative<std::monostate>(v.entity.shape)) {
     ToProto(v.entity.shape, out->mutable_shape());

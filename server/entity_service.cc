@@ -223,10 +223,12 @@ grpc::Status EntityService::UpdateEntity(grpc::ServerContext*, const v1::UpdateE
       fields.attributes = true;
     } else if (path == "shape") {
       fields.shape = true;
+    } else if (path == "placement") {
+      fields.placement = true;
     } else {
       return ToGrpcStatus(absl::InvalidArgumentError(
           absl::StrCat("update_mask: unknown path ", ontology::Quote(path),
-                       " (one of: concept_name, label, attributes, shape)")));
+                       " (one of: concept_name, label, attributes, shape, placement)")));
     }
   }
   auto entity = FromProto(r->entity());

@@ -255,4 +255,26 @@ absl::StatusOr<PhysicalAttributes> DecodeAttributes(absl::string_view bytes) {
   return a;
 }
 
+std::string EncodePose(const ontology::Pose& p) {
+  Writer w;
+  w.Put(kFormat);
+  for (double v : {p.position.x, p.position.y, p.position.z, p.orientation.w, p.orientation.x,
+                   p.orientation.y, p.orientation.z}) {
+    w.Put(v);
+  }
+  return w.Take();
+}
+
+absl::StatusOr<ontology::Pose> DecodePose(absl::string_view bytes) {
+  Reader r(bytes);
+  uint8_t format;
+  ontology::Pose p;
+  if (!r.Get(format) || format != kFormat || !r.Get(p.position.x) || !r.Get(p.position.y) ||
+      !r.Get(p.position.z) || !r.Get(p.orientation.w) || !r.Get(p.orientation.x) ||
+      !r.Get(p.orientation.y) || !r.Get(p.orientation.z) || !r.done()) {
+    return absl::DataLossError("a stored pose could not be decoded");
+  }
+  return p;
+}
+
 }  // namespace qstrr::storage

@@ -16,6 +16,9 @@ std::string EncodeShape(const ontology::Shape& shape);
 absl::StatusOr<ontology::Shape> DecodeShape(absl::string_view bytes);
 
 std::string EncodeAttributes(const ontology::PhysicalAttributes& attributes);
+// A pose: position and orientation, seven doubles.
+std::string EncodePose(const ontology::Pose& pose);
+absl::StatusOr<ontology::Pose> DecodePose(absl::string_view bytes);
 absl::StatusOr<ontology::PhysicalAttributes> DecodeAttributes(absl::string_view bytes);
 
 }  // namespace qstrr::storage

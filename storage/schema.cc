@@ -229,6 +229,10 @@ ALTER TABLE entity_versions ADD COLUMN building TEXT NOT NULL DEFAULT '';
 CREATE INDEX entity_versions_by_building ON entity_versions(building, entity_key)
   WHERE building <> '';
 )sql",
+    // 9 -> 10: a Building's placement on the site (its frame): a pose, NULL for none.
+    R"sql(
+ALTER TABLE entity_versions ADD COLUMN placement BLOB;
+)sql",
 };
 
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kSchemaVersion);

@@ -67,12 +67,13 @@ namespace {
 
 constexpr const char* kVersionAt =
     "SELECT version, valid_from, record_time, deleted, concept, label, attributes, shape, "
-    "building FROM entity_versions WHERE entity_key = ?1 AND record_time <= ?2 "
+    "building, placement FROM entity_versions WHERE entity_key = ?1 AND record_time <= ?2 "
     "AND valid_from <= ?3 "
     "ORDER BY valid_from DESC, record_time DESC LIMIT 1";
 
-// Reads columns [first, first + 9) of a version row: version, valid_from, record_time, deleted,
-// concept, label, attributes, shape (the shape may be NULL: left out), building.
+// Reads columns [first, first + 10) of a version row: version, valid_from, record_time, deleted,
+// concept, label, attributes, shape (the shape may be NULL: left out), building, placement
+// (NULL: none).
 absl::StatusOr<EntityVersion> ReadVersion(Statement& stmt, int first, std::string id) {
   EntityVersion v;
   v.entity.id = std::move(id);
@@ -91,6 +92,11 @@ absl::StatusOr<EntityVersion> ReadVersion(Statement& stmt, int first, std::strin
     v.entity.shape = *std::move(shape);
   }
   v.entity.building_id = stmt.Text(first + 8);
+  if (!stmt.IsNull(first + 9)) {
+    auto placement = DecodePose(stmt.Blob(first + 9));
+    if (!placement.ok()) return placement.status();
+    v.entity.placement = *placement;
+  }
   return v;
 }
 
@@ -112,10 +118,10 @@ absl::StatusOr<std::optional<EntityVersion>> VersionAt(Connection& db, int64_t k
 absl::Status InsertVersion(Connection& db, int64_t key, const EntityVersion& v) {
   auto stmt = db.Prepare(
       "INSERT INTO entity_versions(entity_key, version, valid_from, record_time, deleted, "
-      "concept, label, attributes, shape, building) "
-      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10)");
+      "concept, label, attributes, shape, building, placement) "
+      "VALUES (?1, ?2, ?3, ?4, ?5, ?6, ?7, ?8, ?9, ?10, ?11)");
   if (!stmt.ok()) return stmt.status();
-  return (*stmt)
+  (*stmt)
       ->Bind(1, key)
       .Bind(2, v.record.version)
       .Bind(3, v.valid_from)
@@ -125,8 +131,13 @@ absl::Status InsertVersion(Connection& db, int64_t key, const EntityVersion& v) 
       .Bind(7, v.entity.label)
       .BindBlob(8, EncodeAttributes(v.entity.attributes))
       .BindBlob(9, EncodeShape(v.entity.shape))
-      .Bind(10, v.entity.building_id)
-      .Run();
+      .Bind(10, v.entity.building_id);
+  if (v.entity.placement) {
+    (*stmt)->BindBlob(11, EncodePose(*v.entity.placement));
+  } else {
+    (*stmt)->BindNull(11);
+  }
+  return (*stmt)->Run();
 }
 
 // The version a change at valid time `valid_from` builds on, with the checks of UpdateEntity and
@@ -470,7 +481,7 @@ absl::StatusOr<ontology::EntityPage> SqliteStore::ListEntities(const ontology::E
   absl::Status s = Read([&](Connection& db) -> absl::Status {
     auto stmt = db.Prepare(
         "SELECT e.id, v.version, v.valid_from, v.record_time, v.deleted, v.concept, v.label, "
-        "v.attributes, CASE WHEN ?5 THEN NULL ELSE v.shape END, v.building "
+        "v.attributes, CASE WHEN ?5 THEN NULL ELSE v.shape END, v.building, v.placement "
         "FROM entities e JOIN entity_versions v ON v.entity_key = e.key AND v.version = ("
         "  SELECT version FROM entity_versions WHERE entity_key = e.key AND record_time <= ?1 "
         "  AND valid_from <= ?2 ORDER BY valid_from DESC, record_time DESC LIMIT 1) "
@@ -514,7 +525,7 @@ absl::StatusOr<std::vector<EntityVersion>> SqliteStore::EntityHistory(const std:
     if (!key.ok()) return key.status();
     auto stmt = db.Prepare(
         "SELECT version, valid_from, record_time, deleted, concept, label, attributes, shape, "
-        "building FROM entity_versions WHERE entity_key = ?1 AND record_time <= ?2 "
+        "building, placement FROM entity_versions WHERE entity_key = ?1 AND record_time <= ?2 "
         "ORDER BY version");
     if (!stmt.ok()) return stmt.status();
     (*stmt)->Bind(1, *key).Bind(2, read.as_of);

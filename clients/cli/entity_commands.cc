@@ -36,6 +36,14 @@ void PrintEntity(const Entity& e, std::ostream& out) {
   t.Add({"type", QualitativeTypeName(e.qualitative_type())});
   t.Add({"label", OrDash(e.label())});
   if (!e.building_id().empty()) t.Add({"building", e.building_id()});
+  if (e.has_placement()) {
+    const auto& p = e.placement();
+    t.Add({"placement", absl::StrCat("at ", FormatVector(p.position()), ", orientation ",
+                                     FormatDouble(p.orientation().w()), ",",
+                                     FormatDouble(p.orientation().x()), ",",
+                                     FormatDouble(p.orientation().y()), ",",
+                                     FormatDouble(p.orientation().z()))});
+  }
   t.Add({"valid from", TimeOrDash(e.has_valid_from(), e.valid_from())});
   t.Add({"version", absl::StrCat(e.record().version(), " (recorded ", Recorded(e.record()), ")")});
   t.Add({"shape", ShapeSummary(e.shape())});
@@ -87,6 +95,22 @@ int RunCreate(Context& ctx, const ParsedArgs& args) {
   e->set_id(r.String("--id"));
   e->set_label(r.String("--label"));
   e->set_building_id(r.String("--building"));
+  const std::vector<double> at = r.Numbers("--placement", 3);
+  const std::vector<double> turned = r.Numbers("--placement-orientation", 4);
+  if (!at.empty() || !turned.empty()) {
+    qstrr::v1::Pose* p = e->mutable_placement();
+    if (!at.empty()) {
+      p->mutable_position()->set_x(at[0]);
+      p->mutable_position()->set_y(at[1]);
+      p->mutable_position()->set_z(at[2]);
+    }
+    p->mutable_orientation()->set_w(turned.empty() ? 1 : turned[0]);
+    if (!turned.empty()) {
+      p->mutable_orientation()->set_x(turned[1]);
+      p->mutable_orientation()->set_y(turned[2]);
+      p->mutable_orientation()->set_z(turned[3]);
+    }
+  }
   ReadShapeFlags(r, e->mutable_shape());
   if (!ReadAttributeFlags(r, e->mutable_attributes())) e->clear_attributes();
   if (auto t = r.Time("--valid-time")) *req.mutable_valid_time() = *t;
@@ -360,6 +384,10 @@ std::vector<CommandSpec> EntityCommands() {
                       {"--label", "LABEL", "the semantic label"},
                       {"--building", "ID", "the Building it belongs to (default: the default "
                                            "building)"},
+                      {"--placement", "x,y,z", "a Building's placement on the site: where its "
+                                               "frame's origin is (default: the site's)"},
+                      {"--placement-orientation", "w,x,y,z",
+                       "a Building's orientation on the site (default: the site's axes)"},
                       {"--valid-time", "T", "when it began to exist (default: now)"}},
                      ShapeFlags()),
               AttributeFlags()),

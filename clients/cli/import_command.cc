@@ -65,6 +65,7 @@ void EntityToProto(const ontology::Entity& e, v1::Entity* out) {
   out->set_concept_name(e.concept_name);
   out->set_label(e.label);
   out->set_building_id(e.building_id);
+  if (e.placement) server::ToProto(*e.placement, out->mutable_placement());
   server::ToProto(e.attributes, out->mutable_attributes());
   if (!std::holds_alternative<std::monostate>(e.shape)) {
     server::ToProto(e.shape, out->mutable_shape());

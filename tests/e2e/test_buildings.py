@@ -235,3 +235,28 @@ def test_a_consistency_check_of_one_building(kb, qstrrd, qstrr_bin):
     with pytest.raises(qstrr.QstrrError) as e:
         kb.check_consistency(at=at, building="shelf-north")
     assert e.value.code.name == "INVALID_ARGUMENT"
+
+
+def test_two_buildings_placed_on_their_site(kb, qstrrd, qstrr_bin):
+    """Each depot's frame has its place on the site: 100 m apart, the south one turned a
+    quarter; their contents keep the same local coordinates, and only a Building is placed."""
+    kb.create_entity("Building", id="north", placement=((0, 0, 0), (1, 0, 0, 0)), valid_time=T0)
+    quarter = (2 ** -0.5, 0, 0, 2 ** -0.5)
+    kb.create_entity("Building", id="south", placement=((0, -100, 0), quarter), valid_time=T0)
+    p = kb.get_entity("south").placement
+    assert (p.position.y, p.orientation.w, p.orientation.z) == pytest.approx((-100, *quarter[::3]))
+    with pytest.raises(qstrr.QstrrError) as e:
+        kb.create_entity("Room", id="bay", building="north", placement=((1, 2, 3), (1, 0, 0, 0)))
+    assert e.value.code.name == "INVALID_ARGUMENT" and "only a Building" in str(e.value)
+    with pytest.raises(qstrr.QstrrError) as e:
+        kb.create_entity("Building", id="east", placement=((0, 0, 0), (2, 0, 0, 0)))
+    assert e.value.code.name == "INVALID_ARGUMENT" and "entity.placement" in str(e.value)
+    # Moved on the site later: a new version; the old placement is history.
+    later = T0 + datetime.timedelta(days=1)
+    kb.update_entity("north", placement=((50, 0, 0), (1, 0, 0, 0)), valid_time=later)
+    assert kb.get_entity("north").placement.position.x == 50
+    assert kb.get_entity("north", at=T0).placement.position.x == 0
+    cli = Cli(qstrr_bin, qstrrd.address)
+    out = cli.out("entity", "create", "--concept", "Building", "--id", "west", "--placement",
+                  "-100,0,0", "--placement-orientation", "0,0,0,1")
+    assert "placement" in out and "-100,0,0" in out, out

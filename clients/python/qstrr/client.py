@@ -27,6 +27,7 @@ from qstrr.events import EventsMixin
 from qstrr.ingest import IngestMixin
 from qstrr.motion import MotionMixin, set_attachment
 from qstrr.reasoning import ReasoningMixin
+from qstrr.shapes import pose as _pose
 from qstrr.v1 import (entity_pb2, entity_pb2_grpc, event_pb2_grpc, ingest_pb2_grpc,
                       ontology_pb2, ontology_pb2_grpc, pose_pb2, pose_pb2_grpc,
                       reasoning_pb2_grpc, relation_pb2, relation_pb2_grpc)
@@ -52,7 +53,7 @@ def _parents(value):
 
 def _entity_proto(concept, id=None, label=None, shape=None, mass=None,  # noqa: A002
                   center_of_mass=None, inertia=None, material=None, friction=None,
-                  restitution=None, attributes=None, building=None):
+                  restitution=None, attributes=None, building=None, placement=None):
     """A qstrr.v1.Entity from create_entity's keywords."""
     loose = dict(mass=mass, center_of_mass=center_of_mass, inertia=inertia,
                  material=material, friction=friction, restitution=restitution)
@@ -67,7 +68,17 @@ def _entity_proto(concept, id=None, label=None, shape=None, mass=None,  # noqa: 
         attrs.to_proto(e.attributes)
     if shape is not None:
         e.shape.CopyFrom(shape)
+    if placement is not None:
+        _placement(placement, e.placement)
     return e
+
+
+def _placement(placement, out):
+    """A Building's placement: a qstrr.pose, or (position, orientation)."""
+    if isinstance(placement, tuple) and len(placement) == 2 and len(placement[0]) == 3:
+        _pose(placement[0], placement[1], out=out)
+    else:
+        _pose(placement, out=out)
 
 
 def _read(request, as_of):
@@ -216,11 +227,13 @@ class Client(ReasoningMixin, EventsMixin, MotionMixin, IngestMixin):
 
     def create_entity(self, concept, id=None, label=None, shape=None, mass=None,  # noqa: A002
                       center_of_mass=None, inertia=None, material=None, friction=None,
-                      restitution=None, attributes=None, valid_time=None, building=None):
+                      restitution=None, attributes=None, valid_time=None, building=None,
+                      placement=None):
         """Creates an entity of ``concept``; the server generates the id when None.
 
         ``building`` is the id of the Building it belongs to (None: the default building; a
-        Building itself names none).
+        Building itself names none). ``placement`` (a qstrr.pose or (position, orientation)),
+        for a Building only: where its frame lies on the site.
 
         Physical attributes come as keywords or as ``attributes`` (an Attributes, a dict, or a
         PhysicalAttributes message), not both. ``valid_time`` is when it began to exist (default:
@@ -229,7 +242,7 @@ class Client(ReasoningMixin, EventsMixin, MotionMixin, IngestMixin):
         e = _entity_proto(concept, id=id, label=label, shape=shape, mass=mass,
                           center_of_mass=center_of_mass, inertia=inertia, material=material,
                           friction=friction, restitution=restitution, attributes=attributes,
-                          building=building)
+                          building=building, placement=placement)
         req = entity_pb2.CreateEntityRequest(entity=e)
         _time.set_time(req, "valid_time", valid_time)
         return types.Entity.from_proto(self._call(self.entity_stub.CreateEntity, req,
@@ -328,7 +341,7 @@ class Client(ReasoningMixin, EventsMixin, MotionMixin, IngestMixin):
                 [types.Relation.from_proto(a) for a in resp.relations])
 
     def update_entity(self, id, concept=_UNSET, label=_UNSET, shape=_UNSET,  # noqa: A002
-                      attributes=_UNSET, valid_time=None):
+                      attributes=_UNSET, valid_time=None, placement=_UNSET):
         """Appends a new version of an entity with the given parts replaced; the others are kept.
 
         ``shape=None`` removes the shape; ``attributes`` replaces all physical attributes at once
@@ -351,8 +364,13 @@ class Client(ReasoningMixin, EventsMixin, MotionMixin, IngestMixin):
             if shape is not None:
                 e.shape.CopyFrom(shape)
             paths.append("shape")
+        if placement is not _UNSET:
+            if placement is not None:
+                _placement(placement, e.placement)
+            paths.append("placement")
         if not paths:
-            raise TypeError("update_entity: give at least one of concept, label, shape, attributes")
+            raise TypeError("update_entity: give at least one of concept, label, shape, "
+                            "attributes, placement")
         req = entity_pb2.UpdateEntityRequest(entity=e,
                                              update_mask=field_mask_pb2.FieldMask(paths=paths))
         _time.set_time(req, "valid_time", valid_time)

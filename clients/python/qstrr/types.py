@@ -222,12 +222,14 @@ class Entity:
     version: int = 0
     deleted: bool = False  # a tombstone (only in entity_history)
     building: str = ""  # the Building it belongs to; "" the default building (or a Building)
+    placement: Any = None  # a Building's on the site: a qstrr.v1.Pose message, or None
     proto: Any = _proto_field()
 
     @classmethod
     def from_proto(cls, m, deleted=False):
         return cls(
             id=m.id, concept=m.concept_name, label=m.label, building=m.building_id,
+            placement=m.placement if m.HasField("placement") else None,
             shape=m.shape if m.HasField("shape") else None,
             attributes=Attributes.from_proto(m.attributes),
             qualitative_type=_enum_name(ontology_pb2.QualitativeType, m.qualitative_type),
