@@ -44,7 +44,7 @@ std::string When(const std::optional<google::protobuf::Timestamp>& at) {
 // come from the server; *message is set for an entity that is no building.
 grpc::Status CheckBuilding(Context& ctx, const std::string& building,
                            const std::optional<google::protobuf::Timestamp>& at,
-                           std::string* message) {
+                           std::string* message, std::optional<geometry::Pose>* placement) {
   auto entities = v1::EntityService::NewStub(ctx.channel());
   v1::GetEntityRequest get;
   get.set_id(building);
@@ -52,6 +52,9 @@ grpc::Status CheckBuilding(Context& ctx, const std::string& building,
   v1::Entity found;
   if (auto s = Call(ctx, *entities, &v1::EntityService::Stub::GetEntity, get, &found); !s.ok()) {
     return s;
+  }
+  if (found.has_placement()) {
+    *placement = reasoner::ToGeometryPose(server::FromProto(found.placement()));
   }
   if (found.concept_name() == ontology::kBuildingConcept) return grpc::Status::OK;
   auto ontology = v1::OntologyService::NewStub(ctx.channel());
@@ -170,8 +173,10 @@ int RunExport(Context& ctx, const ParsedArgs& args, Format format) {
     files.push_back(*std::move(file));
   }
 
+  const bool on_site = r.Has("--site");
   std::string not_a_building;
-  if (grpc::Status s = CheckBuilding(ctx, building, at, &not_a_building); !s.ok()) {
+  std::optional<geometry::Pose> placement;
+  if (grpc::Status s = CheckBuilding(ctx, building, at, &not_a_building, &placement); !s.ok()) {
     return ctx.RpcError(s);
   }
   if (!not_a_building.empty()) return Failure(not_a_building);
@@ -199,6 +204,12 @@ int RunExport(Context& ctx, const ParsedArgs& args, Format format) {
   int64_t without_pose = 0;
   if (grpc::Status st = PlaceEntities(ctx, *pose_time, &*scene, &without_pose); !st.ok()) {
     return ctx.RpcError(st);
+  }
+  if (on_site && placement) {
+    // In the site's frame: each entity's pose in the building, after the building's on the site.
+    for (ExportedEntity& e : scene->entities) {
+      e.pose = geometry::Compose(*placement, e.pose.value_or(geometry::Pose::Identity()));
+    }
   }
   if (scene->entities.empty()) {
     return Failure(
@@ -253,6 +264,8 @@ int RunExportObj(Context& ctx, const ParsedArgs& args) {
 std::vector<FlagSpec> ExportFlags(absl::string_view file) {
   return {{"--building", "ID", "the Building to export", true},
           {"--at", "T", "its entities as they were at valid time T (default: latest)"},
+          {"--site", "", "in the site's frame: placed by the Building's placement (default: the "
+                         "building's own frame)"},
           {"--out", "FILE", std::string(file), true}};
 }
 

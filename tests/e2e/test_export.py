@@ -250,3 +250,21 @@ def test_bad_input_is_named_and_writes_nothing(cli, kb, out_dir):
     assert f"cannot write {out_dir}: it is a folder" in err, err
     err = cli.error("export", "gltf", "--out", str(out), rc=2)
     assert "--building" in err, err
+
+
+def test_site_places_the_building_where_it_stands(cli, kb, out_dir):
+    """The shed stands 100 m east of the site's origin, turned a quarter: with --site its store
+    is where it is on the site; without, in the shed's own frame."""
+    quarter = (2 ** -0.5, 0, 0, 2 ** -0.5)  # 90 degrees about z: x -> y, y -> -x
+    kb.create_entity("Building", id="shed", placement=((100, 0, 0), quarter), valid_time=T0)
+    kb.create_entity("Room", id="shed:store", building="shed",
+                     shape=qstrr.box((0, 0, 0), (4, 3, 2.5)), valid_time=T0)
+    own, site = out_dir / "own.obj", out_dir / "site.obj"
+    cli.out("export", "obj", "--building", "shed", "--out", str(own))
+    cli.out("export", "obj", "--building", "shed", "--site", "--out", str(site))
+    assert extent(read_obj(own)[0]["shed:store"]["v"]) == [(0, 4), (0, 3), (0, 2.5)]
+    placed = extent(read_obj(site)[0]["shed:store"]["v"])
+    assert placed == [pytest.approx((97, 100)), pytest.approx((0, 4)), pytest.approx((0, 2.5))]
+    glb = out_dir / "site.glb"
+    cli.out("export", "gltf", "--building", "shed", "--site", "--out", str(glb))
+    assert validate(glb)["issues"]["numErrors"] == 0
