@@ -201,7 +201,7 @@ absl::StatusOr<OntologyChange> KnowledgeBase::AddEventType(ontology::EventType e
   return Extend(line, [&](Ontology& o) { return o.AddEventType(e); });
 }
 
-absl::Status KnowledgeBase::PrepareNewEntity(ontology::Entity* entity) const {
+absl::Status KnowledgeBase::CheckWholeEntity(ontology::Entity* entity) const {
   {
     absl::ReaderMutexLock lock(&mutex_);
     if (auto s = CheckEntityContent(current_, *entity, EntityFields::All()); !s.ok()) return s;
@@ -211,6 +211,11 @@ absl::Status KnowledgeBase::PrepareNewEntity(ontology::Entity* entity) const {
   if (auto s = ValidateAndRepairShape(&entity->shape, &entity->attributes); !s.ok()) {
     return Prefixed("entity.shape.", s);
   }
+  return absl::OkStatus();
+}
+
+absl::Status KnowledgeBase::PrepareNewEntity(ontology::Entity* entity) const {
+  if (auto s = CheckWholeEntity(entity); !s.ok()) return s;
   if (entity->id.empty()) {
     entity->id = ontology::GenerateId(entity->concept_name);
   } else if (auto s = ontology::ValidateId(entity->id); !s.ok()) {
@@ -260,6 +265,7 @@ absl::Status KnowledgeBase::CheckBuildingsAreBuildings(
 absl::Status KnowledgeBase::CheckWithinOneBuilding(
     const std::vector<ontology::RelationAssertion>& relations,
     const std::vector<ontology::Entity>& batch) const {
+  if (relations.empty()) return absl::OkStatus();
   absl::flat_hash_map<std::string, std::pair<std::string, bool>> known;  // scope, is a Building
   for (const ontology::Entity& e : batch) {
     if (e.id.empty()) continue;
@@ -318,15 +324,7 @@ absl::StatusOr<ontology::ChangeSetResult> KnowledgeBase::CreateEntitiesAndRelati
 
 absl::Status KnowledgeBase::PrepareUpdate(ontology::Entity* entity, TimeNs valid_from) const {
   if (auto s = ontology::ValidateId(entity->id); !s.ok()) return Prefixed("entity.id: ", s);
-  {
-    absl::ReaderMutexLock lock(&mutex_);
-    if (auto s = CheckEntityContent(current_, *entity, EntityFields::All()); !s.ok()) return s;
-    if (auto s = CheckBuildingId(current_, *entity); !s.ok()) return s;
-    if (auto s = CheckPlacement(current_, entity, entity->concept_name); !s.ok()) return s;
-  }
-  if (auto s = ValidateAndRepairShape(&entity->shape, &entity->attributes); !s.ok()) {
-    return Prefixed("entity.shape.", s);
-  }
+  if (auto s = CheckWholeEntity(entity); !s.ok()) return s;
   return CheckStaysInScope(entity->id, entity->concept_name, valid_from, nullptr);
 }
 
@@ -349,19 +347,23 @@ absl::Status KnowledgeBase::CheckStaysInScope(const std::string& id,
 
 absl::StatusOr<ontology::ChangeSetResult> KnowledgeBase::ApplyChanges(ontology::ChangeSet set) {
   using Kind = ontology::EntityChange::Kind;
-  // For the check of the buildings they name, in the set's order (a deletion names none).
-  std::vector<ontology::Entity> named(set.entities.size());
+  // What the building checks read of each entity, without its shape: in the set's order (a
+  // deletion names none) for CheckBuildingsAreBuildings, the created ones for
+  // CheckWithinOneBuilding (an updated one's scope is the stored one: its building is fixed, and
+  // the store refuses an update that names another); and the created ones whole, by id, for
+  // the attachments.
+  std::vector<ontology::Entity> named(set.entities.size()), created;
+  absl::flat_hash_map<std::string, const ontology::Entity*> created_by_id;
   for (std::size_t i = 0; i < set.entities.size(); ++i) {
     ontology::EntityChange& c = set.entities[i];
     absl::Status s;
     switch (c.kind) {
       case Kind::kCreate:
         s = PrepareNewEntity(&c.entity);
-        named[i] = c.entity;
+        created_by_id[c.entity.id] = &c.entity;
         break;
       case Kind::kUpdate:
         s = PrepareUpdate(&c.entity, set.valid_from);
-        named[i] = c.entity;
         break;
       case Kind::kDelete:
         s = ontology::ValidateId(c.entity.id);
@@ -373,6 +375,11 @@ absl::StatusOr<ontology::ChangeSetResult> KnowledgeBase::ApplyChanges(ontology::
           absl::StrCat("expected_version: ", c.expected_version, " is negative"));
     }
     if (!s.ok()) return Prefixed(absl::StrCat("entities[", i, "]: "), s);
+    if (c.kind == Kind::kDelete) continue;
+    named[i].id = c.entity.id;
+    named[i].concept_name = c.entity.concept_name;
+    named[i].building_id = c.entity.building_id;
+    if (c.kind == Kind::kCreate) created.push_back(named[i]);
   }
   for (std::size_t i = 0; i < set.retractions.size(); ++i) {
     if (auto s = CheckRetractable(set.retractions[i]); !s.ok()) {
@@ -381,10 +388,6 @@ absl::StatusOr<ontology::ChangeSetResult> KnowledgeBase::ApplyChanges(ontology::
   }
   // Attachments may attach the entities the set creates (doors on their walls, as an import
   // makes them); each kept with its joint's kind, to be followed once written.
-  absl::flat_hash_map<std::string, const ontology::Entity*> created_by_id;
-  for (const ontology::EntityChange& c : set.entities) {
-    if (c.kind == Kind::kCreate) created_by_id[c.entity.id] = &c.entity;
-  }
   absl::flat_hash_map<std::string, std::string> parent_of;
   std::vector<std::pair<std::size_t, geometry::Joint::Kind>> attachments;
   for (std::size_t i = 0; i < set.relations.size(); ++i) {
@@ -398,31 +401,19 @@ absl::StatusOr<ontology::ChangeSetResult> KnowledgeBase::ApplyChanges(ontology::
     attachments.emplace_back(i, **kind);
   }
   if (auto s = CheckBuildingsAreBuildings(named, set.valid_from); !s.ok()) return s;
-  // The scope of an updated entity is the stored one (its building is fixed; the store refuses
-  // an update that names another).
-  if (!set.relations.empty()) {
-    std::vector<ontology::Entity> created;
-    for (const ontology::EntityChange& c : set.entities) {
-      if (c.kind != Kind::kCreate) continue;
-      ontology::Entity& e = created.emplace_back();  // what the check reads, not the shape
-      e.id = c.entity.id;
-      e.concept_name = c.entity.concept_name;
-      e.building_id = c.entity.building_id;
-    }
-    if (auto s = CheckWithinOneBuilding(set.relations, created); !s.ok()) return s;
-  }
+  if (auto s = CheckWithinOneBuilding(set.relations, created); !s.ok()) return s;
   auto done = store_->ApplyChanges(set);
   if (done.ok()) {
-    // Known before the monitor takes the entities: adding the child (or its parent) attaches
-    // them there (ApplyEntity).
-    absl::MutexLock lock(&attachments_mutex_);
-    for (const auto& [i, kind] : attachments) {
-      const ontology::RelationAssertion& a = done->relations[i];
-      attachments_[a.subject_id] = {a.id,          a.subject_id, a.object_id,      *a.attachment,
-                                    kind,          a.valid.begin, done->record_time};
+    {
+      // Known before the monitor takes the entities: adding the child (or its parent) attaches
+      // them there (ApplyEntity).
+      absl::MutexLock lock(&attachments_mutex_);
+      for (const auto& [i, kind] : attachments) {
+        const ontology::RelationAssertion& a = done->relations[i];
+        attachments_[a.subject_id] = {a.id, a.subject_id,   a.object_id,      *a.attachment,
+                                      kind, a.valid.begin, done->record_time};
+      }
     }
-  }
-  if (done.ok()) {
     for (const EntityVersion& v : done->entities) {
       if (v.deleted) {
         ForgetEntity(v.entity.id);

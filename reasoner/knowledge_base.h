@@ -306,6 +306,10 @@ class KnowledgeBase {
   absl::Status CheckBuildingsAreBuildings(const std::vector<ontology::Entity>& entities,
                                           ontology::TimeNs valid_from) const;
   absl::Status PrepareNewEntity(ontology::Entity* entity) const;
+  // The checks of an entity given whole (a creation, or an update replacing every field): its
+  // content, building id and placement, and its shape validated (and repaired: orientation,
+  // mass properties).
+  absl::Status CheckWholeEntity(ontology::Entity* entity) const;
   // The checks of an update replacing every field of an entity at `valid_from`.
   absl::Status PrepareUpdate(ontology::Entity* entity, ontology::TimeNs valid_from) const;
   // FAILED_PRECONDITION when the entity `id` (as it is at `valid_from`) would become a Building
