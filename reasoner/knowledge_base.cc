@@ -498,13 +498,19 @@ absl::Status KnowledgeBase::CheckBuildingFilter(const std::string& building,
   if (auto s = ontology::ValidateId(building); !s.ok()) {
     return absl::Status(s.code(), absl::StrCat("building_id: ", s.message()));
   }
-  // Its history, not its version now: a building deleted since still lists what it held.
-  auto history = store_->EntityHistory(building, read);
-  if (absl::IsNotFound(history.status()) || (history.ok() && history->empty())) {
-    return absl::NotFoundError(absl::StrCat("building_id: no building '", building, "'"));
+  // Its latest version; a building deleted since (no latest version) from its history: it still
+  // lists what it held.
+  std::string concept_name;
+  if (auto now = store_->GetEntity(building, ontology::kTimeMax, read); now.ok()) {
+    concept_name = now->entity.concept_name;
+  } else {
+    auto history = store_->EntityHistory(building, read);
+    if (absl::IsNotFound(history.status()) || (history.ok() && history->empty())) {
+      return absl::NotFoundError(absl::StrCat("building_id: no building '", building, "'"));
+    }
+    if (!history.ok()) return history.status();
+    concept_name = history->front().entity.concept_name;
   }
-  if (!history.ok()) return history.status();
-  const std::string& concept_name = history->front().entity.concept_name;
   absl::ReaderMutexLock lock(&mutex_);
   if (!current_.IsA(concept_name, ontology::kBuildingConcept)) {
     return absl::InvalidArgumentError(absl::StrCat("building_id: '", building, "' is a ",
@@ -514,21 +520,26 @@ absl::Status KnowledgeBase::CheckBuildingFilter(const std::string& building,
   return absl::OkStatus();
 }
 
-absl::StatusOr<ontology::EntityPage> KnowledgeBase::ListEntities(ontology::EntityQuery query) {
-  if (query.building) {
-    if (auto s = CheckBuildingFilter(*query.building, query.read); !s.ok()) return s;
+absl::Status KnowledgeBase::PrepareEntityQuery(ontology::EntityQuery* query) const {
+  if (query->building) {
+    if (auto s = CheckBuildingFilter(*query->building, query->read); !s.ok()) return s;
   }
-  if (query.concepts.size() > 1) {
+  if (query->concepts.size() > 1) {
     return absl::InvalidArgumentError("at most one concept filter");
   }
-  if (!query.concepts.empty()) {
+  if (!query->concepts.empty()) {
     absl::ReaderMutexLock lock(&mutex_);
-    const std::string name = query.concepts[0];
+    const std::string name = query->concepts[0];
     if (current_.FindConcept(name) == nullptr) {
       return absl::InvalidArgumentError(absl::StrCat("concept_name: unknown concept '", name, "'"));
     }
-    query.concepts = current_.Subconcepts(name, /*include_self=*/true);
+    query->concepts = current_.Subconcepts(name, /*include_self=*/true);
   }
+  return absl::OkStatus();
+}
+
+absl::StatusOr<ontology::EntityPage> KnowledgeBase::ListEntities(ontology::EntityQuery query) {
+  if (auto s = PrepareEntityQuery(&query); !s.ok()) return s;
   return store_->ListEntities(query);
 }
 
@@ -542,9 +553,10 @@ absl::StatusOr<std::vector<std::string>> KnowledgeBase::EntityIds(
   q.read = read;
   q.without_shapes = true;
   q.limit = 1000;
+  if (auto s = PrepareEntityQuery(&q); !s.ok()) return s;  // once, not every page
   std::vector<std::string> ids;
   while (true) {
-    auto page = ListEntities(q);  // checks and expands the concept
+    auto page = store_->ListEntities(q);
     if (!page.ok()) return page.status();
     for (const auto& v : page->entities) ids.push_back(v.entity.id);
     if (page->next_after_id.empty()) return ids;

@@ -310,6 +310,9 @@ class KnowledgeBase {
   // content, building id and placement, and its shape validated (and repaired: orientation,
   // mass properties).
   absl::Status CheckWholeEntity(ontology::Entity* entity) const;
+  // ListEntities' checks of a query (its building, at most one concept), the concept expanded
+  // to its subconcepts.
+  absl::Status PrepareEntityQuery(ontology::EntityQuery* query) const;
   // The checks of an update replacing every field of an entity at `valid_from`.
   absl::Status PrepareUpdate(ontology::Entity* entity, ontology::TimeNs valid_from) const;
   // FAILED_PRECONDITION when the entity `id` (as it is at `valid_from`) would become a Building
