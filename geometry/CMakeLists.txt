@@ -17,6 +17,8 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/wkt.cmake OPTIONAL)
 find_package(CGAL REQUIRED)
 add_library(qstrr_geometry STATIC
   mesh_cgal.cc
+  mesh_repair.cc
+  mesh_union.cc
   pinched_prism.cc
   plane_detection.cc
   quickhull.cc
@@ -30,12 +32,13 @@ add_library(qstrr_geometry STATIC
   solid.cc)
 target_include_directories(qstrr_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 # GCC 12 warns inside CGAL's self-intersection code (a false positive in its headers).
-set_source_files_properties(mesh_cgal.cc relate_corefine.cc PROPERTIES COMPILE_OPTIONS
-                            -Wno-maybe-uninitialized)
+set_source_files_properties(mesh_cgal.cc mesh_union.cc relate_corefine.cc
+                            PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 target_link_libraries(qstrr_geometry
   PUBLIC qstrr_geometry_core
   PRIVATE CGAL::CGAL absl::flat_hash_map absl::str_format)
 
 qstrr_add_test(NAME geometry_pose_test SOURCES pose_test.cc motion_test.cc LIBS qstrr_geometry_core)
 qstrr_add_test(NAME geometry_shapes_test SOURCES shapes_test.cc quickhull_test.cc LIBS qstrr_geometry)
+qstrr_add_test(NAME geometry_mesh_repair_test SOURCES mesh_repair_test.cc LIBS qstrr_geometry)
 qstrr_add_test(NAME geometry_relate_test SOURCES relate_test.cc LIBS qstrr_geometry)

@@ -78,6 +78,21 @@ TriangleMesh ExtrudeFootprint(const std::vector<Polygon2>& polygons, double z_mi
 // Returns whether anything was duplicated.
 bool ResolvePinches(TriangleMesh* mesh);
 
+// The bodies of a mesh (its components, in FacesByComponent's order) with those whose bounding
+// boxes meet united (mesh_union.cc: corefinement with exact constructions, one body after
+// another, each union's slivers up to `sliver_height` removed and the union rounded to doubles
+// before the next); bodies apart from all others are kept as they are.
+struct UnitedBodies {
+  TriangleMesh mesh;
+  int bodies = 0;        // bodies that went into a union (0: nothing to unite)
+  int bodies_after = 0;  // the components those unions make
+};
+// Errors: INVALID_ARGUMENT naming the body (its index) that is open or self-intersecting, or
+// that could not be united with the bodies it meets (the union is not 2-manifold: they touch
+// along an edge or at a vertex only; or it self-intersects once rounded).
+// \pre each body is 2-manifold and consistently oriented.
+absl::StatusOr<UnitedBodies> UniteTouchingBodies(const TriangleMesh& mesh, double sliver_height);
+
 }  // namespace qstrr::geometry::internal
 
 #endif  // QSTRR_GEOMETRY_INTERNAL_CGAL_OPS_H_
