@@ -9,6 +9,7 @@
 #include "absl/container/flat_hash_map.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_replace.h"
+#include "geometry/mesh_repair.h"
 #include "geometry/rcc8.h"
 #include "geometry/relate.h"
 #include "geometry/shapes.h"
@@ -48,7 +49,8 @@ ontology::MeshShape ToMeshShape(const geometry::TriangleMesh& mesh) {
 }
 
 // The shape of an element and its solid (for the boundary checks): the mesh when it is closed
-// and passes the check, else the convex hull of its points (the report says why).
+// and passes the check, or passes it once repaired, else the convex hull of its points (the
+// report says which and why).
 struct Shaped {
   ontology::Shape shape;
   std::optional<geometry::Solid> solid;
@@ -60,14 +62,28 @@ Shaped ShapeOf(const IfcElement& e, const std::string& id, ImportReport* report)
     return out;
   }
   std::string reason = "open shell";
+  auto keep = [&](geometry::Solid solid) {
+    out.shape = ToMeshShape(solid.mesh());  // oriented outward, as qstrrd would store it
+    out.solid = std::move(solid);
+  };
   if (e.shell == IfcShell::kClosed) {
     auto solid = geometry::SolidFromMesh(e.mesh);
     if (solid.ok()) {
-      out.shape = ToMeshShape(solid->mesh());  // oriented outward, as qstrrd would store it
-      out.solid = *std::move(solid);
+      keep(*std::move(solid));
       return out;
     }
     reason = std::string(solid.status().message());
+    auto repaired = geometry::RepairMesh(e.mesh);
+    if (!repaired.ok()) {
+      absl::StrAppend(&reason, "; not repaired: ", repaired.status().message());
+    } else if (auto again = geometry::SolidFromMesh(repaired->mesh); !again.ok()) {
+      absl::StrAppend(&reason, "; still refused after the repair (", repaired->log.ToString(),
+                      "): ", again.status().message());
+    } else {
+      report->repaired.push_back({id, reason, repaired->log.ToString()});
+      keep(*std::move(again));
+      return out;
+    }
   }
   auto hull = geometry::MakeConvexHull(e.mesh.vertices);
   if (!hull.ok()) {

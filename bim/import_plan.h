@@ -11,10 +11,13 @@
 // with the GlobalId's '$' written '.', so the GlobalId is kept (ExternalId gives it back) and a
 // re-import of the building finds the same ids.
 //
-// Shapes are the IFC geometry in building coordinates, checked as qstrrd checks a mesh. An
-// element whose mesh is an open shell, or fails the check, gets the convex hull of its points
-// instead, and the report says which and why; never silently. Storeys get a box: the building's
-// plan extent, from the storey's elevation to the next one's (the top one to the highest point).
+// Shapes are the IFC geometry in building coordinates, checked as qstrrd checks a mesh. A closed
+// mesh that fails the check is repaired where that can be done soundly (geometry/mesh_repair.h:
+// slivers at T-junctions, glued and duplicated faces, the bodies of an assembly united) and kept
+// if the repaired mesh passes. An element whose mesh is an open shell, or fails the check and
+// its repair, gets the convex hull of its points instead. The report names each repaired and
+// each hulled element and says why; never silently. Storeys get a box: the building's plan
+// extent, from the storey's elevation to the next one's (the top one to the highest point).
 //
 // Relations (source "ifc"), semantic ones where IFC's are (the spatial structure is not RCC-8:
 // a storey's slab may reach below its elevation): contained_in for
@@ -44,9 +47,15 @@ struct ImportReport {
   std::map<std::string, int> skipped_by_class;  // IFC classes not imported
   struct Hull {
     std::string entity_id;
-    std::string reason;  // "open shell", or what the mesh check said
+    std::string reason;  // "open shell", or what the mesh check and the repair said
   };
   std::vector<Hull> hulls;
+  struct Repair {
+    std::string entity_id;
+    std::string problem;  // what the mesh check said of the mesh as read
+    std::string repairs;  // what was done (MeshRepairLog::ToString)
+  };
+  std::vector<Repair> repaired;            // meshes kept after a repair
   std::vector<std::string> without_shape;  // entity ids: no geometry to take
   int hinges = 0;                          // doors attached to their walls by a hinge
   std::vector<std::string> unhinged;       // doors in a wall, not hinged (a shape missing)

@@ -7,6 +7,8 @@
 #include "absl/strings/str_cat.h"
 #include "bim/read_ifc.h"
 #include "bim/revision.h"
+#include "geometry/mass_properties.h"
+#include "geometry/shapes.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 #include "ontology/validate.h"
@@ -23,12 +25,47 @@ class ImportPlanTest : public ::testing::Test {
     ASSERT_TRUE(model.ok()) << model.status();
     auto plan = PlanImport(*model, "fzk-haus");
     ASSERT_TRUE(plan.ok()) << plan.status();
+    model_ = new IfcModel(*std::move(model));
     plan_ = new ImportPlan(*std::move(plan));
   }
-  static void TearDownTestSuite() { delete plan_; }
+  static void TearDownTestSuite() {
+    delete plan_;
+    delete model_;
+  }
+  static const ontology::Entity& Entity(const std::string& global_id) {
+    const std::string id = EntityIdOf("fzk-haus", global_id);
+    for (const auto& e : plan_->entities) {
+      if (e.id == id) return e;
+    }
+    ADD_FAILURE() << "no entity " << id;
+    return plan_->entities[0];
+  }
+  static const IfcElement& Element(const std::string& global_id) {
+    for (const auto& e : model_->elements) {
+      if (e.object.global_id == global_id) return e;
+    }
+    ADD_FAILURE() << "no element " << global_id;
+    return model_->elements[0];
+  }
+  static IfcModel* model_;
   static ImportPlan* plan_;
 };
+IfcModel* ImportPlanTest::model_ = nullptr;
 ImportPlan* ImportPlanTest::plan_ = nullptr;
+
+// The volume of a mesh shape (0 for another kind).
+double VolumeOf(const ontology::Shape& shape) {
+  const auto* m = std::get_if<ontology::MeshShape>(&shape);
+  if (m == nullptr) return 0;
+  geometry::TriangleMesh mesh;
+  for (std::size_t i = 0; i + 2 < m->vertices.size(); i += 3) {
+    mesh.vertices.emplace_back(m->vertices[i], m->vertices[i + 1], m->vertices[i + 2]);
+  }
+  for (std::size_t i = 0; i + 2 < m->indices.size(); i += 3) {
+    mesh.triangles.push_back({m->indices[i], m->indices[i + 1], m->indices[i + 2]});
+  }
+  return geometry::ComputeMassProperties(mesh, 1.0).volume;
+}
 
 TEST_F(ImportPlanTest, TheHouseBecomesTheEntitiesOfOneBuilding) {
   const auto& by = plan_->report.entities_by_concept;
@@ -46,9 +83,9 @@ TEST_F(ImportPlanTest, TheHouseBecomesTheEntitiesOfOneBuilding) {
     if (e.concept_name != "Opening") continue;
     EXPECT_TRUE(std::holds_alternative<std::monostate>(e.shape)) << e.id;
     EXPECT_EQ(e.label, "opening");
-    EXPECT_EQ(std::count(plan_->report.without_shape.begin(), plan_->report.without_shape.end(),
-                         e.id),
-              0);
+    EXPECT_EQ(
+        std::count(plan_->report.without_shape.begin(), plan_->report.without_shape.end(), e.id),
+        0);
   }
   EXPECT_TRUE(plan_->report.skipped_by_class.contains("IfcOpeningElement"));
   ASSERT_FALSE(plan_->entities.empty());
@@ -79,7 +116,8 @@ TEST_F(ImportPlanTest, OpenShellsGetTheirHullAndTheReportSaysSo) {
   EXPECT_GE(furniture_hulls, 18);
   for (const auto& e : plan_->entities) {
     if (e.concept_name == "Room" || e.concept_name == "Wall") {
-      // Spaces and walls are closed meshes (a wall failing the mesh check would be listed).
+      // Spaces and walls are closed meshes (one failing the mesh check and its repair would be
+      // listed).
       const bool hulled = std::any_of(plan_->report.hulls.begin(), plan_->report.hulls.end(),
                                       [&](const auto& h) { return h.entity_id == e.id; });
       EXPECT_TRUE(std::holds_alternative<ontology::MeshShape>(e.shape) || hulled) << e.id;
@@ -88,6 +126,74 @@ TEST_F(ImportPlanTest, OpenShellsGetTheirHullAndTheReportSaysSo) {
       EXPECT_TRUE(std::holds_alternative<ontology::BoxShape>(e.shape)) << e.id;
     }
   }
+}
+
+// Of the house's 42 elements that came out of IFC++ as an open shell or as a closed mesh that fails
+// the mesh check, the 18 open shells (furniture) keep their hulls, and so do 4 closed meshes beyond
+// repair: assemblies whose bodies touch along an edge or at a vertex (the spiral stair, the two
+// upper-floor windows, the treadmill). The other closed meshes are repaired: walls with slivers
+// where Carve cut their openings (which walls, and how many, changes from run to run), the
+// gallery space clipped by the roof, and the windows, doors and furniture made of several bodies.
+TEST_F(ImportPlanTest, ClosedMeshesThatFailTheCheckAreRepaired) {
+  const ImportReport& report = plan_->report;
+  EXPECT_EQ(report.hulls.size(), 22u);  // 42 before meshes were repaired
+  std::set<std::string> beyond_repair;
+  for (const auto& h : report.hulls) {
+    if (h.reason == "open shell") continue;
+    EXPECT_THAT(h.reason, HasSubstr("; not repaired: ")) << h.entity_id;
+    beyond_repair.insert(h.entity_id);
+  }
+  EXPECT_EQ(beyond_repair,
+            (std::set<std::string>{EntityIdOf("fzk-haus", "38a9vdh9bF5Qg28GWyHhlr"),
+                                   EntityIdOf("fzk-haus", "2ACmFFQhT1Ouf0x4YRUh9m"),
+                                   EntityIdOf("fzk-haus", "1zOBw0Gej5Wf0QAJfHnOc0"),
+                                   EntityIdOf("fzk-haus", "1Q_VN7a91DpxA$Qth_NEOJ")}));
+  EXPECT_GE(report.repaired.size(), 20u);
+  for (const auto& r : report.repaired) {
+    EXPECT_FALSE(r.problem.empty()) << r.entity_id;
+    EXPECT_FALSE(r.repairs.empty()) << r.entity_id;
+  }
+  // Every wall, room and door keeps a mesh: a wall's door opening stays open.
+  for (const auto& e : plan_->entities) {
+    if (e.concept_name == "Wall" || e.concept_name == "Room" || e.concept_name == "Door") {
+      EXPECT_TRUE(std::holds_alternative<ontology::MeshShape>(e.shape)) << e.id;
+    }
+  }
+  // Each repaired mesh bounds a volume, less than its points' hull.
+  for (const auto& r : report.repaired) {
+    const ontology::Entity* e = nullptr;
+    for (const auto& x : plan_->entities) {
+      if (x.id == r.entity_id) e = &x;
+    }
+    ASSERT_NE(e, nullptr) << r.entity_id;
+    const double volume = VolumeOf(e->shape);
+    auto hull =
+        geometry::MakeConvexHull(Element(ExternalId("fzk-haus", r.entity_id)).mesh.vertices);
+    ASSERT_TRUE(hull.ok()) << hull.status();
+    EXPECT_GT(volume, 0) << r.entity_id;
+    EXPECT_LT(volume, geometry::ComputeMassProperties(hull->mesh(), 1.0).volume) << r.entity_id;
+  }
+}
+
+// Both walls fail the mesh check as Carve triangulates them (slivers) in most runs, and the
+// window always (its bodies touch): each keeps the volume its IFC geometry defines.
+TEST_F(ImportPlanTest, RepairedMeshesKeepTheVolumesOfTheirIfcSolids) {
+  // Wand-Ext-ERDG-2, three window openings: IfcExtrudedAreaSolid of the profile (0.3, -0.3),
+  // (11.7, -0.3), (12, 0), (0, 0) (a trapezoid of area (12 + 11.4) / 2 * 0.3 = 3.51 m^2) by
+  // 2.7 m, less three openings (IfcRectangleProfileDef 2 x 1.2 extruded 0.3 m through it).
+  const double ground_floor = 3.51 * 2.7 - 3 * (2.0 * 1.2 * 0.3);
+  EXPECT_NEAR(VolumeOf(Entity("1bzfVsJqn8De5PukCrqylz").shape), ground_floor, 1e-9);
+  // Wand-Ext-OG-2: the same profile by 3.5 m, clipped by the roof's IfcHalfSpaceSolid through
+  // (0, 0.21650635, 0.375) with normal (0, -0.5, -0.8660254): its height at y is
+  // a - s y with s = 0.5 / 0.8660254 and a = 0.375 + 0.21650635 s, its length 12 + 2y, so its
+  // volume is the integral of (12 + 2y)(a - s y) over y in [-0.3, 0]: 3.51 a + 0.522 s.
+  const double s = 0.5 / 0.8660254, a = 0.375 + 0.21650635 * s;
+  EXPECT_NEAR(VolumeOf(Entity("25OWQvmXj5BPgyergP43tY").shape), 3.51 * a + 0.522 * s, 1e-7);
+  // EG-Fenster-1, seven bodies (frame, sashes, panes) that touch but do not overlap: their union
+  // has the volume of the seven.
+  const double bodies =
+      geometry::ComputeMassProperties(Element("1TAI4ouKX4Xx4lBDZIu5qM").mesh, 1.0).volume;
+  EXPECT_NEAR(VolumeOf(Entity("1TAI4ouKX4Xx4lBDZIu5qM").shape), bodies, 1e-12);
 }
 
 TEST_F(ImportPlanTest, RelationsComeFromTheFilesRelationships) {
@@ -115,7 +221,8 @@ TEST_F(ImportPlanTest, RelationsComeFromTheFilesRelationships) {
 TEST(ImportPlanErrors, ABadBuildingIdIsRefused) {
   IfcModel model;
   EXPECT_THAT(PlanImport(model, "no spaces").status().message(), HasSubstr("building id"));
-  EXPECT_THAT(PlanImport(model, std::string(101, 'b')).status().message(), HasSubstr("at most 100"));
+  EXPECT_THAT(PlanImport(model, std::string(101, 'b')).status().message(),
+              HasSubstr("at most 100"));
   EXPECT_EQ(ExternalId("b", "other:thing"), "");
 }
 

@@ -49,6 +49,12 @@ void PrintReport(const std::string& path, const bim::IfcModel& model,
     out << "convex hulls instead of meshes: " << report.hulls.size() << "\n";
     for (const auto& h : report.hulls) out << "  " << h.entity_id << ": " << h.reason << "\n";
   }
+  if (!report.repaired.empty()) {
+    out << "meshes repaired: " << report.repaired.size() << "\n";
+    for (const auto& r : report.repaired) {
+      out << "  " << r.entity_id << ": " << r.repairs << " (" << r.problem << ")\n";
+    }
+  }
   if (!report.without_shape.empty()) {
     out << "without a shape (no geometry): " << absl::StrJoin(report.without_shape, ", ") << "\n";
   }
@@ -339,8 +345,9 @@ std::vector<CommandSpec> ImportCommands() {
        "ApplyChanges (entities matched by GlobalId: new versions from --valid-time, deletions, "
        "relations asserted and ended), and the changes are printed; the same file twice changes "
        "nothing. Either is one transaction. Prints what was read: the entities by concept, the "
-       "IFC classes left out, the elements that got the convex hull of their points (open "
-       "shells) and the space boundaries whose shapes are not EC. docs/bim.md has the mapping.",
+       "IFC classes left out, the elements whose meshes were repaired and how, those that got the "
+       "convex hull of their points (open shells, meshes beyond repair) and why, and the space "
+       "boundaries whose shapes are not EC. docs/bim.md has the mapping.",
        RunImportIfc},
   };
 }
