@@ -66,8 +66,9 @@ struct RepairedMesh {
 // \pre indices in range, coordinates finite (SolidFromMesh's first checks).
 // Errors (INVALID_ARGUMENT, saying which body, counted as FacesByComponent orders them): a body
 // to be united is open or self-intersecting; the union of a body with those it meets is not
-// 2-manifold (they touch along an edge or at a vertex only), or self-intersects once rounded.
-// INTERNAL for a failure inside CGAL.
+// 2-manifold (they touch along an edge or at a vertex only), or the union it is to join
+// self-intersects once rounded where it meets it (elsewhere, SolidFromMesh finds it). INTERNAL
+// for a failure inside CGAL.
 absl::StatusOr<RepairedMesh> RepairMesh(const TriangleMesh& mesh,
                                         const MeshRepairOptions& options = {});
 

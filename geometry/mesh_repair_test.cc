@@ -233,11 +233,13 @@ TEST(RepairMesh, RefusesToUniteAnOpenBody) {
   EXPECT_EQ(r.status().message(), "body 1 is open");
 }
 
-TEST(RepairMesh, RefusesBodiesThatTouchAtAVertexOnly) {
+TEST(RepairMesh, LeavesBodiesThatTouchAtAVertexOnlyToTheMeshCheck) {
+  // Their union touches itself at the vertex (1, 1, 1): RepairMesh does not test the whole
+  // union for self-intersections, SolidFromMesh does.
   auto r = RepairMesh(Merged(Box({0, 0, 0}, {1, 1, 1}), Box({1, 1, 1}, {2, 2, 2})));
-  ASSERT_FALSE(r.ok());
-  EXPECT_THAT(std::string(r.status().message()),
-              StartsWith("body 1 could not be united with the bodies it meets"));
+  ASSERT_TRUE(r.ok()) << r.status();
+  EXPECT_THAT(std::string(SolidFromMesh(r->mesh).status().message()),
+              StartsWith("self-intersecting"));
 }
 
 TEST(RepairMesh, IsDeterministic) {

@@ -94,10 +94,12 @@ std::vector<std::array<std::size_t, 3>> Triangles(const TriangleMesh& m) {
   return out;
 }
 
-// `m` as an exact mesh that bounds a volume with outward normals, or why not. `what` names it.
-// The checks run on the doubles with exact predicates (Epick): the same answers as on exact
-// points, for a fraction of the cost.
-absl::StatusOr<EMesh> ToBoundingMesh(const TriangleMesh& m, const std::string& what) {
+// `m` as an exact mesh with outward normals, or why it does not bound a volume (`what` names it).
+// The tests run on the doubles with exact predicates (Epick): the same answers as on exact points,
+// for a fraction of the cost. The test for self-intersections, which costs most, is left out
+// where `self_intersection_tested` says the caller has it done otherwise.
+absl::StatusOr<EMesh> ToBoundingMesh(const TriangleMesh& m, const std::string& what,
+                                     bool self_intersection_tested = false) {
   std::vector<std::array<std::size_t, 3>> triangles = Triangles(m);
   if (!PMP::is_polygon_soup_a_polygon_mesh(triangles)) {
     return absl::InvalidArgumentError(
@@ -109,7 +111,7 @@ absl::StatusOr<EMesh> ToBoundingMesh(const TriangleMesh& m, const std::string& w
   IMesh checked;
   PMP::polygon_soup_to_polygon_mesh(points, triangles, checked);
   if (!CGAL::is_closed(checked)) return absl::InvalidArgumentError(absl::StrCat(what, " is open"));
-  if (PMP::does_self_intersect(checked)) {
+  if (!self_intersection_tested && PMP::does_self_intersect(checked)) {
     return absl::InvalidArgumentError(absl::StrCat(what, " is self-intersecting"));
   }
   if (!PMP::is_outward_oriented(checked)) {
@@ -124,11 +126,14 @@ absl::StatusOr<EMesh> ToBoundingMesh(const TriangleMesh& m, const std::string& w
 }
 
 // The union of bodies `members` (indices into `bodies`), one body after another. Each union is
-// rounded to doubles, and checked, before the next: chained on exact points, CGAL 5.5's
-// corefinement can spin without end (seen on the KIT house's front door after six of its
-// fourteen bodies). A body whose union with those before is not 2-manifold (it touches them along
-// an edge or at a vertex only; corefinement reports the edges, the soup test the vertices), or
-// self-intersects once rounded, waits for a later pass: a body united since may fill the gap.
+// rounded to doubles before the next: chained on exact points, CGAL 5.5's corefinement can spin
+// without end (seen on the KIT house's front door after six of its fourteen bodies). Where the
+// rounding makes a union touch itself, the next corefinement finds it among the faces near its
+// intersection (throw_on_self_intersection), and the caller's SolidFromMesh anywhere else: no
+// test of the whole union at each step. A body whose union with those before is not 2-manifold
+// (it touches them along an edge or at a vertex only; corefinement reports the edges, the soup
+// test the vertices) or self-intersects waits for a later pass: a body united since may fill the
+// gap.
 absl::StatusOr<TriangleMesh> Unite(const std::vector<TriangleMesh>& bodies,
                                    const std::vector<std::size_t>& members, double sliver_height) {
   std::vector<EMesh> exact(bodies.size());
@@ -146,7 +151,16 @@ absl::StatusOr<TriangleMesh> Unite(const std::vector<TriangleMesh>& bodies,
     for (std::size_t b : pending) {
       // corefine_and_compute_union changes its inputs: copies.
       EMesh first = acc_exact, second = exact[b], result;
-      if (!PMP::corefine_and_compute_union(first, second, result)) {
+      bool manifold = false;
+      try {
+        manifold = PMP::corefine_and_compute_union(
+            first, second, result, CGAL::parameters::throw_on_self_intersection(true));
+      } catch (const PMP::Corefinement::Self_intersection_exception&) {
+        why = "the union of the bodies before it, rounded, is self-intersecting";
+        later.push_back(b);
+        continue;
+      }
+      if (!manifold) {
         why = "the union is not 2-manifold (they touch along an edge)";
         later.push_back(b);
         continue;
@@ -156,7 +170,7 @@ absl::StatusOr<TriangleMesh> Unite(const std::vector<TriangleMesh>& bodies,
       // enough for the rounding to fold it. Its slivers are removed while it is exact.
       RemoveSlivers<EK>(result, sliver_height);
       TriangleMesh rounded = ToDoubles(result);
-      absl::StatusOr<EMesh> checked = ToBoundingMesh(rounded, "the union, rounded,");
+      absl::StatusOr<EMesh> checked = ToBoundingMesh(rounded, "the union, rounded,", true);
       if (!checked.ok()) {
         why = std::string(checked.status().message());
         later.push_back(b);

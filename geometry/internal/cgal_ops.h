@@ -89,7 +89,8 @@ struct UnitedBodies {
 };
 // Errors: INVALID_ARGUMENT naming the body (its index) that is open or self-intersecting, or
 // that could not be united with the bodies it meets (the union is not 2-manifold: they touch
-// along an edge or at a vertex only; or it self-intersects once rounded).
+// along an edge or at a vertex only; or the union before it self-intersects, once rounded, where
+// the body meets it). The result is not tested for self-intersections as a whole.
 // \pre each body is 2-manifold and consistently oriented.
 absl::StatusOr<UnitedBodies> UniteTouchingBodies(const TriangleMesh& mesh, double sliver_height);
 
