@@ -32,17 +32,16 @@ def test_the_house_is_imported_as_one_building(cli, kb):
                           "Stairs": 1, "Opening": 3}
     rooms = {e.label for e in entities if e.concept == "Room"}
     assert "Küche" in rooms, rooms
-    # A room has its mesh, or the convex hull the report names with the reason (the gallery,
-    # which the roof clips, comes out of IFC++ self-intersecting).
-    hulled = {line.split(":", 2)[0].strip() + ":" + line.split(":", 2)[1]
-              for line in out.splitlines() if line.startswith("  fzk-haus:") and ": " in line}
-    meshes = 0
+    # Every room, wall and door has its mesh: those IFC++ makes with slivers (the gallery, which
+    # the roof clips; walls with openings) or of several bodies (doors) are repaired, and the
+    # report says how, a line each (a window's seven bodies, always).
     for e in entities:
-        if e.concept == "Room":
+        if e.concept in ("Room", "Wall", "Door"):
             kind = kb.get_entity(e.id).kind
-            assert kind == "mesh" or (kind == "convex_hull" and e.id in hulled), (e.id, kind)
-            meshes += kind == "mesh"
-    assert meshes >= 6
+            assert kind == "mesh", (e.id, kind)
+    assert re.search(r"^meshes repaired: \d+$", out, re.M), out
+    window = r"^  fzk-haus:1TAI4ouKX4Xx4lBDZIu5qM: united 7 bodies into 1 \(self-intersecting: "
+    assert re.search(window, out, re.M), out
     # Each door is joined to a wall, and contained in a storey.
     doors = [e.id for e in entities if e.concept == "Door"]
     for door in doors:
@@ -276,7 +275,7 @@ def test_each_space_has_the_volume_of_its_extrusion_and_each_piece_of_furniture_
         global_id = room.id.split(":", 1)[1].replace(".", "$")
         volume = expected[global_id]
         if volume is None:
-            continue  # the gallery: clipped by the roof, a hull in the report
+            continue  # the gallery: clipped by the roof, no extrusion to compare with
         assert room.proto.shape.HasField("mesh"), room.id
         assert _mesh_volume(room.proto.shape) == pytest.approx(volume, rel=1e-6), room.label
     # Every furnishing element lies in a room: TPP or NTPP of one, measured from the shapes with
