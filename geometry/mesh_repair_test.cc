@@ -1,9 +1,12 @@
 #include "geometry/mesh_repair.h"
 
+#include <algorithm>
 #include <utility>
+#include <vector>
 
 #include "geometry/mass_properties.h"
 #include "geometry/shapes.h"
+#include "geometry/test_meshes.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
@@ -13,49 +16,32 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
-// The 8 corners of the box [lo, hi], vertex i at (i & 1 ? hi.x : lo.x, i & 2 ..., i & 4 ...).
-void AddBoxCorners(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, TriangleMesh* m) {
-  for (int i = 0; i < 8; ++i) {
-    m->vertices.emplace_back((i & 1) ? hi.x() : lo.x(), (i & 2) ? hi.y() : lo.y(),
-                             (i & 4) ? hi.z() : lo.z());
-  }
-}
+using testing::Merged;
+using testing::Translated;
 
 // The box [lo, hi] as 12 outward triangles.
 TriangleMesh Box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
-  TriangleMesh m;
-  AddBoxCorners(lo, hi, &m);
-  const std::uint32_t quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                                     {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& q : quads) {
-    m.triangles.push_back({q[0], q[1], q[2]});
-    m.triangles.push_back({q[0], q[2], q[3]});
-  }
-  return m;
-}
-
-TriangleMesh Merged(const TriangleMesh& a, const TriangleMesh& b) {
-  TriangleMesh m = a;
-  const std::uint32_t n = static_cast<std::uint32_t>(a.vertices.size());
-  m.vertices.insert(m.vertices.end(), b.vertices.begin(), b.vertices.end());
-  for (auto t : b.triangles) m.triangles.push_back({t[0] + n, t[1] + n, t[2] + n});
-  return m;
-}
-
-TriangleMesh Translated(TriangleMesh m, const Eigen::Vector3d& d) {
-  for (auto& v : m.vertices) v += d;
-  return m;
+  return MakeBox(lo, hi)->mesh();
 }
 
 double Volume(const TriangleMesh& m) { return ComputeMassProperties(m, 1.0).volume; }
+
+// The solid of `mesh` repaired, after checking that the repair's log reads `log`.
+absl::StatusOr<Solid> RepairedSolid(const TriangleMesh& mesh, absl::string_view log,
+                                    const MeshRepairOptions& options = {}) {
+  auto r = RepairMesh(mesh, options);
+  if (!r.ok()) return r.status();
+  EXPECT_EQ(r->log.ToString(), log);
+  return SolidFromMesh(r->mesh);
+}
 
 // The unit cube with vertex 8 at `m` on (or near) its top front edge from corner 4 (0, 0, 1) to
 // corner 5 (1, 0, 1), as a triangulator leaves a T-junction: the front face uses vertex 8, and
 // the top face closes the gap with the sliver (4, 8, 5).
 TriangleMesh CubeWithTJunction(const Eigen::Vector3d& m) {
   TriangleMesh c;
-  AddBoxCorners({0, 0, 0}, {1, 1, 1}, &c);
-  c.vertices.push_back(m);  // 8
+  c.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {0, 0, 1},
+                {1, 0, 1}, {0, 1, 1}, {1, 1, 1}, m};
   c.triangles = {
       {0, 2, 3}, {0, 3, 1},             // bottom
       {0, 1, 5}, {0, 5, 8}, {0, 8, 4},  // front (y = 0) through vertex 8
@@ -88,10 +74,7 @@ TEST(RepairMesh, FlipsASliverThatARoundingErrorFolded) {
   // overlaps the front face.
   const TriangleMesh cube = CubeWithTJunction({0.5, 0, 1 + 1e-15});
   ASSERT_THAT(std::string(SolidFromMesh(cube).status().message()), StartsWith("self-intersecting"));
-  auto r = RepairMesh(cube);
-  ASSERT_TRUE(r.ok()) << r.status();
-  EXPECT_EQ(r->log.ToString(), "removed 1 sliver");
-  auto s = SolidFromMesh(r->mesh);
+  auto s = RepairedSolid(cube, "removed 1 sliver");
   ASSERT_TRUE(s.ok()) << s.status();
   EXPECT_NEAR(Volume(s->mesh()), 1.0, 1e-14);
 }
@@ -135,10 +118,7 @@ TEST(RepairMesh, UnitesRatherThanWeldsBodiesThatShareCornerPositions) {
   // Closed bodies sharing the positions (not the indices) of the face x = 1: welding them would
   // pinch them together along its edges; their union joins them.
   const TriangleMesh two = Merged(Box({0, 0, 0}, {1, 1, 1}), Box({1, 0, 0}, {2, 1, 1}));
-  auto r = RepairMesh(two);
-  ASSERT_TRUE(r.ok()) << r.status();
-  EXPECT_EQ(r->log.ToString(), "united 2 bodies into 1");
-  auto s = SolidFromMesh(r->mesh);
+  auto s = RepairedSolid(two, "united 2 bodies into 1");
   ASSERT_TRUE(s.ok()) << s.status();
   EXPECT_DOUBLE_EQ(Volume(s->mesh()), 2.0);
 }
@@ -147,10 +127,7 @@ TEST(RepairMesh, KeepsOneCopyOfADuplicatedTriangle) {
   TriangleMesh box = Box({0, 0, 0}, {1, 1, 1});
   box.triangles.push_back(box.triangles[3]);
   ASSERT_FALSE(SolidFromMesh(box).ok());
-  auto r = RepairMesh(box);
-  ASSERT_TRUE(r.ok()) << r.status();
-  EXPECT_EQ(r->log.ToString(), "removed 1 duplicate face");
-  auto s = SolidFromMesh(r->mesh);
+  auto s = RepairedSolid(box, "removed 1 duplicate face");
   ASSERT_TRUE(s.ok()) << s.status();
   EXPECT_DOUBLE_EQ(Volume(s->mesh()), 1.0);
 }
@@ -160,23 +137,18 @@ TEST(RepairMesh, RemovesTheFacesWhereTwoBodiesAreGlued) {
   // with its own copy of them, in its own orientation (a sweep made in two pieces).
   TriangleMesh glued = Box({0, 0, 0}, {1, 1, 1});
   const TriangleMesh right = Box({1, 0, 0}, {2, 1, 1});
-  // right's corners with x = 1 (even indices) are glued's corners 1, 3, 5, 7.
-  std::uint32_t map[8];
-  for (std::uint32_t i = 0; i < 8; ++i) {
-    if (i % 2 == 0) {
-      map[i] = i + 1;
-    } else {
-      map[i] = static_cast<std::uint32_t>(glued.vertices.size());
-      glued.vertices.push_back(right.vertices[i]);
-    }
+  // right's vertices at the positions of glued's are glued's.
+  std::vector<std::uint32_t> index;
+  for (const auto& v : right.vertices) {
+    auto at = std::find(glued.vertices.begin(), glued.vertices.end(), v);
+    index.push_back(static_cast<std::uint32_t>(at - glued.vertices.begin()));
+    if (at == glued.vertices.end()) glued.vertices.push_back(v);
   }
-  for (const auto& t : right.triangles)
-    glued.triangles.push_back({map[t[0]], map[t[1]], map[t[2]]});
+  for (const auto& t : right.triangles) {
+    glued.triangles.push_back({index[t[0]], index[t[1]], index[t[2]]});
+  }
   ASSERT_THAT(std::string(SolidFromMesh(glued).status().message()), StartsWith("not 2-manifold"));
-  auto r = RepairMesh(glued);
-  ASSERT_TRUE(r.ok()) << r.status();
-  EXPECT_EQ(r->log.ToString(), "removed 4 faces glued to their reverses");
-  auto s = SolidFromMesh(r->mesh);
+  auto s = RepairedSolid(glued, "removed 4 faces glued to their reverses");
   ASSERT_TRUE(s.ok()) << s.status();
   EXPECT_DOUBLE_EQ(Volume(s->mesh()), 2.0);
 }
@@ -186,10 +158,7 @@ TEST(RepairMesh, TurnsAFaceToAgreeWithItsNeighbours) {
   std::swap(box.triangles[7][1], box.triangles[7][2]);
   ASSERT_THAT(std::string(SolidFromMesh(box).status().message()),
               StartsWith("not consistently oriented"));
-  auto r = RepairMesh(box);
-  ASSERT_TRUE(r.ok()) << r.status();
-  EXPECT_EQ(r->log.ToString(), "reoriented 1 face");
-  auto s = SolidFromMesh(r->mesh);
+  auto s = RepairedSolid(box, "reoriented 1 face");
   ASSERT_TRUE(s.ok()) << s.status();
   EXPECT_DOUBLE_EQ(Volume(s->mesh()), 1.0);
 }
@@ -205,10 +174,7 @@ TEST(RepairMesh, UnitesTheBodiesOfAnAssembly) {
   const TriangleMesh assembly = Merged(Merged(Merged(frame, pane), apart), handle);
   ASSERT_THAT(std::string(SolidFromMesh(assembly).status().message()),
               StartsWith("self-intersecting"));
-  auto r = RepairMesh(assembly);
-  ASSERT_TRUE(r.ok()) << r.status();
-  EXPECT_EQ(r->log.ToString(), "united 3 bodies into 1");
-  auto s = SolidFromMesh(r->mesh);
+  auto s = RepairedSolid(assembly, "united 3 bodies into 1");
   ASSERT_TRUE(s.ok()) << s.status();
   EXPECT_EQ(FacesByComponent(s->mesh()).size(), 2u);
   // 1 + 0.25 (the pane) + 0.0625 * 0.5 (the handle above the frame) + 1 (apart).

@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "geometry/mass_properties.h"
+#include "geometry/test_meshes.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
 
@@ -13,24 +14,13 @@ namespace qstrr::geometry {
 namespace {
 
 using ::testing::HasSubstr;
+using testing::Merged;
+using testing::Translated;
 
 TriangleMesh Tetrahedron() {
   TriangleMesh m;
   m.vertices = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   m.triangles = {{0, 2, 1}, {0, 1, 3}, {0, 3, 2}, {1, 2, 3}};
-  return m;
-}
-
-TriangleMesh Translated(TriangleMesh m, const Eigen::Vector3d& d) {
-  for (auto& v : m.vertices) v += d;
-  return m;
-}
-
-TriangleMesh Merged(const TriangleMesh& a, const TriangleMesh& b) {
-  TriangleMesh m = a;
-  const std::uint32_t n = static_cast<std::uint32_t>(a.vertices.size());
-  m.vertices.insert(m.vertices.end(), b.vertices.begin(), b.vertices.end());
-  for (auto t : b.triangles) m.triangles.push_back({t[0] + n, t[1] + n, t[2] + n});
   return m;
 }
 
