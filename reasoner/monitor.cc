@@ -20,6 +20,15 @@ using geometry::Rcc8;
 namespace {
 constexpr Instant kForever = std::numeric_limits<Instant>::max();
 constexpr Instant kAlways = std::numeric_limits<Instant>::min();
+
+using Scopes = std::vector<std::pair<Instant, std::string>>;
+
+// The scope in force at t: the last entry from t or before (the first holds from always).
+const std::string& ScopeIn(const Scopes& scopes, Instant t) {
+  auto it = std::upper_bound(scopes.begin() + 1, scopes.end(), t,
+                             [](Instant x, const auto& s) { return x < s.first; });
+  return (it - 1)->second;
+}
 }  // namespace
 
 struct Monitor::Entity {
@@ -27,7 +36,7 @@ struct Monitor::Entity {
          std::string scope)
       : id(std::move(id)),
         concept_name(std::move(concept_name)),
-        scope(std::move(scope)),
+        scopes{{kAlways, std::move(scope)}},
         solid(std::move(solid)),
         radius(geometry::Radius(this->solid.bounds())),
         rest(rest),
@@ -36,7 +45,15 @@ struct Monitor::Entity {
 
   std::string id;
   std::string concept_name;
-  std::string scope;  // its building: only entities of one scope are paired
+  // Its building over time, (from, scope) in increasing instants, the first from always: only
+  // entities of one scope are paired.
+  Scopes scopes;
+  const std::string& ScopeAt(Instant t) const { return ScopeIn(scopes, t); }
+  const std::string& latest_scope() const { return scopes.back().second; }
+  bool ChangesScopeAt(Instant t) const {
+    return std::any_of(scopes.begin() + 1, scopes.end(),
+                       [t](const auto& s) { return s.first == t; });
+  }
   geometry::Solid solid;
   double radius = 0;
   Pose rest;
@@ -92,7 +109,123 @@ bool Monitor::Contains(const std::string& id) const { return entities_.contains(
 std::optional<std::string> Monitor::ScopeOf(const std::string& id) const {
   auto it = entities_.find(id);
   if (it == entities_.end()) return std::nullopt;
-  return it->second->scope;
+  return it->second->latest_scope();
+}
+
+std::optional<std::string> Monitor::ScopeOf(const std::string& id, Instant t) const {
+  auto it = entities_.find(id);
+  if (it == entities_.end()) return std::nullopt;
+  return it->second->ScopeAt(t);
+}
+
+std::optional<std::string> Monitor::PairScope(const std::string& a, const std::string& b,
+                                              Instant t) const {
+  auto x = entities_.find(a);
+  auto y = entities_.find(b);
+  if (x == entities_.end() || y == entities_.end()) return std::nullopt;
+  if (x->second->ScopeAt(t) == y->second->ScopeAt(t)) return x->second->ScopeAt(t);
+  if (t != kAlways && x->second->ScopeAt(t - 1) == y->second->ScopeAt(t - 1)) {
+    return x->second->ScopeAt(t - 1);
+  }
+  return std::nullopt;
+}
+
+namespace {
+
+// Whether `a` and `b` share a scope at some instant of [from, to].
+template <typename E>
+bool ShareScope(const E& a, const E& b, Instant from, Instant to) {
+  if (a.scopes.size() == 1 && b.scopes.size() == 1) return a.latest_scope() == b.latest_scope();
+  if (a.ScopeAt(from) == b.ScopeAt(from)) return true;
+  for (const E* e : {&a, &b}) {
+    for (std::size_t i = 1; i < e->scopes.size(); ++i) {
+      const Instant t = e->scopes[i].first;
+      if (t > from && t <= to && a.ScopeAt(t) == b.ScopeAt(t)) return true;
+    }
+  }
+  return false;
+}
+
+// The instant of the first own sample of `motion` at or after t (kForever when none), and of
+// the last at or before t (kAlways when none).
+Instant FirstSampleFrom(const geometry::Trajectory& motion, Instant t) {
+  const auto& samples = motion.samples();
+  auto it = std::lower_bound(samples.begin(), samples.end(), t,
+                             [](const auto& s, Instant x) { return s.first < x; });
+  return it == samples.end() ? kForever : it->first;
+}
+
+Instant LastSampleUpTo(const geometry::Trajectory& motion, Instant t) {
+  const auto& samples = motion.samples();
+  auto it = std::upper_bound(samples.begin(), samples.end(), t,
+                             [](Instant x, const auto& s) { return x < s.first; });
+  return it == samples.begin() ? kAlways : (it - 1)->first;
+}
+
+}  // namespace
+
+absl::StatusOr<MonitorUpdate> Monitor::SetScopes(
+    const std::string& id, std::vector<std::pair<Instant, std::string>> scopes, bool follow) {
+  auto it = entities_.find(id);
+  if (it == entities_.end()) {
+    return absl::NotFoundError(absl::StrCat("the monitor does not follow '", id, "'"));
+  }
+  if (scopes.empty()) {
+    return absl::InvalidArgumentError(absl::StrCat("no scope for '", id, "'"));
+  }
+  // The first entry's instant does not count: it holds from always.
+  for (std::size_t i = 2; i < scopes.size(); ++i) {
+    if (scopes[i].first <= scopes[i - 1].first) {
+      return absl::InvalidArgumentError(absl::StrCat("scopes[", i, "] of '", id, "' at ",
+                                                     scopes[i].first, " ns is not after ",
+                                                     scopes[i - 1].first, " ns"));
+    }
+  }
+  scopes.front().first = kAlways;
+  // Consecutive entries of one scope are one.
+  Scopes merged;
+  for (auto& s : scopes) {
+    if (merged.empty() || merged.back().second != s.second) merged.push_back(std::move(s));
+  }
+  Entity& e = *it->second;
+  // The first instant where the new scopes differ from the old: always, or an instant of a change.
+  std::optional<Instant> differ;
+  std::vector<Instant> instants = {kAlways};
+  for (const auto& s : e.scopes) instants.push_back(s.first);
+  for (const auto& s : merged) instants.push_back(s.first);
+  std::sort(instants.begin(), instants.end());
+  for (Instant t : instants) {
+    if (e.ScopeAt(t) != ScopeIn(merged, t)) {
+      differ = t;
+      break;
+    }
+  }
+  if (!differ) return MonitorUpdate{};
+  // An entity at rest is related to those at rest when it arrives: again at the change, if it
+  // had (and only then: one never seen is related to none of them).
+  const bool arrived = e.indexed && std::any_of(e.partners.begin(), e.partners.end(),
+                                                [this](const std::string& p) {
+                                                  return entities_.at(p)->indexed;
+                                                });
+  e.scopes = std::move(merged);
+  MonitorUpdate update;
+  if (follow && *differ < e.followed_to) {
+    // Followed past it: the pairs go back to just before the change (what was derived at the
+    // change itself no longer holds either) and are followed again.
+    const Instant since = *differ == kAlways ? kAlways : *differ - 1;
+    auto refollowed = Refollow({{&e, since}}, {&e});
+    if (!refollowed.ok()) return refollowed.status();
+    update = *std::move(refollowed);
+  }
+  if (!follow || !arrived) return update;
+  auto arrival = Arrive(id, *differ);
+  if (!arrival.ok()) return arrival.status();
+  for (auto& c : arrival->update.changes) update.changes.push_back(std::move(c));
+  for (auto& ev : arrival->update.events) update.events.push_back(std::move(ev));
+  std::stable_sort(update.events.begin(), update.events.end(),
+                   [](const MonitorEvent& x, const MonitorEvent& y) { return x.time < y.time; });
+  update.pairs_tracked += arrival->update.pairs_tracked;
+  return update;
 }
 
 std::optional<Instant> Monitor::Newest(const std::string& id) const {
@@ -424,7 +557,6 @@ absl::StatusOr<MonitorUpdate> Monitor::FollowMoved(
       for (auto h : near) candidates.push_back(by_handle_[h]);
     }
     for (Entity* other : candidates) {
-      if (other->scope != m->scope) continue;  // another building's: never paired
       Entity* a = m->id < other->id ? m : other;
       Entity* b = a == m ? other : m;
       if (!done.insert({a, b}).second) continue;
@@ -441,6 +573,8 @@ absl::StatusOr<MonitorUpdate> Monitor::FollowMoved(
       // Nothing is derived before both exist.
       from = std::max({from, a->begin, b->begin});
       if (to == kForever || from == kAlways || from >= to) continue;
+      // Of another building all along: never paired.
+      if (p == pairs_.end() && !ShareScope(*a, *b, from, to)) continue;
       // Apart at the start and too far for the motion of either to close the gap: DC all along.
       if (p == pairs_.end() || p->second->current == Rcc8::kDC) {
         if (!Reach(*a, from, to)
@@ -464,6 +598,67 @@ absl::StatusOr<MonitorUpdate> Monitor::FollowMoved(
 
 absl::Status Monitor::Follow(Entity& a, Entity& b, Instant from, Instant to,
                              MonitorUpdate* update) {
+  if (a.scopes.size() == 1 && b.scopes.size() == 1) {
+    return FollowTogether(a, b, from, to, /*entered_at=*/std::nullopt, update);
+  }
+  // Stretches between the scope changes of either, each followed together or apart.
+  std::vector<Instant> cuts;
+  for (const Entity* e : {&a, &b}) {
+    for (std::size_t i = 1; i < e->scopes.size(); ++i) {
+      const Instant t = e->scopes[i].first;
+      if (t > from && t <= to) cuts.push_back(t);
+    }
+  }
+  std::sort(cuts.begin(), cuts.end());
+  cuts.erase(std::unique(cuts.begin(), cuts.end()), cuts.end());
+  Instant begin = from;
+  for (std::size_t i = 0; i <= cuts.size(); ++i) {
+    const Instant end = i < cuts.size() ? cuts[i] : to;
+    if (a.ScopeAt(begin) != b.ScopeAt(begin)) {
+      Part(a, b, begin, update);
+    } else {
+      // Neither motion is interpolated across its change: the stretch begins at the first
+      // sample at or after the change of one that entered, and ends at the last sample at or
+      // before the change of one that leaves (it holds its pose there until the change).
+      // Entered at a change, or at `from` when one changed then (a pair followed from a
+      // change onwards, as a late change takes it back there).
+      const bool entered =
+          i > 0 || (begin != kAlways && (a.ChangesScopeAt(begin) || b.ChangesScopeAt(begin)) &&
+                    a.ScopeAt(begin - 1) != b.ScopeAt(begin - 1));
+      Instant first = begin, last = end;
+      for (const Entity* e : {&a, &b}) {
+        if (!e->motion.sampled()) continue;
+        if (entered && e->ChangesScopeAt(begin)) first = std::max(first, FirstSampleFrom(e->motion, begin));
+        if (i < cuts.size() && e->ChangesScopeAt(end)) last = std::min(last, LastSampleUpTo(e->motion, end));
+      }
+      if (first <= last) {
+        // Entered: the state found at `first` holds from the change on.
+        auto s = FollowTogether(a, b, first, last,
+                                entered ? std::optional<Instant>(begin) : std::nullopt, update);
+        if (!s.ok()) return s;
+      }
+    }
+    begin = end;
+  }
+  if (auto it = pairs_.find(std::make_pair(a.id, b.id)); it != pairs_.end()) {
+    it->second->frontier = to;
+    a.followed_to = std::max(a.followed_to, to);
+    b.followed_to = std::max(b.followed_to, to);
+  }
+  return absl::OkStatus();
+}
+
+void Monitor::Part(const Entity& a, const Entity& b, Instant t, MonitorUpdate* update) {
+  auto it = pairs_.find(std::make_pair(a.id, b.id));
+  if (it == pairs_.end() || it->second->current == Rcc8::kDC) return;
+  std::vector<Transition> transitions;
+  RecordChange(it->second->current, Rcc8::kDC, t, &transitions);
+  Apply(a, b, transitions, *it->second, update);
+  ++update->pairs_tracked;
+}
+
+absl::Status Monitor::FollowTogether(Entity& a, Entity& b, Instant from, Instant to,
+                                     std::optional<Instant> entered_at, MonitorUpdate* update) {
   auto track = TrackRelation(a.solid, a.motion, b.solid, b.motion, from, to, options_.track);
   if (!track.ok()) {
     return absl::Status(track.status().code(), absl::StrCat("relating '", a.id, "' to '", b.id,
@@ -475,19 +670,29 @@ absl::Status Monitor::Follow(Entity& a, Entity& b, Instant from, Instant to,
     a.partners.insert(b.id);
     b.partners.insert(a.id);
     it->second = std::make_unique<Pair>();
-    it->second->forward = PairHistory(track->initial);
-    it->second->backward = PairHistory(geometry::Converse(track->initial));
-    it->second->log.push_back({from, track->initial});
-    if (track->initial != Rcc8::kDC) {
-      update->changes.push_back({a.id, b.id, from, track->initial});
-    }
-  } else if (track->initial != it->second->current) {
-    // The pair's state at the frontier is what it was; a different start means the motion
-    // before the frontier changed (a correction): begin again from here.
-    track->transitions.insert(track->transitions.begin(),
-                              Transition{from, it->second->current, track->initial});
+    // A pair followed from its beginning starts in the state found there; one whose entities
+    // came to share a scope starts apart, at the change.
+    const Rcc8 start = entered_at ? Rcc8::kDC : track->initial;
+    const Instant since = entered_at ? *entered_at : from;
+    it->second->current = start;
+    it->second->forward = PairHistory(start);
+    it->second->backward = PairHistory(geometry::Converse(start));
+    it->second->log.push_back({since, start});
+    if (start != Rcc8::kDC) update->changes.push_back({a.id, b.id, since, start});
   }
   Pair& pair = *it->second;
+  if (track->initial != pair.current) {
+    std::vector<Transition> jump;
+    if (entered_at) {
+      // One came in at the change: through the states skipped, then.
+      RecordChange(pair.current, track->initial, *entered_at, &jump);
+    } else {
+      // The pair's state at the frontier is what it was; a different start means the motion
+      // before the frontier changed (a correction): begin again from here.
+      jump.push_back(Transition{from, pair.current, track->initial});
+    }
+    track->transitions.insert(track->transitions.begin(), jump.begin(), jump.end());
+  }
   Apply(a, b, track->transitions, pair, update);
   if (track->transitions.empty()) pair.current = track->initial;
   pair.frontier = to;
@@ -842,7 +1047,10 @@ absl::StatusOr<Monitor::Arrival> Monitor::Arrive(const std::string& id, Instant 
     if (other->indexed) others.insert(other);
   }
   others.erase(&e);
-  absl::erase_if(others, [&e](const Entity* o) { return o->scope != e.scope; });
+  // Of another building at t: near at the same coordinates, or a partner it parted from.
+  absl::erase_if(others, [&e, t](const Entity* o) {
+    return o->ScopeAt(t) != e.ScopeAt(t) && !e.partners.contains(o->id);
+  });
   // Nothing is related to what does not exist yet.
   absl::erase_if(others, [t, &e](const Entity* o) { return o->begin > t || e.begin > t; });
   std::vector<Entity*> sorted(others.begin(), others.end());
@@ -852,8 +1060,11 @@ absl::StatusOr<Monitor::Arrival> Monitor::Arrive(const std::string& id, Instant 
   for (Entity* other : sorted) {
     Entity& a = e.id < other->id ? e : *other;
     Entity& b = &a == &e ? *other : e;
-    auto r = geometry::Relate(a.solid, a.motion.At(t), b.solid, b.motion.At(t),
-                              {.tolerance = options_.track.tolerance});
+    absl::StatusOr<Rcc8> r = Rcc8::kDC;  // apart in two buildings
+    if (a.ScopeAt(t) == b.ScopeAt(t)) {
+      r = geometry::Relate(a.solid, a.motion.At(t), b.solid, b.motion.At(t),
+                           {.tolerance = options_.track.tolerance});
+    }
     if (!r.ok()) {
       return absl::Status(r.status().code(), absl::StrCat("relating '", a.id, "' to '", b.id,
                                                           "': ", r.status().message()));
@@ -893,7 +1104,7 @@ absl::StatusOr<std::vector<std::string>> Monitor::Overlapping(
   for (auto h : near) {
     const Entity* other = by_handle_[h];
     if (other == nullptr || other->concept_name != concept_name) continue;
-    if (other->scope != scope) continue;  // another building's, at the same coordinates
+    if (other->latest_scope() != scope) continue;  // another building's, at the same coordinates
     auto r = geometry::Relate(solid, Pose::Identity(), other->solid, other->rest,
                               {.tolerance = options_.track.tolerance});
     if (!r.ok()) return r.status();

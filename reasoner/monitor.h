@@ -93,8 +93,31 @@ class Monitor {
   // FAILED_PRECONDITION for a begin after the one known (existence is only moved back).
   absl::StatusOr<MonitorUpdate> ExistedFrom(const std::string& id, Instant begin);
   bool Contains(const std::string& id) const;
-  // The scope (building) a followed entity was added in; nullopt for an unknown id.
+  // The scope (building) of a followed entity: its latest, or the one it is in at instant t;
+  // nullopt for an unknown id.
   std::optional<std::string> ScopeOf(const std::string& id) const;
+  std::optional<std::string> ScopeOf(const std::string& id, Instant t) const;
+  // The scope in which `a` and `b` are related at t: the one they share then, else the one they
+  // shared just before (the pair parted at t: one of them changed building then); nullopt for an
+  // unknown id or a pair apart at both.
+  std::optional<std::string> PairScope(const std::string& a, const std::string& b,
+                                       Instant t) const;
+
+  // The entity's scopes over time (an entity that moves from one building to another at a valid
+  // time): (from, scope) in increasing instants, the first holding from -infinity whatever its
+  // instant. Its pairs are followed only while both entities share a scope: at an instant where
+  // it leaves the other's, the pair goes to DC through the states skipped (onLeave, ...); where
+  // it enters, the pair goes from DC to what it is through the states skipped (onEnter, ...).
+  // Its motion is not interpolated across a change: in the scope it leaves it stays at its last
+  // pose at or before the change, in the one it enters it is at its first pose at or after it
+  // (poses are in their building's frame). With `follow`, pairs followed past the first instant
+  // where the scopes differ from those before go back there and are followed again
+  // (`rewound`), and an entity at rest arrives (Arrive) there; without, nothing is followed
+  // (loading). NOT_FOUND for an unknown id; INVALID_ARGUMENT for no scopes or instants that do
+  // not increase; nothing changes on error.
+  absl::StatusOr<MonitorUpdate> SetScopes(const std::string& id,
+                                          std::vector<std::pair<Instant, std::string>> scopes,
+                                          bool follow = true);
   // The newest instant of its motion (its own samples, or its parent's); nullopt for an
   // unknown id or an entity at rest.
   std::optional<Instant> Newest(const std::string& id) const;
@@ -230,6 +253,13 @@ class Monitor {
   absl::StatusOr<MonitorUpdate> Refollow(const absl::flat_hash_map<const Entity*, Instant>& changed,
                                          const std::vector<Entity*>& order);
   absl::Status Follow(Entity& a, Entity& b, Instant from, Instant to, MonitorUpdate* update);
+  // Follow over [from, to] with no scope change inside, both in one scope; `entered_at`: one of
+  // them entered the other's scope then (<= from; the pair was apart before, and goes to the
+  // state found at `from` there).
+  absl::Status FollowTogether(Entity& a, Entity& b, Instant from, Instant to,
+                              std::optional<Instant> entered_at, MonitorUpdate* update);
+  // The pair goes to DC at t (they no longer share a scope): through the states skipped.
+  void Part(const Entity& a, const Entity& b, Instant t, MonitorUpdate* update);
   // Records the pair's transitions (a's relation to b, in time order): its changes, its log,
   // its states, the events they complete (both ways round), its current relation.
   void Apply(const Entity& a, const Entity& b, const std::vector<Transition>& transitions,

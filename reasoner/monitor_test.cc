@@ -115,6 +115,124 @@ TEST(MonitorScopeTest, EntitiesOfDifferentBuildingsAreNeverPaired) {
   EXPECT_EQ(arrived->relations[0].first, "garage-b");
 }
 
+// Two garages at the same local coordinates, one in each building; a car in the first.
+class MonitorScopeChangeTest : public ::testing::Test {
+ protected:
+  MonitorScopeChangeTest() : ontology_(DefaultOntology()), monitor_(&ontology_, {}) {
+    auto garage = [] { return *geometry::MakeBox({0, 0, 0}, {20, 10, 3}); };
+    EXPECT_TRUE(monitor_.AddEntity("garage-a", "Garage", garage(), Pose::Identity(), kEver, "a").ok());
+    EXPECT_TRUE(monitor_.AddEntity("garage-b", "Garage", garage(), Pose::Identity(), kEver, "b").ok());
+    EXPECT_TRUE(monitor_.AddEntity("car", "Car", *geometry::MakeBox({-2, -1, 0}, {2, 1, 1.5}),
+                                   Pose::Identity(), kEver, "a")
+                    .ok());
+  }
+  // The car drives in from x = -10 at 5 m/s and parks at x = 10 (from 4 s on).
+  static std::vector<std::pair<Instant, Pose>> Drive(Instant t0, Instant t1) {
+    std::vector<std::pair<Instant, Pose>> out;
+    for (Instant t = t0; t <= t1; t += kSecond / 2) {
+      out.push_back({t, At(std::min(-10 + 5.0 * t / kSecond, 10.0), 5, 0.1)});
+    }
+    return out;
+  }
+  static constexpr Instant kEver = std::numeric_limits<Instant>::min();
+  ontology::Ontology ontology_;
+  Monitor monitor_;
+};
+
+TEST_F(MonitorScopeChangeTest, ACarThatChangesBuildingLeavesOneGarageAndEntersTheOther) {
+  ASSERT_TRUE(monitor_.AppendSamples("car", Drive(0, 4 * kSecond)).ok());
+  ASSERT_EQ(monitor_.Current("car", "garage-a")->first, Rcc8::kNTPP);
+  // From 5 s on the car is in building b (its poses in b's frame): a change ahead of its pairs.
+  auto set = monitor_.SetScopes("car", {{0, "a"}, {5 * kSecond, "b"}});
+  ASSERT_TRUE(set.ok()) << set.status();
+  EXPECT_TRUE(set->events.empty());
+  EXPECT_EQ(monitor_.ScopeOf("car"), "b");
+  EXPECT_EQ(monitor_.ScopeOf("car", 5 * kSecond - 1), "a");
+  auto update = monitor_.AppendSamples("car", Drive(5 * kSecond, 6 * kSecond));
+  ASSERT_TRUE(update.ok()) << update.status();
+  // At 5 s it leaves garage a (through the states skipped) and enters garage b, at once.
+  std::vector<std::string> names = Names(update->events);
+  EXPECT_THAT(names, ::testing::Contains("onLeave car garage-a"));
+  EXPECT_THAT(names, ::testing::Contains("onEnter car garage-b"));
+  for (const MonitorEvent& e : update->events) EXPECT_EQ(e.time, 5 * kSecond) << e.type;
+  EXPECT_EQ(monitor_.Current("car", "garage-a")->first, Rcc8::kDC);
+  EXPECT_EQ(monitor_.Current("car", "garage-b")->first, Rcc8::kNTPP);
+  EXPECT_EQ(monitor_.PairScope("car", "garage-a", 5 * kSecond), "a");
+  EXPECT_EQ(monitor_.PairScope("car", "garage-b", 5 * kSecond), "b");
+  EXPECT_EQ(monitor_.PairScope("car", "garage-a", 6 * kSecond), std::nullopt);
+  // Later samples in b relate to b only.
+  auto later = monitor_.AppendSamples("car", Drive(6 * kSecond + kSecond / 2, 7 * kSecond));
+  ASSERT_TRUE(later.ok());
+  EXPECT_TRUE(later->events.empty());
+  EXPECT_EQ(monitor_.Current("car", "garage-a")->first, Rcc8::kDC);
+}
+
+TEST_F(MonitorScopeChangeTest, ALateChangeTakesThePairsBackAndGivesTheSameFacts) {
+  // The change told after the car's pairs were followed past it: they go back to 5 s.
+  ASSERT_TRUE(monitor_.AppendSamples("car", Drive(0, 4 * kSecond)).ok());
+  ASSERT_TRUE(monitor_.AppendSamples("car", Drive(5 * kSecond, 8 * kSecond)).ok());
+  auto set = monitor_.SetScopes("car", {{0, "a"}, {5 * kSecond, "b"}});
+  ASSERT_TRUE(set.ok()) << set.status();
+  EXPECT_TRUE(set->went_back);
+  ASSERT_EQ(set->rewound.size(), 1u);
+  EXPECT_EQ(set->rewound[0].object, "garage-a");
+  EXPECT_EQ(set->rewound[0].after, 5 * kSecond - 1);  // what was derived at 5 s too
+  EXPECT_THAT(Names(set->events), ::testing::Contains("onLeave car garage-a"));
+  EXPECT_THAT(Names(set->events), ::testing::Contains("onEnter car garage-b"));
+  for (const MonitorEvent& e : set->events) EXPECT_EQ(e.time, 5 * kSecond) << e.type;
+  EXPECT_EQ(monitor_.Current("car", "garage-b")->first, Rcc8::kNTPP);
+  EXPECT_EQ(monitor_.Current("car", "garage-b")->second, 8 * kSecond);
+  // The same scopes again change nothing; back to one building undoes it.
+  auto same = monitor_.SetScopes("car", {{0, "a"}, {5 * kSecond, "b"}});
+  ASSERT_TRUE(same.ok());
+  EXPECT_TRUE(same->changes.empty() && same->rewound.empty());
+  auto undone = monitor_.SetScopes("car", {{0, "a"}});
+  ASSERT_TRUE(undone.ok()) << undone.status();
+  EXPECT_EQ(monitor_.Current("car", "garage-a")->first, Rcc8::kNTPP);
+  EXPECT_EQ(monitor_.Current("car", "garage-a")->second, 8 * kSecond);
+  EXPECT_FALSE(monitor_.Current("car", "garage-b").has_value());  // never related after all
+}
+
+TEST_F(MonitorScopeChangeTest, ThereAndBackAgain) {
+  ASSERT_TRUE(
+      monitor_.SetScopes("car", {{0, "a"}, {5 * kSecond, "b"}, {7 * kSecond, "a"}}).ok());
+  auto update = monitor_.AppendSamples("car", Drive(0, 9 * kSecond));
+  ASSERT_TRUE(update.ok()) << update.status();
+  EXPECT_THAT(Names(update->events),
+              ElementsAre("onEnter car garage-a", "onStartInside car garage-a",
+                          "onStopInside car garage-a", "onLeave car garage-a",  // at 5 s
+                          "onEnter car garage-b", "onStartInside car garage-b",
+                          "onEnter car garage-a", "onStartInside car garage-a",  // at 7 s
+                          "onStopInside car garage-b", "onLeave car garage-b"));
+  for (std::size_t i = 2; i < update->events.size(); ++i) {
+    EXPECT_EQ(update->events[i].time, i < 6 ? 5 * kSecond : 7 * kSecond) << i;
+  }
+  EXPECT_EQ(monitor_.Current("car", "garage-a")->first, Rcc8::kNTPP);
+  EXPECT_EQ(monitor_.Current("car", "garage-b")->first, Rcc8::kDC);
+}
+
+TEST_F(MonitorScopeChangeTest, AnEntityAtRestChangesBuilding) {
+  ASSERT_TRUE(monitor_.AddEntity("bag", "Box", *geometry::MakeBox({5, 5, 0.1}, {5.5, 5.5, 0.6}),
+                                 Pose::Identity(), kEver, "a")
+                  .ok());
+  ASSERT_TRUE(monitor_.Arrive("bag", kSecond).ok());
+  ASSERT_EQ(monitor_.Current("bag", "garage-a")->first, Rcc8::kNTPP);
+  auto set = monitor_.SetScopes("bag", {{0, "a"}, {2 * kSecond, "b"}});
+  ASSERT_TRUE(set.ok()) << set.status();
+  EXPECT_EQ(monitor_.Current("bag", "garage-a")->first, Rcc8::kDC);
+  EXPECT_EQ(monitor_.Current("bag", "garage-b")->first, Rcc8::kNTPP);
+  for (const RelationChange& c : set->changes) EXPECT_EQ(c.time, 2 * kSecond);
+}
+
+TEST_F(MonitorScopeChangeTest, BadScopesChangeNothing) {
+  EXPECT_EQ(monitor_.SetScopes("truck", {{0, "a"}}).status().code(), absl::StatusCode::kNotFound);
+  EXPECT_EQ(monitor_.SetScopes("car", {}).status().code(), absl::StatusCode::kInvalidArgument);
+  auto s = monitor_.SetScopes("car", {{0, "a"}, {5 * kSecond, "b"}, {5 * kSecond, "a"}});
+  EXPECT_EQ(s.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_THAT(std::string(s.status().message()), ::testing::HasSubstr("scopes[2]"));
+  EXPECT_EQ(monitor_.ScopeOf("car", 6 * kSecond), "a");
+}
+
 TEST_F(MonitorTest, ACheckpointNamesOnlyWhatMovedOrWasFollowed) {
   // A shed far from the car's lane: never in a pair, so as it was added.
   ASSERT_TRUE(
