@@ -76,8 +76,8 @@ struct Event {
   // record's record time on (a correction recomputed it); the record repeats its type, entities
   // and valid time.
   int64_t supersedes = 0;
-  // Not stored: the building of its entities, set on the events published to watchers (an
-  // event's two entities are always of one building).
+  // The building it happened in (its two entities were of it then; '' the default building),
+  // set by the monitor that derives it and stored with it.
   std::string scope;
 };
 
@@ -161,6 +161,8 @@ struct EventQuery {
   std::string entity_id;           // subject or object; empty: any
   // Set: only events whose subject or object is one of these (a concept's entities).
   std::optional<std::vector<std::string>> among;
+  // Set: only the events that happened in this building (Event::scope).
+  std::optional<std::string> building;
   ReadOptions read;
   // Page after this (valid time, seq); unset: from the start of the window.
   std::optional<std::pair<TimeNs, int64_t>> after;
@@ -368,6 +370,12 @@ class Store {
   virtual absl::StatusOr<EntityVersion> UpdateEntity(
       const std::string& id, TimeNs valid_from,
       const std::function<absl::Status(Entity&)>& update) = 0;
+  // UpdateEntity with what the monitor derived from the change, in the same transaction (an
+  // entity that moves to another building: its relations with the entities of the one it
+  // leaves end, those with the one it enters begin).
+  virtual absl::StatusOr<EntityVersion> UpdateEntity(
+      const std::string& id, TimeNs valid_from,
+      const std::function<absl::Status(Entity&)>& update, const DerivedFacts& derived) = 0;
 
   // The entity existed from `valid_from` after all, earlier than recorded: appends a version
   // from then with the content of its first version (reads as of before see the old

@@ -349,9 +349,9 @@ absl::StatusOr<ontology::ChangeSetResult> KnowledgeBase::ApplyChanges(ontology::
   using Kind = ontology::EntityChange::Kind;
   // What the building checks read of each entity, without its shape: in the set's order (a
   // deletion names none) for CheckBuildingsAreBuildings, the created ones for
-  // CheckWithinOneBuilding (an updated one's scope is the stored one: its building is fixed, and
-  // the store refuses an update that names another); and the created ones whole, by id, for
-  // the attachments.
+  // CheckWithinOneBuilding (an updated one's scope is the stored one: a revision does not move
+  // entities, and the store refuses an update that names another building); and the created
+  // ones whole, by id, for the attachments.
   std::vector<ontology::Entity> named(set.entities.size()), created;
   absl::flat_hash_map<std::string, const ontology::Entity*> created_by_id;
   for (std::size_t i = 0; i < set.entities.size(); ++i) {
@@ -450,6 +450,18 @@ absl::StatusOr<EntityVersion> KnowledgeBase::UpdateEntity(ontology::Entity entit
       return s;
     }
   }
+  if (fields.building) {
+    {
+      absl::ReaderMutexLock lock(&mutex_);
+      if (auto s = CheckBuildingId(current_, entity); !s.ok()) return s;
+    }
+    // A new building: the entity moves there at the valid time.
+    const TimeNs at = valid_from == ontology::kTimeMax ? ontology::Now() : valid_from;
+    auto before = store_->GetEntity(entity.id, at, {});
+    if (before.ok() && !before->deleted && before->entity.building_id != entity.building_id) {
+      return MoveEntity(std::move(entity), fields, at, *before, checked_concept);
+    }
+  }
   if (fields.placement && entity.placement) {
     // Whether it is a Building does not change (above), so its concept now tells.
     std::string concept_name = entity.concept_name;
@@ -472,10 +484,148 @@ absl::StatusOr<EntityVersion> KnowledgeBase::UpdateEntity(ontology::Entity entit
     if (fields.attributes) e.attributes = entity.attributes;
     if (fields.shape) e.shape = entity.shape;
     if (fields.placement) e.placement = entity.placement;
+    if (fields.building) e.building_id = entity.building_id;  // the same (else MoveEntity)
     return absl::OkStatus();
   });
   if (updated.ok() && fields.shape) MonitorEntity(*updated);
   return updated;
+}
+
+absl::StatusOr<EntityVersion> KnowledgeBase::MoveEntity(ontology::Entity entity,
+                                                        EntityFields fields, TimeNs valid_from,
+                                                        const EntityVersion& before,
+                                                        const std::string& checked_concept) {
+  const std::string& id = entity.id;
+  const std::string to = entity.building_id;
+  auto name = [](const std::string& b) {
+    return b.empty() ? std::string("the default building") : absl::StrCat("building '", b, "'");
+  };
+  const std::string where = absl::StrCat("entity '", id, "' cannot move from ",
+                                         name(before.entity.building_id), " to ", name(to),
+                                         " at ", FormatTime(valid_from), ": ");
+  ontology::Entity after = before.entity;
+  if (fields.concept_name) after.concept_name = entity.concept_name;
+  after.building_id = to;
+  {
+    absl::ReaderMutexLock lock(&mutex_);
+    if (current_.IsA(after.concept_name, ontology::kBuildingConcept)) {
+      return absl::FailedPreconditionError(
+          absl::StrCat(where, "it is a ", after.concept_name,
+                       ", its own scope: it belongs to no other building"));
+    }
+  }
+  // The building it enters, there then (the store checks it again in the write).
+  if (!to.empty()) {
+    if (auto b = store_->GetEntity(to, kTimeMax, {}); absl::IsNotFound(b.status())) {
+      return absl::NotFoundError(absl::StrCat("entity.building_id: no building '", to, "'"));
+    }
+    if (auto b = store_->GetEntity(to, valid_from, {}); !b.ok() || b->deleted) {
+      return absl::FailedPreconditionError(
+          absl::StrCat("entity.building_id: building '", to, "' does not exist at ",
+                       FormatTime(valid_from), " (entity '", id, "')"));
+    }
+  }
+  if (auto s = CheckBuildingsAreBuildings({after}, valid_from); !s.ok()) return s;
+  // What moves with it is not followed across buildings: attachments hold within one.
+  if (std::optional<AttachmentInfo> a = AttachmentOf(id, {})) {
+    return absl::FailedPreconditionError(absl::StrCat(
+        where, "it is attached to '", a->parent, "' (relation '", a->assertion_id,
+        "'); retract the attachment first"));
+  }
+  {
+    absl::MutexLock lock(&attachments_mutex_);
+    for (const auto& [child, a] : attachments_) {
+      if (a.parent != id) continue;
+      return absl::FailedPreconditionError(absl::StrCat(
+          where, "'", child, "' is attached to it (relation '", a.assertion_id,
+          "'); retract the attachment first"));
+    }
+  }
+  // Asserted relations hold within one building: none with another building's entity may
+  // hold after the move.
+  ontology::RelationQuery query;
+  query.entity_id = id;
+  query.window = {valid_from, std::nullopt};
+  query.limit = 1000;
+  while (true) {
+    auto page = store_->ListRelations(query);
+    if (!page.ok()) return page.status();
+    for (const ontology::RelationAssertion& a : page->assertions) {
+      if (a.retracted_at || !a.valid.Overlaps({valid_from + 1, std::nullopt})) continue;
+      const std::string& other = a.subject_id == id ? a.object_id : a.subject_id;
+      auto o = store_->GetEntity(other, std::max(valid_from, a.valid.begin), {});
+      if (!o.ok() || o->deleted) continue;
+      if (ScopeOf(o->entity) == to) continue;
+      return absl::FailedPreconditionError(absl::StrCat(
+          where, "its relation '", a.id, "' (", a.subject_id, " ", a.relation, " ", a.object_id,
+          ") holds ", a.valid.end ? absl::StrCat("until ", FormatTime(*a.valid.end)) : "on",
+          ", and '", other, "' belongs to ", name(o->entity.building_id),
+          " (relations hold within one building): end it at ", FormatTime(valid_from),
+          " first"));
+    }
+    if (page->next_after_id.empty()) break;
+    query.after_id = page->next_after_id;
+  }
+
+  MonitorLock lock(this);
+  ontology::DerivedFacts derived;
+  bool moved = false;
+  bool reshaped = false;  // the monitor has the new shape
+  if (options_.monitor && monitor_->Contains(id)) {
+    if (valid_from < monitor_->horizon()) {
+      Log("monitor: a building change reaches before the correction window: replaying the "
+          "history");
+      if (auto s = LoadMonitor(/*from_history=*/true); !s.ok()) return s;
+    }
+    auto history = store_->EntityHistory(id, {});
+    if (!history.ok()) return history.status();
+    if (fields.shape) {
+      // In the frame of the building it enters: the pairs there meet it with this shape.
+      auto solid = ToSolid(entity.shape);
+      if (!solid.ok()) return Prefixed("entity.shape: ", solid.status());
+      if (*solid) {
+        if (auto s = monitor_->UpdateSolid(id, **std::move(solid)); !s.ok()) return s;
+        reshaped = true;
+      }
+    }
+    EntityVersion written{after, valid_from, {}, false};
+    const auto scopes = ScopesOverTime(*history, &written);
+    absl::ReaderMutexLock ontology(&mutex_);
+    auto update = monitor_->SetScopes(id, scopes);
+    if (!update.ok()) return update.status();
+    moved = true;
+    went_back_ = update->went_back;
+    AddDerived(*update, &derived);
+  }
+  std::optional<EntityVersion> version;
+  auto record_time = Commit(moved || reshaped, &derived, [&]() -> absl::StatusOr<TimeNs> {
+    auto v = store_->UpdateEntity(
+        id, valid_from,
+        [&](ontology::Entity& e) {
+          if (!checked_concept.empty() && e.concept_name != checked_concept) {
+            return absl::AbortedError(absl::StrCat(
+                "entity '", id, "' changed its concept meanwhile; retry the update"));
+          }
+          if (e.building_id != before.entity.building_id) {
+            return absl::AbortedError(absl::StrCat(
+                "entity '", id, "' changed its building meanwhile; retry the update"));
+          }
+          if (fields.concept_name) e.concept_name = entity.concept_name;
+          if (fields.label) e.label = entity.label;
+          if (fields.attributes) e.attributes = entity.attributes;
+          if (fields.shape) e.shape = entity.shape;
+          e.building_id = to;
+          return absl::OkStatus();
+        },
+        derived);
+    if (!v.ok()) return v.status();
+    version = *std::move(v);
+    return version->record.record_time;
+  });
+  if (!record_time.ok()) return record_time.status();
+  // A shape it did not have (or lost): the monitor takes it as any update's.
+  if (fields.shape && !reshaped) MonitorEntity(*version);
+  return *std::move(version);
 }
 
 absl::StatusOr<EntityVersion> KnowledgeBase::DeleteEntity(const std::string& id,

@@ -38,8 +38,9 @@ struct EntityFields {
   bool attributes = false;
   bool shape = false;
   bool placement = false;  // a Building's placement on the site
+  bool building = false;   // the building it belongs to: it moves there at the valid time
 
-  static EntityFields All() { return {true, true, true, true, true}; }
+  static EntityFields All() { return {true, true, true, true, true, true}; }
 };
 
 struct PoseAt {
@@ -96,13 +97,14 @@ class KnowledgeBase {
   absl::StatusOr<ontology::ChangeSetResult> CreateEntitiesAndRelations(
       std::vector<ontology::Entity> entities, ontology::TimeNs valid_from,
       std::vector<ontology::RelationAssertion> relations);
-  // Creates, updates (every field but the building, fixed at creation) and deletes entities,
+  // Creates, updates (every field but the building: UpdateEntity moves entities) and deletes entities,
   // retracts and asserts relations (attachments only of entities it creates: a door on its
   // wall), in one transaction (Store::ChangeSet): all or nothing, each change checked as its own
   // method checks it; errors name the change by its place ("entities[i]: ", "retractions[i]: ",
   // "relations[i]: "). A revision of a design.
   absl::StatusOr<ontology::ChangeSetResult> ApplyChanges(ontology::ChangeSet changes);
-  // Replaces `fields` of the entity `entity.id` with those of `entity`.
+  // Replaces `fields` of the entity `entity.id` with those of `entity`. A new building moves the
+  // entity there from `valid_from` on (MoveEntity).
   absl::StatusOr<ontology::EntityVersion> UpdateEntity(ontology::Entity entity, EntityFields fields,
                                                        ontology::TimeNs valid_from);
   absl::StatusOr<ontology::EntityVersion> DeleteEntity(const std::string& id,
@@ -299,6 +301,21 @@ class KnowledgeBase {
   void Log(absl::string_view message) const;
   // When the entity begins to exist: its earliest version's valid_from (nullopt when unknown).
   std::optional<ontology::TimeNs> ExistsFrom(const std::string& id) const;
+  // The entity's scopes over time (Monitor::SetScopes) from its `history`: the scope of the
+  // version holding from each valid_from on (the newest record of it), tombstones left out;
+  // with `written` (a version about to be written) in its place.
+  std::vector<std::pair<geometry::Instant, std::string>> ScopesOverTime(
+      const std::vector<ontology::EntityVersion>& history,
+      const ontology::EntityVersion* written = nullptr) const ABSL_LOCKS_EXCLUDED(mutex_);
+  // UpdateEntity of an entity that moves to another building at `valid_from` (`before` its
+  // version then): FAILED_PRECONDITION for a Building (its own scope), an attached entity or
+  // one with entities attached to it, and one with an asserted relation to an entity of
+  // another building holding after `valid_from`. Its pairs in the monitor part from the
+  // building it leaves and meet the one it enters then (Monitor::SetScopes), written with the
+  // new version.
+  absl::StatusOr<ontology::EntityVersion> MoveEntity(
+      ontology::Entity entity, EntityFields fields, ontology::TimeNs valid_from,
+      const ontology::EntityVersion& before, const std::string& checked_concept);
   void MonitorEntity(const ontology::EntityVersion& version);
   // CreateEntity's checks, and its id when none is given.
   // INVALID_ARGUMENT when an entity names as its building one (in `entities` or in the store at
@@ -363,7 +380,8 @@ class KnowledgeBase {
     KnowledgeBase* const kb_;
   };
   // The monitor's update as facts for the store.
-  static void AddDerived(const MonitorUpdate& update, ontology::DerivedFacts* derived);
+  void AddDerived(const MonitorUpdate& update, ontology::DerivedFacts* derived)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
   // Fills batch->derived; `moved` tells whether the monitor moved on (a batch refused then, by
   // the monitor or the store, has it reloaded from the store).
   absl::Status Derive(ontology::PoseBatch* batch, bool* moved)

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <deque>
 #include <limits>
+#include <map>
 #include <utility>
 
 #include "absl/container/flat_hash_map.h"
@@ -28,6 +29,27 @@ std::optional<TimeNs> KnowledgeBase::ExistsFrom(const std::string& id) const {
     if (!v.deleted && (!begin || v.valid_from < *begin)) begin = v.valid_from;
   }
   return begin;
+}
+
+std::vector<std::pair<geometry::Instant, std::string>> KnowledgeBase::ScopesOverTime(
+    const std::vector<ontology::EntityVersion>& history,
+    const ontology::EntityVersion* written) const {
+  // The version holding from each valid_from: the newest record there.
+  std::map<TimeNs, const ontology::EntityVersion*> holding;
+  for (const ontology::EntityVersion& v : history) {
+    auto [it, added] = holding.try_emplace(v.valid_from, &v);
+    if (!added && v.record.record_time >= it->second->record.record_time) it->second = &v;
+  }
+  if (written != nullptr) holding[written->valid_from] = written;
+  std::vector<std::pair<geometry::Instant, std::string>> scopes;
+  absl::ReaderMutexLock lock(&mutex_);
+  for (const auto& [from, v] : holding) {
+    if (v->deleted) continue;
+    std::string scope = ScopeOfLocked(v->entity);
+    if (!scopes.empty() && scopes.back().second == scope) continue;
+    scopes.push_back({from, std::move(scope)});
+  }
+  return scopes;
 }
 
 absl::StatusOr<ontology::EntityVersion> KnowledgeBase::CorrectValidFrom(const std::string& id,
@@ -131,12 +153,22 @@ void KnowledgeBase::ApplyEntity(PendingEntity& change) {
     (void)monitor_->UpdateSolid(version.entity.id, *std::move(change.solid));
     return;
   }
-  // It exists from its earliest version on (the one given, for one just created).
+  // It exists from its earliest version on (the one given, for one just created), in the
+  // buildings its versions name.
   TimeNs begin = version.valid_from;
-  if (version.record.version > 1) begin = ExistsFrom(version.entity.id).value_or(begin);
+  std::vector<std::pair<geometry::Instant, std::string>> scopes;
+  if (version.record.version > 1) {
+    if (auto history = store_->EntityHistory(version.entity.id, {}); history.ok()) {
+      for (const ontology::EntityVersion& h : *history) {
+        if (!h.deleted) begin = std::min(begin, h.valid_from);
+      }
+      scopes = ScopesOverTime(*history);
+    }
+  }
   (void)monitor_->AddEntity(version.entity.id, version.entity.concept_name,
                             *std::move(change.solid), geometry::Pose::Identity(), begin,
                             ScopeOf(version.entity));
+  if (scopes.size() > 1) (void)monitor_->SetScopes(version.entity.id, std::move(scopes), false);
   // Given a shape after it was attached, or after what hangs on it was: attach them now (their
   // pairs begin at the next update, as a new entity's do).
   std::vector<AttachmentInfo> mine;
@@ -162,7 +194,15 @@ void KnowledgeBase::AddDerived(const MonitorUpdate& update, ontology::DerivedFac
         {c.subject, c.object, std::string(geometry::Rcc8Name(c.relation)), c.time});
   }
   for (const MonitorEvent& e : update.events) {
-    derived->events.push_back({e.type, e.subject, e.object, e.time});
+    ontology::Event event;
+    event.type = e.type;
+    event.subject = e.subject;
+    event.object = e.object;
+    event.valid_time = e.time;
+    // Where the pair was related then (an entity that changed building since keeps its events
+    // in the building they happened in).
+    if (auto scope = monitor_->PairScope(e.subject, e.object, e.time)) event.scope = *scope;
+    derived->events.push_back(std::move(event));
   }
 }
 
@@ -238,11 +278,6 @@ absl::StatusOr<TimeNs> KnowledgeBase::Commit(
       if (page->events.empty()) break;
       query.after_seq = page->events.back().seq;
       const bool more = page->next.has_value();
-      for (ontology::Event& e : page->events) {  // for the watchers of one building
-        std::optional<std::string> scope = monitor_->ScopeOf(e.subject);
-        if (!scope) scope = monitor_->ScopeOf(e.object);
-        if (scope) e.scope = *std::move(scope);
-      }
       events_->Publish(std::move(page->events));
       if (!more) break;
     }
@@ -445,9 +480,11 @@ absl::StatusOr<ontology::EventPage> KnowledgeBase::ListEvents(ontology::EventQue
   if (!building.empty()) {
     if (auto s = CheckBuildingFilter(building, query.read); !s.ok()) return s;
   }
-  if (!concept_name.empty() || !building.empty()) {
-    auto ids = EntityIds(concept_name, ontology::kTimeMax, query.read,
-                         building.empty() ? std::nullopt : std::optional<std::string>(building));
+  // The building an event happened in is stored with it: an entity that moved between
+  // buildings has events in both.
+  if (!building.empty()) query.building = building;
+  if (!concept_name.empty()) {
+    auto ids = EntityIds(concept_name, ontology::kTimeMax, query.read);
     if (!ids.ok()) return ids.status();
     query.among = *std::move(ids);
   }

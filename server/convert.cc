@@ -325,6 +325,7 @@ void ToProto(const ontology::Event& e, v1::Event* p) {
   *p->mutable_valid_time() = ToProto(e.valid_time);
   *p->mutable_record_time() = ToProto(e.record_time);
   p->set_supersedes_seq(e.supersedes);
+  p->set_building_id(e.scope);
 }
 
 absl::StatusOr<JointValue> FromProto(const v1::JointValue& v, absl::string_view field) {

@@ -225,10 +225,13 @@ grpc::Status EntityService::UpdateEntity(grpc::ServerContext*, const v1::UpdateE
       fields.shape = true;
     } else if (path == "placement") {
       fields.placement = true;
+    } else if (path == "building_id") {
+      fields.building = true;
     } else {
       return ToGrpcStatus(absl::InvalidArgumentError(
           absl::StrCat("update_mask: unknown path ", ontology::Quote(path),
-                       " (one of: concept_name, label, attributes, shape, placement)")));
+                       " (one of: concept_name, label, attributes, shape, placement, "
+                       "building_id)")));
     }
   }
   auto entity = FromProto(r->entity());

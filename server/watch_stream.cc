@@ -102,14 +102,15 @@ class WatchStream final : public grpc::ServerWriteReactor<Response> {
     // Read before the page: every event up to it is in the store by then.
     const int64_t latest = kb_->LatestEventSeq();
     if (!filter_.building.empty()) {
-      // The store keeps no building with an event: its entities name it. Listed again each
-      // page, for the entities the building gained meanwhile.
-      auto ids = kb_->EntityIds("", ontology::kTimeMax, {}, filter_.building);
-      if (!ids.ok()) {
-        End(ToGrpcStatus(ids.status()));  // it names building_id
-        return;
+      // The store keeps the building each event happened in. Checked on the first page only:
+      // a building deleted since still has its events.
+      if (first_) {
+        if (auto s = kb_->CheckBuildingFilter(filter_.building, {}); !s.ok()) {
+          End(ToGrpcStatus(s));  // it names building_id
+          return;
+        }
       }
-      query_.among = *std::move(ids);
+      query_.building = filter_.building;
     }
     query_.after_seq = watched_;
     auto page = kb_->ListEvents(query_);

@@ -233,6 +233,19 @@ CREATE INDEX entity_versions_by_building ON entity_versions(building, entity_key
     R"sql(
 ALTER TABLE entity_versions ADD COLUMN placement BLOB;
 )sql",
+    // 10 -> 11: the building an event happened in, which an entity that moves between
+    // buildings no longer tells. Events before were of the building of their entities (their
+    // newest versions: no entity changed building then), the one of the two that names one
+    // (the other is that Building itself, or of it too).
+    R"sql(
+ALTER TABLE events ADD COLUMN building TEXT NOT NULL DEFAULT '';
+UPDATE events SET building = coalesce(
+  nullif((SELECT v.building FROM entity_versions v WHERE v.entity_key = events.subject_key
+          ORDER BY v.valid_from DESC, v.record_time DESC LIMIT 1), ''),
+  nullif((SELECT v.building FROM entity_versions v WHERE v.entity_key = events.object_key
+          ORDER BY v.valid_from DESC, v.record_time DESC LIMIT 1), ''),
+  '');
+)sql",
 };
 
 static_assert(sizeof(kMigrations) / sizeof(kMigrations[0]) == kSchemaVersion);

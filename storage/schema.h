@@ -9,7 +9,7 @@
 namespace qstrr::storage {
 
 // The version this build writes.
-inline constexpr int kSchemaVersion = 10;
+inline constexpr int kSchemaVersion = 11;
 
 // Brings the database up to `target` (default: kSchemaVersion), one migration at a time, each in
 // its own transaction. FAILED_PRECONDITION for a database newer than this build knows.

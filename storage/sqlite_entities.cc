@@ -254,11 +254,18 @@ absl::StatusOr<EntityVersion> SqliteStore::CreateEntity(const Entity& entity, Ti
 
 absl::StatusOr<EntityVersion> SqliteStore::UpdateEntity(
     const std::string& id, TimeNs valid_from, const std::function<absl::Status(Entity&)>& update) {
+  return UpdateEntity(id, valid_from, update, ontology::DerivedFacts{});
+}
+
+absl::StatusOr<EntityVersion> SqliteStore::UpdateEntity(
+    const std::string& id, TimeNs valid_from, const std::function<absl::Status(Entity&)>& update,
+    const ontology::DerivedFacts& derived) {
   absl::StatusOr<EntityVersion> next;
   absl::Status s = Write([&](Connection& db, TimeNs record_time) -> absl::Status {
     next = internal::AppendVersion(db, id, valid_from, record_time,
                                    [&](EntityVersion& v) { return update(v.entity); });
-    return next.status();
+    if (!next.ok()) return next.status();
+    return internal::WriteDerived(db, derived, record_time);
   });
   if (!s.ok()) return s;
   return next;
@@ -396,7 +403,9 @@ absl::StatusOr<EntityVersion> ApplyEntityChange(Connection& db, const ontology::
               "entity.building_id: entity '", c.entity.id, "' belongs to ",
               v.entity.building_id.empty() ? std::string("the default building")
                                            : absl::StrCat("building '", v.entity.building_id, "'"),
-              ", not '", c.entity.building_id, "' (the building is fixed at creation)"));
+              ", not '", c.entity.building_id,
+              "' (a revision does not move entities between buildings: UpdateEntity with the "
+              "path building_id does)"));
         }
         v.entity = c.entity;
         return absl::OkStatus();

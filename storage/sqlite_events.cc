@@ -46,8 +46,9 @@ absl::Status WriteDerived(Connection& db, const ontology::DerivedFacts& derived,
         "  SELECT 1 FROM relation_changes r WHERE r.supersedes = c.seq) ORDER BY c.seq");
     if (!changes.ok()) return changes.status();
     auto events = db.Prepare(
-        "INSERT INTO events(type, subject_key, object_key, valid_time, record_time, supersedes) "
-        "SELECT e.type, e.subject_key, e.object_key, e.valid_time, ?4, e.seq "
+        "INSERT INTO events(type, subject_key, object_key, valid_time, record_time, supersedes, "
+        "building) "
+        "SELECT e.type, e.subject_key, e.object_key, e.valid_time, ?4, e.seq, e.building "
         "FROM events e WHERE ((e.subject_key = ?1 AND e.object_key = ?2) OR "
         "(e.subject_key = ?2 AND e.object_key = ?1)) AND e.valid_time > ?3 "
         "AND e.supersedes IS NULL AND NOT EXISTS ("
@@ -86,8 +87,8 @@ absl::Status WriteDerived(Connection& db, const ontology::DerivedFacts& derived,
   }
   if (!derived.events.empty()) {
     auto insert = db.Prepare(
-        "INSERT INTO events(type, subject_key, object_key, valid_time, record_time) "
-        "VALUES (?1, ?2, ?3, ?4, ?5)");
+        "INSERT INTO events(type, subject_key, object_key, valid_time, record_time, building) "
+        "VALUES (?1, ?2, ?3, ?4, ?5, ?6)");
     if (!insert.ok()) return insert.status();
     for (const ontology::Event& e : derived.events) {
       auto s = key_of(e.subject);
@@ -95,7 +96,7 @@ absl::Status WriteDerived(Connection& db, const ontology::DerivedFacts& derived,
       auto o = key_of(e.object);
       if (!o.ok()) return o.status();
       (*insert)->Bind(1, e.type).Bind(2, *s).Bind(3, *o).Bind(4, e.valid_time);
-      (*insert)->Bind(5, record_time);
+      (*insert)->Bind(5, record_time).Bind(6, e.scope);
       if (auto r = (*insert)->Run(); !r.ok()) return r;
       (*insert)->Reset();
     }
@@ -118,7 +119,7 @@ absl::StatusOr<ontology::EventPage> SqliteStore::ListEvents(const ontology::Even
     // page's end (one statement ordering by a CASE sorted every event of the window each page):
     // by seq for a watcher's catch-up, by (valid time, seq) from the page's cursor otherwise.
 #define QSTRR_EVENT_FILTERS                                                                   \
-  "SELECT e.seq, e.type, s.id, o.id, e.valid_time, e.record_time, e.supersedes "             \
+  "SELECT e.seq, e.type, s.id, o.id, e.valid_time, e.record_time, e.supersedes, e.building " \
   "FROM events e JOIN entities s ON s.key = e.subject_key "                                   \
   "JOIN entities o ON o.key = e.object_key "                                                  \
   "WHERE e.record_time <= ?1 "                                                                \
@@ -127,7 +128,8 @@ absl::StatusOr<ontology::EventPage> SqliteStore::ListEvents(const ontology::Even
   "AND (?4 IS NULL OR e.subject_key = ?4 OR e.object_key = ?4) "                              \
   "AND (?5 IS NULL OR e.type IN (SELECT value FROM json_each(?5))) "                          \
   "AND (?10 IS NULL OR s.id IN (SELECT value FROM json_each(?10)) "                           \
-  "     OR o.id IN (SELECT value FROM json_each(?10))) "
+  "     OR o.id IN (SELECT value FROM json_each(?10))) "                                   \
+  "AND (?12 IS NULL OR e.building = ?12) "
     // (`+`: the window is checked, not walked, when walking by seq.)
     static constexpr const char* kBySeq =
         QSTRR_EVENT_FILTERS "AND +e.valid_time >= ?2 AND +e.valid_time < ?3 "
@@ -156,6 +158,11 @@ absl::StatusOr<ontology::EventPage> SqliteStore::ListEvents(const ontology::Even
       (*stmt)->BindNull(10);
     }
     (*stmt)->Bind(11, int64_t{q.include_superseded || q.after_seq.has_value()});
+    if (q.building) {
+      (*stmt)->Bind(12, *q.building);
+    } else {
+      (*stmt)->BindNull(12);
+    }
     return internal::ForEachRow(**stmt, [&](Statement& row) -> absl::StatusOr<bool> {
       if (static_cast<int>(page.events.size()) == q.limit) {
         page.next = std::make_pair(page.events.back().valid_time, page.events.back().seq);
@@ -169,6 +176,7 @@ absl::StatusOr<ontology::EventPage> SqliteStore::ListEvents(const ontology::Even
       e.valid_time = row.Int(4);
       e.record_time = row.Int(5);
       if (!row.IsNull(6)) e.supersedes = row.Int(6);
+      e.scope = row.Text(7);
       page.events.push_back(std::move(e));
       return true;
     });

@@ -68,6 +68,10 @@ class SqliteStore final : public ontology::Store {
   absl::StatusOr<ontology::EntityVersion> UpdateEntity(
       const std::string& id, ontology::TimeNs valid_from,
       const std::function<absl::Status(ontology::Entity&)>& update) override;
+  absl::StatusOr<ontology::EntityVersion> UpdateEntity(
+      const std::string& id, ontology::TimeNs valid_from,
+      const std::function<absl::Status(ontology::Entity&)>& update,
+      const ontology::DerivedFacts& derived) override;
   absl::StatusOr<ontology::EntityVersion> DeleteEntity(const std::string& id,
                                                        ontology::TimeNs valid_from) override;
   absl::StatusOr<ontology::EntityVersion> GetEntity(const std::string& id,

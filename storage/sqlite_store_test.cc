@@ -604,12 +604,12 @@ TEST_F(SqliteStoreTest, AChangeSetUpdatesDeletesAndEndsRelationsInOneTransaction
   refused = store_->ApplyChanges(late);
   EXPECT_EQ(refused.status().code(), absl::StatusCode::kFailedPrecondition) << refused.status();
   EXPECT_THAT(refused.status().message(), HasSubstr("relations[0]: subject 'lamp' was deleted"));
-  // Moving to another building is not an update.
+  // Moving to another building is not a revision's update.
   ontology::ChangeSet moved = set;
   moved.entities[0].entity.building_id = "elsewhere";
   refused = store_->ApplyChanges(moved);
   EXPECT_EQ(refused.status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_THAT(refused.status().message(), HasSubstr("fixed at creation"));
+  EXPECT_THAT(refused.status().message(), HasSubstr("does not move entities between buildings"));
   // A retraction of an unknown assertion names its place.
   ontology::ChangeSet unknown = set;
   unknown.retractions.push_back("no-such");
@@ -721,6 +721,60 @@ TEST_F(SqliteStoreTest, KeepsItsPageTokenKey) {
   auto migrated = store_->PageTokenKey();
   ASSERT_TRUE(migrated.ok()) << migrated.status();
   EXPECT_EQ(migrated->size(), 32u);
+}
+
+// Schema 11 keeps the building each event happened in; the events of a store migrated from 10
+// take the building of their entities.
+TEST_F(SqliteStoreTest, EventsKeepTheirBuildingAndMigrateToIt) {
+  Entity house = MakeEntity("house", "Building");
+  ASSERT_TRUE(store_->CreateEntity(house, 0).ok());
+  for (const char* id : {"robot", "bay"}) {
+    Entity e = MakeEntity(id);
+    e.building_id = "house";
+    ASSERT_TRUE(store_->CreateEntity(e, 0).ok());
+  }
+  ASSERT_TRUE(store_->CreateEntity(MakeEntity("cart"), 0).ok());  // the default building's
+  ASSERT_TRUE(store_->CreateEntity(MakeEntity("dock"), 0).ok());
+  ontology::PoseBatch batch{{Sample("robot", 10, 1), Sample("cart", 10, 1)}};
+  ontology::Event entered;
+  entered.type = "onEnter";
+  entered.subject = "robot";
+  entered.object = "bay";
+  entered.valid_time = 5;
+  entered.scope = "house";
+  ontology::Event inside = entered;
+  inside.object = "house";
+  inside.valid_time = 6;
+  ontology::Event docked = entered;
+  docked.subject = "cart";
+  docked.object = "dock";
+  docked.scope = "";
+  batch.derived.events = {entered, inside, docked};
+  ASSERT_TRUE(store_->AppendPoses(batch).ok());
+  auto scopes = [&](std::optional<std::string> building) {
+    ontology::EventQuery q;
+    q.building = std::move(building);
+    std::vector<std::string> out;
+    for (const ontology::Event& e : store_->ListEvents(q)->events) {
+      out.push_back(e.subject + ">" + e.object + "@" + e.scope);
+    }
+    return out;
+  };
+  const std::vector<std::string> all = {"robot>bay@house", "cart>dock@", "robot>house@house"};
+  EXPECT_THAT(scopes(std::nullopt), ::testing::ElementsAreArray(all));
+  EXPECT_THAT(scopes("house"), ::testing::ElementsAre("robot>bay@house", "robot>house@house"));
+  EXPECT_THAT(scopes(""), ::testing::ElementsAre("cart>dock@"));
+
+  // The same file at schema 10 (no column), migrated on open.
+  store_.reset();
+  {
+    auto c = Connection::Open(path_, SQLITE_OPEN_READWRITE);
+    ASSERT_TRUE(c.ok());
+    ASSERT_TRUE((*c)->Exec("ALTER TABLE events DROP COLUMN building").ok());
+    ASSERT_TRUE((*c)->Exec("PRAGMA user_version = 10").ok());
+  }
+  Reopen();
+  EXPECT_THAT(scopes(std::nullopt), ::testing::ElementsAreArray(all));
 }
 
 // A database written by the first schema version is migrated on open, its data intact.

@@ -214,12 +214,18 @@ int RunUpdate(Context& ctx, const ParsedArgs& args) {
     e->set_label(r.String("--label"));
     mask->add_paths("label");
   }
+  if (r.Has("--building")) {
+    e->set_building_id(r.String("--building"));
+    mask->add_paths("building_id");
+  }
   if (ReadShapeFlags(r, e->mutable_shape())) mask->add_paths("shape");
   qstrr::v1::PhysicalAttributes attrs;
   bool has_attrs = ReadAttributeFlags(r, &attrs);
   if (auto t = r.Time("--valid-time")) *req.mutable_valid_time() = *t;
   if (r.ok() && mask->paths().empty() && !has_attrs) {
-    r.Fail("nothing to update: give --concept, --label, a shape flag or an attribute flag");
+    r.Fail(
+        "nothing to update: give --concept, --label, --building, a shape flag or an attribute "
+        "flag");
   }
   if (!r.ok()) return ctx.UsageError(r.status());
   if (e->shape().kind_case() == qstrr::v1::Shape::KIND_NOT_SET) {
@@ -411,12 +417,18 @@ std::vector<CommandSpec> EntityCommands() {
       {"entity", "update", "ID", 1, 1,
        Concat(Concat({{"--concept", "C", "a new concept"},
                       {"--label", "LABEL", "a new label"},
+                      {"--building", "ID", "the Building it moves to at the valid time ('' the "
+                                           "default building)"},
                       {"--valid-time", "T", "when the new version began to hold (default: now)"}},
                      ShapeFlags()),
               AttributeFlags()),
-       "change the concept, label, shape or attributes given, and print the new version",
+       "change the concept, label, building, shape or attributes given, and print the new "
+       "version",
        "Only the groups given change (the update mask). Attribute flags change the attributes "
-       "named and keep the others: the client reads the stored attributes first.\n" +
+       "named and keep the others: the client reads the stored attributes first. --building "
+       "moves the entity to another building from the valid time on: its poses from then on "
+       "are in that building's frame, and its relations with the building it leaves end then "
+       "(onLeave), those with the one it enters begin (onEnter).\n" +
            shapes_doc,
        RunUpdate},
       {"entity", "delete", "ID", 1, 1,

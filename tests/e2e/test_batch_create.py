@@ -201,7 +201,7 @@ def test_apply_changes_revises_a_design_in_one_transaction(kb):
     message = raises(C.ABORTED, kb.apply_changes, **revision(stool_version=7))
     assert "entities[1]" in message and "'stool' is at version 1, not 7" in message, message
     message = raises(C.INVALID_ARGUMENT, kb.apply_changes, **revision(store_building="other"))
-    assert "entities[2].building_id" in message and "fixed at creation" in message, message
+    assert "entities[2].building_id" in message and "does not move entities" in message, message
     bad = revision()
     bad["retract"] = [old.id, "no-such"]
     message = raises(C.NOT_FOUND, kb.apply_changes, **bad)

@@ -279,7 +279,7 @@ class Client(ReasoningMixin, EventsMixin, MotionMixin, IngestMixin):
 
         ``create``: entities as create_entities takes them. ``update``: dicts of
         create_entity's keywords with the ``id`` (concept, label, shape and attributes all
-        replaced; the building is the entity's, fixed at creation), or Entity messages; a dict
+        replaced; the building is the entity's: update_entity(building=...) moves one), or Entity messages; a dict
         may hold ``expected_version``, the version it was computed from (ABORTED when the entity
         changed since). ``delete``: ids, or (id, expected_version) pairs. ``retract``: relation
         assertion ids. ``relations``: dicts of assert_relation's keywords; one with ``offset``
@@ -341,12 +341,17 @@ class Client(ReasoningMixin, EventsMixin, MotionMixin, IngestMixin):
                 [types.Relation.from_proto(a) for a in resp.relations])
 
     def update_entity(self, id, concept=_UNSET, label=_UNSET, shape=_UNSET,  # noqa: A002
-                      attributes=_UNSET, valid_time=None, placement=_UNSET):
+                      attributes=_UNSET, valid_time=None, placement=_UNSET, building=_UNSET):
         """Appends a new version of an entity with the given parts replaced; the others are kept.
 
         ``shape=None`` removes the shape; ``attributes`` replaces all physical attributes at once
-        (an Attributes, a dict or a message; None clears them). ``valid_time`` is when the new
-        version began to hold (default: the record time). NOT_FOUND for an unknown or deleted id.
+        (an Attributes, a dict or a message; None clears them). ``building`` moves the entity to
+        that Building ("" or None: the default building) from ``valid_time`` on: its poses from
+        then on are in that building's frame, its relations with the one it leaves end then
+        (onLeave), those with the one it enters begin (onEnter); FAILED_PRECONDITION for an
+        attached entity, or while an asserted relation with another building's entity holds
+        after then. ``valid_time`` is when the new version began to hold (default: the record
+        time). NOT_FOUND for an unknown or deleted id.
         """
         e = entity_pb2.Entity(id=id)
         paths = []
@@ -368,9 +373,12 @@ class Client(ReasoningMixin, EventsMixin, MotionMixin, IngestMixin):
             if placement is not None:
                 _placement(placement, e.placement)
             paths.append("placement")
+        if building is not _UNSET:
+            e.building_id = building or ""
+            paths.append("building_id")
         if not paths:
             raise TypeError("update_entity: give at least one of concept, label, shape, "
-                            "attributes, placement")
+                            "attributes, placement, building")
         req = entity_pb2.UpdateEntityRequest(entity=e,
                                              update_mask=field_mask_pb2.FieldMask(paths=paths))
         _time.set_time(req, "valid_time", valid_time)

@@ -18,7 +18,8 @@ class Event:
     """``type`` happened between subject and object at ``time`` (valid time); ``seq`` increases
     over the store; ``record_time`` is when the samples that caused it were recorded.
     ``supersedes`` is set (a seq) on a supersession record: a correction of past samples
-    recomputed what followed them, and that event no longer holds."""
+    recomputed what followed them, and that event no longer holds. ``building`` is the building
+    it happened in ("" the default one)."""
     seq: int
     type: str
     subject: str
@@ -26,12 +27,13 @@ class Event:
     time: Optional[_time.Time]
     record_time: Optional[_time.Time] = None
     supersedes: int = 0
+    building: str = ""
     proto: Any = _proto_field()
 
     @classmethod
     def from_proto(cls, m):
         return cls(m.seq, m.type, m.subject_id, m.object_id, _time.field_time(m, "valid_time"),
-                   _time.field_time(m, "record_time"), m.supersedes_seq, m)
+                   _time.field_time(m, "record_time"), m.supersedes_seq, m.building_id, m)
 
 
 @dataclass(frozen=True)
