@@ -436,16 +436,19 @@ absl::StatusOr<std::vector<reasoner::KnowledgeBase::OpiOutcome>> MapIngest::Repo
   for (const absl::Status& s : status) {
     if (!s.ok()) return s;  // the first report refused, in order
   }
-  // An OPI belongs to the building of the robot that saw it: the entity whose id is its
-  // session's robot_id (the default building when there is none).
-  absl::flat_hash_map<std::string, std::string> building_of_session;
+  // An OPI belongs to the building the robot that saw it was in then: the entity whose id is
+  // its session's robot_id (the default building when there is none).
+  absl::flat_hash_map<std::string, std::string> robot_of_session;
+  absl::flat_hash_map<std::pair<std::string, ontology::TimeNs>, std::string> building_at;
   for (ontology::OpiRecord& r : records) {
-    auto [it, added] = building_of_session.try_emplace(r.session_id);
+    auto [robot, added] = robot_of_session.try_emplace(r.session_id);
     if (added) {
       auto session = store_->GetSession(r.session_id);
       if (!session.ok()) return session.status();
-      it->second = BuildingOfRobot(session->robot_id);
+      robot->second = session->robot_id;
     }
+    auto [it, fresh] = building_at.try_emplace(std::make_pair(robot->second, r.observed));
+    if (fresh) it->second = BuildingOfRobot(robot->second, r.observed);
     r.entity.building_id = it->second;
   }
   std::vector<geometry::Solid> built;
@@ -454,8 +457,9 @@ absl::StatusOr<std::vector<reasoner::KnowledgeBase::OpiOutcome>> MapIngest::Repo
   return kb_->IngestOpis(std::move(records), std::move(built));
 }
 
-std::string MapIngest::BuildingOfRobot(const std::string& robot_id) {
-  auto robot = kb_->GetEntity(robot_id, ontology::kTimeMax, {});
+std::string MapIngest::BuildingOfRobot(const std::string& robot_id, ontology::TimeNs at) {
+  auto robot = kb_->GetEntity(robot_id, at, {});
+  if (!robot.ok() || robot->deleted) robot = kb_->GetEntity(robot_id, ontology::kTimeMax, {});
   if (!robot.ok() || robot->deleted) return {};
   return robot->entity.building_id;
 }
@@ -488,7 +492,10 @@ absl::StatusOr<MapIngest::SegmentResult> MapIngest::SegmentMap(const std::string
   // All of it or nothing, under ids made from the map's (a map's segmentation is committed
   // once: again, whatever the options, its first segment's id exists and nothing is written).
   const ontology::TimeNs from = info->header.acquisition_time;
-  const std::string building = BuildingOfRobot(info->robot_id);  // where the robot mapped
+  // Where the robot mapped, when it did.
+  const std::string building = BuildingOfRobot(
+      info->robot_id,
+      info->header.acquisition_time != 0 ? info->header.acquisition_time : ontology::kTimeMax);
   std::vector<ontology::Entity> entities;
   for (std::size_t k = 0; k < out.segmentation.segments.size(); ++k) {
     const Segment& seg = out.segmentation.segments[k];

@@ -122,7 +122,9 @@ class MapIngest {
  private:
   // The building of the entity whose id is `robot_id` (a mapping worker's robot): where what
   // it reports belongs. The default building ("") when there is no such entity.
-  std::string BuildingOfRobot(const std::string& robot_id);
+  // at valid time `at` (a robot moves between buildings; its latest building when it did not
+  // exist then).
+  std::string BuildingOfRobot(const std::string& robot_id, ontology::TimeNs at);
 
   struct Reference {
     std::string map_id;

@@ -272,13 +272,17 @@ absl::Status KnowledgeBase::CheckWithinOneBuilding(
     absl::ReaderMutexLock lock(&mutex_);
     known[e.id] = {ScopeOfLocked(e), current_.IsA(e.concept_name, ontology::kBuildingConcept)};
   }
-  auto scope_of = [&](const std::string& id) -> std::optional<std::pair<std::string, bool>> {
+  // A stored entity's scope at valid time t (it may have moved between buildings).
+  absl::flat_hash_map<std::pair<std::string, TimeNs>, std::pair<std::string, bool>> stored;
+  auto scope_of = [&](const std::string& id,
+                      TimeNs t) -> std::optional<std::pair<std::string, bool>> {
     if (auto it = known.find(id); it != known.end()) return it->second;
-    auto v = store_->GetEntity(id, ontology::kTimeMax, {});
+    if (auto it = stored.find({id, t}); it != stored.end()) return it->second;
+    auto v = store_->GetEntity(id, t, {});
     if (!v.ok() || v->deleted) return std::nullopt;  // the store's write says what is missing
     absl::ReaderMutexLock lock(&mutex_);
-    return known[id] = {ScopeOfLocked(v->entity),
-                        current_.IsA(v->entity.concept_name, ontology::kBuildingConcept)};
+    return stored[{id, t}] = {ScopeOfLocked(v->entity),
+                              current_.IsA(v->entity.concept_name, ontology::kBuildingConcept)};
   };
   auto name = [](const std::string& scope) {
     return scope.empty() ? std::string("the default building")
@@ -286,16 +290,21 @@ absl::Status KnowledgeBase::CheckWithinOneBuilding(
   };
   for (std::size_t i = 0; i < relations.size(); ++i) {
     const ontology::RelationAssertion& a = relations[i];
-    const auto s = scope_of(a.subject_id);
-    const auto o = scope_of(a.object_id);
-    if (!s || !o || s->first == o->first) continue;
-    if (s->second && o->second) continue;  // two buildings, related on their site
-    return absl::FailedPreconditionError(absl::StrCat(
-        relations.size() > 1 || !batch.empty() ? absl::StrCat("relations[", i, "]: ")
-                                               : std::string(),
-        "'", a.subject_id, "' belongs to ", name(s->first), " and '", a.object_id, "' to ",
-        name(o->first), ": relations hold between entities of one building (or between two "
-        "buildings)"));
+    // At its beginning and at its end (its last instant; the latest versions for one that
+    // holds on): an entity that moved between buildings in between is in two.
+    const TimeNs last = a.valid.end ? *a.valid.end - 1 : ontology::kTimeMax;
+    for (const TimeNs t : {a.valid.begin, last}) {
+      const auto s = scope_of(a.subject_id, t);
+      const auto o = scope_of(a.object_id, t);
+      if (!s || !o || s->first == o->first) continue;
+      if (s->second && o->second) continue;  // two buildings, related on their site
+      return absl::FailedPreconditionError(absl::StrCat(
+          relations.size() > 1 || !batch.empty() ? absl::StrCat("relations[", i, "]: ")
+                                                 : std::string(),
+          "'", a.subject_id, "' belongs to ", name(s->first), " and '", a.object_id, "' to ",
+          name(o->first), t == last && last != a.valid.begin ? " at its end" : "",
+          ": relations hold between entities of one building (or between two buildings)"));
+    }
   }
   return absl::OkStatus();
 }

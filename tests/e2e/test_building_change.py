@@ -88,6 +88,14 @@ def test_a_robot_drives_from_one_building_to_another(kb, qstrrd, qstrr_bin):
     assert {e.building for e in seen} == {"north"}
     assert {e.building for e in kb.events(building="south")} == {"south"}
 
+    # Relations of its past in the north depot are its own; one that holds on would cross.
+    kb.create_entity("Box", id="crate", building="north", shape=qstrr.box((0, 0, 0), (1, 1, 1)),
+                     valid_time=T0)
+    kb.assert_relation("crate", "available_inside", "robot", begin=at(1), end=at(5))
+    with pytest.raises(qstrr.QstrrError) as e:
+        kb.assert_relation("crate", "available_inside", "robot", begin=at(1))
+    assert e.value.code.name == "FAILED_PRECONDITION" and "at its end" in str(e.value), e.value
+
     # Restarted, the monitor knows where the robot is: back into the south bay, no north event.
     qstrrd.restart()
     with qstrr.Client(qstrrd.address) as again:
@@ -154,3 +162,19 @@ def test_what_cannot_move_is_refused_and_nothing_changes(kb):
     refused("FAILED_PRECONDITION", "'tray' is attached to it", id="robot", building="south")
     refused("FAILED_PRECONDITION", "it is attached to 'robot'", id="tray", building="south")
     assert kb.get_entity("tray").building == "north"
+
+
+def test_what_a_robot_reports_lands_in_the_building_it_was_in_then(kb):
+    """A mapping robot that moved from the north depot to the south one at 6 s: a backpack seen
+    at 5 s is the north depot's, one seen at 7 s (reported later, in the same batch) the
+    south's, each in its bay only."""
+    from test_opis import report, send, cube
+
+    two_depots(kb)
+    session = kb.register_worker("mapper-1", "robot", "map")
+    kb.update_entity("robot", building="south", valid_time=at(6))
+    seen = send(kb, report(session, 1, "backpack", cube(5, 5), at=at(5)),
+                report(session, 2, "backpack", cube(5, 5), at=at(7)))
+    assert [kb.get_entity(o.entity_id).building for o in seen] == ["north", "south"]
+    assert [{r.entity_id for r in o.relations} for o in seen] == [{"bay-north"}, {"bay-south"}]
+    assert not seen[1].merged  # another backpack: the first is in another building
