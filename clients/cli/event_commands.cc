@@ -1,4 +1,4 @@
-// qstrr event list|relation: what the monitor derived as things moved (EventService).
+// qstrr event list|watch|relation: what the monitor derived as things moved (EventService).
 #include <iostream>
 
 #include "absl/strings/str_cat.h"
@@ -59,6 +59,52 @@ int RunList(Context& ctx, const ParsedArgs& args) {
   return kExitOk;
 }
 
+// The stored events after --after-seq, then the new ones as they are stored, one line each
+// (--json: one JSON object a line) flushed as it comes, until --count events were printed, the
+// --timeout passes, or the user stops it.
+int RunWatch(Context& ctx, const ParsedArgs& args) {
+  ArgReader r(&args);
+  qstrr::v1::WatchEventsRequest req;
+  req.set_event_type(r.String("--type"));
+  req.set_entity_id(r.String("--entity"));
+  req.set_building_id(r.String("--building"));
+  req.set_after_seq(r.Int("--after-seq", 0, INT64_MAX).value_or(0));
+  const std::optional<int64_t> count = r.Int("--count", 1, INT64_MAX);
+  if (!r.ok()) return ctx.UsageError(r.status());
+  auto stub = Stub(ctx);
+  grpc::ClientContext call;
+  ctx.SetStreamDeadline(&call);
+  auto stream = stub->WatchEvents(&call, req);
+  if (!ctx.json()) {
+    std::cout << "SEQ\tTIME\tEVENT\tSUBJECT\tOBJECT\tBUILDING\tSUPERSEDES" << std::endl;
+  }
+  int64_t printed = 0;
+  qstrr::v1::WatchEventsResponse resp;
+  while ((!count || printed < *count) && stream->Read(&resp)) {
+    for (const qstrr::v1::Event& e : resp.events()) {
+      if (ctx.json()) {
+        PrintJson(e, std::cout);
+      } else {
+        std::cout << e.seq() << "\t" << TimeOrDash(e.has_valid_time(), e.valid_time()) << "\t"
+                  << e.type() << "\t" << e.subject_id() << "\t" << e.object_id() << "\t"
+                  << (e.building_id().empty() ? "-" : e.building_id()) << "\t"
+                  << (e.supersedes_seq() == 0 ? "-" : absl::StrCat(e.supersedes_seq())) << "\n";
+      }
+      if (count && ++printed == *count) break;
+    }
+    std::cout.flush();
+  }
+  if (count && printed == *count) {
+    call.TryCancel();  // done: the stream's end is ours
+    return kExitOk;
+  }
+  grpc::Status s = stream->Finish();
+  // The deadline of --timeout ends a watch as asked.
+  if (s.error_code() == grpc::StatusCode::DEADLINE_EXCEEDED) return kExitOk;
+  if (!s.ok()) return ctx.RpcError(s);
+  return kExitOk;
+}
+
 int RunRelation(Context& ctx, const ParsedArgs& args) {
   ArgReader r(&args);
   qstrr::v1::GetRelationAtRequest req;
@@ -99,6 +145,20 @@ std::vector<CommandSpec> EventCommands() {
         LimitFlag(),
         PageTokenFlag()},
        "list the events the monitor derived as things moved, by time", "", RunList},
+      {"event", "watch", "", 0, 0,
+       {{"--type", "E", "only events of type E (onEnter, onLeave, ...)"},
+        {"--entity", "ID", "only events whose subject or object is ID"},
+        {"--building", "ID", "only the events that happened in building ID"},
+        {"--after-seq", "N", "the stored events after sequence number N first (default 0: all "
+                             "of them); to resume, the SEQ of the last event printed"},
+        {"--count", "N", "stop after N events"}},
+       "print the stored events, then the new ones as the monitor derives them",
+       "One line an event, tab-separated, as it comes: SEQ, TIME, EVENT, SUBJECT, OBJECT, "
+       "BUILDING (the building it happened in, - the default one) and SUPERSEDES (the event a "
+       "correction's supersession record supersedes, else -); --json prints one "
+       "qstrr.v1.Event a line. Runs until --count events were printed, the --timeout passes "
+       "(exit 0), or it is stopped (Ctrl-C).",
+       RunWatch},
       {"event", "relation", "SUBJECT OBJECT", 2, 2,
        {{"--at", "T", "the valid time (default: now)"}, AsOfFlag()},
        "the RCC-8 relation of SUBJECT to OBJECT at a time, as the monitor derived it, and since when",

@@ -88,6 +88,12 @@ void RelationToProto(ontology::RelationAssertion a, ontology::TimeNs begin,
   out->clear_record();
 }
 
+// A failed call as a status of the same code that names the call.
+absl::Status RpcFailure(absl::string_view method, const grpc::Status& rpc) {
+  return absl::Status(static_cast<absl::StatusCode>(rpc.error_code()),
+                      absl::StrCat(method, ": ", rpc.error_message()));
+}
+
 }  // namespace
 
 absl::StatusOr<bim::StoredBuilding> ReadStoredBuilding(Context& ctx, const std::string& building,
@@ -104,7 +110,7 @@ absl::StatusOr<bim::StoredBuilding> ReadStoredBuilding(Context& ctx, const std::
         return Call(ctx, *entities, &v1::EntityService::Stub::ListEntities, list_entities, page);
       },
       [](v1::ListEntitiesResponse& resp) { return resp.mutable_entities(); }, &all_entities);
-  if (!rpc->ok()) return absl::UnavailableError("ListEntities");
+  if (!rpc->ok()) return RpcFailure("ListEntities", *rpc);
   auto relations = v1::RelationService::NewStub(ctx.channel());
   v1::ListRelationsRequest list_relations;
   list_relations.set_building_id(building);
@@ -118,7 +124,7 @@ absl::StatusOr<bim::StoredBuilding> ReadStoredBuilding(Context& ctx, const std::
                     page);
       },
       [](v1::ListRelationsResponse& resp) { return resp.mutable_assertions(); }, &all_relations);
-  if (!rpc->ok()) return absl::UnavailableError("ListRelations");
+  if (!rpc->ok()) return RpcFailure("ListRelations", *rpc);
 
   bim::StoredBuilding stored;
   for (const v1::Entity& e : all_entities.entities()) {

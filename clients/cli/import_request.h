@@ -18,7 +18,7 @@ v1::CreateEntitiesRequest ToCreateEntitiesRequest(const bim::ImportPlan& plan,
                                                   const google::protobuf::Timestamp& valid_time);
 
 // The building as stored: its members' newest versions (with shapes) and its relations. On an
-// RPC error, `*rpc` holds it (and the status returned is not OK).
+// RPC error, `*rpc` holds it, and the status returned has its code and message, naming the call.
 absl::StatusOr<bim::StoredBuilding> ReadStoredBuilding(Context& ctx, const std::string& building,
                                                        grpc::Status* rpc);
 

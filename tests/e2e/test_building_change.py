@@ -178,3 +178,41 @@ def test_what_a_robot_reports_lands_in_the_building_it_was_in_then(kb):
     assert [kb.get_entity(o.entity_id).building for o in seen] == ["north", "south"]
     assert [{r.entity_id for r in o.relations} for o in seen] == [{"bay-north"}, {"bay-south"}]
     assert not seen[1].merged  # another backpack: the first is in another building
+
+
+def test_a_control_room_follows_one_building_from_the_command_line(kb, qstrrd, qstrr_bin):
+    """`qstrr event watch --building`: the stored events, then live ones as the robot drives on,
+    one line each as it comes; resumable after the last seq printed; --count and --timeout end
+    it."""
+    import json
+    import subprocess
+
+    cli = Cli(qstrr_bin, qstrrd.address)
+    two_depots(kb)
+    drive(kb, [(1, -10), (3, 10)])  # into the north bay: stored before the watch
+    live = subprocess.Popen([str(qstrr_bin), "--server", qstrrd.address, "event", "watch",
+                             "--building", "north", "--count", "4"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    header = live.stdout.readline()
+    assert header.split() == ["SEQ", "TIME", "EVENT", "SUBJECT", "OBJECT", "BUILDING",
+                              "SUPERSEDES"], header
+    first = [live.stdout.readline().rstrip("\n").split("\t") for _ in range(2)]
+    assert [(r[2], r[4], r[5]) for r in first] == [("onEnter", "bay-north", "north"),
+                                                   ("onStartInside", "bay-north", "north")]
+    kb.update_entity("robot", building="south", valid_time=at(6))
+    drive(kb, [(6, 10), (9, -10)])  # the south depot's events are not the north's
+    out, err = live.communicate(timeout=30)
+    assert live.returncode == 0, err
+    rest = [line.split("\t") for line in out.splitlines()]
+    assert [(r[2], r[1]) for r in rest] == [("onStopInside", "2026-12-01T08:00:06Z"),
+                                            ("onLeave", "2026-12-01T08:00:06Z")]
+    # Resumed after the last seq printed: nothing new in the north depot; --timeout ends it.
+    resumed = cli.out("--timeout", "1", "event", "watch", "--building", "north", "--after-seq",
+                      rest[-1][0])
+    assert resumed.splitlines()[1:] == [], resumed
+    south = cli.out("--json", "event", "watch", "--building", "south", "--count", "4")
+    assert [(e["type"], e["buildingId"]) for e in map(json.loads, south.splitlines())] == [
+        ("onEnter", "south"), ("onStartInside", "south"), ("onStopInside", "south"),
+        ("onLeave", "south")]
+    err = cli.error("event", "watch", "--building", "bay-north")
+    assert "not a Building" in err, err
