@@ -127,6 +127,12 @@ class KnowledgeBase {
       std::optional<std::string> building = std::nullopt);
   absl::StatusOr<std::vector<ontology::EntityVersion>> EntityHistory(const std::string& id,
                                                                      ontology::ReadOptions read);
+  // The entity's scopes over time (Monitor::SetScopes) from its `history`: the scope of the
+  // version holding from each valid_from on (the newest record of it), tombstones left out;
+  // with `written` (a version about to be written) in its place.
+  std::vector<std::pair<geometry::Instant, std::string>> ScopesOverTime(
+      const std::vector<ontology::EntityVersion>& history,
+      const ontology::EntityVersion* written = nullptr) const ABSL_LOCKS_EXCLUDED(mutex_);
   // A listing's building filter ("" the default building): NOT_FOUND for no entity of that id
   // (as of `read`), INVALID_ARGUMENT for one that is not a Building.
   absl::Status CheckBuildingFilter(const std::string& building, ontology::ReadOptions read) const;
@@ -301,12 +307,6 @@ class KnowledgeBase {
   void Log(absl::string_view message) const;
   // When the entity begins to exist: its earliest version's valid_from (nullopt when unknown).
   std::optional<ontology::TimeNs> ExistsFrom(const std::string& id) const;
-  // The entity's scopes over time (Monitor::SetScopes) from its `history`: the scope of the
-  // version holding from each valid_from on (the newest record of it), tombstones left out;
-  // with `written` (a version about to be written) in its place.
-  std::vector<std::pair<geometry::Instant, std::string>> ScopesOverTime(
-      const std::vector<ontology::EntityVersion>& history,
-      const ontology::EntityVersion* written = nullptr) const ABSL_LOCKS_EXCLUDED(mutex_);
   // UpdateEntity of an entity that moves to another building at `valid_from` (`before` its
   // version then): FAILED_PRECONDITION for a Building (its own scope), an attached entity or
   // one with entities attached to it, and one with an asserted relation to an entity of

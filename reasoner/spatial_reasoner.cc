@@ -349,52 +349,104 @@ absl::StatusOr<SpatialReasoner::CoverageReport> SpatialReasoner::Coverage(
   if (end <= begin) {
     return absl::InvalidArgumentError("window: empty (its end is not after its begin)");
   }
-  auto who = LoadMoving(kb_, "subject_id", subject, begin, end, read);
-  if (!who.ok()) return who.status();
-  // Only range spaces of the subject's building see it: by default those, and a range space of
-  // another building named is refused.
-  auto scope_at_end = [&](const std::string& id) -> absl::StatusOr<std::string> {
-    auto v = kb_->GetEntity(id, end - 1, read);
+  // The subject's buildings over the window (it may move from one to another): a stretch of
+  // the window per building, each evaluated with that building's range spaces (only they see
+  // what is in it), their spans joined.
+  struct Stretch {
+    ontology::TimeNs begin, end;
+    std::string scope;
+  };
+  std::vector<Stretch> stretches;
+  auto history = kb_->EntityHistory(subject, read);
+  if (!history.ok()) return ontology::WithField("subject_id", history.status());
+  const auto timeline = kb_->ScopesOverTime(*history);
+  for (std::size_t i = 0; i < timeline.size(); ++i) {
+    const ontology::TimeNs from = i == 0 ? begin : std::max(begin, timeline[i].first);
+    const ontology::TimeNs to =
+        i + 1 < timeline.size() ? std::min(end, timeline[i + 1].first) : end;
+    if (from < to) stretches.push_back({from, to, timeline[i].second});
+  }
+  if (stretches.empty()) stretches.push_back({begin, end, {}});  // LoadMoving says what is wrong
+  auto name = [](const std::string& s) {
+    return s.empty() ? std::string("the default building") : absl::StrCat("building '", s, "'");
+  };
+  auto scope_at = [&](const std::string& id, ontology::TimeNs t) -> absl::StatusOr<std::string> {
+    auto v = kb_->GetEntity(id, t, read);
     if (!v.ok()) return v.status();
     return kb_->ScopeOf(v->entity);
   };
-  auto scope = scope_at_end(subject);
-  if (!scope.ok()) return ontology::WithField("subject_id", scope.status());
-  std::vector<std::string> ids = range_spaces;
-  if (ids.empty()) {
-    auto all = kb_->EntityIds("RangeSpace", end - 1, read, *scope);
-    if (!all.ok()) return all.status();
-    ids = *std::move(all);
-  }
-  for (std::size_t i = 0; i < ids.size(); ++i) {
-    auto other = scope_at_end(ids[i]);
-    if (!other.ok() || *other == *scope) continue;  // LoadMoving below says what is missing
-    auto name = [](const std::string& s) {
-      return s.empty() ? std::string("the default building") : absl::StrCat("building '", s, "'");
-    };
+  // A range space named is of a building the subject is in during the window.
+  for (std::size_t i = 0; i < range_spaces.size(); ++i) {
+    bool shared = false;
+    std::string other;
+    for (const Stretch& st : stretches) {
+      auto s = scope_at(range_spaces[i], st.end - 1);
+      if (!s.ok()) {
+        shared = true;  // LoadMoving below says what is missing
+        break;
+      }
+      other = *s;
+      if (*s == st.scope) shared = true;
+    }
+    if (shared) continue;
     return absl::InvalidArgumentError(absl::StrCat(
-        "range_space_ids[", i, "]: '", ids[i], "' is in ", name(*other), ", the subject '",
-        subject, "' in ", name(*scope), ": only range spaces of one building see what is in it"));
+        "range_space_ids[", i, "]: '", range_spaces[i], "' is in ", name(other), ", the subject '",
+        subject, "' in ", name(stretches.back().scope),
+        stretches.size() > 1 ? " (and others during the window)" : "",
+        ": only range spaces of one building see what is in it"));
   }
-  std::vector<Moving> spaces;
-  spaces.reserve(ids.size());
-  for (std::size_t i = 0; i < ids.size(); ++i) {
-    auto m = LoadMoving(kb_, absl::StrCat("range_space_ids[", i, "]"), ids[i], begin, end, read);
-    if (!m.ok()) return m.status();
-    spaces.push_back(*std::move(m));
-  }
-  std::vector<MovingSolid> views;
-  for (const Moving& m : spaces) views.push_back({m.id, &m.solid, &m.motion.trajectory()});
-  auto coverage = ComputeCoverage({who->id, &who->solid, &who->motion.trajectory()}, views, begin, end);
-  if (!coverage.ok()) return coverage.status();
   CoverageReport out;
   auto interval = [](const TimeSpan& s) { return ontology::Interval{s.begin, s.end}; };
-  for (const auto& seen : coverage->per_range_space) {
-    std::vector<ontology::Interval> spans;
-    for (const TimeSpan& s : seen.visible) spans.push_back(interval(s));
-    out.visible.push_back({seen.range_space, std::move(spans)});
+  // Spans in time order: one that begins where the last ended continues it.
+  auto add = [](std::vector<ontology::Interval>* spans, ontology::Interval span) {
+    if (!spans->empty() && spans->back().end == span.begin) {
+      spans->back().end = span.end;
+    } else {
+      spans->push_back(span);
+    }
+  };
+  for (const Stretch& st : stretches) {
+    auto who = LoadMoving(kb_, "subject_id", subject, st.begin, st.end, read);
+    if (!who.ok()) return who.status();
+    std::vector<std::string> ids;
+    if (range_spaces.empty()) {
+      auto all = kb_->EntityIds("RangeSpace", st.end - 1, read, st.scope);
+      if (!all.ok()) return all.status();
+      ids = *std::move(all);
+    } else {
+      for (const std::string& id : range_spaces) {
+        auto s = scope_at(id, st.end - 1);
+        if (!s.ok() || *s == st.scope) ids.push_back(id);
+      }
+    }
+    std::vector<Moving> spaces;
+    spaces.reserve(ids.size());
+    for (const std::string& id : ids) {
+      auto at = std::find(range_spaces.begin(), range_spaces.end(), id);
+      const std::string field =
+          at == range_spaces.end()
+              ? std::string("range space")
+              : absl::StrCat("range_space_ids[", at - range_spaces.begin(), "]");
+      auto m = LoadMoving(kb_, field, id, st.begin, st.end, read);
+      if (!m.ok()) return m.status();
+      spaces.push_back(*std::move(m));
+    }
+    std::vector<MovingSolid> views;
+    for (const Moving& m : spaces) views.push_back({m.id, &m.solid, &m.motion.trajectory()});
+    auto coverage = ComputeCoverage({who->id, &who->solid, &who->motion.trajectory()}, views,
+                                    st.begin, st.end);
+    if (!coverage.ok()) return coverage.status();
+    for (const auto& seen : coverage->per_range_space) {
+      auto it = std::find_if(out.visible.begin(), out.visible.end(),
+                             [&](const auto& v) { return v.first == seen.range_space; });
+      if (it == out.visible.end()) {
+        out.visible.push_back({seen.range_space, {}});
+        it = out.visible.end() - 1;
+      }
+      for (const TimeSpan& s : seen.visible) add(&it->second, interval(s));
+    }
+    for (const TimeSpan& s : coverage->blind) add(&out.blind, interval(s));
   }
-  for (const TimeSpan& s : coverage->blind) out.blind.push_back(interval(s));
   return out;
 }
 

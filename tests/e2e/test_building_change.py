@@ -216,3 +216,28 @@ def test_a_control_room_follows_one_building_from_the_command_line(kb, qstrrd, q
         ("onLeave", "south")]
     err = cli.error("event", "watch", "--building", "bay-north")
     assert "not a Building" in err, err
+
+
+def test_coverage_follows_the_subject_from_one_buildings_cameras_to_the_others(kb):
+    """The same camera view in both depots: the robot is seen by the north one's until it moves
+    at 6 s, then by the south one's until it drives out of it."""
+    two_depots(kb)
+    for depot in ("north", "south"):
+        kb.create_entity("CameraRangeSpace", id=f"view-{depot}", building=depot,
+                         shape=qstrr.box((0, 0, 0), (10, 10, 3)), valid_time=T0)
+    drive(kb, [(1, 5), (5, 5)])
+    kb.update_entity("robot", building="south", valid_time=at(6))
+    drive(kb, [(6, 5), (8, 5), (9, 30), (10, 30)])
+    report = kb.coverage("robot", at(1), at(10))
+    # Out of the view when its back passes x = 10: 8 s + (11 - 5) / 25 m/s.
+    spans = {v: [(round(secs(b), 2), round(secs(e), 2)) for b, e in s]
+             for v, s in report.visible.items()}
+    assert spans == {"view-north": [(1.0, 6.0)], "view-south": [(6.0, 8.24)]}, spans
+    blind = [(round(secs(b), 2), round(secs(e), 2)) for b, e in report.blind]
+    assert blind == [(8.24, 10.0)], blind
+    # A camera of the north depot, named, sees it only while it is there.
+    named = kb.coverage("robot", at(1), at(10), range_spaces=["view-north"])
+    assert list(named.visible) == ["view-north"]
+    with pytest.raises(qstrr.QstrrError) as e:
+        kb.coverage("robot", at(7), at(10), range_spaces=["view-north"])
+    assert e.value.code.name == "INVALID_ARGUMENT" and "building 'north'" in str(e.value)
