@@ -501,5 +501,51 @@ TEST(RelateTolerance, CoincidingPartsOverlapAndThinBoxesNest) {
   EXPECT_EQ(RT(thin, id, cube, id, 0.01, true), Rcc8::kTPP) << "general";
 }
 
+// A solid that fills another's cavity (a unit cube in the void of a hollow 3 x 3 x 3 cube) is
+// outside it, touching: EC at every tolerance, not TPP; and the family around it (smaller,
+// larger, within and beyond eps), also after one rigid motion of both.
+TEST(RelateTolerance, ASolidFillingACavityTouchesIt) {
+  TriangleMesh hollow = MakeBox({0, 0, 0}, {3, 3, 3})->mesh();
+  const TriangleMesh cavity = MakeBox({1, 1, 1}, {2, 2, 2})->mesh();
+  const std::uint32_t n = static_cast<std::uint32_t>(hollow.vertices.size());
+  hollow.vertices.insert(hollow.vertices.end(), cavity.vertices.begin(), cavity.vertices.end());
+  for (auto t : cavity.triangles) hollow.triangles.push_back({t[0] + n, t[2] + n, t[1] + n});
+  const Solid shell = *SolidFromMesh(hollow);
+  auto cube = [](double grow) {
+    return *MakeBox(Eigen::Vector3d::Constant(1 - grow), Eigen::Vector3d::Constant(2 + grow));
+  };
+  struct Case {
+    double grow;  // of the cube filling the cavity, per side, in units of eps
+    Rcc8 exact, tolerant;
+  };
+  const Case cases[] = {
+      {0, Rcc8::kEC, Rcc8::kEC},     // fills it exactly
+      {-0.5, Rcc8::kDC, Rcc8::kEC},  // a gap within eps
+      {0.5, Rcc8::kPO, Rcc8::kEC},   // into the walls by less than eps
+      {-20, Rcc8::kDC, Rcc8::kDC},   // well inside the void
+      {20, Rcc8::kPO, Rcc8::kPO},    // well into the walls
+  };
+  std::mt19937_64 rng(14);
+  const Pose id = Pose::Identity();
+  for (double eps : {1e-3, 1e-2}) {
+    for (const Case& c : cases) {
+      const Solid filler = cube(c.grow * eps);
+      EXPECT_EQ(R(filler, shell), c.exact) << c.grow << " exact";
+      for (bool general : {true, false}) {
+        EXPECT_EQ(RT(filler, id, shell, id, eps, general), c.tolerant)
+            << c.grow << " eps " << eps << (general ? " general" : "");
+        EXPECT_EQ(RT(shell, id, filler, id, eps, general), Converse(c.tolerant))
+            << c.grow << " eps " << eps << " converse";
+      }
+      const Pose moved = RandomPose(rng);
+      EXPECT_EQ(RT(filler, moved, shell, moved, eps), c.tolerant) << c.grow << " moved";
+    }
+  }
+  // Parthood still holds where the solids are on the same side: a box in the shell's material
+  // against its outer face, and the shell in the box that fits it.
+  EXPECT_EQ(RT(*MakeBox({0, 0.5, 0.5}, {0.5, 1, 1}), id, shell, id, 0.01), Rcc8::kTPP);
+  EXPECT_EQ(RT(shell, id, *MakeBox({0, 0, 0}, {3, 3, 3}), id, 0.01), Rcc8::kTPP);
+}
+
 }  // namespace
 }  // namespace qstrr::geometry

@@ -75,6 +75,10 @@ struct SampleClasses {
   bool in = false;        // a sample deeper than eps inside the other solid
   bool out = false;       // a sample farther than eps outside it
   bool on_alike = false;  // a sample on the other's surface with both solids deeper than eps behind
+  // A sample on the other's surface with its own solid deeper than eps behind it and the other
+  // farther than eps outside there: the solids lie on opposite sides of the shared surface (a
+  // solid filling another's cavity), so this one is not a part of the other.
+  bool on_opposite = false;
 };
 
 // Samples of every triangle of `s` near `other`: its vertices, edge midpoints, centroid and the
@@ -94,11 +98,13 @@ SampleClasses ClassifySamples(const Side& s, const Side& other, double eps) {
       // Where the surfaces coincide within eps, the interiors overlap if a point 2 eps behind
       // the sample lies deeper than eps inside both solids (a shared face of equal parts), not
       // if only a sliver narrower than eps is common (faces touching within eps).
-      if (normal != nullptr && !c.on_alike) {
+      if (normal != nullptr && (!c.on_alike || !c.on_opposite)) {
         const Eigen::Vector3d probe = p - 2 * eps * *normal;
-        // The probe proves a common ball of radius eps inside both solids.
-        c.on_alike = s.Inside(probe) && s.Distance(probe) > eps && other.Inside(probe) &&
-                     other.Distance(probe) > eps;
+        // The probe proves a ball of radius eps inside this solid, and inside the other too
+        // (alike) or outside it (opposite).
+        if (s.Inside(probe) && s.Distance(probe) > eps && other.Distance(probe) > eps) {
+          (other.Inside(probe) ? c.on_alike : c.on_opposite) = true;
+        }
       }
       return;
     }
@@ -165,8 +171,10 @@ absl::StatusOr<Rcc8> RelateWithTolerance(const Surface& a, const Surface& b, dou
     }
     const SampleClasses ca = ClassifySamples(sa, sb, eps);
     const SampleClasses cb = ClassifySamples(sb, sa, eps);
-    const bool a_in_b = !ca.out && !cb.in;
-    const bool b_in_a = !cb.out && !ca.in;
+    // A is part of B: no sample of A outside B, none of B inside A, and where the surfaces
+    // coincide A's interior lies in B's (not in a cavity of B that A fills).
+    const bool a_in_b = !ca.out && !cb.in && !ca.on_opposite;
+    const bool b_in_a = !cb.out && !ca.in && !cb.on_opposite;
     if (a_in_b && b_in_a) return Rcc8::kEQ;
     if (a_in_b) return Rcc8::kTPP;
     if (b_in_a) return Rcc8::kTPPi;
