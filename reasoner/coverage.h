@@ -34,17 +34,25 @@ struct Coverage {
     std::vector<TimeSpan> visible;  // sorted, disjoint
   };
   std::vector<Seen> per_range_space;  // in the order given
-  std::vector<TimeSpan> blind;        // the window less every visible span
+  // The spans in the area watched less every visible span (the window with no area).
+  std::vector<TimeSpan> blind;
+  // The spans in which the subject is in the area watched (its interior overlaps it); the
+  // window with no area.
+  std::vector<TimeSpan> in_area;
 };
 
 // The coverage of `subject` by `range_spaces` over [begin, end): a span is visible while the
 // relation of the subject to the range space is one of O's (PO, EQ, TPP, TPPi, NTPP, NTPPi),
 // with its ends found as TrackRelation finds transitions (to within options.time_tolerance).
-// INVALID_ARGUMENT for an empty window; errors of TrackRelation otherwise.
+// With `area` (the garage, a storey: what the cameras watch), a blind spot is a span in which
+// the subject is in the area (its relation to it one of O's) and no range space sees it: a car
+// outside the garage is not a blind spot. INVALID_ARGUMENT for an empty window; errors of
+// TrackRelation otherwise.
 absl::StatusOr<Coverage> ComputeCoverage(const MovingSolid& subject,
                                          const std::vector<MovingSolid>& range_spaces,
                                          Instant begin, Instant end,
-                                         const TrackOptions& options = {});
+                                         const TrackOptions& options = {},
+                                         const MovingSolid* area = nullptr);
 
 }  // namespace qstrr::reasoner
 

@@ -345,7 +345,8 @@ absl::StatusOr<Moving> LoadMoving(KnowledgeBase* kb, const std::string& field,
 
 absl::StatusOr<SpatialReasoner::CoverageReport> SpatialReasoner::Coverage(
     const std::string& subject, const std::vector<std::string>& range_spaces,
-    ontology::TimeNs begin, ontology::TimeNs end, ontology::ReadOptions read) {
+    ontology::TimeNs begin, ontology::TimeNs end, ontology::ReadOptions read,
+    const std::string& area) {
   if (end <= begin) {
     return absl::InvalidArgumentError("window: empty (its end is not after its begin)");
   }
@@ -395,6 +396,27 @@ absl::StatusOr<SpatialReasoner::CoverageReport> SpatialReasoner::Coverage(
         stretches.size() > 1 ? " (and others during the window)" : "",
         ": only range spaces of one building see what is in it"));
   }
+  // The area watched, of a building the subject is in.
+  if (!area.empty()) {
+    bool shared = false;
+    std::string other;
+    for (const Stretch& st : stretches) {
+      auto s = scope_at(area, st.end - 1);
+      if (!s.ok()) {
+        shared = true;  // LoadMoving below says what is missing
+        break;
+      }
+      other = *s;
+      if (*s == st.scope) shared = true;
+    }
+    if (!shared) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          "area_id: '", area, "' is in ", name(other), ", the subject '", subject, "' in ",
+          name(stretches.back().scope),
+          stretches.size() > 1 ? " (and others during the window)" : "",
+          ": the area watched is of the subject's building"));
+    }
+  }
   CoverageReport out;
   auto interval = [](const TimeSpan& s) { return ontology::Interval{s.begin, s.end}; };
   // Spans in time order: one that begins where the last ended continues it.
@@ -433,9 +455,28 @@ absl::StatusOr<SpatialReasoner::CoverageReport> SpatialReasoner::Coverage(
     }
     std::vector<MovingSolid> views;
     for (const Moving& m : spaces) views.push_back({m.id, &m.solid, &m.motion.trajectory()});
+    // The area, when it is of this stretch's building; else the subject is not in it then.
+    std::optional<Moving> watched;
+    MovingSolid watched_solid;
+    if (!area.empty()) {
+      auto s = scope_at(area, st.end - 1);
+      if (!s.ok() || *s == st.scope) {
+        auto m = LoadMoving(kb_, "area_id", area, st.begin, st.end, read);
+        if (!m.ok()) return m.status();
+        watched = *std::move(m);
+        watched_solid = {watched->id, &watched->solid, &watched->motion.trajectory()};
+      }
+    }
     auto coverage = ComputeCoverage({who->id, &who->solid, &who->motion.trajectory()}, views,
-                                    st.begin, st.end);
+                                    st.begin, st.end, {}, watched ? &watched_solid : nullptr);
     if (!coverage.ok()) return coverage.status();
+    if (!area.empty() && !watched) {
+      coverage->blind.clear();  // out of the area all along
+      coverage->in_area.clear();
+    }
+    if (!area.empty()) {
+      for (const TimeSpan& s : coverage->in_area) add(&out.in_area, interval(s));
+    }
     for (const auto& seen : coverage->per_range_space) {
       auto it = std::find_if(out.visible.begin(), out.visible.end(),
                              [&](const auto& v) { return v.first == seen.range_space; });

@@ -156,14 +156,19 @@ class SpatialReasoner {
   // 1 ms). Motions are the entities' pose samples (static without samples). NOT_FOUND for an
   // unknown id, INVALID_ARGUMENT for an empty window or an entity without a shape, or a subject
   // that has no pose in the window.
+  // With `area` (an entity's id: the garage, a storey), blind spots only while the subject
+  // is in it (ComputeCoverage); INVALID_ARGUMENT for an area of a building the subject is not
+  // in during the window.
   struct CoverageReport {
     std::vector<std::pair<std::string, std::vector<ontology::Interval>>> visible;
     std::vector<ontology::Interval> blind;
+    std::vector<ontology::Interval> in_area;  // with an area: when the subject is in it
   };
   absl::StatusOr<CoverageReport> Coverage(const std::string& subject,
                                           const std::vector<std::string>& range_spaces,
                                           ontology::TimeNs begin, ontology::TimeNs end,
-                                          ontology::ReadOptions read);
+                                          ontology::ReadOptions read,
+                                          const std::string& area = {});
 
   static constexpr int kMaxVariables = 2000;
 

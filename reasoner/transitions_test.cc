@@ -234,6 +234,28 @@ TEST(Coverage, VisibleSpansAndBlindSpots) {
   auto none = ComputeCoverage({"car", &car, &path}, {}, 0, kSecond);
   ASSERT_TRUE(none.ok());
   EXPECT_EQ(none->blind, (std::vector<TimeSpan>{{0, kSecond}}));
+
+  // The area watched: a garage from x = 0 (the west camera's view lies outside it). The car is
+  // in it once its front passes x = 0 (x = -20 + 10 t, 2 m to its front: 1.8 s); before, it is
+  // not a blind spot.
+  const geometry::Solid garage = *geometry::MakeBox({0, -5, 0}, {30, 5, 3});
+  const MovingSolid area{"garage", &garage, &fixed};
+  auto watched = ComputeCoverage({"car", &car, &path},
+                                 {{"west", &west, &fixed}, {"east", &east, &fixed}}, 0,
+                                 4 * kSecond, {}, &area);
+  ASSERT_TRUE(watched.ok()) << watched.status();
+  ASSERT_EQ(watched->in_area.size(), 1u);
+  EXPECT_TRUE(near(watched->in_area[0], 1.8, 4));
+  ASSERT_EQ(watched->blind.size(), 2u);
+  EXPECT_TRUE(near(watched->blind[0], 1.8, (30 - w - 2) / 10));
+  EXPECT_TRUE(near(watched->blind[1], (30 + w + 2) / 10, 4));
+  EXPECT_EQ(watched->per_range_space[0].visible, coverage->per_range_space[0].visible);
+  // Never in the area: never blind.
+  const geometry::Solid elsewhere = *geometry::MakeBox({100, -5, 0}, {130, 5, 3});
+  const MovingSolid away{"elsewhere", &elsewhere, &fixed};
+  auto outside = ComputeCoverage({"car", &car, &path}, {}, 0, 4 * kSecond, {}, &away);
+  ASSERT_TRUE(outside.ok());
+  EXPECT_TRUE(outside->blind.empty() && outside->in_area.empty());
 }
 
 }  // namespace

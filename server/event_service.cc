@@ -97,8 +97,15 @@ grpc::Status EventService::GetCoverage(grpc::ServerContext*, const v1::GetCovera
   if (!window.ok()) return ToGrpcStatus(window.status());
   auto read = FromProto(r->read(), r->has_read());
   if (!read.ok()) return ToGrpcStatus(read.status());
-  auto report = reasoner_->Coverage(r->subject_id(), ids, window->begin, *window->end, *read);
+  if (!r->area_id().empty()) {
+    if (auto s = ontology::ValidateId(r->area_id()); !s.ok()) {
+      return ToGrpcStatus(ontology::WithField("area_id", s));
+    }
+  }
+  auto report = reasoner_->Coverage(r->subject_id(), ids, window->begin, *window->end, *read,
+                                    r->area_id());
   if (!report.ok()) return ToGrpcStatus(report.status());
+  for (const auto& span : report->in_area) server::ToProto(span, out->add_in_area());
   for (const auto& [id, spans] : report->visible) {
     v1::RangeSpaceCoverage* c = out->add_range_spaces();
     c->set_range_space_id(id);

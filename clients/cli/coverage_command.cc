@@ -20,6 +20,7 @@ int RunCoverage(Context& ctx, const ParsedArgs& args) {
   if (auto t = r.Time("--to")) *req.mutable_window()->mutable_end() = *t;
   if (auto t = r.Time("--as-of")) *req.mutable_read()->mutable_as_of() = *t;
   for (const std::string& id : r.List("--range-spaces")) req.add_range_space_ids(id);
+  req.set_area_id(r.String("--area"));
   const std::string svg_path = r.String("--svg");
   const int width = static_cast<int>(r.Int("--width", 10, 1000).value_or(60));
   if (!r.ok()) return ctx.UsageError(r.status());
@@ -40,6 +41,8 @@ std::vector<CommandSpec> CoverageCommands() {
        {{"--from", "T", "the window's begin", true},
         {"--to", "T", "the window's end (exclusive)", true},
         {"--range-spaces", "A,B,...", "the range spaces (default: every RangeSpace entity)"},
+        {"--area", "ID", "the area the cameras watch (the garage, a storey): blind only while "
+                         "SUBJECT is in it (default: the whole window)"},
         {"--svg", "FILE", "also write the chart as SVG to FILE"},
         {"--width", "N", "columns of the terminal chart (default 60)"},
         AsOfFlag()},

@@ -374,13 +374,24 @@ absl::StatusOr<Scenario> ParseScenario(absl::string_view text, absl::string_view
         scenario.end = std::max(scenario.end, s.t);
       }
     } else if (verb == "coverage") {
-      if (tokens.size() < 2) return line.Error("expected 'coverage SUBJECT [RANGE_SPACE ...]'");
-      for (std::size_t i = 1; i < tokens.size(); ++i) {
-        if (!known.contains(tokens[i])) {
-          return line.Error(absl::StrCat("unknown entity '", tokens[i], "'"));
-        }
+      // coverage SUBJECT [RANGE_SPACE ...] [in AREA]
+      std::vector<std::string> names(tokens.begin() + 1, tokens.end());
+      std::string area;
+      if (names.size() >= 2 && names[names.size() - 2] == "in") {
+        area = names.back();
+        names.resize(names.size() - 2);
       }
-      scenario.coverage.push_back({tokens[1], {tokens.begin() + 2, tokens.end()}, line.where()});
+      if (names.empty() || std::find(names.begin(), names.end(), "in") != names.end()) {
+        return line.Error("expected 'coverage SUBJECT [RANGE_SPACE ...] [in AREA]'");
+      }
+      for (const std::string& n : names) {
+        if (!known.contains(n)) return line.Error(absl::StrCat("unknown entity '", n, "'"));
+      }
+      if (!area.empty() && !known.contains(area)) {
+        return line.Error(absl::StrCat("unknown entity '", area, "'"));
+      }
+      scenario.coverage.push_back(
+          {names[0], {names.begin() + 1, names.end()}, area, line.where()});
     } else {
       return line.Error(
           absl::StrCat("unknown statement '", verb,

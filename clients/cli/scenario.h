@@ -35,6 +35,7 @@ struct Scenario {
   struct CoverageQuery {
     std::string subject;
     std::vector<std::string> range_spaces;  // empty: every range space of the scenario
+    std::string area;                       // `in AREA`: blind only while the subject is in it
     std::string where;                      // "FILE:LINE"
   };
   std::vector<CoverageQuery> coverage;

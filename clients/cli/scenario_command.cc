@@ -246,6 +246,7 @@ int RunScenario(Context& ctx, const ParsedArgs& args) {
       for (const std::string& rs : range_spaces) creq.add_range_space_ids(rs);
     }
     for (const std::string& rs : q.range_spaces) creq.add_range_space_ids(id(rs));
+    if (!q.area.empty()) creq.set_area_id(id(q.area));
     *creq.mutable_window()->mutable_begin() = At(scenario->start, 0);
     *creq.mutable_window()->mutable_end() = At(scenario->start, scenario->end + 1);
     qstrr::v1::GetCoverageResponse cresp;

@@ -86,3 +86,34 @@ def test_the_gantt_chart_and_svg(lane, qstrrd, qstrr_bin, tmp_path):
     assert len([r for r in root.iter() if r.tag.endswith("rect")]) >= 3 + 4  # rows and spans
     assert "window" in cli.error("coverage", "car", "--from", "2026-12-12T02:00:04Z", "--to",
                                  "2026-12-12T02:00:00Z")
+
+
+def test_blind_spots_only_within_the_area_watched(lane, qstrrd, qstrr_bin):
+    """The lane's garage begins at x = 0: the car is in it once its front passes there (1.8 s).
+    Before, unseen on the ramp, it is not a blind spot; from Python, the CLI and a bad request."""
+    from test_cli import Cli
+
+    lane.create_entity("Garage", id="garage", shape=qstrr.box((0, -5, 0), (30, 5, 3)),
+                       valid_time=T0 - datetime.timedelta(days=1))
+    cov = lane.coverage("car", T0, at(4), area="garage")
+    assert [(seconds(b), seconds(e)) for b, e in cov.in_area] == [
+        pytest.approx((1.8, 4), abs=1e-3)]
+    blind = [(seconds(b), seconds(e)) for b, e in cov.blind]
+    assert blind == [pytest.approx((1.8, (30 - W - 2) / 10), abs=1e-3),
+                     pytest.approx(((30 + W + 2) / 10, 4), abs=1e-3)]
+    assert cov.visible == lane.coverage("car", T0, at(4)).visible  # what is seen is the same
+    out = Cli(qstrr_bin, qstrrd.address).out(
+        "coverage", "car", "--from", "2026-12-12T02:00:00Z", "--to", "2026-12-12T02:00:04Z",
+        "--area", "garage")
+    spans = [line.split() for line in out.splitlines() if line.startswith("blind ") and ".." in line]
+    assert [(s[1], s[4]) for s in spans] == [("1.800", "2.627"), ("3.373", "4.000")], out
+    with pytest.raises(qstrr.QstrrError) as e:
+        lane.coverage("car", T0, at(4), area="hangar")
+    assert e.value.code == grpc.StatusCode.NOT_FOUND and "area_id" in e.value.message
+    lane.create_entity("Building", id="depot", valid_time=T0 - datetime.timedelta(days=1))
+    lane.create_entity("Garage", id="depot-garage", building="depot",
+                       shape=qstrr.box((0, -5, 0), (30, 5, 3)),
+                       valid_time=T0 - datetime.timedelta(days=1))
+    with pytest.raises(qstrr.QstrrError) as e:
+        lane.coverage("car", T0, at(4), area="depot-garage")
+    assert e.value.code == grpc.StatusCode.INVALID_ARGUMENT and "building 'depot'" in e.value.message

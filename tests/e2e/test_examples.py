@@ -23,7 +23,9 @@ def test_the_garage(qstrrd):
     for camera in ("cam-1-view", "cam-2-view", "cam-3-view", "cam-4-view", "cam-5-view"):
         assert re.search(rf"^{camera} \|[\u2588\u00b7]{{60}}\|", out, re.M), out
     blind = re.findall(r"^\s+([\d.]+) s \.\.\s+([\d.]+) s$", out, re.M)
-    assert len(blind) == 2 and float(blind[0][0]) == 0.0, out  # before the first camera, a gap
+    # Blind only in the garage: from when it drives in (not on the ramp before) to the first
+    # camera, and between two cameras.
+    assert len(blind) == 2 and float(blind[0][0]) == float(enter.group(1)), out
 
 
 def test_the_garage_scenario(qstrrd, qstrr_bin, tmp_path):
@@ -37,7 +39,7 @@ def test_the_garage_scenario(qstrrd, qstrr_bin, tmp_path):
     enter = re.search(r"^([\d.]+) s\s+onEnter\s+car\s+garage\s*$", out, re.M)
     assert enter and abs(float(enter.group(1)) - 3.75 / (10 / 3.6)) < 0.01, out
     assert re.search(r"onEnter\s+car\s+P3", out), out
-    assert re.findall(r"^blind\s+([\d.]+) s \.\.", out, re.M) == ["0.000", "5.932"], out
+    assert re.findall(r"^blind\s+([\d.]+) s \.\.", out, re.M) == ["1.351", "5.932"], out
     assert (tmp_path / "garage.svg").read_text().startswith("<svg")
     # The same scenario again under another prefix: the same events.
     doc = cli.json("scenario", "run", str(scenario), "--prefix", "s2")
@@ -76,6 +78,10 @@ def test_the_patrol_scenario(qstrrd, qstrr_bin):
     ("start 2026-12-12T02:00:00Z\nentity Car car box 0,0,0,1,1,1\npose car 5 0,0,0\n"
      "pose car 4 1,0,0\n", "file.scenario:4: entity 'car' at 4 s is not after"),
     ("start 2026-12-12T02:00:00Z\nteleport car\n", "unknown statement 'teleport'"),
+    ("start 2026-12-12T02:00:00Z\nentity Car car box 0,0,0,1,1,1\ncoverage car in\n",
+     "file.scenario:3: expected 'coverage SUBJECT [RANGE_SPACE ...] [in AREA]'"),
+    ("start 2026-12-12T02:00:00Z\nentity Car car box 0,0,0,1,1,1\ncoverage car in hangar\n",
+     "file.scenario:3: unknown entity 'hangar'"),
     ("start 2026-12-12T02:00:00Z\nentity Car car box 0,0,0,1,1,1\nentity Robot r box 0,0,0,1,1,1\n"
      "attach car r\npose car 1 0,0,0\n", "file.scenario:5: 'car' is attached"),
     ("start 2026-12-12T02:00:00Z\nentity Door d box 0,0,0,1,1,1\nentity Wall w box 0,0,0,1,1,1\n"

@@ -47,10 +47,12 @@ class RelationAt:
 @dataclass(frozen=True)
 class Coverage:
     """The CCTV evaluation: ``visible`` maps each range space to its (begin, end) spans in which
-    the subject's interior overlaps it; ``blind`` the spans when it overlaps none."""
+    the subject's interior overlaps it; ``blind`` the spans when it overlaps none (while it is in
+    the area watched, when one was given); ``in_area`` the spans in which it is in that area."""
     visible: Any
     blind: Any
     proto: Any = _proto_field()
+    in_area: Any = ()
 
 
 class EventsMixin:
@@ -93,10 +95,13 @@ class EventsMixin:
         finally:
             call.cancel()
 
-    def coverage(self, subject, begin, end, range_spaces=(), as_of=None):
+    def coverage(self, subject, begin, end, range_spaces=(), as_of=None, area=None):
         """When ``subject`` is seen by the range spaces (default: every RangeSpace entity of its
-        building) over [begin, end), and its blind spots: a Coverage of qstrr.Time pairs."""
-        req = event_pb2.GetCoverageRequest(subject_id=subject, range_space_ids=list(range_spaces))
+        building) over [begin, end), and its blind spots: a Coverage of qstrr.Time pairs. With
+        ``area`` (an entity: the garage, a storey), blind spots only while the subject is in it:
+        a car outside the garage is not a blind spot."""
+        req = event_pb2.GetCoverageRequest(subject_id=subject, range_space_ids=list(range_spaces),
+                                           area_id=area or "")
         _time.set_time(req.window, "begin", begin)
         _time.set_time(req.window, "end", end)
         if as_of is not None:
@@ -106,7 +111,7 @@ class EventsMixin:
         def spans(intervals):
             return [(_time.field_time(i, "begin"), _time.field_time(i, "end")) for i in intervals]
         return Coverage({c.range_space_id: spans(c.visible) for c in r.range_spaces},
-                        spans(r.blind), r)
+                        spans(r.blind), r, spans(r.in_area))
 
     def relation_history(self, subject, object, begin=None, end=None,  # noqa: A002
                          as_of=None):
