@@ -22,8 +22,8 @@
 #include "benchmark/benchmark.h"
 #include "geometry/relate.h"
 #include "geometry/shapes.h"
-#include "reasoner/constraint_network.h"
-#include "reasoner/network_closure.h"
+#include "reasoner/algebra/constraint_network.h"
+#include "reasoner/algebra/network_closure.h"
 
 namespace qstrr::reasoner {
 namespace {

@@ -8,7 +8,7 @@
 #include "absl/strings/str_cat.h"
 #include "ontology/validate.h"
 #include "reasoner/knowledge_base.h"
-#include "reasoner/rcc8_algebra.h"
+#include "reasoner/algebra/rcc8_algebra.h"
 
 namespace qstrr::reasoner {
 

@@ -10,7 +10,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "geometry/relate.h"
-#include "reasoner/rcc8_algebra.h"
+#include "reasoner/algebra/rcc8_algebra.h"
 
 namespace qstrr::reasoner {
 

@@ -10,9 +10,9 @@
 #include "absl/strings/str_join.h"
 #include "geometry/motion.h"
 #include "geometry/relate.h"
-#include "reasoner/axioms.h"
-#include "reasoner/network_closure.h"
-#include "reasoner/rcc8_horn.h"
+#include "reasoner/algebra/axioms.h"
+#include "reasoner/algebra/network_closure.h"
+#include "reasoner/algebra/rcc8_horn.h"
 #include "reasoner/shape_solid.h"
 
 namespace qstrr::reasoner {

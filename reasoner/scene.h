@@ -18,7 +18,7 @@
 #include "geometry/mesh.h"
 #include "geometry/pose.h"
 #include "geometry/solid.h"
-#include "reasoner/constraint_network.h"
+#include "reasoner/algebra/constraint_network.h"
 #include "reasoner/knowledge_base.h"
 #include "reasoner/spatial_reasoner.h"
 

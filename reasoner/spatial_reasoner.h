@@ -26,9 +26,9 @@
 #include "absl/status/statusor.h"
 #include "ontology/instance.h"
 #include "ontology/store.h"
-#include "reasoner/axioms.h"
+#include "reasoner/algebra/axioms.h"
 #include "reasoner/knowledge_base.h"
-#include "reasoner/rcc8_algebra.h"
+#include "reasoner/algebra/rcc8_algebra.h"
 
 namespace qstrr::reasoner {
 
@@ -148,27 +148,6 @@ class SpatialReasoner {
   };
   absl::StatusOr<std::vector<Reachable>> ReachableRooms(const std::string& room,
                                                         const ReasoningContext& context);
-
-  // The CCTV evaluation over [begin, end): the spans in which the subject's interior overlaps
-  // each range space (`range_spaces`; every entity of concept RangeSpace and its subconcepts
-  // of the subject's building when empty; INVALID_ARGUMENT for one of another building), and
-  // the blind spots, when it overlaps none (reasoner/coverage.h; to within
-  // 1 ms). Motions are the entities' pose samples (static without samples). NOT_FOUND for an
-  // unknown id, INVALID_ARGUMENT for an empty window or an entity without a shape, or a subject
-  // that has no pose in the window.
-  // With `area` (an entity's id: the garage, a storey), blind spots only while the subject
-  // is in it (ComputeCoverage); INVALID_ARGUMENT for an area of a building the subject is not
-  // in during the window.
-  struct CoverageReport {
-    std::vector<std::pair<std::string, std::vector<ontology::Interval>>> visible;
-    std::vector<ontology::Interval> blind;
-    std::vector<ontology::Interval> in_area;  // with an area: when the subject is in it
-  };
-  absl::StatusOr<CoverageReport> Coverage(const std::string& subject,
-                                          const std::vector<std::string>& range_spaces,
-                                          ontology::TimeNs begin, ontology::TimeNs end,
-                                          ontology::ReadOptions read,
-                                          const std::string& area = {});
 
   static constexpr int kMaxVariables = 2000;
 

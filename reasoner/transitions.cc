@@ -4,7 +4,7 @@
 #include <cmath>
 
 #include "geometry/relate.h"
-#include "reasoner/rcc8_algebra.h"
+#include "reasoner/algebra/rcc8_algebra.h"
 
 namespace qstrr::reasoner {
 namespace {

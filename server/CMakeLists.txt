@@ -31,7 +31,7 @@ add_library(qstrr_server STATIC
   ${CMAKE_CURRENT_BINARY_DIR}/default_ontology.cc)
 target_include_directories(qstrr_server PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(qstrr_server
-  PUBLIC qstrr_convert qstrr_proto qstrr_reasoner qstrr_ingest qstrr_storage qstrr_ontology absl::time
+  PUBLIC qstrr_convert qstrr_proto qstrr_reasoner qstrr_cctv qstrr_ingest qstrr_storage qstrr_ontology absl::time
   PRIVATE gRPC::grpc++_reflection absl::strings OpenSSL::Crypto)
 
 add_executable(qstrrd main.cc)

@@ -102,8 +102,8 @@ grpc::Status EventService::GetCoverage(grpc::ServerContext*, const v1::GetCovera
       return ToGrpcStatus(ontology::WithField("area_id", s));
     }
   }
-  auto report = reasoner_->Coverage(r->subject_id(), ids, window->begin, *window->end, *read,
-                                    r->area_id());
+  auto report = coverage_.Evaluate(r->subject_id(), ids, window->begin, *window->end, *read,
+                                   r->area_id());
   if (!report.ok()) return ToGrpcStatus(report.status());
   for (const auto& span : report->in_area) server::ToProto(span, out->add_in_area());
   for (const auto& [id, spans] : report->visible) {

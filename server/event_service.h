@@ -3,6 +3,7 @@
 #define QSTRR_SERVER_EVENT_SERVICE_H_
 
 #include "qstrr/v1/event.grpc.pb.h"
+#include "reasoner/cctv/evaluation.h"
 #include "reasoner/knowledge_base.h"
 #include "reasoner/spatial_reasoner.h"
 #include "server/status.h"
@@ -17,7 +18,7 @@ class EventService final
   // server/watch_stream.h) are borrowed and outlive the service.
   EventService(reasoner::KnowledgeBase* kb, reasoner::SpatialReasoner* reasoner,
                const PageTokens* tokens, WorkQueue* watch_work)
-      : kb_(kb), reasoner_(reasoner), tokens_(tokens), watch_work_(watch_work) {}
+      : kb_(kb), reasoner_(reasoner), coverage_(kb), tokens_(tokens), watch_work_(watch_work) {}
 
   grpc::Status ListEvents(grpc::ServerContext*, const v1::ListEventsRequest*,
                           v1::ListEventsResponse*) override;
@@ -35,6 +36,7 @@ class EventService final
  private:
   reasoner::KnowledgeBase* const kb_;
   reasoner::SpatialReasoner* const reasoner_;
+  reasoner::cctv::CoverageEvaluator coverage_;
   const PageTokens* const tokens_;
   WorkQueue* const watch_work_;
 };

@@ -9,7 +9,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "clients/cli/command.h"
-#include "reasoner/constraint_network.h"
+#include "reasoner/algebra/constraint_network.h"
 
 namespace qstrr::cli {
 namespace {

@@ -1,15 +1,15 @@
 // Internal to reasoner/: the algebraic closure behind AlgebraicClosure, Consistent and Solve,
 // with what a search needs on top of it (closing after one pair changed, an undo trail, state kept
 // between calls) and the choice of kernel, which the tests use to compare the two.
-#ifndef QSTRR_REASONER_NETWORK_CLOSURE_H_
-#define QSTRR_REASONER_NETWORK_CLOSURE_H_
+#ifndef QSTRR_REASONER_ALGEBRA_NETWORK_CLOSURE_H_
+#define QSTRR_REASONER_ALGEBRA_NETWORK_CLOSURE_H_
 
 #include <array>
 #include <cstdint>
 #include <optional>
 #include <vector>
 
-#include "reasoner/constraint_network.h"
+#include "reasoner/algebra/constraint_network.h"
 
 namespace qstrr::reasoner::internal {
 
@@ -72,4 +72,4 @@ class ClosureWorkspace {
 
 }  // namespace qstrr::reasoner::internal
 
-#endif  // QSTRR_REASONER_NETWORK_CLOSURE_H_
+#endif  // QSTRR_REASONER_ALGEBRA_NETWORK_CLOSURE_H_

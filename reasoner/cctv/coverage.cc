@@ -1,11 +1,11 @@
-#include "reasoner/coverage.h"
+#include "reasoner/cctv/coverage.h"
 
 #include <algorithm>
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 
-namespace qstrr::reasoner {
+namespace qstrr::reasoner::cctv {
 namespace {
 
 bool Overlaps(geometry::Rcc8 r) { return r != geometry::Rcc8::kDC && r != geometry::Rcc8::kEC; }
@@ -89,4 +89,4 @@ absl::StatusOr<Coverage> ComputeCoverage(const MovingSolid& subject,
   return out;
 }
 
-}  // namespace qstrr::reasoner
+}  // namespace qstrr::reasoner::cctv

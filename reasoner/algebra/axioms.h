@@ -4,8 +4,8 @@
 // symmetry (parallel(a, b) gives parallel(b, a)) and transitivity (above(a, b), above(b, c) give
 // above(a, c)); and the assertions that together break an irreflexive or asymmetric axiom.
 // RCC-8's own axioms are its algebra's (rcc8_algebra.h, constraint_network.h).
-#ifndef QSTRR_REASONER_AXIOMS_H_
-#define QSTRR_REASONER_AXIOMS_H_
+#ifndef QSTRR_REASONER_ALGEBRA_AXIOMS_H_
+#define QSTRR_REASONER_ALGEBRA_AXIOMS_H_
 
 #include <string>
 #include <vector>
@@ -92,4 +92,4 @@ class AxiomClosure {
 
 }  // namespace qstrr::reasoner
 
-#endif  // QSTRR_REASONER_AXIOMS_H_
+#endif  // QSTRR_REASONER_ALGEBRA_AXIOMS_H_

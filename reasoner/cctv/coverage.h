@@ -2,8 +2,8 @@
 // set of range spaces, the intervals during which the subject's interior overlaps each range
 // space ("visible if any of its parts is in the camera's range space"), and the blind spots,
 // the intervals when it overlaps none.
-#ifndef QSTRR_REASONER_COVERAGE_H_
-#define QSTRR_REASONER_COVERAGE_H_
+#ifndef QSTRR_REASONER_CCTV_COVERAGE_H_
+#define QSTRR_REASONER_CCTV_COVERAGE_H_
 
 #include <string>
 #include <vector>
@@ -13,7 +13,7 @@
 #include "geometry/solid.h"
 #include "reasoner/transitions.h"
 
-namespace qstrr::reasoner {
+namespace qstrr::reasoner::cctv {
 
 // [begin, end) in ns.
 struct TimeSpan {
@@ -54,6 +54,6 @@ absl::StatusOr<Coverage> ComputeCoverage(const MovingSolid& subject,
                                          const TrackOptions& options = {},
                                          const MovingSolid* area = nullptr);
 
-}  // namespace qstrr::reasoner
+}  // namespace qstrr::reasoner::cctv
 
-#endif  // QSTRR_REASONER_COVERAGE_H_
+#endif  // QSTRR_REASONER_CCTV_COVERAGE_H_

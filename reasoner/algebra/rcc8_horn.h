@@ -4,12 +4,12 @@
 // composition, that contain every base relation and the universal one. Algebraic closure decides
 // the consistency of a network whose labels are all in Ĥ8, so Solve searches by splitting labels
 // into members of Ĥ8 rather than into base relations.
-#ifndef QSTRR_REASONER_RCC8_HORN_H_
-#define QSTRR_REASONER_RCC8_HORN_H_
+#ifndef QSTRR_REASONER_ALGEBRA_RCC8_HORN_H_
+#define QSTRR_REASONER_ALGEBRA_RCC8_HORN_H_
 
 #include <span>
 
-#include "reasoner/rcc8_algebra.h"
+#include "reasoner/algebra/rcc8_algebra.h"
 
 namespace qstrr::reasoner {
 
@@ -23,4 +23,4 @@ std::span<const Rcc8Set> H8Cover(Rcc8Set s);
 
 }  // namespace qstrr::reasoner
 
-#endif  // QSTRR_REASONER_RCC8_HORN_H_
+#endif  // QSTRR_REASONER_ALGEBRA_RCC8_HORN_H_

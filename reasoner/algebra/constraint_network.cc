@@ -1,4 +1,4 @@
-#include "reasoner/constraint_network.h"
+#include "reasoner/algebra/constraint_network.h"
 
 #include <algorithm>
 #include <cassert>
@@ -9,8 +9,8 @@
 #include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_split.h"
-#include "reasoner/network_closure.h"
-#include "reasoner/rcc8_horn.h"
+#include "reasoner/algebra/network_closure.h"
+#include "reasoner/algebra/rcc8_horn.h"
 
 namespace qstrr::reasoner {
 

@@ -3,8 +3,8 @@
 // every pair and finds inconsistencies; Consistent decides whether there is a solution, Solve
 // finds a consistent atomic scenario or proves there is none. The network file format of
 // `qstrr reason` is read here too.
-#ifndef QSTRR_REASONER_CONSTRAINT_NETWORK_H_
-#define QSTRR_REASONER_CONSTRAINT_NETWORK_H_
+#ifndef QSTRR_REASONER_ALGEBRA_CONSTRAINT_NETWORK_H_
+#define QSTRR_REASONER_ALGEBRA_CONSTRAINT_NETWORK_H_
 
 #include <optional>
 #include <string>
@@ -13,7 +13,7 @@
 #include "absl/container/flat_hash_map.h"
 #include "absl/status/statusor.h"
 #include "absl/strings/string_view.h"
-#include "reasoner/rcc8_algebra.h"
+#include "reasoner/algebra/rcc8_algebra.h"
 
 namespace qstrr::reasoner {
 
@@ -66,7 +66,7 @@ struct Clash {
 std::optional<Clash> AlgebraicClosure(ConstraintNetwork* network);
 
 // Whether the network has a solution: closure, then a backtracking search that splits labels
-// outside the tractable subclass Ĥ8 (reasoner/rcc8_horn.h) into members of it, closing after
+// outside the tractable subclass Ĥ8 (reasoner/algebra/rcc8_horn.h) into members of it, closing after
 // each choice. Afterwards (either way) the network holds its algebraic closure; when that
 // closure itself clashes, the network is left as closure made it and false is returned.
 bool Consistent(ConstraintNetwork* network);
@@ -83,4 +83,4 @@ absl::StatusOr<ConstraintNetwork> ParseNetwork(absl::string_view text, absl::str
 
 }  // namespace qstrr::reasoner
 
-#endif  // QSTRR_REASONER_CONSTRAINT_NETWORK_H_
+#endif  // QSTRR_REASONER_ALGEBRA_CONSTRAINT_NETWORK_H_

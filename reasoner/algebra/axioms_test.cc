@@ -1,4 +1,4 @@
-#include "reasoner/axioms.h"
+#include "reasoner/algebra/axioms.h"
 
 #include <algorithm>
 #include <string>

@@ -1,4 +1,4 @@
-#include "reasoner/network_closure.h"
+#include "reasoner/algebra/network_closure.h"
 
 #include <immintrin.h>
 

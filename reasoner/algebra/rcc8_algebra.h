@@ -2,8 +2,8 @@
 // union, intersection, converse and the composition table, and the conceptual neighbourhood graph
 // with the shortest transition between two relations (what a sampled motion passed through).
 // The constraint networks of the reasoner are built on these.
-#ifndef QSTRR_REASONER_RCC8_ALGEBRA_H_
-#define QSTRR_REASONER_RCC8_ALGEBRA_H_
+#ifndef QSTRR_REASONER_ALGEBRA_RCC8_ALGEBRA_H_
+#define QSTRR_REASONER_ALGEBRA_RCC8_ALGEBRA_H_
 
 #include <cstdint>
 #include <string>
@@ -81,4 +81,4 @@ std::vector<Rcc8> TransitionPath(Rcc8 from, Rcc8 to);
 
 }  // namespace qstrr::reasoner
 
-#endif  // QSTRR_REASONER_RCC8_ALGEBRA_H_
+#endif  // QSTRR_REASONER_ALGEBRA_RCC8_ALGEBRA_H_

@@ -1,4 +1,4 @@
-#include "reasoner/constraint_network.h"
+#include "reasoner/algebra/constraint_network.h"
 
 #include <random>
 #include <set>
@@ -6,8 +6,8 @@
 #include "absl/strings/str_cat.h"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "reasoner/network_closure.h"
-#include "reasoner/rcc8_horn.h"
+#include "reasoner/algebra/network_closure.h"
+#include "reasoner/algebra/rcc8_horn.h"
 
 namespace qstrr::reasoner {
 namespace {

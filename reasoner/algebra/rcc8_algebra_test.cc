@@ -1,4 +1,4 @@
-#include "reasoner/rcc8_algebra.h"
+#include "reasoner/algebra/rcc8_algebra.h"
 
 #include <random>
 

@@ -1,4 +1,4 @@
-#include "reasoner/rcc8_horn.h"
+#include "reasoner/algebra/rcc8_horn.h"
 
 #include <algorithm>
 #include <array>
