@@ -75,9 +75,12 @@ struct ExtrudedPolygonShape {
 };
 
 // Apex at apex.position, looking along the apex frame's +x; full fields of view in radians.
+// A camera's range space may carry its sensor's resolution (pixels across the fields of view;
+// both 0: not known), from which its DORI zones follow (reasoner/cctv/dori.h).
 struct FrustumShape {
   Pose apex;
   double horizontal_fov = 0, vertical_fov = 0, near = 0, far = 0;
+  uint32_t horizontal_pixels = 0, vertical_pixels = 0;
   bool operator==(const FrustumShape&) const = default;
 };
 

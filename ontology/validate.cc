@@ -147,6 +147,18 @@ struct ShapeChecker {
     if (!(f.near >= 0 && f.near < f.far)) {
       return Invalid("frustum: needs 0 <= near < far");
     }
+    if ((f.horizontal_pixels == 0) != (f.vertical_pixels == 0)) {
+      return Invalid(absl::StrFormat(
+          "frustum: horizontal_pixels %u and vertical_pixels %u: give both (the sensor's "
+          "resolution) or neither",
+          f.horizontal_pixels, f.vertical_pixels));
+    }
+    constexpr uint32_t kMaxPixels = 100'000;
+    if (f.horizontal_pixels > kMaxPixels || f.vertical_pixels > kMaxPixels) {
+      return Invalid(absl::StrFormat(
+          "frustum: a resolution of %u x %u pixels is above %u on a side", f.horizontal_pixels,
+          f.vertical_pixels, kMaxPixels));
+    }
     return absl::OkStatus();
   }
 };

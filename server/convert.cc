@@ -64,6 +64,8 @@ struct ShapeToProto {
     fr->set_vertical_fov(f.vertical_fov);
     fr->set_near(f.near);
     fr->set_far(f.far);
+    fr->set_horizontal_pixels(f.horizontal_pixels);
+    fr->set_vertical_pixels(f.vertical_pixels);
   }
 };
 
@@ -197,8 +199,9 @@ absl::StatusOr<Shape> FromProto(const v1::Shape& shape, absl::string_view field)
     }
     case v1::Shape::kFrustum: {
       const auto& f = shape.frustum();
-      return FrustumShape{FromProto(f.apex()), f.horizontal_fov(), f.vertical_fov(), f.near(),
-                          f.far()};
+      return FrustumShape{FromProto(f.apex()), f.horizontal_fov(), f.vertical_fov(),
+                          f.near(),           f.far(),           f.horizontal_pixels(),
+                          f.vertical_pixels()};
     }
   }
   return absl::InvalidArgumentError(absl::StrCat(field, ": unknown shape kind"));

@@ -102,8 +102,28 @@ grpc::Status EventService::GetCoverage(grpc::ServerContext*, const v1::GetCovera
       return ToGrpcStatus(ontology::WithField("area_id", s));
     }
   }
+  std::optional<reasoner::cctv::DoriLevel> level;
+  switch (r->level()) {
+    case v1::DORI_DETECTION:
+      level = reasoner::cctv::DoriLevel::kDetection;
+      break;
+    case v1::DORI_OBSERVATION:
+      level = reasoner::cctv::DoriLevel::kObservation;
+      break;
+    case v1::DORI_RECOGNITION:
+      level = reasoner::cctv::DoriLevel::kRecognition;
+      break;
+    case v1::DORI_IDENTIFICATION:
+      level = reasoner::cctv::DoriLevel::kIdentification;
+      break;
+    case v1::DORI_LEVEL_UNSPECIFIED:
+      break;
+    default:
+      return ToGrpcStatus(absl::InvalidArgumentError(
+          absl::StrCat("level: unknown DORI level ", static_cast<int>(r->level()))));
+  }
   auto report = coverage_.Evaluate(r->subject_id(), ids, window->begin, *window->end, *read,
-                                   r->area_id());
+                                   r->area_id(), level);
   if (!report.ok()) return ToGrpcStatus(report.status());
   for (const auto& span : report->in_area) server::ToProto(span, out->add_in_area());
   for (const auto& [id, spans] : report->visible) {

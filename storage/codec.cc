@@ -125,6 +125,8 @@ struct ShapeWriter {
   }
   void operator()(const FrustumShape& f) {
     w.Put(f.apex), w.Put(f.horizontal_fov), w.Put(f.vertical_fov), w.Put(f.near), w.Put(f.far);
+    // Tag 7 (a frustum with its sensor's resolution) adds the two counts.
+    if (f.horizontal_pixels != 0) w.Put(f.horizontal_pixels), w.Put(f.vertical_pixels);
   }
 };
 
@@ -179,12 +181,14 @@ bool ReadShape(Reader& r, uint8_t tag, Shape& shape) {
       shape = std::move(e);
       return true;
     }
-    case 6: {
+    case 6:
+    case 7: {
       FrustumShape f;
       if (!r.Get(f.apex) || !r.Get(f.horizontal_fov) || !r.Get(f.vertical_fov) || !r.Get(f.near) ||
           !r.Get(f.far)) {
         return false;
       }
+      if (tag == 7 && (!r.Get(f.horizontal_pixels) || !r.Get(f.vertical_pixels))) return false;
       shape = f;
       return true;
     }
@@ -215,7 +219,10 @@ bool GetOptional(Reader& r, std::optional<T>& v) {
 std::string EncodeShape(const Shape& shape) {
   Writer w;
   w.Put(kFormat);
-  w.Put<uint8_t>(shape.index());
+  // The variant's index, but 7 for a frustum with its sensor's resolution (6 without: what was
+  // stored before the resolution existed reads the same).
+  const auto* f = std::get_if<FrustumShape>(&shape);
+  w.Put<uint8_t>(f != nullptr && f->horizontal_pixels != 0 ? 7 : shape.index());
   std::visit(ShapeWriter{w}, shape);
   return w.Take();
 }

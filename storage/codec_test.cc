@@ -22,6 +22,7 @@ TEST(CodecTest, EveryShapeKindRoundTrips) {
       ExtrudedPolygonShape{
           {{{{0, 0, 4, 0, 4, 4}}, {{{1, 1, 2, 1, 1, 2}}}}, {{{5, 5, 6, 5, 6, 6}}, {}}}, 0.5, 3},
       FrustumShape{pose, 1.2, 0.8, 0.1, 12},
+      FrustumShape{pose, 1.2, 0.8, 0.1, 12, 1920, 1080},  // with its sensor's resolution
   };
   for (const Shape& shape : shapes) {
     auto decoded = DecodeShape(EncodeShape(shape));

@@ -6,6 +6,7 @@
 #include <fstream>
 #include <iostream>
 
+#include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
 #include "clients/cli/output.h"
@@ -82,7 +83,14 @@ int PrintCoverage(Context& ctx, const qstrr::v1::GetCoverageRequest& req,
     rows.push_back({c.range_space_id(), spans_of(c.visible())});
   }
   rows.push_back({"blind", spans_of(resp.blind())});
-  const std::string title = absl::StrCat("coverage of ", req.subject_id(), " from ",
+  // "at identification in garage": the DORI level and the area watched, when asked.
+  std::string qualifiers;
+  if (req.level() != qstrr::v1::DORI_LEVEL_UNSPECIFIED) {
+    qualifiers = absl::StrCat(
+        " at ", absl::AsciiStrToLower(qstrr::v1::DoriLevel_Name(req.level()).substr(5)));
+  }
+  if (!req.area_id().empty()) absl::StrAppend(&qualifiers, " in ", req.area_id());
+  const std::string title = absl::StrCat("coverage of ", req.subject_id(), qualifiers, " from ",
                                          FormatTimestamp(req.window().begin()), " to ",
                                          FormatTimestamp(req.window().end()));
   if (!svg_path.empty()) {

@@ -1,6 +1,7 @@
 // qstrr coverage: the CCTV evaluation (EventService.GetCoverage) as a Gantt chart in the
 // terminal, one row per range space and one for the blind spots, and optionally as SVG.
 
+#include "absl/strings/str_cat.h"
 #include "clients/cli/command.h"
 #include "clients/cli/coverage_chart.h"
 #include "clients/cli/output.h"
@@ -21,6 +22,22 @@ int RunCoverage(Context& ctx, const ParsedArgs& args) {
   if (auto t = r.Time("--as-of")) *req.mutable_read()->mutable_as_of() = *t;
   for (const std::string& id : r.List("--range-spaces")) req.add_range_space_ids(id);
   req.set_area_id(r.String("--area"));
+  if (r.Has("--level")) {
+    const std::string level = r.String("--level");
+    if (level == "detection") {
+      req.set_level(qstrr::v1::DORI_DETECTION);
+    } else if (level == "observation") {
+      req.set_level(qstrr::v1::DORI_OBSERVATION);
+    } else if (level == "recognition") {
+      req.set_level(qstrr::v1::DORI_RECOGNITION);
+    } else if (level == "identification") {
+      req.set_level(qstrr::v1::DORI_IDENTIFICATION);
+    } else {
+      r.Fail(absl::StrCat("--level: '", level,
+                          "' is not a DORI level (detection, observation, recognition, "
+                          "identification)"));
+    }
+  }
   const std::string svg_path = r.String("--svg");
   const int width = static_cast<int>(r.Int("--width", 10, 1000).value_or(60));
   if (!r.ok()) return ctx.UsageError(r.status());
@@ -43,6 +60,9 @@ std::vector<CommandSpec> CoverageCommands() {
         {"--range-spaces", "A,B,...", "the range spaces (default: every RangeSpace entity)"},
         {"--area", "ID", "the area the cameras watch (the garage, a storey): blind only while "
                          "SUBJECT is in it (default: the whole window)"},
+        {"--level", "L", "a DORI level: detection (25 px/m), observation (62), recognition "
+                         "(125), identification (250): each camera's zone at that level "
+                         "(default: the whole range spaces)"},
         {"--svg", "FILE", "also write the chart as SVG to FILE"},
         {"--width", "N", "columns of the terminal chart (default 60)"},
         AsOfFlag()},

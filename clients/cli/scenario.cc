@@ -121,10 +121,12 @@ absl::Status ParseEntity(const Line& line, Scenario* scenario) {
     auto apex = line.Numbers(4, 3);
     if (!apex.ok()) return apex.status();
     std::vector<std::size_t> extra;
-    auto o = line.Options(5, {"yaw", "pitch", "hfov", "vfov", "near", "far"}, &extra);
+    auto o = line.Options(5, {"yaw", "pitch", "hfov", "vfov", "near", "far", "hpx", "vpx"},
+                          &extra);
     if (!o.ok()) return o.status();
     if (!extra.empty()) {
-      return line.Error("expected 'camera X,Y,Z [yaw= pitch= hfov= vfov= near= far=]'");
+      return line.Error(
+          "expected 'camera X,Y,Z [yaw= pitch= hfov= vfov= near= far= hpx= vpx=]'");
     }
     auto get = [&](const char* k, double fallback) {
       auto it = o->find(k);
@@ -147,6 +149,16 @@ absl::Status ParseEntity(const Line& line, Scenario* scenario) {
     f->set_vertical_fov(get("vfov", 45) * kDegree);
     f->set_near(get("near", 0.2));
     f->set_far(get("far", 10));
+    // The sensor's resolution, for DORI zones: whole pixels (the server checks the rest).
+    for (const char* k : {"hpx", "vpx"}) {
+      const double px = get(k, 0);
+      if (px != std::floor(px) || px < 0 || px > 1e9) {
+        return line.Error(absl::StrCat("option '", k, "' needs a whole number of pixels, not ",
+                                       px));
+      }
+    }
+    f->set_horizontal_pixels(static_cast<uint32_t>(get("hpx", 0)));
+    f->set_vertical_pixels(static_cast<uint32_t>(get("vpx", 0)));
   } else {
     return line.Error(absl::StrCat("unknown shape '", kind, "' (box, prism, camera)"));
   }
@@ -374,15 +386,26 @@ absl::StatusOr<Scenario> ParseScenario(absl::string_view text, absl::string_view
         scenario.end = std::max(scenario.end, s.t);
       }
     } else if (verb == "coverage") {
-      // coverage SUBJECT [RANGE_SPACE ...] [in AREA]
+      // coverage SUBJECT [RANGE_SPACE ...] [in AREA] [at LEVEL]
       std::vector<std::string> names(tokens.begin() + 1, tokens.end());
-      std::string area;
+      std::string area, level;
+      if (names.size() >= 2 && names[names.size() - 2] == "at") {
+        level = names.back();
+        names.resize(names.size() - 2);
+        if (level != "detection" && level != "observation" && level != "recognition" &&
+            level != "identification") {
+          return line.Error(absl::StrCat(
+              "'", level,
+              "' is not a DORI level (detection, observation, recognition, identification)"));
+        }
+      }
       if (names.size() >= 2 && names[names.size() - 2] == "in") {
         area = names.back();
         names.resize(names.size() - 2);
       }
-      if (names.empty() || std::find(names.begin(), names.end(), "in") != names.end()) {
-        return line.Error("expected 'coverage SUBJECT [RANGE_SPACE ...] [in AREA]'");
+      if (names.empty() || std::find(names.begin(), names.end(), "in") != names.end() ||
+          std::find(names.begin(), names.end(), "at") != names.end()) {
+        return line.Error("expected 'coverage SUBJECT [RANGE_SPACE ...] [in AREA] [at LEVEL]'");
       }
       for (const std::string& n : names) {
         if (!known.contains(n)) return line.Error(absl::StrCat("unknown entity '", n, "'"));
@@ -391,7 +414,7 @@ absl::StatusOr<Scenario> ParseScenario(absl::string_view text, absl::string_view
         return line.Error(absl::StrCat("unknown entity '", area, "'"));
       }
       scenario.coverage.push_back(
-          {names[0], {names.begin() + 1, names.end()}, area, line.where()});
+          {names[0], {names.begin() + 1, names.end()}, area, level, line.where()});
     } else {
       return line.Error(
           absl::StrCat("unknown statement '", verb,

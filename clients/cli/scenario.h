@@ -36,6 +36,7 @@ struct Scenario {
     std::string subject;
     std::vector<std::string> range_spaces;  // empty: every range space of the scenario
     std::string area;                       // `in AREA`: blind only while the subject is in it
+    std::string level;                      // `at LEVEL`: a DORI level's zones
     std::string where;                      // "FILE:LINE"
   };
   std::vector<CoverageQuery> coverage;

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "absl/container/flat_hash_set.h"
+#include "absl/strings/ascii.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -247,6 +248,13 @@ int RunScenario(Context& ctx, const ParsedArgs& args) {
     }
     for (const std::string& rs : q.range_spaces) creq.add_range_space_ids(id(rs));
     if (!q.area.empty()) creq.set_area_id(id(q.area));
+    if (!q.level.empty()) {
+      qstrr::v1::DoriLevel level;
+      // Checked when parsed: one of the four names.
+      if (qstrr::v1::DoriLevel_Parse("DORI_" + absl::AsciiStrToUpper(q.level), &level)) {
+        creq.set_level(level);
+      }
+    }
     *creq.mutable_window()->mutable_begin() = At(scenario->start, 0);
     *creq.mutable_window()->mutable_end() = At(scenario->start, scenario->end + 1);
     qstrr::v1::GetCoverageResponse cresp;
@@ -277,8 +285,12 @@ int RunScenario(Context& ctx, const ParsedArgs& args) {
   table.Print(std::cout);
   for (std::size_t i = 0; i < coverage.size(); ++i) {
     std::cout << "\n";
-    const std::string file =
-        svg.empty() || coverage.size() == 1 ? svg : absl::StrCat(svg, ".", i + 1, ".svg");
+    // One chart a file: garage.svg for one statement, garage.1.svg, garage.2.svg ... for more.
+    std::string file = svg;
+    if (!svg.empty() && coverage.size() > 1) {
+      const bool dot_svg = svg.size() > 4 && svg.compare(svg.size() - 4, 4, ".svg") == 0;
+      file = absl::StrCat(dot_svg ? svg.substr(0, svg.size() - 4) : svg, ".", i + 1, ".svg");
+    }
     if (int rc = PrintCoverage(ctx, coverage[i].first, coverage[i].second, file, width);
         rc != kExitOk) {
       return rc;

@@ -3,12 +3,14 @@
 
 #include <algorithm>
 #include <optional>
+#include <variant>
 #include <utility>
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "ontology/validate.h"
 #include "reasoner/cctv/coverage.h"
+#include "reasoner/cctv/dori.h"
 #include "reasoner/shape_solid.h"
 
 namespace qstrr::reasoner::cctv {
@@ -22,12 +24,31 @@ struct Moving {
   KnowledgeBase::Motion motion;
 };
 
-absl::StatusOr<Moving> LoadMoving(KnowledgeBase* kb, const std::string& field,
-                                  const std::string& id, ontology::TimeNs begin,
-                                  ontology::TimeNs end, ontology::ReadOptions read) {
+// With `level`, a camera's range space as its zone at that DORI level: nullopt when the
+// camera reaches the level nowhere.
+absl::StatusOr<std::optional<Moving>> LoadMoving(KnowledgeBase* kb, const std::string& field,
+                                                 const std::string& id, ontology::TimeNs begin,
+                                                 ontology::TimeNs end, ontology::ReadOptions read,
+                                                 std::optional<DoriLevel> level) {
   auto version = kb->GetEntity(id, end - 1, read);
   if (!version.ok()) return ontology::WithField(field, version.status());
-  auto solid = ToSolid(version->entity.shape);
+  ontology::Shape shape = version->entity.shape;
+  if (level) {
+    const auto* camera = std::get_if<ontology::FrustumShape>(&shape);
+    if (camera == nullptr) {
+      return absl::InvalidArgumentError(absl::StrCat(
+          field, ": '", id, "' is not a camera's frustum: its ", DoriName(*level),
+          " zone is not known"));
+    }
+    auto zone = DoriZone(*camera, *level);
+    if (!zone.ok()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, ": '", id, "': ", zone.status().message()));
+    }
+    if (!*zone) return std::optional<Moving>();
+    shape = **zone;
+  }
+  auto solid = ToSolid(shape);
   if (!solid.ok()) return ontology::WithField(field, solid.status());
   if (!*solid) {
     return absl::InvalidArgumentError(
@@ -35,7 +56,15 @@ absl::StatusOr<Moving> LoadMoving(KnowledgeBase* kb, const std::string& field,
   }
   auto motion = kb->MotionOf(id, begin, end, read);
   if (!motion.ok()) return ontology::WithField(field, motion.status());
-  return Moving{id, **std::move(solid), *std::move(motion)};
+  return std::optional<Moving>(Moving{id, **std::move(solid), *std::move(motion)});
+}
+
+absl::StatusOr<Moving> LoadMoving(KnowledgeBase* kb, const std::string& field,
+                                  const std::string& id, ontology::TimeNs begin,
+                                  ontology::TimeNs end, ontology::ReadOptions read) {
+  auto m = LoadMoving(kb, field, id, begin, end, read, std::nullopt);
+  if (!m.ok()) return m.status();
+  return **std::move(m);
 }
 
 }  // namespace
@@ -43,7 +72,7 @@ absl::StatusOr<Moving> LoadMoving(KnowledgeBase* kb, const std::string& field,
 absl::StatusOr<CoverageReport> CoverageEvaluator::Evaluate(
     const std::string& subject, const std::vector<std::string>& range_spaces,
     ontology::TimeNs begin, ontology::TimeNs end, ontology::ReadOptions read,
-    const std::string& area) {
+    const std::string& area, std::optional<DoriLevel> level) {
   if (end <= begin) {
     return absl::InvalidArgumentError("window: empty (its end is not after its begin)");
   }
@@ -139,6 +168,7 @@ absl::StatusOr<CoverageReport> CoverageEvaluator::Evaluate(
       }
     }
     std::vector<Moving> spaces;
+    std::vector<std::string> nowhere;  // cameras that reach the DORI level nowhere
     spaces.reserve(ids.size());
     for (const std::string& id : ids) {
       auto at = std::find(range_spaces.begin(), range_spaces.end(), id);
@@ -146,9 +176,13 @@ absl::StatusOr<CoverageReport> CoverageEvaluator::Evaluate(
           at == range_spaces.end()
               ? std::string("range space")
               : absl::StrCat("range_space_ids[", at - range_spaces.begin(), "]");
-      auto m = LoadMoving(kb_, field, id, st.begin, st.end, read);
+      auto m = LoadMoving(kb_, field, id, st.begin, st.end, read, level);
       if (!m.ok()) return m.status();
-      spaces.push_back(*std::move(m));
+      if (*m) {
+        spaces.push_back(**std::move(m));
+      } else {
+        nowhere.push_back(id);
+      }
     }
     std::vector<MovingSolid> views;
     for (const Moving& m : spaces) views.push_back({m.id, &m.solid, &m.motion.trajectory()});
@@ -174,6 +208,7 @@ absl::StatusOr<CoverageReport> CoverageEvaluator::Evaluate(
     if (!area.empty()) {
       for (const TimeSpan& s : coverage->in_area) add(&out.in_area, interval(s));
     }
+    for (const std::string& id : nowhere) coverage->per_range_space.push_back({id, {}});
     for (const auto& seen : coverage->per_range_space) {
       auto it = std::find_if(out.visible.begin(), out.visible.end(),
                              [&](const auto& v) { return v.first == seen.range_space; });

@@ -7,12 +7,14 @@
 #ifndef QSTRR_REASONER_CCTV_EVALUATION_H_
 #define QSTRR_REASONER_CCTV_EVALUATION_H_
 
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "absl/status/statusor.h"
 #include "ontology/time.h"
+#include "reasoner/cctv/dori.h"
 #include "reasoner/knowledge_base.h"
 
 namespace qstrr::reasoner::cctv {
@@ -36,14 +38,18 @@ class CoverageEvaluator {
   // stretch of it, by the range spaces of the building it is in then. Motions are the
   // entities' pose samples (static without samples). With `area` (an entity's id: the garage,
   // a storey), blind spots only while the subject is in it; INVALID_ARGUMENT for an area of a
-  // building the subject is not in during the window. NOT_FOUND for an unknown id,
+  // building the subject is not in during the window. With `level`, each range space is the
+  // camera's zone at that DORI level (dori.h; a camera that reaches it nowhere sees nothing);
+  // INVALID_ARGUMENT for one that is not a frustum with its sensor's resolution. NOT_FOUND for
+  // an unknown id,
   // INVALID_ARGUMENT for an empty window or an entity without a shape, or a subject that has no
   // pose in the window.
   absl::StatusOr<CoverageReport> Evaluate(const std::string& subject,
                                           const std::vector<std::string>& range_spaces,
                                           ontology::TimeNs begin, ontology::TimeNs end,
                                           ontology::ReadOptions read,
-                                          const std::string& area = {});
+                                          const std::string& area = {},
+                                          std::optional<DoriLevel> level = std::nullopt);
 
  private:
   KnowledgeBase* const kb_;

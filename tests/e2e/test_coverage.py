@@ -117,3 +117,46 @@ def test_blind_spots_only_within_the_area_watched(lane, qstrrd, qstrr_bin):
     with pytest.raises(qstrr.QstrrError) as e:
         lane.coverage("car", T0, at(4), area="depot-garage")
     assert e.value.code == grpc.StatusCode.INVALID_ARGUMENT and "building 'depot'" in e.value.message
+
+
+def test_dori_levels_cut_each_camera_at_its_pixel_density(kb, qstrrd, qstrr_bin):
+    """A camera 1 m up looking down a corridor (+x): 60 degree lens, 1000 x 600 px, so a level of
+    L px/m holds up to 1000 / (2 L tan 30) m: 34.6 m detection, 14.0 m observation, 6.9 m
+    recognition, 3.5 m identification. A car drives away from it, its back from x = 3 m at
+    10 m/s: seen at a level while its back is nearer than that depth."""
+    from test_cli import Cli
+
+    earlier = T0 - datetime.timedelta(days=1)
+    kb.create_entity("CameraRangeSpace", id="cam", valid_time=earlier,
+                     shape=qstrr.frustum(math.pi / 3, math.radians(40), 0.5, 30, apex=(0, 0, 1),
+                                         pixels=(1000, 600)))
+    kb.create_entity("Car", id="car", shape=qstrr.box((-2, -1, 0), (2, 1, 1.5)), valid_time=earlier)
+    kb.append_poses([qstrr.PoseSample("car", at(s), (5 + 10 * s, 0, 0)) for s in range(5)])
+    k = 1000 / (2 * math.tan(math.pi / 6))
+    for level, px in (("observation", 62), ("recognition", 125), ("identification", 250)):
+        cov = kb.coverage("car", T0, at(4), level=level)
+        ((b, e),) = cov.visible["cam"]
+        assert seconds(b) == 0 and seconds(e) == pytest.approx((k / px - 3) / 10, abs=1e-3), level
+    # Detection reaches past the far plane (30 m): the whole frustum, as without a level.
+    assert kb.coverage("car", T0, at(4), level="detection").visible == \
+        kb.coverage("car", T0, at(4)).visible
+    out = Cli(qstrr_bin, qstrrd.address).out(
+        "coverage", "car", "--from", "2026-12-12T02:00:00Z", "--to", "2026-12-12T02:00:04Z",
+        "--level", "recognition")
+    spans = [line.split() for line in out.splitlines() if line.startswith("cam ") and ".." in line]
+    assert [(s[1], s[4]) for s in spans] == [("0.000", f"{(k / 125 - 3) / 10:.3f}")], out
+    # A camera without its sensor's resolution has no DORI zones; a level that is not one.
+    kb.create_entity("CameraRangeSpace", id="old-cam", valid_time=earlier,
+                     shape=qstrr.frustum(math.pi / 3, math.radians(40), 0.5, 30, apex=(0, 5, 1)))
+    with pytest.raises(qstrr.QstrrError) as e:
+        kb.coverage("car", T0, at(4), level="recognition")
+    assert e.value.code == grpc.StatusCode.INVALID_ARGUMENT
+    assert "'old-cam'" in e.value.message and "sensor resolution" in e.value.message
+    err = Cli(qstrr_bin, qstrrd.address).error(
+        "coverage", "car", "--from", "2026-12-12T02:00:00Z", "--to", "2026-12-12T02:00:04Z",
+        "--level", "identify", rc=2)
+    assert "not a DORI level" in err, err
+    with pytest.raises(qstrr.QstrrError) as e:
+        kb.create_entity("CameraRangeSpace", id="bad-cam", valid_time=earlier,
+                         shape=qstrr.frustum(1, 1, 0.5, 30, pixels=(1000, 0)))
+    assert e.value.code == grpc.StatusCode.INVALID_ARGUMENT and "give both" in e.value.message

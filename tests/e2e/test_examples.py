@@ -39,8 +39,17 @@ def test_the_garage_scenario(qstrrd, qstrr_bin, tmp_path):
     enter = re.search(r"^([\d.]+) s\s+onEnter\s+car\s+garage\s*$", out, re.M)
     assert enter and abs(float(enter.group(1)) - 3.75 / (10 / 3.6)) < 0.01, out
     assert re.search(r"onEnter\s+car\s+P3", out), out
-    assert re.findall(r"^blind\s+([\d.]+) s \.\.", out, re.M) == ["1.351", "5.932"], out
-    assert (tmp_path / "garage.svg").read_text().startswith("<svg")
+    charts = out.split("\ncoverage of ")
+    assert len(charts) == 3, out  # the events, then the two coverage statements
+    assert re.findall(r"^blind\s+([\d.]+) s \.\.", charts[1], re.M) == ["1.351", "5.932"], out
+    # At identification (250 px/m: 3.66 m along each camera's axis) the cameras see less, and
+    # the two farthest from the car's path not at all.
+    assert charts[2].startswith("s1-car at identification in s1-garage from"), charts[2]
+    assert re.findall(r"^blind\s+([\d.]+) s \.\.", charts[2], re.M) == [
+        "1.351", "4.656", "9.129", "13.039"], out
+    assert re.search(r"^s1-cam-5-view \|\u00b7{60}\|\s+0.000 s", charts[2], re.M), out
+    for n in (1, 2):  # a chart a coverage statement
+        assert (tmp_path / f"garage.{n}.svg").read_text().startswith("<svg")
     # The same scenario again under another prefix: the same events.
     doc = cli.json("scenario", "run", str(scenario), "--prefix", "s2")
     assert [e["type"] for e in doc["events"]["events"]][:2] == ["onEnter", "onEnter"]
@@ -79,9 +88,13 @@ def test_the_patrol_scenario(qstrrd, qstrr_bin):
      "pose car 4 1,0,0\n", "file.scenario:4: entity 'car' at 4 s is not after"),
     ("start 2026-12-12T02:00:00Z\nteleport car\n", "unknown statement 'teleport'"),
     ("start 2026-12-12T02:00:00Z\nentity Car car box 0,0,0,1,1,1\ncoverage car in\n",
-     "file.scenario:3: expected 'coverage SUBJECT [RANGE_SPACE ...] [in AREA]'"),
+     "file.scenario:3: expected 'coverage SUBJECT [RANGE_SPACE ...] [in AREA] [at LEVEL]'"),
     ("start 2026-12-12T02:00:00Z\nentity Car car box 0,0,0,1,1,1\ncoverage car in hangar\n",
      "file.scenario:3: unknown entity 'hangar'"),
+    ("start 2026-12-12T02:00:00Z\nentity Car car box 0,0,0,1,1,1\ncoverage car at identify\n",
+     "file.scenario:3: 'identify' is not a DORI level"),
+    ("start 2026-12-12T02:00:00Z\nentity CameraRangeSpace c camera 0,0,3 hpx=1.5\n",
+     "file.scenario:2: option 'hpx' needs a whole number of pixels"),
     ("start 2026-12-12T02:00:00Z\nentity Car car box 0,0,0,1,1,1\nentity Robot r box 0,0,0,1,1,1\n"
      "attach car r\npose car 1 0,0,0\n", "file.scenario:5: 'car' is attached"),
     ("start 2026-12-12T02:00:00Z\nentity Door d box 0,0,0,1,1,1\nentity Wall w box 0,0,0,1,1,1\n"

@@ -95,13 +95,19 @@ class EventsMixin:
         finally:
             call.cancel()
 
-    def coverage(self, subject, begin, end, range_spaces=(), as_of=None, area=None):
+    def coverage(self, subject, begin, end, range_spaces=(), as_of=None, area=None,
+                 level=None):
         """When ``subject`` is seen by the range spaces (default: every RangeSpace entity of its
         building) over [begin, end), and its blind spots: a Coverage of qstrr.Time pairs. With
         ``area`` (an entity: the garage, a storey), blind spots only while the subject is in it:
-        a car outside the garage is not a blind spot."""
+        a car outside the garage is not a blind spot. ``level`` ("detection", "observation",
+        "recognition", "identification"): each camera's DORI zone at that level (its frustum
+        cut where the pixel density falls below 25, 62, 125, 250 px/m), for frustums with their
+        sensor's resolution."""
         req = event_pb2.GetCoverageRequest(subject_id=subject, range_space_ids=list(range_spaces),
                                            area_id=area or "")
+        if level is not None:
+            req.level = event_pb2.DoriLevel.Value("DORI_" + level.upper())
         _time.set_time(req.window, "begin", begin)
         _time.set_time(req.window, "end", end)
         if as_of is not None:

@@ -132,10 +132,11 @@ def extruded_polygon(polygons, z_min, z_max):
 
 
 def frustum(horizontal_fov, vertical_fov, near, far, apex=(0.0, 0.0, 0.0),
-            orientation=IDENTITY):
+            orientation=IDENTITY, pixels=None):
     """A camera's range space: a truncated pyramid with its apex at ``apex``, looking along the
     apex frame's +x axis (rotated by ``orientation``), full fields of view in radians, cut at
-    ``near`` and ``far`` metres."""
+    ``near`` and ``far`` metres. ``pixels``: the sensor's (horizontal, vertical) resolution,
+    from which its DORI zones follow (coverage(..., level=))."""
     s = shape_pb2.Shape()
     f = s.frustum
     pose(apex, orientation, out=f.apex)
@@ -143,6 +144,8 @@ def frustum(horizontal_fov, vertical_fov, near, far, apex=(0.0, 0.0, 0.0),
     f.vertical_fov = float(vertical_fov)
     f.near = float(near)
     f.far = float(far)
+    if pixels is not None:
+        f.horizontal_pixels, f.vertical_pixels = (int(p) for p in pixels)
     return s
 
 
