@@ -36,3 +36,6 @@ target_link_libraries(soak_bench PRIVATE qstrr_server)
 add_executable(ifc_import_bench ifc_import_bench.cc)
 target_link_libraries(ifc_import_bench PRIVATE qstrr_server qstrr_cli qstrr_bim_import
                                                benchmark::benchmark)
+
+add_executable(visibility_bench visibility_bench.cc)
+target_link_libraries(visibility_bench PRIVATE qstrr_geometry benchmark::benchmark)

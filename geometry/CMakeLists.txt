@@ -29,7 +29,8 @@ add_library(qstrr_geometry STATIC
   relate_footprint.cc
   relate_tolerance.cc
   shapes.cc
-  solid.cc)
+  solid.cc
+  visibility.cc)
 target_include_directories(qstrr_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 # GCC 12 warns inside CGAL's self-intersection code (a false positive in its headers).
 set_source_files_properties(mesh_cgal.cc mesh_union.cc relate_corefine.cc
@@ -42,3 +43,4 @@ qstrr_add_test(NAME geometry_pose_test SOURCES pose_test.cc motion_test.cc LIBS 
 qstrr_add_test(NAME geometry_shapes_test SOURCES shapes_test.cc quickhull_test.cc LIBS qstrr_geometry)
 qstrr_add_test(NAME geometry_mesh_repair_test SOURCES mesh_repair_test.cc LIBS qstrr_geometry)
 qstrr_add_test(NAME geometry_relate_test SOURCES relate_test.cc LIBS qstrr_geometry)
+qstrr_add_test(NAME geometry_visibility_test SOURCES visibility_test.cc LIBS qstrr_geometry)

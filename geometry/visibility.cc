@@ -1,0 +1,139 @@
+// CGAL translation unit: VisibleVolume (visibility.h).
+#include "geometry/visibility.h"
+
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
+#include <CGAL/Polygon_mesh_processing/orientation.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Surface_mesh.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <exception>
+#include <utility>
+#include <vector>
+
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "geometry/internal/cgal_ops.h"
+#include "geometry/internal/slivers.h"
+#include "geometry/shapes.h"
+
+namespace qstrr::geometry {
+namespace {
+
+using EK = CGAL::Exact_predicates_exact_constructions_kernel;
+using EPoint = EK::Point_3;
+using EMesh = CGAL::Surface_mesh<EPoint>;
+namespace PMP = CGAL::Polygon_mesh_processing;
+
+EMesh ToExact(const TriangleMesh& m) {
+  std::vector<EPoint> points;
+  points.reserve(m.vertices.size());
+  for (const auto& v : m.vertices) points.emplace_back(v.x(), v.y(), v.z());
+  std::vector<std::array<std::size_t, 3>> triangles;
+  triangles.reserve(m.triangles.size());
+  for (const auto& t : m.triangles) triangles.push_back({t[0], t[1], t[2]});
+  EMesh out;
+  PMP::polygon_soup_to_polygon_mesh(points, triangles, out);
+  return out;
+}
+
+TriangleMesh ToDoubles(const EMesh& m) {
+  TriangleMesh out;
+  std::vector<std::uint32_t> index(m.number_of_vertices() + m.number_of_removed_vertices(), 0);
+  for (EMesh::Vertex_index v : m.vertices()) {
+    index[v] = static_cast<std::uint32_t>(out.vertices.size());
+    const EPoint& p = m.point(v);
+    out.vertices.emplace_back(CGAL::to_double(p.x()), CGAL::to_double(p.y()),
+                              CGAL::to_double(p.z()));
+  }
+  for (EMesh::Face_index f : m.faces()) {
+    std::array<std::uint32_t, 3> t;
+    int k = 0;
+    for (EMesh::Vertex_index v : CGAL::vertices_around_face(m.halfedge(f), m)) t[k++] = index[v];
+    out.triangles.push_back(t);
+  }
+  return out;
+}
+
+// The convex hull of `points` and of their projections from `center` to distance `reach`: the
+// shadow of what they span. nullopt when it has no volume (a face seen edge-on).
+std::optional<TriangleMesh> Shadow(const std::vector<Eigen::Vector3d>& points,
+                                   const Eigen::Vector3d& center, double reach) {
+  std::vector<Eigen::Vector3d> hull = points;
+  for (const Eigen::Vector3d& p : points) {
+    const Eigen::Vector3d d = p - center;
+    const double n = d.norm();
+    if (!(n > 0)) return std::nullopt;  // a vertex at the centre: no direction to cast it
+    hull.push_back(center + d * (reach / n));
+  }
+  if (internal::AllCoplanar(hull)) return std::nullopt;
+  return internal::ConvexHullMesh(hull);
+}
+
+}  // namespace
+
+absl::StatusOr<std::optional<Solid>> VisibleVolume(const Solid& range_space,
+                                                   const Eigen::Vector3d& center,
+                                                   const std::vector<const Solid*>& occluders,
+                                                   VisibilityStats* stats) {
+  VisibilityStats local;
+  VisibilityStats& s = stats != nullptr ? *stats : local;
+  // Far enough that every shadow reaches past the range space: the hull of the far points cuts
+  // below their distance between two of them (by the cosine of half the angle they make at the
+  // centre), so they go far beyond it: ten thousand times the range space's reach.
+  double reach = 0;
+  for (const auto& v : range_space.mesh().vertices) reach = std::max(reach, (v - center).norm());
+  reach = 1e4 * (reach + 1);
+  std::vector<TriangleMesh> shadows;
+  for (const Solid* o : occluders) {
+    if (!o->bounds().Intersects(range_space.bounds())) continue;
+    ++s.occluders_near;
+    const TriangleMesh& m = o->mesh();
+    if (o->convex()) {
+      if (auto shadow = Shadow(m.vertices, center, reach)) shadows.push_back(*std::move(shadow));
+      continue;
+    }
+    for (const auto& t : m.triangles) {
+      const Eigen::Vector3d& a = m.vertices[t[0]];
+      const Eigen::Vector3d& b = m.vertices[t[1]];
+      const Eigen::Vector3d& c = m.vertices[t[2]];
+      // Faces turned away from the centre (or edge-on) hide nothing a front face does not.
+      if ((b - a).cross(c - a).dot(a - center) >= 0) continue;
+      if (auto shadow = Shadow({a, b, c}, center, reach)) shadows.push_back(*std::move(shadow));
+    }
+  }
+  if (shadows.empty()) return std::optional<Solid>(range_space);
+  try {
+    EMesh visible = ToExact(range_space.mesh());
+    for (const TriangleMesh& shadow : shadows) {
+      if (visible.is_empty()) break;
+      EMesh cut = ToExact(shadow);
+      EMesh result;
+      if (!PMP::corefine_and_compute_difference(visible, cut, result)) {
+        return absl::InvalidArgumentError(
+            "the visible volume is not 2-manifold: it pinches to an edge or a vertex between "
+            "two shadows");
+      }
+      visible = std::move(result);
+      ++s.shadows;
+    }
+    if (visible.number_of_faces() == 0) return std::optional<Solid>();
+    // Where shadows meet, the corefinement leaves triangles a rounding error thin, which the
+    // rounding would fold: removed while exact.
+    internal::RemoveSlivers<EK>(visible, 1e-9 * (reach + 1));
+    auto solid = SolidFromMesh(ToDoubles(visible));
+    if (!solid.ok()) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("the visible volume, rounded, is not a valid solid: ",
+                       solid.status().message()));
+    }
+    return std::optional<Solid>(*std::move(solid));
+  } catch (const std::exception& e) {
+    return absl::InternalError(absl::StrCat("visible volume: CGAL failed: ", e.what()));
+  }
+}
+
+}  // namespace qstrr::geometry
