@@ -125,6 +125,16 @@ absl::Status Ontology::Resolve() {
       !s.ok()) {
     return s;
   }
+  // Opaque: a root is not, unless it says so.
+  for (Concept& c : concepts) {
+    if (c.parents.empty() && !c.opaque) c.opaque = false;
+  }
+  if (auto s = Inherit(concepts, concept_hierarchy, concept_index, &Concept::opaque, "concept",
+                       "opaque", "opaque",
+                       +[](bool b) { return absl::string_view(b ? "true" : "false"); });
+      !s.ok()) {
+    return s;
+  }
   if (auto s = BuildHierarchy(relations, "relation type", relation_hierarchy, relation_index);
       !s.ok()) {
     return s;

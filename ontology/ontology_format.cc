@@ -119,6 +119,11 @@ absl::Status ParseDefinition(const std::vector<Token>& tokens, const SourceLocat
         auto type = ParseQualitativeType(t.value);
         if (!type.ok()) return bad_value(t, type.status());
         c.qualitative_type = *type;
+      } else if (t.key == "opaque") {
+        if (t.value != "true" && t.value != "false") {
+          return bad_value(t, absl::InvalidArgumentError("expected true or false"));
+        }
+        c.opaque = t.value == "true";
       } else if (t.key == "doc") {
         c.doc = t.value;
       } else {
@@ -229,6 +234,7 @@ std::string FormatConcept(const Concept& c) {
   if (c.qualitative_type) {
     absl::StrAppend(&line, " type=", QualitativeTypeName(*c.qualitative_type));
   }
+  if (c.opaque) absl::StrAppend(&line, " opaque=", *c.opaque ? "true" : "false");
   if (!c.doc.empty()) absl::StrAppend(&line, " doc=", QuoteDoc(c.doc));
   return line;
 }

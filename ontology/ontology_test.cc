@@ -235,6 +235,36 @@ TEST(OntologyTest, InheritedTypeResolution) {
   EXPECT_EQ(ontology->FindConcept("Unknown"), nullptr);
 }
 
+// Opaque (whether an entity blocks lines of sight): inherited like the type, false at a root
+// that does not say; parents that disagree need the concept to say; the format round-trips it.
+TEST(OntologyTest, OpaqueIsInherited) {
+  const std::string text =
+      "concept Thing type=real_physical_object\n"
+      "concept Element is_a=Thing opaque=true\n"
+      "concept Wall is_a=Element\n"
+      "concept Window is_a=Element opaque=false\n"
+      "concept Chair is_a=Thing\n";
+  auto ontology = BuildText(text);
+  ASSERT_TRUE(ontology.ok()) << ontology.status();
+  for (auto [name, opaque] : {std::pair{"Thing", false}, std::pair{"Element", true},
+                              std::pair{"Wall", true}, std::pair{"Window", false},
+                              std::pair{"Chair", false}}) {
+    EXPECT_EQ(ontology->FindConcept(name)->opaque, opaque) << name;
+  }
+  EXPECT_EQ(ontology->definitions().concepts[2].opaque, std::nullopt);  // as declared
+  EXPECT_EQ(FormatConcept(ontology->definitions().concepts[1]),
+            "concept Element is_a=Thing opaque=true");
+  auto mixed = BuildText(text + "concept GlassDoor is_a=Wall,Window\n");
+  ASSERT_FALSE(mixed.ok());
+  EXPECT_THAT(std::string(mixed.status().message()),
+              ::testing::HasSubstr("concept 'GlassDoor' inherits opaque true from 'Wall' and "
+                                   "false from 'Window'; set opaque= explicitly"));
+  EXPECT_TRUE(BuildText(text + "concept GlassDoor is_a=Wall,Window opaque=false\n").ok());
+  auto bad = ParseOntologyText("concept Thing type=real_physical_object opaque=yes\n", "t.qont");
+  ASSERT_FALSE(bad.ok());
+  EXPECT_THAT(std::string(bad.status().message()), ::testing::HasSubstr("expected true or false"));
+}
+
 TEST(OntologyTest, InheritedFamilyResolution) {
   auto ontology = BuildText(
       "relation C family=topological\n"

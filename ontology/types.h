@@ -43,6 +43,9 @@ struct Concept {
   std::vector<std::string> parents;
   // Unset: inherited from the parents (the ontology resolves it; a root must set it).
   std::optional<QualitativeType> qualitative_type;
+  // Whether its entities block lines of sight (walls, slabs, pillars, closed doors, shelves:
+  // what a camera does not see through). Unset: inherited from the parents, false for a root.
+  std::optional<bool> opaque;
   std::string doc;
   SourceLocation location;
 };

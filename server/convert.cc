@@ -362,6 +362,7 @@ absl::StatusOr<Concept> FromProto(const v1::Concept& c) {
     }
     out.qualitative_type = static_cast<QualitativeType>(c.qualitative_type() - 1);
   }
+  if (c.has_opaque()) out.opaque = c.opaque();
   out.doc = c.doc();
   return out;
 }
@@ -373,6 +374,7 @@ void ToProto(const Concept& c, v1::Concept* out) {
     out->set_qualitative_type(
         static_cast<v1::QualitativeType>(static_cast<int>(*c.qualitative_type) + 1));
   }
+  if (c.opaque) out->set_opaque(*c.opaque);
   out->set_doc(c.doc);
 }
 

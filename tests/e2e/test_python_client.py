@@ -61,6 +61,9 @@ def test_ontology_reads(kb):
     assert chair.qualitative_type == "REAL_PHYSICAL_OBJECT"
     # Inherited, not declared.
     assert kb.concept("CameraRangeSpace").qualitative_type == "RANGE_SPACE"
+    # What blocks cameras' lines of sight: walls and doors, not windows, chairs or rooms.
+    assert [kb.concept(c).opaque for c in ("Wall", "Door", "Pillar", "Shelf")] == [True] * 4
+    assert [kb.concept(c).opaque for c in ("Window", "Chair", "Room")] == [False] * 3
     assert o.concept("Room").qualitative_type == "EMPTY_SPACE"
 
     assert kb.is_a("Chair", "PhysicalObject")
@@ -668,3 +671,16 @@ def test_example_design_tool_runs(qstrrd):
     with qstrr.Client(qstrrd.address) as kb:
         assert kb.get_entity("ex-cam-view").qualitative_type == "RANGE_SPACE"
         assert len(list(kb.poses("ex-robot"))) == 61
+
+
+def test_an_opaque_concept_added_over_the_api_persists(qstrrd):
+    """A partition screen (furniture, which is not opaque) that cameras do not see through."""
+    with qstrr.Client(qstrrd.address) as kb:
+        kb.add_concept("PartitionScreen", "Furniture", opaque=True)
+        kb.add_concept("GlassScreen", "PartitionScreen", opaque=False)
+        kb.add_concept("FoldingScreen", "PartitionScreen")
+    qstrrd.restart()
+    with qstrr.Client(qstrrd.address) as kb:
+        assert [kb.concept(c).opaque for c in ("PartitionScreen", "GlassScreen",
+                                                "FoldingScreen", "Furniture")] == [
+            True, False, True, False]

@@ -194,13 +194,16 @@ class Client(ReasoningMixin, EventsMixin, MotionMixin, IngestMixin):
         r = self._call(self.ontology_stub.ExtendOntology, request, "ExtendOntology")
         return types.OntologyChange(r.version, _time.field_time(r, "record_time"), r)
 
-    def add_concept(self, name, parents=(), qualitative_type=None, doc=""):
+    def add_concept(self, name, parents=(), qualitative_type=None, doc="", opaque=None):
         """Adds a concept under ``parents`` (a name or names); ``qualitative_type`` ("RANGE_SPACE",
-        ...) is inherited when None. Returns the new ontology version and its record time."""
+        ...) and ``opaque`` (whether its entities block lines of sight) are inherited when None.
+        Returns the new ontology version and its record time."""
         c = ontology_pb2.Concept(
             name=name, parents=_parents(parents), doc=doc,
             qualitative_type=types._enum_value(ontology_pb2.QualitativeType, qualitative_type,
                                                "qualitative_type"))
+        if opaque is not None:
+            c.opaque = bool(opaque)
         return self._extend(ontology_pb2.ExtendOntologyRequest(concept_def=c))
 
     def add_relation_type(self, name, parents=(), family=None, transitive=False, symmetric=False,

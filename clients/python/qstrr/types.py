@@ -57,11 +57,14 @@ class Concept:
     qualitative_type: Optional[str] = None
     doc: str = ""
     proto: Any = _proto_field()
+    # Whether its entities block lines of sight (cameras do not see through them).
+    opaque: Optional[bool] = None
 
     @classmethod
     def from_proto(cls, m):
         return cls(m.name, tuple(m.parents),
-                   _enum_name(ontology_pb2.QualitativeType, m.qualitative_type), m.doc, m)
+                   _enum_name(ontology_pb2.QualitativeType, m.qualitative_type), m.doc, m,
+                   m.opaque if m.HasField("opaque") else None)
 
 
 @dataclass(frozen=True)
