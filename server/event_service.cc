@@ -123,7 +123,7 @@ grpc::Status EventService::GetCoverage(grpc::ServerContext*, const v1::GetCovera
           absl::StrCat("level: unknown DORI level ", static_cast<int>(r->level()))));
   }
   auto report = coverage_.Evaluate(r->subject_id(), ids, window->begin, *window->end, *read,
-                                   r->area_id(), level);
+                                   r->area_id(), level, r->occlusion());
   if (!report.ok()) return ToGrpcStatus(report.status());
   for (const auto& span : report->in_area) server::ToProto(span, out->add_in_area());
   for (const auto& [id, spans] : report->visible) {

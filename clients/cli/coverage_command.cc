@@ -22,6 +22,7 @@ int RunCoverage(Context& ctx, const ParsedArgs& args) {
   if (auto t = r.Time("--as-of")) *req.mutable_read()->mutable_as_of() = *t;
   for (const std::string& id : r.List("--range-spaces")) req.add_range_space_ids(id);
   req.set_area_id(r.String("--area"));
+  req.set_occlusion(r.Has("--occlusion"));
   if (r.Has("--level")) {
     const std::string level = r.String("--level");
     if (level == "detection") {
@@ -60,6 +61,8 @@ std::vector<CommandSpec> CoverageCommands() {
         {"--range-spaces", "A,B,...", "the range spaces (default: every RangeSpace entity)"},
         {"--area", "ID", "the area the cameras watch (the garage, a storey): blind only while "
                          "SUBJECT is in it (default: the whole window)"},
+        {"--occlusion", "", "each camera sees only what its optical centre reaches past the "
+                            "opaque entities (walls, pillars, doors): not through a wall"},
         {"--level", "L", "a DORI level: detection (25 px/m), observation (62), recognition "
                          "(125), identification (250): each camera's zone at that level "
                          "(default: the whole range spaces)"},

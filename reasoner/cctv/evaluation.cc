@@ -10,6 +10,8 @@
 #include "absl/strings/str_cat.h"
 #include "ontology/validate.h"
 #include "reasoner/cctv/coverage.h"
+#include "geometry/shapes.h"
+#include "geometry/visibility.h"
 #include "reasoner/cctv/dori.h"
 #include "reasoner/shape_solid.h"
 
@@ -22,6 +24,7 @@ struct Moving {
   std::string id;
   geometry::Solid solid;
   KnowledgeBase::Motion motion;
+  std::optional<Eigen::Vector3d> apex;  // a camera's optical centre, in the entity's frame
 };
 
 // With `level`, a camera's range space as its zone at that DORI level: nullopt when the
@@ -48,6 +51,11 @@ absl::StatusOr<std::optional<Moving>> LoadMoving(KnowledgeBase* kb, const std::s
     if (!*zone) return std::optional<Moving>();
     shape = **zone;
   }
+  std::optional<Eigen::Vector3d> apex;
+  if (const auto* camera = std::get_if<ontology::FrustumShape>(&shape)) {
+    apex = Eigen::Vector3d(camera->apex.position.x, camera->apex.position.y,
+                           camera->apex.position.z);
+  }
   auto solid = ToSolid(shape);
   if (!solid.ok()) return ontology::WithField(field, solid.status());
   if (!*solid) {
@@ -56,7 +64,48 @@ absl::StatusOr<std::optional<Moving>> LoadMoving(KnowledgeBase* kb, const std::s
   }
   auto motion = kb->MotionOf(id, begin, end, read);
   if (!motion.ok()) return ontology::WithField(field, motion.status());
-  return std::optional<Moving>(Moving{id, **std::move(solid), *std::move(motion)});
+  return std::optional<Moving>(Moving{id, **std::move(solid), *std::move(motion), apex});
+}
+
+// The solids of the opaque entities (ontology::Concept::opaque) of `building` at valid time t,
+// where they are then (a door as its hinge has turned it): what blocks the cameras' view.
+absl::StatusOr<std::vector<geometry::Solid>> Occluders(KnowledgeBase* kb,
+                                                       const std::string& building,
+                                                       ontology::TimeNs t,
+                                                       ontology::ReadOptions read) {
+  auto onto = kb->GetOntology(read);
+  if (!onto.ok()) return onto.status();
+  std::vector<geometry::Solid> out;
+  ontology::EntityQuery q;
+  q.valid_time = t;
+  q.read = read;
+  q.building = building;
+  q.limit = 1000;
+  while (true) {
+    auto page = kb->ListEntities(q);
+    if (!page.ok()) return page.status();
+    for (const ontology::EntityVersion& v : page->entities) {
+      const ontology::Concept* c = onto->FindConcept(v.entity.concept_name);
+      if (c == nullptr || !c->opaque.value_or(false)) continue;
+      auto solid = ToSolid(v.entity.shape);
+      if (!solid.ok() || !*solid) continue;  // nothing to block with (checked when stored)
+      auto motion = kb->MotionOf(v.entity.id, t, t, read);
+      if (!motion.ok()) return motion.status();
+      const geometry::Pose pose = motion->trajectory().At(t);
+      if (pose.translation.isZero(0) && pose.rotation.isApprox(Eigen::Quaterniond::Identity(), 0)) {
+        out.push_back(**std::move(solid));
+        continue;
+      }
+      geometry::TriangleMesh moved = (*solid)->mesh();
+      for (auto& p : moved.vertices) p = pose * p;
+      auto placed = geometry::SolidFromMesh(std::move(moved));
+      if (!placed.ok()) return placed.status();
+      out.push_back(*std::move(placed));
+    }
+    if (page->next_after_id.empty()) break;
+    q.after_id = page->next_after_id;
+  }
+  return out;
 }
 
 absl::StatusOr<Moving> LoadMoving(KnowledgeBase* kb, const std::string& field,
@@ -72,7 +121,7 @@ absl::StatusOr<Moving> LoadMoving(KnowledgeBase* kb, const std::string& field,
 absl::StatusOr<CoverageReport> CoverageEvaluator::Evaluate(
     const std::string& subject, const std::vector<std::string>& range_spaces,
     ontology::TimeNs begin, ontology::TimeNs end, ontology::ReadOptions read,
-    const std::string& area, std::optional<DoriLevel> level) {
+    const std::string& area, std::optional<DoriLevel> level, bool occlusion) {
   if (end <= begin) {
     return absl::InvalidArgumentError("window: empty (its end is not after its begin)");
   }
@@ -183,6 +232,38 @@ absl::StatusOr<CoverageReport> CoverageEvaluator::Evaluate(
       } else {
         nowhere.push_back(id);
       }
+    }
+    if (occlusion) {
+      // Each camera's view less what the opaque entities hide from its optical centre (as they
+      // are at the stretch's end; a camera at rest only).
+      auto occluders = Occluders(kb_, st.scope, st.end - 1, read);
+      if (!occluders.ok()) return occluders.status();
+      std::vector<const geometry::Solid*> blocking;
+      for (const geometry::Solid& o : *occluders) blocking.push_back(&o);
+      std::vector<Moving> occluded;
+      for (Moving& m : spaces) {
+        const geometry::Pose rest = m.motion.trajectory().At(st.begin);
+        if (!m.apex || m.motion.trajectory().moving() || !rest.translation.isZero(0) ||
+            !rest.rotation.isApprox(Eigen::Quaterniond::Identity(), 0)) {
+          return absl::InvalidArgumentError(absl::StrCat(
+              "range space '", m.id, "': ",
+              m.apex ? "a camera that moves (or is attached) is not occluded yet"
+                     : "not a camera's frustum: its view cannot be occluded"));
+        }
+        auto visible = geometry::VisibleVolume(m.solid, *m.apex, blocking);
+        if (!visible.ok()) {
+          return absl::Status(visible.status().code(),
+                              absl::StrCat("range space '", m.id, "': ",
+                                           visible.status().message()));
+        }
+        if (!*visible) {
+          nowhere.push_back(m.id);  // it sees nothing
+          continue;
+        }
+        m.solid = **std::move(visible);
+        occluded.push_back(std::move(m));
+      }
+      spaces = std::move(occluded);
     }
     std::vector<MovingSolid> views;
     for (const Moving& m : spaces) views.push_back({m.id, &m.solid, &m.motion.trajectory()});

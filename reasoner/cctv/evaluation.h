@@ -40,8 +40,11 @@ class CoverageEvaluator {
   // a storey), blind spots only while the subject is in it; INVALID_ARGUMENT for an area of a
   // building the subject is not in during the window. With `level`, each range space is the
   // camera's zone at that DORI level (dori.h; a camera that reaches it nowhere sees nothing);
-  // INVALID_ARGUMENT for one that is not a frustum with its sensor's resolution. NOT_FOUND for
-  // an unknown id,
+  // INVALID_ARGUMENT for one that is not a frustum with its sensor's resolution. With
+  // `occlusion`, each camera's view is what its optical centre sees past the opaque entities of
+  // its building (their concepts' `opaque`; where they are at the end of each stretch:
+  // geometry::VisibleVolume); INVALID_ARGUMENT for a range space that is not a camera's frustum
+  // or that moves. NOT_FOUND for an unknown id,
   // INVALID_ARGUMENT for an empty window or an entity without a shape, or a subject that has no
   // pose in the window.
   absl::StatusOr<CoverageReport> Evaluate(const std::string& subject,
@@ -49,7 +52,8 @@ class CoverageEvaluator {
                                           ontology::TimeNs begin, ontology::TimeNs end,
                                           ontology::ReadOptions read,
                                           const std::string& area = {},
-                                          std::optional<DoriLevel> level = std::nullopt);
+                                          std::optional<DoriLevel> level = std::nullopt,
+                                          bool occlusion = false);
 
  private:
   KnowledgeBase* const kb_;

@@ -160,3 +160,45 @@ def test_dori_levels_cut_each_camera_at_its_pixel_density(kb, qstrrd, qstrr_bin)
         kb.create_entity("CameraRangeSpace", id="bad-cam", valid_time=earlier,
                          shape=qstrr.frustum(1, 1, 0.5, 30, pixels=(1000, 0)))
     assert e.value.code == grpc.StatusCode.INVALID_ARGUMENT and "give both" in e.value.message
+
+
+def test_occlusion_no_camera_sees_through_a_wall(kb, qstrrd, qstrr_bin):
+    """A camera in an office looks at its wall (x = 5); a person walks along the corridor behind
+    it (x = 7). Unoccluded, the camera 'sees' the person through the wall; with occlusion, only
+    through the doorway, while the person crosses the part of the corridor it frames."""
+    from test_cli import Cli
+
+    earlier = T0 - datetime.timedelta(days=1)
+    kb.create_entity("CameraRangeSpace", id="office-cam", valid_time=earlier,
+                     shape=qstrr.frustum(math.pi / 2, math.pi / 3, 0.3, 10, apex=(2, 2, 1.5)))
+    for name, lo, hi in (("wall-south", (5, -20, 0), (5.2, 1.5, 10)),
+                         ("wall-north", (5, 2.5, 0), (5.2, 20, 10)),
+                         ("lintel", (5, 1.5, 2.2), (5.2, 2.5, 10))):
+        kb.create_entity("Wall", id=name, shape=qstrr.box(lo, hi), valid_time=earlier)
+    kb.create_entity("Person", id="visitor", shape=qstrr.box((-0.25, -0.25, 0), (0.25, 0.25, 1.8)),
+                     valid_time=earlier)
+    kb.append_poses([qstrr.PoseSample("visitor", at(s), (7, -6 + s, 0)) for s in range(17)])
+    end = at(16)
+    through = kb.coverage("visitor", T0, end)
+    ((b, e),) = through.visible["office-cam"]
+    b, e = seconds(b), seconds(e)
+    assert e - b > 8  # the whole frustum, through the wall
+    occluded = kb.coverage("visitor", T0, end, occlusion=True)
+    ((ob, oe),) = occluded.visible["office-cam"]
+    ob, oe = seconds(ob), seconds(oe)
+    # Through the 1 m doorway (y 1.5 to 2.5 at x = 5.2, the camera at y = 2): at x = 7 the view
+    # is about 1.5 m wide around y = 2, and the person 0.5 m wide: seen for about 2 s around
+    # t = 8 s (y = 2), a part of the unoccluded span.
+    assert b <= ob and oe <= e
+    assert 1 < oe - ob < 3 and ob < 8 < oe, (ob, oe)
+    out = Cli(qstrr_bin, qstrrd.address).out(
+        "coverage", "visitor", "--from", "2026-12-12T02:00:00Z", "--to", "2026-12-12T02:00:16Z",
+        "--occlusion")
+    spans = [line.split() for line in out.splitlines()
+             if line.startswith("office-cam ") and ".." in line]
+    assert len(spans) == 1 and abs(float(spans[0][1]) - ob) < 1e-3, out
+    # The doorway closed: the camera sees no one in the corridor.
+    kb.create_entity("Door", id="door", shape=qstrr.box((5, 1.5, 0), (5.2, 2.5, 2.2)),
+                     valid_time=earlier)
+    closed = kb.coverage("visitor", T0, end, occlusion=True)
+    assert closed.visible["office-cam"] == [] and len(closed.blind) == 1

@@ -96,16 +96,18 @@ class EventsMixin:
             call.cancel()
 
     def coverage(self, subject, begin, end, range_spaces=(), as_of=None, area=None,
-                 level=None):
+                 level=None, occlusion=False):
         """When ``subject`` is seen by the range spaces (default: every RangeSpace entity of its
         building) over [begin, end), and its blind spots: a Coverage of qstrr.Time pairs. With
         ``area`` (an entity: the garage, a storey), blind spots only while the subject is in it:
         a car outside the garage is not a blind spot. ``level`` ("detection", "observation",
         "recognition", "identification"): each camera's DORI zone at that level (its frustum
         cut where the pixel density falls below 25, 62, 125, 250 px/m), for frustums with their
-        sensor's resolution."""
+        sensor's resolution. ``occlusion``: each camera sees only what its optical centre
+        reaches past the opaque entities of its building (walls, pillars, doors), not through
+        them."""
         req = event_pb2.GetCoverageRequest(subject_id=subject, range_space_ids=list(range_spaces),
-                                           area_id=area or "")
+                                           area_id=area or "", occlusion=occlusion)
         if level is not None:
             req.level = event_pb2.DoriLevel.Value("DORI_" + level.upper())
         _time.set_time(req.window, "begin", begin)
