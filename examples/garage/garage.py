@@ -127,8 +127,10 @@ def main():
                 continue  # another run's garage on the same server: not this evaluation's
             t = (e.time - START).total_seconds()
             print(f"  {t:6.2f} s  {e.type:<14} {e.subject[len(p) + 1:]} -> {e.object[len(p) + 1:]}")
-        # Blind spots only while the car is in the garage (not on the ramp before it).
-        coverage = kb.coverage(car.id, START, end, range_spaces=views, area=f"{p}-garage")
+        # Blind spots only while the car is in the garage (not on the ramp before it); each
+        # camera sees past the pillars only (occlusion: on this lane none hides the car).
+        coverage = kb.coverage(car.id, START, end, range_spaces=views, area=f"{p}-garage",
+                               occlusion=True)
         named = qstrr.Coverage({k[len(p) + 1:]: v for k, v in coverage.visible.items()},
                                coverage.blind)
         print(f"\ncoverage of the car by the cameras, 0 to {seconds + 1:.1f} s:")
