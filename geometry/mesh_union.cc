@@ -22,6 +22,7 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "geometry/internal/cgal_ops.h"
+#include "geometry/internal/exact_mesh.h"
 #include "geometry/internal/slivers.h"
 
 namespace qstrr::geometry::internal {
@@ -30,9 +31,6 @@ namespace {
 using IK = CGAL::Exact_predicates_inexact_constructions_kernel;
 using IPoint = IK::Point_3;
 using IMesh = CGAL::Surface_mesh<IPoint>;
-using EK = CGAL::Exact_predicates_exact_constructions_kernel;
-using EPoint = EK::Point_3;
-using EMesh = CGAL::Surface_mesh<EPoint>;
 namespace PMP = CGAL::Polygon_mesh_processing;
 
 // The faces `faces` of `mesh` as a mesh of their own.
@@ -60,47 +58,13 @@ void Append(const TriangleMesh& part, TriangleMesh* out) {
   for (const auto& t : part.triangles) out->triangles.push_back({t[0] + n, t[1] + n, t[2] + n});
 }
 
-// The double nearest `x`, near enough: the midpoint of its interval, which for the points of a
-// union is a few ulps wide; from the exact value (which costs rational arithmetic) only when the
-// interval is wider than that.
-double Rounded(const EK::FT& x) {
-  const std::pair<double, double> i = CGAL::to_interval(x);
-  if (i.first == i.second) return i.first;  // an input coordinate, or exactly a double
-  if (i.second - i.first <= 1e-13 * std::max(1.0, std::abs(i.first))) return CGAL::to_double(x);
-  return CGAL::to_double(CGAL::exact(x));
-}
-
-TriangleMesh ToDoubles(const EMesh& m) {
-  TriangleMesh out;
-  std::vector<std::uint32_t> index(m.number_of_vertices() + m.number_of_removed_vertices(), 0);
-  for (EMesh::Vertex_index v : m.vertices()) {
-    index[v] = static_cast<std::uint32_t>(out.vertices.size());
-    const EPoint& p = m.point(v);
-    out.vertices.emplace_back(Rounded(p.x()), Rounded(p.y()), Rounded(p.z()));
-  }
-  for (EMesh::Face_index f : m.faces()) {
-    std::array<std::uint32_t, 3> t;
-    int k = 0;
-    for (EMesh::Vertex_index v : CGAL::vertices_around_face(m.halfedge(f), m)) t[k++] = index[v];
-    out.triangles.push_back(t);
-  }
-  return out;
-}
-
-std::vector<std::array<std::size_t, 3>> Triangles(const TriangleMesh& m) {
-  std::vector<std::array<std::size_t, 3>> out;
-  out.reserve(m.triangles.size());
-  for (const auto& t : m.triangles) out.push_back({t[0], t[1], t[2]});
-  return out;
-}
-
 // `m` as an exact mesh with outward normals, or why it does not bound a volume (`what` names it).
 // The tests run on the doubles with exact predicates (Epick): the same answers as on exact points,
 // for a fraction of the cost. The test for self-intersections, which costs most, is left out
 // where `self_intersection_tested` says the caller has it done otherwise.
 absl::StatusOr<EMesh> ToBoundingMesh(const TriangleMesh& m, const std::string& what,
                                      bool self_intersection_tested = false) {
-  std::vector<std::array<std::size_t, 3>> triangles = Triangles(m);
+  std::vector<std::array<std::size_t, 3>> triangles = SoupTriangles(m);
   if (!PMP::is_polygon_soup_a_polygon_mesh(triangles)) {
     return absl::InvalidArgumentError(
         absl::StrCat(what, " is not 2-manifold (it touches itself at a vertex)"));
@@ -117,12 +81,7 @@ absl::StatusOr<EMesh> ToBoundingMesh(const TriangleMesh& m, const std::string& w
   if (!PMP::is_outward_oriented(checked)) {
     for (auto& t : triangles) std::swap(t[1], t[2]);
   }
-  std::vector<EPoint> exact;
-  exact.reserve(m.vertices.size());
-  for (const auto& v : m.vertices) exact.emplace_back(v.x(), v.y(), v.z());
-  EMesh out;
-  PMP::polygon_soup_to_polygon_mesh(exact, triangles, out);
-  return out;
+  return ToExactMesh(m, triangles);
 }
 
 // The union of bodies `members` (indices into `bodies`), one body after another. Each union is

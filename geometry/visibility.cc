@@ -17,45 +17,19 @@
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
 #include "geometry/internal/cgal_ops.h"
+#include "geometry/internal/exact_mesh.h"
 #include "geometry/internal/slivers.h"
 #include "geometry/shapes.h"
 
 namespace qstrr::geometry {
 namespace {
 
-using EK = CGAL::Exact_predicates_exact_constructions_kernel;
-using EPoint = EK::Point_3;
-using EMesh = CGAL::Surface_mesh<EPoint>;
+using internal::EK;
+using internal::EMesh;
 namespace PMP = CGAL::Polygon_mesh_processing;
 
 EMesh ToExact(const TriangleMesh& m) {
-  std::vector<EPoint> points;
-  points.reserve(m.vertices.size());
-  for (const auto& v : m.vertices) points.emplace_back(v.x(), v.y(), v.z());
-  std::vector<std::array<std::size_t, 3>> triangles;
-  triangles.reserve(m.triangles.size());
-  for (const auto& t : m.triangles) triangles.push_back({t[0], t[1], t[2]});
-  EMesh out;
-  PMP::polygon_soup_to_polygon_mesh(points, triangles, out);
-  return out;
-}
-
-TriangleMesh ToDoubles(const EMesh& m) {
-  TriangleMesh out;
-  std::vector<std::uint32_t> index(m.number_of_vertices() + m.number_of_removed_vertices(), 0);
-  for (EMesh::Vertex_index v : m.vertices()) {
-    index[v] = static_cast<std::uint32_t>(out.vertices.size());
-    const EPoint& p = m.point(v);
-    out.vertices.emplace_back(CGAL::to_double(p.x()), CGAL::to_double(p.y()),
-                              CGAL::to_double(p.z()));
-  }
-  for (EMesh::Face_index f : m.faces()) {
-    std::array<std::uint32_t, 3> t;
-    int k = 0;
-    for (EMesh::Vertex_index v : CGAL::vertices_around_face(m.halfedge(f), m)) t[k++] = index[v];
-    out.triangles.push_back(t);
-  }
-  return out;
+  return internal::ToExactMesh(m, internal::SoupTriangles(m));
 }
 
 // The convex hull of `points` and of their projections from `center` to distance `reach`: the
@@ -124,7 +98,7 @@ absl::StatusOr<std::optional<Solid>> VisibleVolume(const Solid& range_space,
     // Where shadows meet, the corefinement leaves triangles a rounding error thin, which the
     // rounding would fold: removed while exact.
     internal::RemoveSlivers<EK>(visible, 1e-9 * (reach + 1));
-    auto solid = SolidFromMesh(ToDoubles(visible));
+    auto solid = SolidFromMesh(internal::ToDoubles(visible));
     if (!solid.ok()) {
       return absl::InvalidArgumentError(
           absl::StrCat("the visible volume, rounded, is not a valid solid: ",
