@@ -33,7 +33,7 @@ add_library(qstrr_geometry STATIC
   visibility.cc)
 target_include_directories(qstrr_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 # GCC 12 warns inside CGAL's self-intersection code (a false positive in its headers).
-set_source_files_properties(mesh_cgal.cc mesh_union.cc relate_corefine.cc
+set_source_files_properties(mesh_cgal.cc mesh_union.cc relate_corefine.cc visibility.cc
                             PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 target_link_libraries(qstrr_geometry
   PUBLIC qstrr_geometry_core
