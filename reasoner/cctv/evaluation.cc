@@ -67,6 +67,11 @@ absl::StatusOr<std::optional<Moving>> LoadMoving(KnowledgeBase* kb, const std::s
   return std::optional<Moving>(Moving{id, **std::move(solid), *std::move(motion), apex});
 }
 
+// Exactly the identity: the entity is where its shape says.
+bool IsIdentity(const geometry::Pose& pose) {
+  return pose.translation.isZero(0) && pose.rotation.isApprox(Eigen::Quaterniond::Identity(), 0);
+}
+
 // The solids of the opaque entities (ontology::Concept::opaque) of `building` at valid time t,
 // where they are then (a door as its hinge has turned it): what blocks the cameras' view.
 absl::StatusOr<std::vector<geometry::Solid>> Occluders(KnowledgeBase* kb,
@@ -92,7 +97,7 @@ absl::StatusOr<std::vector<geometry::Solid>> Occluders(KnowledgeBase* kb,
       auto motion = kb->MotionOf(v.entity.id, t, t, read);
       if (!motion.ok()) return motion.status();
       const geometry::Pose pose = motion->trajectory().At(t);
-      if (pose.translation.isZero(0) && pose.rotation.isApprox(Eigen::Quaterniond::Identity(), 0)) {
+      if (IsIdentity(pose)) {
         out.push_back(**std::move(solid));
         continue;
       }
@@ -151,45 +156,31 @@ absl::StatusOr<CoverageReport> CoverageEvaluator::Evaluate(
     if (!v.ok()) return v.status();
     return kb_->ScopeOf(v->entity);
   };
-  // A range space named is of a building the subject is in during the window.
+  // The building of `id` when it is in none of the subject's during the window, said as "'id'
+  // is in building 'x', the subject 's' in building 'y'"; nullopt when it shares one (or is
+  // unknown: LoadMoving below says what is missing).
+  auto apart = [&](const std::string& id) -> std::optional<std::string> {
+    std::string other;
+    for (const Stretch& st : stretches) {
+      auto s = scope_at(id, st.end - 1);
+      if (!s.ok() || *s == st.scope) return std::nullopt;
+      other = *s;
+    }
+    return absl::StrCat("'", id, "' is in ", name(other), ", the subject '", subject, "' in ",
+                        name(stretches.back().scope),
+                        stretches.size() > 1 ? " (and others during the window)" : "");
+  };
   for (std::size_t i = 0; i < range_spaces.size(); ++i) {
-    bool shared = false;
-    std::string other;
-    for (const Stretch& st : stretches) {
-      auto s = scope_at(range_spaces[i], st.end - 1);
-      if (!s.ok()) {
-        shared = true;  // LoadMoving below says what is missing
-        break;
-      }
-      other = *s;
-      if (*s == st.scope) shared = true;
+    if (auto why = apart(range_spaces[i])) {
+      return absl::InvalidArgumentError(
+          absl::StrCat("range_space_ids[", i, "]: ", *why,
+                       ": only range spaces of one building see what is in it"));
     }
-    if (shared) continue;
-    return absl::InvalidArgumentError(absl::StrCat(
-        "range_space_ids[", i, "]: '", range_spaces[i], "' is in ", name(other), ", the subject '",
-        subject, "' in ", name(stretches.back().scope),
-        stretches.size() > 1 ? " (and others during the window)" : "",
-        ": only range spaces of one building see what is in it"));
   }
-  // The area watched, of a building the subject is in.
   if (!area.empty()) {
-    bool shared = false;
-    std::string other;
-    for (const Stretch& st : stretches) {
-      auto s = scope_at(area, st.end - 1);
-      if (!s.ok()) {
-        shared = true;  // LoadMoving below says what is missing
-        break;
-      }
-      other = *s;
-      if (*s == st.scope) shared = true;
-    }
-    if (!shared) {
+    if (auto why = apart(area)) {
       return absl::InvalidArgumentError(absl::StrCat(
-          "area_id: '", area, "' is in ", name(other), ", the subject '", subject, "' in ",
-          name(stretches.back().scope),
-          stretches.size() > 1 ? " (and others during the window)" : "",
-          ": the area watched is of the subject's building"));
+          "area_id: ", *why, ": the area watched is of the subject's building"));
     }
   }
   CoverageReport out;
@@ -242,9 +233,8 @@ absl::StatusOr<CoverageReport> CoverageEvaluator::Evaluate(
       for (const geometry::Solid& o : *occluders) blocking.push_back(&o);
       std::vector<Moving> occluded;
       for (Moving& m : spaces) {
-        const geometry::Pose rest = m.motion.trajectory().At(st.begin);
-        if (!m.apex || m.motion.trajectory().moving() || !rest.translation.isZero(0) ||
-            !rest.rotation.isApprox(Eigen::Quaterniond::Identity(), 0)) {
+        if (!m.apex || m.motion.trajectory().moving() ||
+            !IsIdentity(m.motion.trajectory().At(st.begin))) {
           return absl::InvalidArgumentError(absl::StrCat(
               "range space '", m.id, "': ",
               m.apex ? "a camera that moves (or is attached) is not occluded yet"
