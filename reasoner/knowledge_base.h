@@ -317,6 +317,11 @@ class KnowledgeBase {
       ontology::Entity entity, EntityFields fields, ontology::TimeNs valid_from,
       const ontology::EntityVersion& before, const std::string& checked_concept);
   void MonitorEntity(const ontology::EntityVersion& version);
+  // Follows the entity of `version` in the monitor with `solid`, at rest at `rest`, from when it
+  // begins to exist and in the buildings its versions name (its history, when it has more than
+  // one version: Monitor::SetScopes).
+  absl::Status AddToMonitor(const ontology::EntityVersion& version, geometry::Solid solid,
+                            geometry::Pose rest) ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
   // CreateEntity's checks, and its id when none is given.
   // INVALID_ARGUMENT when an entity names as its building one (in `entities` or in the store at
   // `valid_from`) that is not of the concept Building or a subconcept.

@@ -73,28 +73,7 @@ absl::Status KnowledgeBase::LoadMonitor(bool from_history) {
         if (!motion.ok()) return motion.status();
         rest = motion->trajectory().At(ontology::kTimeMax);
       }
-      // One with several versions: its beginning, and its buildings over time, from its history.
-      TimeNs begin = v.valid_from;
-      std::vector<std::pair<geometry::Instant, std::string>> scopes;
-      if (v.record.version > 1) {
-        auto history = store_->EntityHistory(v.entity.id, {});
-        if (!history.ok()) return history.status();
-        for (const ontology::EntityVersion& h : *history) {
-          if (!h.deleted) begin = std::min(begin, h.valid_from);
-        }
-        scopes = ScopesOverTime(*history);
-      }
-      if (auto s = monitor_->AddEntity(v.entity.id, v.entity.concept_name, **std::move(solid),
-                                       rest, begin, ScopeOf(v.entity));
-          !s.ok()) {
-        return s;
-      }
-      if (scopes.size() > 1) {
-        if (auto s = monitor_->SetScopes(v.entity.id, std::move(scopes), /*follow=*/false);
-            !s.ok()) {
-          return s.status();
-        }
-      }
+      if (auto s = AddToMonitor(v, **std::move(solid), rest); !s.ok()) return s;
       followed.push_back(v.entity.id);
     }
     if (page->next_after_id.empty()) break;

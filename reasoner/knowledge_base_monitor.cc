@@ -31,6 +31,29 @@ std::optional<TimeNs> KnowledgeBase::ExistsFrom(const std::string& id) const {
   return begin;
 }
 
+absl::Status KnowledgeBase::AddToMonitor(const ontology::EntityVersion& version,
+                                         geometry::Solid solid, geometry::Pose rest) {
+  // It exists from its earliest version on (the one given, for one just created), in the
+  // buildings its versions name: from its history when it has more than one.
+  TimeNs begin = version.valid_from;
+  std::vector<std::pair<geometry::Instant, std::string>> scopes;
+  if (version.record.version > 1) {
+    auto history = store_->EntityHistory(version.entity.id, {});
+    if (!history.ok()) return history.status();
+    for (const ontology::EntityVersion& h : *history) {
+      if (!h.deleted) begin = std::min(begin, h.valid_from);
+    }
+    scopes = ScopesOverTime(*history);
+  }
+  if (auto s = monitor_->AddEntity(version.entity.id, version.entity.concept_name,
+                                   std::move(solid), rest, begin, ScopeOf(version.entity));
+      !s.ok()) {
+    return s;
+  }
+  if (scopes.size() <= 1) return absl::OkStatus();
+  return monitor_->SetScopes(version.entity.id, std::move(scopes), /*follow=*/false).status();
+}
+
 std::vector<std::pair<geometry::Instant, std::string>> KnowledgeBase::ScopesOverTime(
     const std::vector<ontology::EntityVersion>& history,
     const ontology::EntityVersion* written) const {
@@ -153,22 +176,7 @@ void KnowledgeBase::ApplyEntity(PendingEntity& change) {
     (void)monitor_->UpdateSolid(version.entity.id, *std::move(change.solid));
     return;
   }
-  // It exists from its earliest version on (the one given, for one just created), in the
-  // buildings its versions name.
-  TimeNs begin = version.valid_from;
-  std::vector<std::pair<geometry::Instant, std::string>> scopes;
-  if (version.record.version > 1) {
-    if (auto history = store_->EntityHistory(version.entity.id, {}); history.ok()) {
-      for (const ontology::EntityVersion& h : *history) {
-        if (!h.deleted) begin = std::min(begin, h.valid_from);
-      }
-      scopes = ScopesOverTime(*history);
-    }
-  }
-  (void)monitor_->AddEntity(version.entity.id, version.entity.concept_name,
-                            *std::move(change.solid), geometry::Pose::Identity(), begin,
-                            ScopeOf(version.entity));
-  if (scopes.size() > 1) (void)monitor_->SetScopes(version.entity.id, std::move(scopes), false);
+  (void)AddToMonitor(version, *std::move(change.solid), geometry::Pose::Identity());
   // Given a shape after it was attached, or after what hangs on it was: attach them now (their
   // pairs begin at the next update, as a new entity's do).
   std::vector<AttachmentInfo> mine;
