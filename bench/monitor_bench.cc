@@ -22,9 +22,25 @@ namespace {
 
 constexpr Instant kSecond = 1'000'000'000;
 
+constexpr int kHz = 10;
+
+// Second `sec` of robot m's drive at 1 m/s along x, sampled at kHz: robots in rows 40 m apart,
+// every other one 2.1 m further along y (through the row of rooms).
+std::vector<std::pair<Instant, geometry::Pose>> RobotSecond(int m, int sec) {
+  std::vector<std::pair<Instant, geometry::Pose>> samples;
+  for (int k = 0; k < kHz; ++k) {
+    const int step = sec * kHz + k;
+    samples.push_back({step * kSecond / kHz,
+                       geometry::Pose{Eigen::Vector3d(2 + step * 0.1 + (m % 10) * 40,
+                                                      m / 10 * 40 + (m % 2 ? 2.6 : 0.5), 0),
+                                      Eigen::Quaterniond::Identity()}});
+  }
+  return samples;
+}
+
 void BM_MonitorUpdates(benchmark::State& state) {
   const int statics = static_cast<int>(state.range(0));
-  constexpr int kMoving = 100, kSeconds = 30, kHz = 10;
+  constexpr int kMoving = 100, kSeconds = 30;
   const ontology::Ontology ontology = DefaultOntologyForTests();
   int64_t events = 0;
   for (auto _ : state) {
@@ -50,14 +66,7 @@ void BM_MonitorUpdates(benchmark::State& state) {
     state.ResumeTiming();
     for (int sec = 0; sec < kSeconds; ++sec) {
       for (int m = 0; m < kMoving; ++m) {
-        std::vector<std::pair<Instant, geometry::Pose>> samples;
-        for (int k = 0; k < kHz; ++k) {
-          const int step = sec * kHz + k;
-          samples.push_back({step * kSecond / kHz,
-                             geometry::Pose{Eigen::Vector3d(2 + step * 0.1 + (m % 10) * 40,
-                                                            m / 10 * 40 + (m % 2 ? 2.6 : 0.5), 0),
-                                            Eigen::Quaterniond::Identity()}});
-        }
+        const auto samples = RobotSecond(m, sec);
         auto update = monitor.AppendSamples(absl::StrCat("robot-", m), samples);
         if (!update.ok()) std::abort();
         events += update->events.size();
@@ -80,7 +89,7 @@ BENCHMARK(BM_MonitorUpdates)->Arg(0)->Arg(10000)->Unit(benchmark::kMillisecond)-
 void BM_BuildingChanges(benchmark::State& state) {
   const int statics = static_cast<int>(state.range(0));
   const int mode = static_cast<int>(state.range(1));
-  constexpr int kMoving = 100, kSeconds = 30, kHz = 10;
+  constexpr int kMoving = 100, kSeconds = 30;
   const ontology::Ontology ontology = DefaultOntologyForTests();
   const std::vector<std::pair<Instant, std::string>> there = {{0, "a"}, {10 * kSecond, "b"}};
   const std::vector<std::pair<Instant, std::string>> back = {
@@ -121,14 +130,7 @@ void BM_BuildingChanges(benchmark::State& state) {
           if (!set.ok()) std::abort();
           events += set->events.size();
         }
-        std::vector<std::pair<Instant, geometry::Pose>> samples;
-        for (int k = 0; k < kHz; ++k) {
-          const int step = sec * kHz + k;
-          samples.push_back({step * kSecond / kHz,
-                             geometry::Pose{Eigen::Vector3d(2 + step * 0.1 + (m % 10) * 40,
-                                                            m / 10 * 40 + (m % 2 ? 2.6 : 0.5), 0),
-                                            Eigen::Quaterniond::Identity()}});
-        }
+        const auto samples = RobotSecond(m, sec);
         auto update = monitor.AppendSamples(id, samples);
         if (!update.ok()) std::abort();
         events += update->events.size();
