@@ -20,6 +20,7 @@ add_library(qstrr_geometry STATIC
   mesh_repair.cc
   mesh_union.cc
   pinched_prism.cc
+  plan_regions.cc
   plane_detection.cc
   quickhull.cc
   relate.cc
@@ -28,12 +29,13 @@ add_library(qstrr_geometry STATIC
   relate_exact.cc
   relate_footprint.cc
   relate_tolerance.cc
+  section.cc
   shapes.cc
   solid.cc
   visibility.cc)
 target_include_directories(qstrr_geometry PUBLIC ${PROJECT_SOURCE_DIR})
 # GCC 12 warns inside CGAL's self-intersection code (a false positive in its headers).
-set_source_files_properties(mesh_cgal.cc mesh_union.cc relate_corefine.cc visibility.cc
+set_source_files_properties(mesh_cgal.cc mesh_union.cc plan_regions.cc relate_corefine.cc visibility.cc
                             PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
 target_link_libraries(qstrr_geometry
   PUBLIC qstrr_geometry_core
@@ -44,3 +46,5 @@ qstrr_add_test(NAME geometry_shapes_test SOURCES shapes_test.cc quickhull_test.c
 qstrr_add_test(NAME geometry_mesh_repair_test SOURCES mesh_repair_test.cc LIBS qstrr_geometry)
 qstrr_add_test(NAME geometry_relate_test SOURCES relate_test.cc LIBS qstrr_geometry)
 qstrr_add_test(NAME geometry_visibility_test SOURCES visibility_test.cc LIBS qstrr_geometry)
+qstrr_add_test(NAME geometry_section_test SOURCES section_test.cc plan_regions_test.cc
+               LIBS qstrr_geometry)

@@ -1,0 +1,264 @@
+// CGAL translation unit: exact booleans and overlays of plan regions (plan_regions.h).
+#include "geometry/plan_regions.h"
+
+#include <CGAL/Arr_curve_data_traits_2.h>
+#include <CGAL/Arr_segment_traits_2.h>
+#include <CGAL/Arrangement_2.h>
+#include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Polygon_2.h>
+#include <CGAL/Polygon_set_2.h>
+#include <CGAL/Polygon_with_holes_2.h>
+
+#include <algorithm>
+#include <exception>
+#include <iterator>
+#include <optional>
+#include <string>
+#include <utility>
+
+#include "absl/container/flat_hash_map.h"
+#include "absl/status/status.h"
+#include "absl/strings/str_cat.h"
+#include "geometry/section.h"
+
+namespace qstrr::geometry {
+namespace {
+
+using K = CGAL::Exact_predicates_exact_constructions_kernel;
+using Point = K::Point_2;
+using Polygon = CGAL::Polygon_2<K>;
+using PolygonWithHoles = CGAL::Polygon_with_holes_2<K>;
+using PolygonSet = CGAL::Polygon_set_2<K>;
+
+// A ring as a CGAL polygon of the wanted orientation, without repeated points or vertices
+// between two collinear edges (which rounding leaves, and which make a ring not simple where it
+// doubles back). INVALID_ARGUMENT when what is left is not a simple polygon.
+absl::StatusOr<std::optional<Polygon>> ToPolygon(const Ring2& ring, bool counter_clockwise,
+                                                 const std::string& what) {
+  std::vector<Point> pts;
+  for (const auto& p : ring) {
+    Point q(p.x(), p.y());
+    if (pts.empty() || pts.back() != q) pts.push_back(q);
+  }
+  while (pts.size() > 1 && pts.front() == pts.back()) pts.pop_back();
+  for (bool changed = true; changed && pts.size() >= 3;) {
+    changed = false;
+    for (std::size_t i = 0; i < pts.size() && pts.size() >= 3; ++i) {
+      const Point& a = pts[(i + pts.size() - 1) % pts.size()];
+      const Point& c = pts[(i + 1) % pts.size()];
+      if (CGAL::collinear(a, pts[i], c)) {
+        pts.erase(pts.begin() + static_cast<std::ptrdiff_t>(i));
+        changed = true;
+        --i;
+      }
+    }
+  }
+  if (pts.size() < 3) return std::optional<Polygon>();  // no area
+  Polygon poly(pts.begin(), pts.end());
+  if (!poly.is_simple()) {
+    return absl::InvalidArgumentError(absl::StrCat(what, " is not a simple polygon"));
+  }
+  if (poly.is_counterclockwise_oriented() != counter_clockwise) poly.reverse_orientation();
+  return std::optional<Polygon>(std::move(poly));
+}
+
+absl::StatusOr<PolygonSet> ToSet(const Region2& region, const std::string& what) {
+  std::vector<PolygonWithHoles> pieces;
+  for (std::size_t p = 0; p < region.size(); ++p) {
+    const std::string name = absl::StrCat(what, " polygon ", p);
+    auto outer = ToPolygon(region[p].outer, true, absl::StrCat(name, "'s outer ring"));
+    if (!outer.ok()) return outer.status();
+    if (!*outer) continue;
+    PolygonSet piece(**outer);
+    for (std::size_t h = 0; h < region[p].holes.size(); ++h) {
+      auto hole = ToPolygon(region[p].holes[h], true, absl::StrCat(name, "'s hole ", h));
+      if (!hole.ok()) return hole.status();
+      if (*hole) piece.difference(**hole);
+    }
+    piece.polygons_with_holes(std::back_inserter(pieces));
+  }
+  PolygonSet set;
+  set.join(pieces.begin(), pieces.end());
+  return set;
+}
+
+Ring2 ToRing(const Polygon& poly) {
+  Ring2 ring;
+  for (auto v = poly.vertices_begin(); v != poly.vertices_end(); ++v) {
+    const Eigen::Vector2d p(CGAL::to_double(v->x()), CGAL::to_double(v->y()));
+    if (ring.empty() || ring.back() != p) ring.push_back(p);
+  }
+  while (ring.size() > 1 && ring.front() == ring.back()) ring.pop_back();
+  return ring;
+}
+
+Region2 FromSet(const PolygonSet& set) {
+  std::vector<PolygonWithHoles> pieces;
+  set.polygons_with_holes(std::back_inserter(pieces));
+  Region2 out;
+  for (const PolygonWithHoles& p : pieces) {
+    if (p.is_unbounded()) continue;  // not from bounded inputs
+    Polygon2 poly{ToRing(p.outer_boundary()), {}};
+    for (auto h = p.holes_begin(); h != p.holes_end(); ++h) {
+      Ring2 ring = ToRing(*h);
+      if (ring.size() >= 3) poly.holes.push_back(std::move(ring));
+    }
+    if (poly.outer.size() >= 3) out.push_back(std::move(poly));
+  }
+  return out;
+}
+
+// Runs a CGAL computation, turning its exceptions into INTERNAL.
+template <typename F>
+auto Guarded(const char* what, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const std::exception& e) {
+    return absl::InternalError(absl::StrCat(what, ": CGAL failed: ", e.what()));
+  }
+}
+
+// The overlay's arrangement: each edge keeps the indices of the regions whose boundaries run
+// along it, once per boundary (two polygons of one region that share an edge give it twice).
+struct Concatenate {
+  std::vector<int> operator()(const std::vector<int>& a, const std::vector<int>& b) const {
+    std::vector<int> out = a;
+    out.insert(out.end(), b.begin(), b.end());
+    return out;
+  }
+};
+using SegmentTraits = CGAL::Arr_segment_traits_2<K>;
+using Traits = CGAL::Arr_curve_data_traits_2<SegmentTraits, std::vector<int>, Concatenate>;
+using Arrangement = CGAL::Arrangement_2<Traits>;
+
+}  // namespace
+
+double Area(const Region2& region) {
+  double a = 0;
+  for (const Polygon2& p : region) {
+    a += std::abs(SignedArea(p.outer));
+    for (const Ring2& h : p.holes) a -= std::abs(SignedArea(h));
+  }
+  return a;
+}
+
+absl::StatusOr<Region2> Subtract(const Region2& base, const std::vector<Ring2>& cuts) {
+  return Guarded("Subtract", [&]() -> absl::StatusOr<Region2> {
+    auto set = ToSet(base, "base");
+    if (!set.ok()) return set.status();
+    if (set->is_empty() || cuts.empty()) return FromSet(*set);
+    std::vector<Polygon> polys;
+    for (std::size_t i = 0; i < cuts.size(); ++i) {
+      auto p = ToPolygon(cuts[i], true, absl::StrCat("cut ", i));
+      if (!p.ok()) return p.status();
+      if (*p) polys.push_back(**std::move(p));
+    }
+    PolygonSet all;
+    all.join(polys.begin(), polys.end());
+    set->difference(all);
+    return FromSet(*set);
+  });
+}
+
+absl::StatusOr<Region2> Intersect(const Region2& a, const Region2& b) {
+  return Guarded("Intersect", [&]() -> absl::StatusOr<Region2> {
+    auto x = ToSet(a, "first region");
+    if (!x.ok()) return x.status();
+    auto y = ToSet(b, "second region");
+    if (!y.ok()) return y.status();
+    x->intersection(*y);
+    return FromSet(*x);
+  });
+}
+
+absl::StatusOr<Region2> Unite(const std::vector<Region2>& parts) {
+  return Guarded("Unite", [&]() -> absl::StatusOr<Region2> {
+    std::vector<PolygonWithHoles> pieces;
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      auto s = ToSet(parts[i], absl::StrCat("region ", i));
+      if (!s.ok()) return s.status();
+      s->polygons_with_holes(std::back_inserter(pieces));
+    }
+    PolygonSet set;
+    set.join(pieces.begin(), pieces.end());
+    return FromSet(set);
+  });
+}
+
+absl::StatusOr<std::vector<OverlayFace>> Overlay(const std::vector<Region2>& regions) {
+  return Guarded("Overlay", [&]() -> absl::StatusOr<std::vector<OverlayFace>> {
+    std::vector<Traits::Curve_2> curves;
+    for (std::size_t r = 0; r < regions.size(); ++r) {
+      const int index = static_cast<int>(r);
+      auto add_ring = [&](const Ring2& ring) {
+        for (std::size_t i = 0; i < ring.size(); ++i) {
+          const auto& p = ring[i];
+          const auto& q = ring[(i + 1) % ring.size()];
+          if (p == q) continue;
+          curves.emplace_back(SegmentTraits::Curve_2(Point(p.x(), p.y()), Point(q.x(), q.y())),
+                              std::vector<int>{index});
+        }
+      };
+      for (const Polygon2& poly : regions[r]) {
+        add_ring(poly.outer);
+        for (const Ring2& h : poly.holes) add_ring(h);
+      }
+    }
+    Arrangement arr;
+    CGAL::insert(arr, curves.begin(), curves.end());
+    // Each face's regions, from the unbounded face (in none) across the edges: crossing a
+    // region's boundary goes into it or out of it.
+    using Labels = std::vector<bool>;
+    absl::flat_hash_map<const void*, Labels> label;
+    std::vector<Arrangement::Face_const_handle> queue{arr.unbounded_face()};
+    label[&*arr.unbounded_face()] = Labels(regions.size(), false);
+    auto visit = [&](Arrangement::Face_const_handle f, Arrangement::Halfedge_const_handle h) {
+      auto g = h->twin()->face();
+      if (label.contains(&*g)) return;
+      Labels next = label.at(&*f);
+      for (int r : h->curve().data()) next[r] = !next[r];
+      label[&*g] = std::move(next);
+      queue.push_back(g);
+    };
+    for (std::size_t i = 0; i < queue.size(); ++i) {
+      auto f = queue[i];
+      if (!f->is_unbounded()) {
+        auto h = f->outer_ccb();
+        do visit(f, h); while (++h != f->outer_ccb());
+      }
+      for (auto hole = f->inner_ccbs_begin(); hole != f->inner_ccbs_end(); ++hole) {
+        auto h = *hole;
+        do visit(f, h); while (++h != *hole);
+      }
+    }
+    auto ring_of = [](Arrangement::Ccb_halfedge_const_circulator start) {
+      Ring2 ring;
+      auto h = start;
+      do {
+        const Point& p = h->source()->point();
+        ring.emplace_back(CGAL::to_double(p.x()), CGAL::to_double(p.y()));
+      } while (++h != start);
+      return ring;
+    };
+    std::vector<OverlayFace> out;
+    for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
+      if (f->is_unbounded()) continue;
+      const Labels& in = label.at(&*f);
+      OverlayFace face;
+      for (std::size_t r = 0; r < in.size(); ++r) {
+        if (in[r]) face.regions.push_back(static_cast<int>(r));
+      }
+      if (face.regions.empty()) continue;
+      face.polygon.outer = ring_of(f->outer_ccb());
+      face.area = std::abs(SignedArea(face.polygon.outer));
+      for (auto hole = f->inner_ccbs_begin(); hole != f->inner_ccbs_end(); ++hole) {
+        face.polygon.holes.push_back(ring_of(*hole));
+        face.area -= std::abs(SignedArea(face.polygon.holes.back()));
+      }
+      out.push_back(std::move(face));
+    }
+    return out;
+  });
+}
+
+}  // namespace qstrr::geometry

@@ -1,0 +1,62 @@
+#include "geometry/plan_regions.h"
+
+#include <map>
+#include <vector>
+
+#include "gtest/gtest.h"
+
+namespace qstrr::geometry {
+namespace {
+
+Polygon2 Rect(double x0, double y0, double x1, double y1) {
+  return {{{x0, y0}, {x1, y0}, {x1, y1}, {x0, y1}}, {}};
+}
+
+TEST(PlanRegions, SubtractIntersectUnite) {
+  const Region2 floor{Rect(0, 0, 10, 10)};
+  auto left = Subtract(floor, {Rect(2, 2, 4, 4).outer, Rect(3, 3, 5, 5).outer});
+  ASSERT_TRUE(left.ok()) << left.status();
+  EXPECT_NEAR(Area(*left), 100 - 7, 1e-12);
+  auto both = Intersect(floor, {Rect(8, 8, 12, 12)});
+  ASSERT_TRUE(both.ok()) << both.status();
+  EXPECT_NEAR(Area(*both), 4, 1e-12);
+  // Two rooms that share a wall face are one region.
+  auto rooms = Unite({{Rect(0, 0, 1, 1)}, {Rect(1, 0, 2, 1)}});
+  ASSERT_TRUE(rooms.ok()) << rooms.status();
+  ASSERT_EQ(rooms->size(), 1u);
+  EXPECT_NEAR(Area(*rooms), 2, 1e-12);
+  // A hole stays a hole.
+  auto ring = Subtract(floor, {Rect(4, 4, 6, 6).outer});
+  ASSERT_TRUE(ring.ok());
+  ASSERT_EQ(ring->size(), 1u);
+  EXPECT_EQ((*ring)[0].holes.size(), 1u);
+}
+
+TEST(PlanRegions, ARingThatCrossesItselfIsRefused) {
+  auto bad = Subtract({Rect(0, 0, 1, 1)}, {{{0, 0}, {1, 1}, {1, 0}, {0, 1}}});
+  EXPECT_EQ(bad.status().code(), absl::StatusCode::kInvalidArgument);
+  EXPECT_NE(bad.status().message().find("cut 0"), std::string::npos) << bad.status();
+}
+
+TEST(PlanRegions, OverlayLabelsEachFaceWithItsRegions) {
+  // Region 2 is region 0 again; region 3 is two halves sharing an edge; region 4 has a hole.
+  const std::vector<Region2> regions{{Rect(0, 0, 2, 2)},
+                                     {Rect(1, 1, 3, 3)},
+                                     {Rect(0, 0, 2, 2)},
+                                     {Rect(10, 0, 11, 1), Rect(11, 0, 12, 1)},
+                                     {{{{20, 0}, {23, 0}, {23, 3}, {20, 3}},
+                                       {{{21, 1}, {22, 1}, {22, 2}, {21, 2}}}}}};
+  auto faces = Overlay(regions);
+  ASSERT_TRUE(faces.ok()) << faces.status();
+  std::map<std::vector<int>, double> area;
+  for (const OverlayFace& f : *faces) area[f.regions] += f.area;
+  EXPECT_NEAR(area[(std::vector<int>{0, 2})], 3, 1e-12);
+  EXPECT_NEAR(area[(std::vector<int>{0, 1, 2})], 1, 1e-12);
+  EXPECT_NEAR(area[(std::vector<int>{1})], 3, 1e-12);
+  EXPECT_NEAR(area[(std::vector<int>{3})], 2, 1e-12);
+  EXPECT_NEAR(area[(std::vector<int>{4})], 8, 1e-12);
+  EXPECT_EQ(area.size(), 5u);
+}
+
+}  // namespace
+}  // namespace qstrr::geometry
