@@ -30,11 +30,9 @@ using Polygon = CGAL::Polygon_2<K>;
 using PolygonWithHoles = CGAL::Polygon_with_holes_2<K>;
 using PolygonSet = CGAL::Polygon_set_2<K>;
 
-// A ring as a CGAL polygon of the wanted orientation, without repeated points or vertices
-// between two collinear edges (which rounding leaves, and which make a ring not simple where it
-// doubles back). INVALID_ARGUMENT when what is left is not a simple polygon.
-absl::StatusOr<std::optional<Polygon>> ToPolygon(const Ring2& ring, bool counter_clockwise,
-                                                 const std::string& what) {
+// A ring's points as CGAL points, without repeated points or vertices between two collinear
+// edges (which rounding leaves, and which make a ring not simple where it doubles back).
+std::vector<Point> CleanRing(const Ring2& ring) {
   std::vector<Point> pts;
   for (const auto& p : ring) {
     Point q(p.x(), p.y());
@@ -43,37 +41,92 @@ absl::StatusOr<std::optional<Polygon>> ToPolygon(const Ring2& ring, bool counter
   while (pts.size() > 1 && pts.front() == pts.back()) pts.pop_back();
   for (bool changed = true; changed && pts.size() >= 3;) {
     changed = false;
-    for (std::size_t i = 0; i < pts.size() && pts.size() >= 3; ++i) {
+    for (std::size_t i = 0; i < pts.size() && pts.size() >= 3;) {
       const Point& a = pts[(i + pts.size() - 1) % pts.size()];
       const Point& c = pts[(i + 1) % pts.size()];
       if (CGAL::collinear(a, pts[i], c)) {
         pts.erase(pts.begin() + static_cast<std::ptrdiff_t>(i));
         changed = true;
-        --i;
+      } else {
+        ++i;
       }
     }
   }
-  if (pts.size() < 3) return std::optional<Polygon>();  // no area
-  Polygon poly(pts.begin(), pts.end());
-  if (!poly.is_simple()) {
-    return absl::InvalidArgumentError(absl::StrCat(what, " is not a simple polygon"));
-  }
-  if (poly.is_counterclockwise_oriented() != counter_clockwise) poly.reverse_orientation();
-  return std::optional<Polygon>(std::move(poly));
+  if (pts.size() < 3) pts.clear();
+  return pts;
 }
 
+// A ring that touches itself at vertices (as the rings of a polygon set's results may, where a
+// hole meets the outer boundary) split there into loops that do not: each a simple polygon
+// unless the ring crosses itself.
+std::vector<std::vector<Point>> SplitAtTouches(std::vector<Point> ring) {
+  std::vector<std::vector<Point>> loops;
+  std::vector<Point> path;
+  for (const Point& p : ring) {
+    auto again = std::find(path.begin(), path.end(), p);
+    if (again != path.end()) {
+      loops.emplace_back(again, path.end());
+      path.erase(again + 1, path.end());
+      continue;
+    }
+    path.push_back(p);
+  }
+  loops.push_back(std::move(path));
+  return loops;
+}
+
+// A region as a polygon set. Each polygon's rings are taken with their roles (the outer ring
+// adds, holes take away), split where they touch themselves; the loops are applied largest
+// first, so that a loop inside another comes after it.
 absl::StatusOr<PolygonSet> ToSet(const Region2& region, const std::string& what) {
   std::vector<PolygonWithHoles> pieces;
   for (std::size_t p = 0; p < region.size(); ++p) {
+    struct Loop {
+      Polygon polygon;
+      bool adds;
+      double size;
+    };
+    std::vector<Loop> loops;
+    auto add_ring = [&](const Ring2& ring, bool outer, const std::string& name) -> absl::Status {
+      std::vector<Point> pts = CleanRing(ring);
+      if (pts.empty()) return absl::OkStatus();
+      // The ring's own orientation: counter-clockwise for an outer ring, clockwise for a hole.
+      Polygon whole(pts.begin(), pts.end());
+      if ((whole.area() > 0) != outer) std::reverse(pts.begin(), pts.end());
+      for (const std::vector<Point>& loop : SplitAtTouches(std::move(pts))) {
+        if (loop.size() < 3) continue;
+        Polygon poly(loop.begin(), loop.end());
+        if (!poly.is_simple()) {
+          return absl::InvalidArgumentError(absl::StrCat(name, " is not a simple polygon"));
+        }
+        const double area = CGAL::to_double(poly.area());
+        if (area == 0) continue;
+        // A loop turned the ring's way adds for an outer ring; one turned back takes away.
+        const bool adds = (area > 0) == outer ? outer : !outer;
+        if (!poly.is_counterclockwise_oriented()) poly.reverse_orientation();
+        loops.push_back({std::move(poly), adds, std::abs(area)});
+      }
+      return absl::OkStatus();
+    };
     const std::string name = absl::StrCat(what, " polygon ", p);
-    auto outer = ToPolygon(region[p].outer, true, absl::StrCat(name, "'s outer ring"));
-    if (!outer.ok()) return outer.status();
-    if (!*outer) continue;
-    PolygonSet piece(**outer);
+    if (auto s = add_ring(region[p].outer, true, absl::StrCat(name, "'s outer ring")); !s.ok()) {
+      return s;
+    }
     for (std::size_t h = 0; h < region[p].holes.size(); ++h) {
-      auto hole = ToPolygon(region[p].holes[h], true, absl::StrCat(name, "'s hole ", h));
-      if (!hole.ok()) return hole.status();
-      if (*hole) piece.difference(**hole);
+      if (auto s = add_ring(region[p].holes[h], false, absl::StrCat(name, "'s hole ", h));
+          !s.ok()) {
+        return s;
+      }
+    }
+    std::stable_sort(loops.begin(), loops.end(),
+                     [](const Loop& a, const Loop& b) { return a.size > b.size; });
+    PolygonSet piece;
+    for (const Loop& l : loops) {
+      if (l.adds) {
+        piece.join(l.polygon);
+      } else {
+        piece.difference(l.polygon);
+      }
     }
     piece.polygons_with_holes(std::back_inserter(pieces));
   }
@@ -143,19 +196,19 @@ double Area(const Region2& region) {
 }
 
 absl::StatusOr<Region2> Subtract(const Region2& base, const std::vector<Ring2>& cuts) {
-  return Guarded("Subtract", [&]() -> absl::StatusOr<Region2> {
+  Region2 all;
+  for (const Ring2& c : cuts) all.push_back({c, {}});
+  return Difference(base, all, "cut");
+}
+
+absl::StatusOr<Region2> Difference(const Region2& base, const Region2& cuts, const char* what) {
+  return Guarded("Difference", [&]() -> absl::StatusOr<Region2> {
     auto set = ToSet(base, "base");
     if (!set.ok()) return set.status();
     if (set->is_empty() || cuts.empty()) return FromSet(*set);
-    std::vector<Polygon> polys;
-    for (std::size_t i = 0; i < cuts.size(); ++i) {
-      auto p = ToPolygon(cuts[i], true, absl::StrCat("cut ", i));
-      if (!p.ok()) return p.status();
-      if (*p) polys.push_back(**std::move(p));
-    }
-    PolygonSet all;
-    all.join(polys.begin(), polys.end());
-    set->difference(all);
+    auto all = ToSet(cuts, what);
+    if (!all.ok()) return all.status();
+    set->difference(*all);
     return FromSet(*set);
   });
 }

@@ -23,6 +23,9 @@ double Area(const Region2& region);
 // Errors: INVALID_ARGUMENT for a ring that is not simple (it names it), INTERNAL for a failure
 // inside CGAL; as much for the functions below.
 absl::StatusOr<Region2> Subtract(const Region2& base, const std::vector<Ring2>& cuts);
+// `base` less `cuts`; errors name the cuts' polygons as `what` ("cuts polygon 3").
+absl::StatusOr<Region2> Difference(const Region2& base, const Region2& cuts,
+                                   const char* what = "cuts");
 absl::StatusOr<Region2> Intersect(const Region2& a, const Region2& b);
 absl::StatusOr<Region2> Unite(const std::vector<Region2>& parts);
 

@@ -35,7 +35,19 @@ TEST(PlanRegions, SubtractIntersectUnite) {
 TEST(PlanRegions, ARingThatCrossesItselfIsRefused) {
   auto bad = Subtract({Rect(0, 0, 1, 1)}, {{{0, 0}, {1, 1}, {1, 0}, {0, 1}}});
   EXPECT_EQ(bad.status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_NE(bad.status().message().find("cut 0"), std::string::npos) << bad.status();
+  EXPECT_NE(bad.status().message().find("cut polygon 0"), std::string::npos) << bad.status();
+}
+
+// A polygon set's result may come back with a ring that touches itself where a hole meets its
+// outer boundary: a square whose ring runs round a diamond hole from a point of its bottom edge.
+TEST(PlanRegions, ARingThatTouchesItselfIsSplitWhereItTouches) {
+  const Ring2 keyhole{{0, 0}, {2, 0}, {1, 1}, {2, 2}, {3, 1}, {2, 0}, {4, 0}, {4, 4}, {0, 4}};
+  auto region = Unite({{{keyhole, {}}}});
+  ASSERT_TRUE(region.ok()) << region.status();
+  EXPECT_NEAR(Area(*region), 16 - 2, 1e-12);
+  auto less = Difference({Rect(-1, -1, 5, 5)}, {{keyhole, {}}});
+  ASSERT_TRUE(less.ok()) << less.status();
+  EXPECT_NEAR(Area(*less), 36 - 14, 1e-12);
 }
 
 TEST(PlanRegions, OverlayLabelsEachFaceWithItsRegions) {

@@ -13,6 +13,7 @@
 #include "geometry/shapes.h"
 #include "geometry/visibility.h"
 #include "reasoner/cctv/dori.h"
+#include "reasoner/cctv/placement.h"
 #include "reasoner/shape_solid.h"
 
 namespace qstrr::reasoner::cctv {
@@ -65,52 +66,6 @@ absl::StatusOr<std::optional<Moving>> LoadMoving(KnowledgeBase* kb, const std::s
   auto motion = kb->MotionOf(id, begin, end, read);
   if (!motion.ok()) return ontology::WithField(field, motion.status());
   return std::optional<Moving>(Moving{id, **std::move(solid), *std::move(motion), apex});
-}
-
-// Exactly the identity: the entity is where its shape says.
-bool IsIdentity(const geometry::Pose& pose) {
-  return pose.translation.isZero(0) && pose.rotation.isApprox(Eigen::Quaterniond::Identity(), 0);
-}
-
-// The solids of the opaque entities (ontology::Concept::opaque) of `building` at valid time t,
-// where they are then (a door as its hinge has turned it): what blocks the cameras' view.
-absl::StatusOr<std::vector<geometry::Solid>> Occluders(KnowledgeBase* kb,
-                                                       const std::string& building,
-                                                       ontology::TimeNs t,
-                                                       ontology::ReadOptions read) {
-  auto onto = kb->GetOntology(read);
-  if (!onto.ok()) return onto.status();
-  std::vector<geometry::Solid> out;
-  ontology::EntityQuery q;
-  q.valid_time = t;
-  q.read = read;
-  q.building = building;
-  q.limit = 1000;
-  while (true) {
-    auto page = kb->ListEntities(q);
-    if (!page.ok()) return page.status();
-    for (const ontology::EntityVersion& v : page->entities) {
-      const ontology::Concept* c = onto->FindConcept(v.entity.concept_name);
-      if (c == nullptr || !c->opaque.value_or(false)) continue;
-      auto solid = ToSolid(v.entity.shape);
-      if (!solid.ok() || !*solid) continue;  // nothing to block with (checked when stored)
-      auto motion = kb->MotionOf(v.entity.id, t, t, read);
-      if (!motion.ok()) return motion.status();
-      const geometry::Pose pose = motion->trajectory().At(t);
-      if (IsIdentity(pose)) {
-        out.push_back(**std::move(solid));
-        continue;
-      }
-      geometry::TriangleMesh moved = (*solid)->mesh();
-      for (auto& p : moved.vertices) p = pose * p;
-      auto placed = geometry::SolidFromMesh(std::move(moved));
-      if (!placed.ok()) return placed.status();
-      out.push_back(*std::move(placed));
-    }
-    if (page->next_after_id.empty()) break;
-    q.after_id = page->next_after_id;
-  }
-  return out;
 }
 
 absl::StatusOr<Moving> LoadMoving(KnowledgeBase* kb, const std::string& field,
@@ -230,7 +185,7 @@ absl::StatusOr<CoverageReport> CoverageEvaluator::Evaluate(
       auto occluders = Occluders(kb_, st.scope, st.end - 1, read);
       if (!occluders.ok()) return occluders.status();
       std::vector<const geometry::Solid*> blocking;
-      for (const geometry::Solid& o : *occluders) blocking.push_back(&o);
+      for (const Occluder& o : *occluders) blocking.push_back(&o.solid);
       std::vector<Moving> occluded;
       for (Moving& m : spaces) {
         if (!m.apex || m.motion.trajectory().moving() ||
