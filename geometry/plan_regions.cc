@@ -75,29 +75,136 @@ std::vector<std::vector<Point>> SplitAtTouches(std::vector<Point> ring) {
   return loops;
 }
 
+// The overlay's arrangement: each edge keeps the data of the curves that run along it, once per
+// curve (two boundaries along one edge give it twice): region indices for Overlay, directions
+// for WindingSet.
+struct Concatenate {
+  std::vector<int> operator()(const std::vector<int>& a, const std::vector<int>& b) const {
+    std::vector<int> out = a;
+    out.insert(out.end(), b.begin(), b.end());
+    return out;
+  }
+};
+using SegmentTraits = CGAL::Arr_segment_traits_2<K>;
+using Traits = CGAL::Arr_curve_data_traits_2<SegmentTraits, std::vector<int>, Concatenate>;
+using Arrangement = CGAL::Arrangement_2<Traits>;
+
+// Visits every face of `arr` from the unbounded one, across each edge once per face:
+// `cross(from, halfedge, to)` is called before `to` is first visited.
+template <typename Cross>
+void WalkFaces(const Arrangement& arr, Cross&& cross) {
+  absl::flat_hash_map<const void*, bool> seen;
+  std::vector<Arrangement::Face_const_handle> queue{arr.unbounded_face()};
+  seen[&*arr.unbounded_face()] = true;
+  auto visit = [&](Arrangement::Face_const_handle f, Arrangement::Halfedge_const_handle h) {
+    auto g = h->twin()->face();
+    if (seen.contains(&*g)) return;
+    seen[&*g] = true;
+    cross(f, h, g);
+    queue.push_back(g);
+  };
+  for (std::size_t i = 0; i < queue.size(); ++i) {
+    auto f = queue[i];
+    if (!f->is_unbounded()) {
+      auto h = f->outer_ccb();
+      do visit(f, h); while (++h != f->outer_ccb());
+    }
+    for (auto hole = f->inner_ccbs_begin(); hole != f->inner_ccbs_end(); ++hole) {
+      auto h = *hole;
+      do visit(f, h); while (++h != *hole);
+    }
+  }
+}
+
+std::vector<Point> CcbPoints(Arrangement::Ccb_halfedge_const_circulator start) {
+  std::vector<Point> pts;
+  auto h = start;
+  do pts.push_back(h->source()->point()); while (++h != start);
+  return pts;
+}
+
+// The rings of a polygon (outer rings counter-clockwise, holes clockwise) that are not simple
+// (rounding can fold a ring over itself by a hair): the faces of the arrangement of their edges
+// where the winding number is positive. Each face's boundary is weakly simple (it may touch
+// itself at vertices, not cross), so its loops are simple.
+PolygonSet WindingSet(const std::vector<std::vector<Point>>& rings) {
+  std::vector<Traits::Curve_2> curves;
+  for (const auto& ring : rings) {
+    for (std::size_t i = 0; i < ring.size(); ++i) {
+      const Point& p = ring[i];
+      const Point& q = ring[(i + 1) % ring.size()];
+      if (p == q) continue;
+      const int direction = CGAL::compare_xy(p, q) == CGAL::SMALLER ? 1 : -1;
+      curves.emplace_back(SegmentTraits::Curve_2(p, q), std::vector<int>{direction});
+    }
+  }
+  Arrangement arr;
+  CGAL::insert(arr, curves.begin(), curves.end());
+  absl::flat_hash_map<const void*, int> winding;
+  winding[&*arr.unbounded_face()] = 0;
+  // A face lies left of its halfedges; a ring turned counter-clockwise has its inside on its
+  // left, so crossing a curve that runs the halfedge's way leaves it.
+  WalkFaces(arr, [&](auto from, auto h, auto to) {
+    int w = winding.at(&*from);
+    for (int d : h->curve().data()) {
+      w += (d > 0) == (h->direction() == CGAL::ARR_LEFT_TO_RIGHT) ? -1 : 1;
+    }
+    winding[&*to] = w;
+  });
+  PolygonSet out;
+  for (auto f = arr.faces_begin(); f != arr.faces_end(); ++f) {
+    if (f->is_unbounded() || winding.at(&*f) <= 0) continue;
+    PolygonSet face;
+    for (const auto& loop : SplitAtTouches(CcbPoints(f->outer_ccb()))) {
+      if (loop.size() < 3) continue;
+      Polygon poly(loop.begin(), loop.end());
+      if (poly.area() == 0) continue;
+      if (!poly.is_counterclockwise_oriented()) poly.reverse_orientation();
+      face.join(poly);
+    }
+    for (auto hole = f->inner_ccbs_begin(); hole != f->inner_ccbs_end(); ++hole) {
+      for (const auto& loop : SplitAtTouches(CcbPoints(*hole))) {
+        if (loop.size() < 3) continue;
+        Polygon poly(loop.begin(), loop.end());
+        if (poly.area() == 0) continue;
+        if (!poly.is_counterclockwise_oriented()) poly.reverse_orientation();
+        face.difference(poly);
+      }
+    }
+    out.join(face);
+  }
+  return out;
+}
+
 // A region as a polygon set. Each polygon's rings are taken with their roles (the outer ring
 // adds, holes take away), split where they touch themselves; the loops are applied largest
-// first, so that a loop inside another comes after it.
-absl::StatusOr<PolygonSet> ToSet(const Region2& region, const std::string& what) {
+// first, so that a loop inside another comes after it. A polygon with a ring that crosses
+// itself is taken by its winding numbers (WindingSet).
+PolygonSet ToSet(const Region2& region) {
   std::vector<PolygonWithHoles> pieces;
-  for (std::size_t p = 0; p < region.size(); ++p) {
+  PolygonSet crossed;
+  for (const Polygon2& polygon : region) {
     struct Loop {
       Polygon polygon;
       bool adds;
       double size;
     };
     std::vector<Loop> loops;
-    auto add_ring = [&](const Ring2& ring, bool outer, const std::string& name) -> absl::Status {
+    std::vector<std::vector<Point>> rings;  // oriented: for WindingSet
+    bool simple = true;
+    auto add_ring = [&](const Ring2& ring, bool outer) {
       std::vector<Point> pts = CleanRing(ring);
-      if (pts.empty()) return absl::OkStatus();
+      if (pts.empty()) return;
       // The ring's own orientation: counter-clockwise for an outer ring, clockwise for a hole.
       Polygon whole(pts.begin(), pts.end());
       if ((whole.area() > 0) != outer) std::reverse(pts.begin(), pts.end());
+      rings.push_back(pts);
       for (const std::vector<Point>& loop : SplitAtTouches(std::move(pts))) {
         if (loop.size() < 3) continue;
         Polygon poly(loop.begin(), loop.end());
         if (!poly.is_simple()) {
-          return absl::InvalidArgumentError(absl::StrCat(name, " is not a simple polygon"));
+          simple = false;
+          continue;
         }
         const double area = CGAL::to_double(poly.area());
         if (area == 0) continue;
@@ -106,17 +213,12 @@ absl::StatusOr<PolygonSet> ToSet(const Region2& region, const std::string& what)
         if (!poly.is_counterclockwise_oriented()) poly.reverse_orientation();
         loops.push_back({std::move(poly), adds, std::abs(area)});
       }
-      return absl::OkStatus();
     };
-    const std::string name = absl::StrCat(what, " polygon ", p);
-    if (auto s = add_ring(region[p].outer, true, absl::StrCat(name, "'s outer ring")); !s.ok()) {
-      return s;
-    }
-    for (std::size_t h = 0; h < region[p].holes.size(); ++h) {
-      if (auto s = add_ring(region[p].holes[h], false, absl::StrCat(name, "'s hole ", h));
-          !s.ok()) {
-        return s;
-      }
+    add_ring(polygon.outer, true);
+    for (const Ring2& hole : polygon.holes) add_ring(hole, false);
+    if (!simple) {
+      crossed.join(WindingSet(rings));
+      continue;
     }
     std::stable_sort(loops.begin(), loops.end(),
                      [](const Loop& a, const Loop& b) { return a.size > b.size; });
@@ -130,6 +232,7 @@ absl::StatusOr<PolygonSet> ToSet(const Region2& region, const std::string& what)
     }
     piece.polygons_with_holes(std::back_inserter(pieces));
   }
+  crossed.polygons_with_holes(std::back_inserter(pieces));
   PolygonSet set;
   set.join(pieces.begin(), pieces.end());
   return set;
@@ -171,19 +274,6 @@ auto Guarded(const char* what, F&& f) -> decltype(f()) {
   }
 }
 
-// The overlay's arrangement: each edge keeps the indices of the regions whose boundaries run
-// along it, once per boundary (two polygons of one region that share an edge give it twice).
-struct Concatenate {
-  std::vector<int> operator()(const std::vector<int>& a, const std::vector<int>& b) const {
-    std::vector<int> out = a;
-    out.insert(out.end(), b.begin(), b.end());
-    return out;
-  }
-};
-using SegmentTraits = CGAL::Arr_segment_traits_2<K>;
-using Traits = CGAL::Arr_curve_data_traits_2<SegmentTraits, std::vector<int>, Concatenate>;
-using Arrangement = CGAL::Arrangement_2<Traits>;
-
 }  // namespace
 
 double Area(const Region2& region) {
@@ -198,40 +288,30 @@ double Area(const Region2& region) {
 absl::StatusOr<Region2> Subtract(const Region2& base, const std::vector<Ring2>& cuts) {
   Region2 all;
   for (const Ring2& c : cuts) all.push_back({c, {}});
-  return Difference(base, all, "cut");
+  return Difference(base, all);
 }
 
-absl::StatusOr<Region2> Difference(const Region2& base, const Region2& cuts, const char* what) {
+absl::StatusOr<Region2> Difference(const Region2& base, const Region2& cuts) {
   return Guarded("Difference", [&]() -> absl::StatusOr<Region2> {
-    auto set = ToSet(base, "base");
-    if (!set.ok()) return set.status();
-    if (set->is_empty() || cuts.empty()) return FromSet(*set);
-    auto all = ToSet(cuts, what);
-    if (!all.ok()) return all.status();
-    set->difference(*all);
-    return FromSet(*set);
+    PolygonSet set = ToSet(base);
+    if (set.is_empty() || cuts.empty()) return FromSet(set);
+    set.difference(ToSet(cuts));
+    return FromSet(set);
   });
 }
 
 absl::StatusOr<Region2> Intersect(const Region2& a, const Region2& b) {
   return Guarded("Intersect", [&]() -> absl::StatusOr<Region2> {
-    auto x = ToSet(a, "first region");
-    if (!x.ok()) return x.status();
-    auto y = ToSet(b, "second region");
-    if (!y.ok()) return y.status();
-    x->intersection(*y);
-    return FromSet(*x);
+    PolygonSet x = ToSet(a);
+    x.intersection(ToSet(b));
+    return FromSet(x);
   });
 }
 
 absl::StatusOr<Region2> Unite(const std::vector<Region2>& parts) {
   return Guarded("Unite", [&]() -> absl::StatusOr<Region2> {
     std::vector<PolygonWithHoles> pieces;
-    for (std::size_t i = 0; i < parts.size(); ++i) {
-      auto s = ToSet(parts[i], absl::StrCat("region ", i));
-      if (!s.ok()) return s.status();
-      s->polygons_with_holes(std::back_inserter(pieces));
-    }
+    for (const Region2& part : parts) ToSet(part).polygons_with_holes(std::back_inserter(pieces));
     PolygonSet set;
     set.join(pieces.begin(), pieces.end());
     return FromSet(set);
@@ -263,27 +343,12 @@ absl::StatusOr<std::vector<OverlayFace>> Overlay(const std::vector<Region2>& reg
     // region's boundary goes into it or out of it.
     using Labels = std::vector<bool>;
     absl::flat_hash_map<const void*, Labels> label;
-    std::vector<Arrangement::Face_const_handle> queue{arr.unbounded_face()};
     label[&*arr.unbounded_face()] = Labels(regions.size(), false);
-    auto visit = [&](Arrangement::Face_const_handle f, Arrangement::Halfedge_const_handle h) {
-      auto g = h->twin()->face();
-      if (label.contains(&*g)) return;
-      Labels next = label.at(&*f);
+    WalkFaces(arr, [&](auto from, auto h, auto to) {
+      Labels next = label.at(&*from);
       for (int r : h->curve().data()) next[r] = !next[r];
-      label[&*g] = std::move(next);
-      queue.push_back(g);
-    };
-    for (std::size_t i = 0; i < queue.size(); ++i) {
-      auto f = queue[i];
-      if (!f->is_unbounded()) {
-        auto h = f->outer_ccb();
-        do visit(f, h); while (++h != f->outer_ccb());
-      }
-      for (auto hole = f->inner_ccbs_begin(); hole != f->inner_ccbs_end(); ++hole) {
-        auto h = *hole;
-        do visit(f, h); while (++h != *hole);
-      }
-    }
+      label[&*to] = std::move(next);
+    });
     auto ring_of = [](Arrangement::Ccb_halfedge_const_circulator start) {
       Ring2 ring;
       auto h = start;

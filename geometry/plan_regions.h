@@ -19,13 +19,13 @@ using Region2 = std::vector<Polygon2>;
 // The region's area (its outer rings' less its holes').
 double Area(const Region2& region);
 
-// `base` less the union of `cuts` (simple rings: the shadows of occluders on a plane).
-// Errors: INVALID_ARGUMENT for a ring that is not simple (it names it), INTERNAL for a failure
-// inside CGAL; as much for the functions below.
+// `base` less the union of `cuts` (the shadows of occluders on a plane). A ring may touch
+// itself at vertices (as results do where a hole meets the outer boundary); one that crosses
+// itself (rounding can fold a ring over by a hair) is taken by its winding numbers: what it
+// winds around counter-clockwise. Errors: INTERNAL for a failure inside CGAL; as much for the
+// functions below.
 absl::StatusOr<Region2> Subtract(const Region2& base, const std::vector<Ring2>& cuts);
-// `base` less `cuts`; errors name the cuts' polygons as `what` ("cuts polygon 3").
-absl::StatusOr<Region2> Difference(const Region2& base, const Region2& cuts,
-                                   const char* what = "cuts");
+absl::StatusOr<Region2> Difference(const Region2& base, const Region2& cuts);
 absl::StatusOr<Region2> Intersect(const Region2& a, const Region2& b);
 absl::StatusOr<Region2> Unite(const std::vector<Region2>& parts);
 

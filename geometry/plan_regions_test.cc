@@ -32,10 +32,16 @@ TEST(PlanRegions, SubtractIntersectUnite) {
   EXPECT_EQ((*ring)[0].holes.size(), 1u);
 }
 
-TEST(PlanRegions, ARingThatCrossesItselfIsRefused) {
-  auto bad = Subtract({Rect(0, 0, 1, 1)}, {{{0, 0}, {1, 1}, {1, 0}, {0, 1}}});
-  EXPECT_EQ(bad.status().code(), absl::StatusCode::kInvalidArgument);
-  EXPECT_NE(bad.status().message().find("cut polygon 0"), std::string::npos) << bad.status();
+// A bow tie winds once around its counter-clockwise lobe and once the other way around the
+// other: only the first is taken.
+TEST(PlanRegions, ARingThatCrossesItselfIsTakenByItsWinding) {
+  auto cut = Subtract({Rect(0, 0, 1, 1)}, {{{0, 0}, {1, 1}, {1, 0}, {0, 1}}});
+  ASSERT_TRUE(cut.ok()) << cut.status();
+  EXPECT_NEAR(Area(*cut), 0.75, 1e-12);
+  // A hair's fold in the outer ring of a square changes nothing measurable.
+  auto folded = Unite({{{{{0, 0}, {2, 0}, {2, 1}, {2 + 1e-12, 1.5}, {2, 1.5 - 1e-12}, {2, 2}, {0, 2}}, {}}}});
+  ASSERT_TRUE(folded.ok()) << folded.status();
+  EXPECT_NEAR(Area(*folded), 4, 1e-9);
 }
 
 // A polygon set's result may come back with a ring that touches itself where a hole meets its

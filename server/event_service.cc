@@ -10,12 +10,51 @@
 #include "absl/strings/str_split.h"
 #include "ontology/limits.h"
 #include "ontology/validate.h"
+#include "reasoner/cctv/floor_coverage.h"
 #include "server/convert.h"
 #include "server/request_limits.h"
 #include "server/status.h"
 #include "server/watch_stream.h"
 
 namespace qstrr::server {
+
+namespace {
+
+absl::StatusOr<std::optional<reasoner::cctv::DoriLevel>> LevelFromProto(v1::DoriLevel level) {
+  switch (level) {
+    case v1::DORI_DETECTION:
+      return reasoner::cctv::DoriLevel::kDetection;
+    case v1::DORI_OBSERVATION:
+      return reasoner::cctv::DoriLevel::kObservation;
+    case v1::DORI_RECOGNITION:
+      return reasoner::cctv::DoriLevel::kRecognition;
+    case v1::DORI_IDENTIFICATION:
+      return reasoner::cctv::DoriLevel::kIdentification;
+    case v1::DORI_LEVEL_UNSPECIFIED:
+      return std::nullopt;
+    default:
+      return absl::InvalidArgumentError(
+          absl::StrCat("level: unknown DORI level ", static_cast<int>(level)));
+  }
+}
+
+void ToProto(const geometry::Ring2& ring, v1::Ring* out) {
+  for (const auto& p : ring) {
+    out->add_xy(p.x());
+    out->add_xy(p.y());
+  }
+}
+
+void ToProto(const geometry::Region2& region,
+             google::protobuf::RepeatedPtrField<v1::Polygon>* out) {
+  for (const geometry::Polygon2& p : region) {
+    v1::Polygon* polygon = out->Add();
+    ToProto(p.outer, polygon->mutable_outer());
+    for (const auto& h : p.holes) ToProto(h, polygon->add_holes());
+  }
+}
+
+}  // namespace
 
 grpc::Status EventService::ListEvents(grpc::ServerContext*, const v1::ListEventsRequest* r,
                                       v1::ListEventsResponse* out) {
@@ -102,28 +141,10 @@ grpc::Status EventService::GetCoverage(grpc::ServerContext*, const v1::GetCovera
       return ToGrpcStatus(ontology::WithField("area_id", s));
     }
   }
-  std::optional<reasoner::cctv::DoriLevel> level;
-  switch (r->level()) {
-    case v1::DORI_DETECTION:
-      level = reasoner::cctv::DoriLevel::kDetection;
-      break;
-    case v1::DORI_OBSERVATION:
-      level = reasoner::cctv::DoriLevel::kObservation;
-      break;
-    case v1::DORI_RECOGNITION:
-      level = reasoner::cctv::DoriLevel::kRecognition;
-      break;
-    case v1::DORI_IDENTIFICATION:
-      level = reasoner::cctv::DoriLevel::kIdentification;
-      break;
-    case v1::DORI_LEVEL_UNSPECIFIED:
-      break;
-    default:
-      return ToGrpcStatus(absl::InvalidArgumentError(
-          absl::StrCat("level: unknown DORI level ", static_cast<int>(r->level()))));
-  }
+  auto level = LevelFromProto(r->level());
+  if (!level.ok()) return ToGrpcStatus(level.status());
   auto report = coverage_.Evaluate(r->subject_id(), ids, window->begin, *window->end, *read,
-                                   r->area_id(), level, r->occlusion());
+                                   r->area_id(), *level, r->occlusion());
   if (!report.ok()) return ToGrpcStatus(report.status());
   for (const auto& span : report->in_area) server::ToProto(span, out->add_in_area());
   for (const auto& [id, spans] : report->visible) {
@@ -132,6 +153,76 @@ grpc::Status EventService::GetCoverage(grpc::ServerContext*, const v1::GetCovera
     for (const auto& span : spans) server::ToProto(span, c->add_visible());
   }
   for (const auto& span : report->blind) server::ToProto(span, out->add_blind());
+  return grpc::Status::OK;
+}
+
+grpc::Status EventService::GetFloorCoverage(grpc::ServerContext*,
+                                            const v1::GetFloorCoverageRequest* r,
+                                            v1::GetFloorCoverageResponse* out) {
+  if (grpc::Status s = CheckRequest(*r); !s.ok()) return s;
+  reasoner::cctv::FloorCoverageQuery q;
+  if (auto s = ontology::ValidateId(r->region_id()); !s.ok()) {
+    return ToGrpcStatus(ontology::WithField("region_id", s));
+  }
+  q.region = r->region_id();
+  if (r->has_height()) q.height = r->height();
+  for (int i = 0; i < r->range_space_ids_size(); ++i) {
+    if (auto s = ontology::ValidateId(r->range_space_ids(i)); !s.ok()) {
+      return ToGrpcStatus(ontology::WithField(absl::StrCat("range_space_ids[", i, "]"), s));
+    }
+    q.range_spaces.push_back(r->range_space_ids(i));
+  }
+  auto level = LevelFromProto(r->level());
+  if (!level.ok()) return ToGrpcStatus(level.status());
+  q.level = *level;
+  q.valid_time = ontology::Now();
+  if (r->has_valid_time()) {
+    auto v = FromProto(r->valid_time(), "valid_time");
+    if (!v.ok()) return ToGrpcStatus(v.status());
+    q.valid_time = *v;
+  }
+  auto read = FromProto(r->read(), r->has_read());
+  if (!read.ok()) return ToGrpcStatus(read.status());
+  q.read = *read;
+  q.occlusion = !r->ignore_occlusion();
+  auto cov = reasoner::cctv::ComputeFloorCoverage(kb_, q);
+  if (!cov.ok()) return ToGrpcStatus(cov.status());
+  out->set_z(cov->z);
+  ToProto(cov->floor, out->mutable_floor());
+  out->set_floor_area(cov->floor_area);
+  ToProto(cov->seen, out->mutable_seen());
+  out->set_seen_area(cov->seen_area);
+  ToProto(cov->blind, out->mutable_blind());
+  out->set_blind_area(cov->blind_area);
+  ToProto(cov->redundant, out->mutable_redundant());
+  out->set_redundant_area(cov->redundant_area);
+  for (const auto& c : cov->cameras) {
+    v1::CameraFloorCoverage* m = out->add_cameras();
+    m->set_range_space_id(c.id);
+    m->mutable_center()->set_x(c.center.x());
+    m->mutable_center()->set_y(c.center.y());
+    m->mutable_center()->set_z(c.center.z());
+    ToProto(c.seen, m->mutable_seen());
+    m->set_seen_area(c.area);
+  }
+  for (const auto& p : cov->parts) {
+    v1::FloorPart* m = out->add_parts();
+    for (const auto& id : p.cameras) m->add_range_space_ids(id);
+    m->set_area(p.area);
+  }
+  for (const auto& room : cov->rooms) {
+    v1::RoomFloorCoverage* m = out->add_rooms();
+    m->set_entity_id(room.id);
+    m->set_label(room.label);
+    m->set_area(room.area);
+    m->set_seen_area(room.seen_area);
+    m->set_redundant_area(room.redundant_area);
+  }
+  for (const auto& o : cov->obstacles) {
+    v1::FloorObstacle* m = out->add_obstacles();
+    m->set_entity_id(o.id);
+    ToProto(o.section, m->mutable_section());
+  }
   return grpc::Status::OK;
 }
 

@@ -28,6 +28,8 @@ class EventService final
       grpc::CallbackServerContext* context, const v1::WatchEventsRequest* request) override;
   grpc::Status GetCoverage(grpc::ServerContext*, const v1::GetCoverageRequest*,
                            v1::GetCoverageResponse*) override;
+  grpc::Status GetFloorCoverage(grpc::ServerContext*, const v1::GetFloorCoverageRequest*,
+                                v1::GetFloorCoverageResponse*) override;
   grpc::Status GetRelationHistory(grpc::ServerContext*, const v1::GetRelationHistoryRequest*,
                                   v1::GetRelationHistoryResponse*) override;
   grpc::Status ListRelated(grpc::ServerContext*, const v1::ListRelatedRequest*,

@@ -40,6 +40,7 @@ add_library(qstrr_cli STATIC
   export_scene.cc
   export_scene.h
   coverage_chart.cc
+  floor_plan.cc
   coverage_command.cc
   scenario.cc
   scenario_command.cc

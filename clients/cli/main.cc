@@ -123,6 +123,17 @@ int Main(const std::vector<std::string>& argv) {
     if (areas.empty() || areas.back() != c.area) areas.push_back(c.area);
     if (c.area == area && c.verb.empty()) command = &c;
   }
+  // An area with a command of its own may have verbs too (`qstrr coverage SUBJECT` and `qstrr
+  // coverage area`): a verb of the area's names the verb's command.
+  if (command != nullptr && i < argv.size()) {
+    for (const CommandSpec& c : commands) {
+      if (c.area == area && !c.verb.empty() && c.verb == argv[i]) {
+        command = &c;
+        ++i;
+        break;
+      }
+    }
+  }
   if (std::find(areas.begin(), areas.end(), area) == areas.end()) {
     return usage_ctx.UsageError(absl::InvalidArgumentError(
         absl::StrCat("unknown area \"", area, "\" (one of ", absl::StrJoin(areas, ", "),

@@ -1,5 +1,6 @@
 #include "clients/cli/shape_flags.h"
 
+#include <cmath>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -79,6 +80,8 @@ std::vector<FlagSpec> ShapeFlags() {
       {"--z", "MIN,MAX", "the heights of --extrude"},
       {"--frustum", "x,y,z,qw,qx,qy,qz,hfov,vfov,near,far",
        "a camera range space: apex pose, looking along its +x; fields of view in radians"},
+      {"--pixels", "W,H",
+       "the --frustum camera's sensor resolution, for its DORI zones (coverage --level)"},
       {"--mesh", "FILE", "a closed triangle mesh from an OFF, PLY or OBJ file"},
       {"--shape-json", "FILE", "a qstrr.v1.Shape in protobuf JSON"},
   };
@@ -109,6 +112,10 @@ bool ReadShapeFlags(ArgReader& r, qstrr::v1::Shape* shape) {
   }
   if (r.Has("--z") && given != "--extrude") {
     r.Fail("--z is the height range of --extrude and needs it");
+    return false;
+  }
+  if (r.Has("--pixels") && given != "--frustum") {
+    r.Fail("--pixels is the sensor resolution of a --frustum and needs it");
     return false;
   }
   if (given.empty() || !r.ok()) return false;
@@ -151,6 +158,19 @@ bool ReadShapeFlags(ArgReader& r, qstrr::v1::Shape* shape) {
     f->set_vertical_fov(v[8]);
     f->set_near(v[9]);
     f->set_far(v[10]);
+    if (r.Has("--pixels")) {
+      std::vector<double> px = r.Numbers("--pixels", 2);
+      if (!r.ok()) return false;
+      for (double p : px) {
+        if (!(p >= 1 && p <= 100000 && p == std::floor(p))) {
+          r.Fail(absl::StrCat("--pixels: ", FormatDouble(p),
+                              " is not a whole number of pixels from 1 to 100000"));
+          return false;
+        }
+      }
+      f->set_horizontal_pixels(static_cast<uint32_t>(px[0]));
+      f->set_vertical_pixels(static_cast<uint32_t>(px[1]));
+    }
   } else {
     std::string path = r.String(given);
     if (given == "--mesh") {

@@ -203,7 +203,7 @@ absl::StatusOr<FloorCoverage> ComputeFloorCoverage(KnowledgeBase* kb,
     for (const auto& o : out.obstacles) each.push_back(o.section);
     auto all = geometry::Unite(each);
     if (!all.ok()) return all.status();
-    auto free = geometry::Difference(out.floor, *all, "obstacles");
+    auto free = geometry::Difference(out.floor, *all);
     if (!free.ok()) return free.status();
     out.floor = *std::move(free);
   }
@@ -326,7 +326,7 @@ absl::StatusOr<FloorCoverage> ComputeFloorCoverage(KnowledgeBase* kb,
   auto seen = geometry::Unite(views);
   if (!seen.ok()) return seen.status();
   out.seen = *std::move(seen);
-  auto blind = geometry::Difference(out.floor, out.seen, "seen");
+  auto blind = geometry::Difference(out.floor, out.seen);
   if (!blind.ok()) return blind.status();
   out.blind = *std::move(blind);
   std::vector<Region2> doubly;

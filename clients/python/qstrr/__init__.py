@@ -13,7 +13,7 @@ health and reflection services in qstrr._std.
 from qstrr._time import Time, now, to_ns, to_timestamp
 from qstrr.client import DEFAULT_ADDRESS, Client
 from qstrr.errors import QstrrError
-from qstrr.events import Coverage, Event, RelationAt
+from qstrr.events import CameraFloor, Coverage, Event, FloorCoverage, RelationAt, RoomFloor
 from qstrr.ingest import Candidate, Changes, MapInfo, Session
 from qstrr.motion import HINGE, RIGID, SLIDER, JointValue
 from qstrr.reasoning import (AxiomViolation, Conflict, ConsistencyReport, Inference,
@@ -25,11 +25,11 @@ from qstrr.types import (Ack, Attributes, Batch, Concept, Entity, EventType, Exp
 
 __all__ = [
     "Ack", "Attributes", "AxiomViolation", "Batch", "Candidate", "Changes", "Client", "Concept",
-    "Conflict",
-    "ConsistencyReport", "Coverage", "DEFAULT_ADDRESS", "Entity", "Event", "EventType",
-    "ExportedOntology", "HINGE", "Inference", "InferredRelation", "JointValue", "Ontology",
+    "CameraFloor", "Conflict", "ConsistencyReport", "Coverage", "DEFAULT_ADDRESS", "Entity",
+    "Event", "EventType", "ExportedOntology", "FloorCoverage", "HINGE", "Inference", "InferredRelation", "JointValue", "Ontology",
     "MapInfo", "OntologyChange", "RIGID", "SLIDER", "Session",
     "PoseSample", "QstrrError", "Record", "Related", "Relation", "RelationAt", "RelationType",
+    "RoomFloor",
     "Time", "TopologicalRelation", "box", "convex_hull", "extruded_polygon", "frustum", "mesh",
     "now", "oriented_box", "polygon", "pose", "shape_kind", "to_ns", "to_timestamp", "triangles",
     "vertices",

@@ -55,6 +55,75 @@ class Coverage:
     in_area: Any = ()
 
 
+def _polygons(ps):
+    """Polygons as lists of rings, each a list of (x, y); the first ring the outer one."""
+    def ring(r):
+        return [(r.xy[i], r.xy[i + 1]) for i in range(0, len(r.xy) - 1, 2)]
+    return [[ring(p.outer)] + [ring(h) for h in p.holes] for p in ps]
+
+
+@dataclass(frozen=True)
+class CameraFloor:
+    """What one camera sees of the floor: polygons (lists of rings of (x, y), the outer ring
+    first) and their area in m^2; ``center`` its optical centre (x, y, z)."""
+    range_space: str
+    center: Any
+    seen: Any
+    area: float
+
+
+@dataclass(frozen=True)
+class RoomFloor:
+    """A room's floor within the region (m^2), what of it one camera or more see, two or more."""
+    id: str
+    label: str
+    area: float
+    seen_area: float
+    redundant_area: float
+
+    @property
+    def seen_fraction(self):
+        return self.seen_area / self.area if self.area > 0 else 0.0
+
+
+@dataclass(frozen=True)
+class FloorCoverage:
+    """Which parts of a floor the cameras see at a height (``z`` in the building's frame): the
+    floor, seen (by one camera or more), blind (by none) and redundant (by two or more) as
+    polygons with their areas in m^2; ``cameras`` what each sees; ``rooms`` each room's share;
+    ``parts`` the area seen by exactly each set of cameras ({(camera, ...): m^2});
+    ``obstacles`` the opaque entities' sections there ({id: polygons})."""
+    z: float
+    floor: Any
+    floor_area: float
+    seen: Any
+    seen_area: float
+    blind: Any
+    blind_area: float
+    redundant: Any
+    redundant_area: float
+    cameras: Any
+    rooms: Any
+    parts: Any
+    obstacles: Any
+    proto: Any = _proto_field()
+
+    @property
+    def seen_fraction(self):
+        return self.seen_area / self.floor_area if self.floor_area > 0 else 0.0
+
+    @classmethod
+    def from_proto(cls, r):
+        return cls(r.z, _polygons(r.floor), r.floor_area, _polygons(r.seen), r.seen_area,
+                   _polygons(r.blind), r.blind_area, _polygons(r.redundant), r.redundant_area,
+                   [CameraFloor(c.range_space_id, (c.center.x, c.center.y, c.center.z),
+                                _polygons(c.seen), c.seen_area) for c in r.cameras],
+                   [RoomFloor(m.entity_id, m.label, m.area, m.seen_area, m.redundant_area)
+                    for m in r.rooms],
+                   {tuple(p.range_space_ids): p.area for p in r.parts},
+                   {o.entity_id: _polygons(o.section) for o in r.obstacles}, r)
+
+
 class EventsMixin:
     """The EventService methods of qstrr.Client (which sets ``event_stub``)."""
 
@@ -120,6 +189,28 @@ class EventsMixin:
             return [(_time.field_time(i, "begin"), _time.field_time(i, "end")) for i in intervals]
         return Coverage({c.range_space_id: spans(c.visible) for c in r.range_spaces},
                         spans(r.blind), r, spans(r.in_area))
+
+    def floor_coverage(self, region, height=None, level=None, range_spaces=(), valid_time=None,
+                       as_of=None, occlusion=True):
+        """Which parts of ``region``'s floor (a storey: the floors of its rooms; a room; any
+        entity with a shape) the cameras see at ``height`` m above it (default 1.0, a person's
+        torso), at a DORI ``level`` ("detection", "observation", "recognition",
+        "identification"; default the whole frusta), past the opaque entities (walls, pillars,
+        doors; ``occlusion=False`` for the whole frusta), at ``valid_time`` (default now): a
+        FloorCoverage. ``range_spaces`` default to every RangeSpace frustum of the building."""
+        req = event_pb2.GetFloorCoverageRequest(region_id=region,
+                                                range_space_ids=list(range_spaces),
+                                                ignore_occlusion=not occlusion)
+        if height is not None:
+            req.height = height
+        if level is not None:
+            req.level = event_pb2.DoriLevel.Value("DORI_" + level.upper())
+        if valid_time is not None:
+            _time.set_time(req, "valid_time", valid_time)
+        if as_of is not None:
+            _time.set_time(req.read, "as_of", as_of)
+        return FloorCoverage.from_proto(
+            self._call(self.event_stub.GetFloorCoverage, req, "GetFloorCoverage"))
 
     def relation_history(self, subject, object, begin=None, end=None,  # noqa: A002
                          as_of=None):
