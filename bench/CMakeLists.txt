@@ -39,3 +39,6 @@ target_link_libraries(ifc_import_bench PRIVATE qstrr_server qstrr_cli qstrr_bim_
 
 add_executable(visibility_bench visibility_bench.cc)
 target_link_libraries(visibility_bench PRIVATE qstrr_geometry benchmark::benchmark)
+
+add_executable(floor_coverage_bench floor_coverage_bench.cc)
+target_link_libraries(floor_coverage_bench PRIVATE qstrr_server benchmark::benchmark)

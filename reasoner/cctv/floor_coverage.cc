@@ -163,7 +163,7 @@ absl::StatusOr<FloorCoverage> ComputeFloorCoverage(KnowledgeBase* kb,
     auto within = geometry::Intersect(*cut, *section);
     if (!within.ok()) return within.status();
     if (geometry::Area(*within) <= 0) continue;
-    out.rooms.push_back({id, room->entity.label, geometry::Area(*within), 0, 0});
+    out.rooms.push_back({id, room->entity.label, 0, 0, 0});  // areas from the overlay
     room_sections.push_back(*std::move(cut));
     no_opaque.push_back(id);
   }
@@ -198,19 +198,15 @@ absl::StatusOr<FloorCoverage> ComputeFloorCoverage(KnowledgeBase* kb,
     taken = true;
     out.obstacles.push_back({o.id, *std::move(cut)});
   }
+  // The outline (the region, its rooms) less the obstacles; the cameras' views are cut from
+  // the outline and the obstacles near each (cheaper than from the whole floor, the same).
+  const Region2 outline = out.floor;
   if (taken) {
-    std::vector<Region2> each;
-    for (const auto& o : out.obstacles) each.push_back(o.section);
-    auto all = geometry::Unite(each);
-    if (!all.ok()) return all.status();
-    auto free = geometry::Difference(out.floor, *all);
+    Region2 all;
+    for (const auto& o : out.obstacles) all.insert(all.end(), o.section.begin(), o.section.end());
+    auto free = geometry::Difference(out.floor, all);
     if (!free.ok()) return free.status();
     out.floor = *std::move(free);
-  }
-  for (std::size_t r = 0; r < out.rooms.size(); ++r) {
-    auto within = geometry::Intersect(room_sections[r], out.floor);
-    if (!within.ok()) return within.status();
-    out.rooms[r].area = geometry::Area(*within);
   }
   if (!q.occlusion) occluders.clear();
   out.floor_area = geometry::Area(out.floor);
@@ -268,11 +264,23 @@ absl::StatusOr<FloorCoverage> ComputeFloorCoverage(KnowledgeBase* kb,
       for (auto& p : corners) p = pose * p;
       const geometry::Ring2 ring = geometry::ConvexSection(corners, out.z);
       if (!ring.empty()) {
-        auto view = geometry::Intersect(out.floor, {{ring, {}}});
+        auto view = geometry::Intersect(outline, {{ring, {}}});
         if (!view.ok()) return Named(ids[i], view.status());
-        if (q.occlusion && !view->empty()) {
-          view = geometry::Subtract(
-              *view, Shadows(camera.center, *view, out.z, occluders, ids[i]));
+        if (!view->empty()) {
+          // What is not floor there (the obstacles' sections) and, with occlusion, what the
+          // occluders hide from the camera's centre.
+          const Box2 near = BoundsOf(*view);
+          Region2 cuts;
+          for (const auto& o : out.obstacles) {
+            if (!BoundsOf(o.section).Meets(near)) continue;
+            cuts.insert(cuts.end(), o.section.begin(), o.section.end());
+          }
+          if (q.occlusion) {
+            for (auto& shadow : Shadows(camera.center, *view, out.z, occluders, ids[i])) {
+              cuts.push_back({std::move(shadow), {}});
+            }
+          }
+          view = geometry::Difference(*view, cuts);
           if (!view.ok()) return Named(ids[i], view.status());
         }
         camera.seen = *std::move(view);
@@ -304,6 +312,7 @@ absl::StatusOr<FloorCoverage> ComputeFloorCoverage(KnowledgeBase* kb,
     for (int r : f.regions) {
       if (r < 1 || r >= first_camera) continue;
       FloorCoverage::Room& room = out.rooms[r - 1];
+      room.area += f.area;
       if (!cams.empty()) room.seen_area += f.area;
       if (cams.size() >= 2) room.redundant_area += f.area;
     }
