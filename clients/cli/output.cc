@@ -104,7 +104,10 @@ std::string ShapeSummary(const qstrr::v1::Shape& shape) {
                           FormatQuaternion(f.apex().has_orientation(), f.apex().orientation()),
                           " fov ", FormatDouble(f.horizontal_fov()), ",",
                           FormatDouble(f.vertical_fov()), " range ", FormatDouble(f.near()), "..",
-                          FormatDouble(f.far()));
+                          FormatDouble(f.far()),
+                          f.horizontal_pixels() > 0
+                              ? absl::StrCat(" px ", f.horizontal_pixels(), "x", f.vertical_pixels())
+                              : "");
     }
     case Shape::KIND_NOT_SET:
       break;
