@@ -415,10 +415,40 @@ absl::StatusOr<Scenario> ParseScenario(absl::string_view text, absl::string_view
       }
       scenario.coverage.push_back(
           {names[0], {names.begin() + 1, names.end()}, area, level, line.where()});
+    } else if (verb == "floor") {
+      // floor AREA [height H] [at LEVEL]
+      Scenario::FloorQuery q;
+      q.where = line.where();
+      const char* usage = "expected 'floor AREA [height H] [at LEVEL]'";
+      if (tokens.size() < 2) return line.Error(usage);
+      q.area = tokens[1];
+      if (!known.contains(q.area)) return line.Error(absl::StrCat("unknown entity '", q.area, "'"));
+      for (std::size_t k = 2; k < tokens.size(); k += 2) {
+        if (k + 1 >= tokens.size()) return line.Error(usage);
+        if (tokens[k] == "height" && !q.height) {
+          auto h = ParseDouble(tokens[k + 1]);
+          if (!h.ok() || !(*h > 0)) {
+            return line.Error(absl::StrCat("height: '", tokens[k + 1],
+                                           "' is not a positive number of metres"));
+          }
+          q.height = *h;
+        } else if (tokens[k] == "at" && q.level.empty()) {
+          q.level = tokens[k + 1];
+          if (q.level != "detection" && q.level != "observation" && q.level != "recognition" &&
+              q.level != "identification") {
+            return line.Error(absl::StrCat(
+                "'", q.level,
+                "' is not a DORI level (detection, observation, recognition, identification)"));
+          }
+        } else {
+          return line.Error(usage);
+        }
+      }
+      scenario.floors.push_back(std::move(q));
     } else {
       return line.Error(
           absl::StrCat("unknown statement '", verb,
-                       "' (start, entity, attach, path, pose, joint, coverage)"));
+                       "' (start, entity, attach, path, pose, joint, coverage, floor)"));
     }
   }
   if (!started) {

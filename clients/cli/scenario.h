@@ -40,6 +40,14 @@ struct Scenario {
     std::string where;                      // "FILE:LINE"
   };
   std::vector<CoverageQuery> coverage;
+  // `floor AREA [height H] [at LEVEL]`: the floor coverage of AREA at the scenario's end.
+  struct FloorQuery {
+    std::string area;
+    std::optional<double> height;  // metres above its floor (the server's 1.0 by default)
+    std::string level;             // `at LEVEL`: a DORI level's zones
+    std::string where;             // "FILE:LINE"
+  };
+  std::vector<FloorQuery> floors;
   // `attach CHILD PARENT [hinge AXIS PIVOT | slider AXIS]`: the child moves with its parent
   // from `start`, both where they are then; a hinge turns it about AXIS through PIVOT (the
   // child's shape is then kept relative to the pivot, its attachment frame's origin).

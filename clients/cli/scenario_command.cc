@@ -12,7 +12,9 @@
 #include "absl/strings/str_format.h"
 #include "absl/strings/str_join.h"
 #include "clients/cli/command.h"
+#include "clients/cli/atomic_file.h"
 #include "clients/cli/coverage_chart.h"
+#include "clients/cli/floor_plan.h"
 #include "clients/cli/output.h"
 #include "clients/cli/scenario.h"
 #include "clients/cli/values.h"
@@ -264,14 +266,42 @@ int RunScenario(Context& ctx, const ParsedArgs& args) {
     }
     coverage.push_back({creq, cresp});
   }
+  // The floors, at the scenario's end (where its motion left the cameras and doors).
+  std::vector<std::pair<qstrr::v1::GetFloorCoverageRequest, qstrr::v1::GetFloorCoverageResponse>>
+      floors;
+  for (const Scenario::FloorQuery& q : scenario->floors) {
+    qstrr::v1::GetFloorCoverageRequest freq;
+    freq.set_region_id(id(q.area));
+    if (q.height) freq.set_height(*q.height);
+    for (const std::string& rs : range_spaces) freq.add_range_space_ids(rs);
+    if (!q.level.empty()) {
+      qstrr::v1::DoriLevel level;
+      // Checked when parsed: one of the four names.
+      if (qstrr::v1::DoriLevel_Parse("DORI_" + absl::AsciiStrToUpper(q.level), &level)) {
+        freq.set_level(level);
+      }
+    }
+    *freq.mutable_valid_time() = At(scenario->start, scenario->end);
+    qstrr::v1::GetFloorCoverageResponse fresp;
+    if (auto s = Call(ctx, *events_stub, &qstrr::v1::EventService::Stub::GetFloorCoverage, freq,
+                      &fresp);
+        !s.ok()) {
+      return ctx.RpcError(AtLine(s, q.where, absl::StrCat("floor coverage of '", q.area, "'")));
+    }
+    floors.push_back({freq, fresp});
+  }
   if (ctx.json()) {
-    std::vector<std::string> parts;
+    std::vector<std::string> parts, floor_parts;
     for (const auto& [req, resp] : coverage) {
       parts.push_back(
           absl::StrCat("{\"subject\":\"", req.subject_id(), "\",\"coverage\":", Json(resp), "}"));
     }
+    for (const auto& [req, resp] : floors) {
+      floor_parts.push_back(absl::StrCat("{\"region\":\"", req.region_id(),
+                                         "\",\"floorCoverage\":", Json(resp), "}"));
+    }
     std::cout << "{\"events\":" << Json(events) << ",\"coverage\":[" << absl::StrJoin(parts, ",")
-              << "]}\n";
+              << "],\"floors\":[" << absl::StrJoin(floor_parts, ",") << "]}\n";
     return kExitOk;
   }
   std::cout << absl::StrFormat("%d entities, %d pose samples over %.1f s\n\nevents:\n",
@@ -283,17 +313,32 @@ int RunScenario(Context& ctx, const ParsedArgs& args) {
     table.Add({absl::StrFormat("%.3f s", t), e.type(), name(e.subject_id()), name(e.object_id())});
   }
   table.Print(std::cout);
+  // One chart or plan a file: garage.svg for one statement, garage.1.svg, garage.2.svg ... for
+  // more, the coverage charts first.
+  const std::size_t files = coverage.size() + floors.size();
+  auto file_for = [&](std::size_t i) {
+    if (svg.empty() || files == 1) return svg;
+    const bool dot_svg = svg.size() > 4 && svg.compare(svg.size() - 4, 4, ".svg") == 0;
+    return absl::StrCat(dot_svg ? svg.substr(0, svg.size() - 4) : svg, ".", i + 1, ".svg");
+  };
   for (std::size_t i = 0; i < coverage.size(); ++i) {
     std::cout << "\n";
-    // One chart a file: garage.svg for one statement, garage.1.svg, garage.2.svg ... for more.
-    std::string file = svg;
-    if (!svg.empty() && coverage.size() > 1) {
-      const bool dot_svg = svg.size() > 4 && svg.compare(svg.size() - 4, 4, ".svg") == 0;
-      file = absl::StrCat(dot_svg ? svg.substr(0, svg.size() - 4) : svg, ".", i + 1, ".svg");
-    }
-    if (int rc = PrintCoverage(ctx, coverage[i].first, coverage[i].second, file, width);
+    if (int rc = PrintCoverage(ctx, coverage[i].first, coverage[i].second, file_for(i), width);
         rc != kExitOk) {
       return rc;
+    }
+  }
+  for (std::size_t i = 0; i < floors.size(); ++i) {
+    std::cout << "\n";
+    PrintFloorCoverage(floors[i].first, floors[i].second, std::cout);
+    if (const std::string file = file_for(coverage.size() + i); !file.empty()) {
+      auto out = AtomicFile::Create(file);
+      absl::Status written = out.ok() ? out->Commit(FloorPlanSvg(floors[i].first, floors[i].second))
+                                      : out.status();
+      if (!written.ok()) {
+        std::cerr << "qstrr: " << written.message() << "\n";
+        return kExitRpcError;
+      }
     }
   }
   return kExitOk;

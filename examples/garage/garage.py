@@ -2,9 +2,10 @@
 """The underground garage: a CCTV evaluation with qstrr.
 
 It loads a garage into a running qstrrd (an L-shaped floor plan extruded to 3 m, pillars, a
-driving lane, parking spaces and five ceiling cameras whose range spaces are their view frustums),
+driving lane, parking spaces and six ceiling cameras whose range spaces are their view frustums),
 drives a car along a predefined path at 10 km/h into a parking space, and prints the events
-qstrr derived and the coverage of the car by the cameras as a Gantt chart with the blind spots.
+qstrr derived, the coverage of the car by the cameras as a Gantt chart with the blind spots, and
+which parts of the garage's floor the cameras see (past the pillars, and at DORI levels).
 
     PYTHONPATH=build/python /usr/bin/python3 examples/garage/garage.py --server 127.0.0.1:50051
 
@@ -74,15 +75,17 @@ def load(kb, p):
     for i, x in enumerate((22.5, 25.5, 28.5, 31.5)):
         make("ParkingSpace", f"P{i + 1}", qstrr.box((x, 15.5, 0), (x + 2.5, 20.5, 2)), f"P{i + 1}")
     # Five cameras under the ceiling along the lane, 70 x 45 degree fields of view, 7 m range,
-    # pitched down by 40 degrees; between the first two the lane is not covered.
-    cameras = [("cam-1", (1, 12), 0.0), ("cam-2", (14, 9), 0.4), ("cam-3", (24, 14.5), -0.4),
-               ("cam-4", (34, 10), 2.6), ("cam-5", (37, 22), -2.0)]
+    # pitched down by 40 degrees; between the first two the lane is not covered. A sixth watches
+    # the north parking row from its wall, pillar-4 in its view. Their sensors: 1280 x 720.
+    cameras = [("cam-1", (1, 12), 0.0, 40, 7), ("cam-2", (14, 9), 0.4, 40, 7),
+               ("cam-3", (24, 14.5), -0.4, 40, 7), ("cam-4", (34, 10), 2.6, 40, 7),
+               ("cam-5", (37, 22), -2.0, 40, 7), ("cam-6", (20, 23), -math.pi / 2, 35, 8)]
     views = []
-    for name, (x, y), yaw in cameras:
+    for name, (x, y), yaw, pitch, far in cameras:
         make("Camera", name, qstrr.box((x - 0.1, y - 0.1, 2.8), (x + 0.1, y + 0.1, 3.0)))
         view = make("CameraRangeSpace", f"{name}-view", qstrr.frustum(
-            math.radians(70), math.radians(45), 0.3, 7.0, apex=(x, y, 2.8),
-            orientation=camera_orientation(yaw, math.radians(40))))
+            math.radians(70), math.radians(45), 0.3, far, apex=(x, y, 2.8),
+            orientation=camera_orientation(yaw, math.radians(pitch)), pixels=(1280, 720)))
         views.append(view.id)
     return views
 
@@ -138,6 +141,22 @@ def main():
         print("\nblind spots:")
         for b, e in coverage.blind:
             print(f"  {(b - START).total_seconds():6.2f} s .. {(e - START).total_seconds():6.2f} s")
+        # The designer's question: which parts of the floor does no camera see, at a person's
+        # torso (1.0 m), past the pillars; and where could a face be recognised or identified.
+        print("\nfloor of the garage at 1.0 m seen by the cameras:")
+        print(f"  {'':<16} {'seen m2':>9} {'share':>7} {'blind m2':>9} {'by 2+ m2':>9}")
+        for level in (None, "recognition", "identification"):
+            floor = kb.floor_coverage(f"{p}-garage", height=1.0, level=level, range_spaces=views,
+                                      valid_time=end)
+            print(f"  {level or 'whole frusta':<16} {floor.seen_area:9.2f} "
+                  f"{100 * floor.seen_fraction:6.1f}% {floor.blind_area:9.2f} "
+                  f"{floor.redundant_area:9.2f}")
+        floor = kb.floor_coverage(f"{p}-garage", range_spaces=views, valid_time=end)
+        through = kb.floor_coverage(f"{p}-garage", range_spaces=views, valid_time=end,
+                                    occlusion=False)
+        hidden = {c.range_space: t.area - c.area for c, t in zip(floor.cameras, through.cameras)}
+        print("  hidden by the pillars: " + ", ".join(
+            f"{k[len(p) + 1:]} {v:.2f} m2" for k, v in hidden.items() if v > 0.005))
 
 
 if __name__ == "__main__":

@@ -20,12 +20,22 @@ def test_the_garage(qstrrd):
     enter = re.search(r"^\s+([\d.]+) s  onEnter\s+car -> garage$", out, re.M)
     assert enter and abs(float(enter.group(1)) - 3.75 / (10 / 3.6)) < 0.01, out
     assert re.search(r"onEnter\s+car -> P3", out), out
-    for camera in ("cam-1-view", "cam-2-view", "cam-3-view", "cam-4-view", "cam-5-view"):
+    for camera in ("cam-1-view", "cam-2-view", "cam-3-view", "cam-4-view", "cam-5-view",
+                   "cam-6-view"):
         assert re.search(rf"^{camera} \|[\u2588\u00b7]{{60}}\|", out, re.M), out
     blind = re.findall(r"^\s+([\d.]+) s \.\.\s+([\d.]+) s$", out, re.M)
     # Blind only in the garage: from when it drives in (not on the ramp before) to the first
     # camera, and between two cameras.
     assert len(blind) == 2 and float(blind[0][0]) == float(enter.group(1)), out
+    # The floor: each DORI level sees less; the pillar in cam-6's view hides some of it.
+    floor = {m.group(1): (float(m.group(2)), float(m.group(3)))
+             for m in re.finditer(r"^  (whole frusta|recognition|identification)\s+([\d.]+)\s+"
+                                  r"[\d.]+%\s+([\d.]+)", out, re.M)}
+    assert len(floor) == 3, out
+    assert floor["whole frusta"][0] > floor["recognition"][0] > floor["identification"][0] > 0
+    for seen, blind_area in floor.values():
+        assert seen + blind_area == pytest.approx(1008 - 6 * 0.36, abs=0.02), out
+    assert re.search(r"^  hidden by the pillars: cam-6-view [1-9][\d.]* m2$", out, re.M), out
 
 
 def test_the_garage_scenario(qstrrd, qstrr_bin, tmp_path):
@@ -35,7 +45,7 @@ def test_the_garage_scenario(qstrrd, qstrr_bin, tmp_path):
     scenario = REPO_ROOT / "examples" / "garage" / "garage.scenario"
     out = cli.out("scenario", "run", str(scenario), "--prefix", "s1", "--svg",
                   str(tmp_path / "garage.svg"))
-    assert out.startswith("18 entities, 31 pose samples over 14.8 s")
+    assert out.startswith("19 entities, 31 pose samples over 14.8 s")
     enter = re.search(r"^([\d.]+) s\s+onEnter\s+car\s+garage\s*$", out, re.M)
     assert enter and abs(float(enter.group(1)) - 3.75 / (10 / 3.6)) < 0.01, out
     assert re.search(r"onEnter\s+car\s+P3", out), out
@@ -48,12 +58,24 @@ def test_the_garage_scenario(qstrrd, qstrr_bin, tmp_path):
     assert re.findall(r"^blind\s+([\d.]+) s \.\.", charts[2], re.M) == [
         "1.351", "4.656", "9.129", "13.039"], out
     assert re.search(r"^s1-cam-5-view \|\u00b7{60}\|\s+0.000 s", charts[2], re.M), out
-    for n in (1, 2):  # a chart a coverage statement
+    for n in (1, 2, 3, 4):  # a chart a coverage statement, then a plan a floor statement
         assert (tmp_path / f"garage.{n}.svg").read_text().startswith("<svg")
+    assert 'class="obstacle" data-entity="s1-pillar-4"' in (tmp_path / "garage.3.svg").read_text()
+    # The floor statements: the garage at 1 m, then at recognition (less seen).
+    floors = out.split("\nfloor coverage of ")
+    assert len(floors) == 3, out
+    assert floors[1].startswith("s1-garage at 1 m above its floor (z = 1.000)\n"), floors[1]
+    assert floors[2].startswith("s1-garage at 1 m above its floor (z = 1.000), at recognition\n")
     # The same scenario again under another prefix: the same events.
     doc = cli.json("scenario", "run", str(scenario), "--prefix", "s2")
     assert [e["type"] for e in doc["events"]["events"]][:2] == ["onEnter", "onEnter"]
     assert doc["coverage"][0]["subject"] == "s2-car"
+    assert [f["region"] for f in doc["floors"]] == ["s2-garage", "s2-garage"]
+    whole, recognised = (f["floorCoverage"] for f in doc["floors"])
+    assert whole["seenArea"] > recognised["seenArea"] > 0
+    assert len(whole["cameras"]) == 6
+    # The first run's pillars stand in the same (default) building, where this run's do.
+    assert {o["entityId"] for o in whole["obstacles"]} >= {f"s2-pillar-{i}" for i in range(1, 7)}
 
 
 def test_the_patrol_scenario(qstrrd, qstrr_bin):
@@ -93,6 +115,14 @@ def test_the_patrol_scenario(qstrrd, qstrr_bin):
      "file.scenario:3: unknown entity 'hangar'"),
     ("start 2026-12-12T02:00:00Z\nentity Car car box 0,0,0,1,1,1\ncoverage car at identify\n",
      "file.scenario:3: 'identify' is not a DORI level"),
+    ("start 2026-12-12T02:00:00Z\nentity Car car box 0,0,0,1,1,1\nfloor hangar\n",
+     "file.scenario:3: unknown entity 'hangar'"),
+    ("start 2026-12-12T02:00:00Z\nentity Room r box 0,0,0,1,1,1\nfloor r height -1\n",
+     "file.scenario:3: height: '-1' is not a positive number of metres"),
+    ("start 2026-12-12T02:00:00Z\nentity Room r box 0,0,0,1,1,1\nfloor r at sharp\n",
+     "file.scenario:3: 'sharp' is not a DORI level"),
+    ("start 2026-12-12T02:00:00Z\nentity Room r box 0,0,0,1,1,1\nfloor r height\n",
+     "file.scenario:3: expected 'floor AREA [height H] [at LEVEL]'"),
     ("start 2026-12-12T02:00:00Z\nentity CameraRangeSpace c camera 0,0,3 hpx=1.5\n",
      "file.scenario:2: option 'hpx' needs a whole number of pixels"),
     ("start 2026-12-12T02:00:00Z\nentity Car car box 0,0,0,1,1,1\nentity Robot r box 0,0,0,1,1,1\n"
