@@ -2,18 +2,23 @@
 // with 10,000 static 1 m boxes on a 4 m grid (half of them rooms) and 100 robots at 1 m/s
 // sampled at 10 Hz, each update one second of one robot. The in-run baseline is the same
 // updates with no static entities (what the moving robots cost among themselves).
-// BM_BuildingChanges: the same robots driving from one building to another.
+// BM_BuildingChanges: the same robots driving from one building to another. BM_AmongCameras:
+// cars and people under 40 cameras among 300 occluders, the cameras' range spaces their whole
+// frusta (the baseline) or their visible volumes (occlusion, issue 15).
 //
 //   build/bin/monitor_bench
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include "absl/strings/str_cat.h"
+#include "Eigen/Geometry"
 #include "benchmark/benchmark.h"
 #include "geometry/shapes.h"
+#include "geometry/visibility.h"
 #include "reasoner/monitor.h"
 #include "reasoner/test_ontology.h"
 
@@ -160,6 +165,114 @@ BENCHMARK(BM_BuildingChanges)
     ->ArgsProduct({{1000, 5000}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(3);
+
+// A storey of 50 x 50 m in 25 rooms (as bench/floor_coverage_bench.cc): walls between the rooms
+// with doorways, pillars and shelves, 300 occluders; 40 ceiling cameras 2.8 m up, pitched down
+// 35 degrees, 70 x 45 degree fields of view, 12 m range; 60 people (0.5 x 0.5 x 1.8 m at
+// 1.2 m/s) and 40 cars (4.5 x 1.8 x 1.5 m at 3 m/s) crossing it along x, sampled at 10 Hz,
+// 20 s. range(0): 0 the cameras' whole frusta (the baseline), 1 their visible volumes.
+void BM_AmongCameras(benchmark::State& state) {
+  const bool occluded = state.range(0) == 1;
+  constexpr int kPeople = 60, kCars = 40, kSeconds = 20;
+  const ontology::Ontology ontology = DefaultOntologyForTests();
+  std::vector<geometry::Solid> occluders;
+  for (int k = 1; k < 5; ++k) {
+    for (int j = 0; j < 5; ++j) {
+      const double c = 10 * k, a = 10 * j;
+      occluders.push_back(*geometry::MakeBox({c - 0.1, a, 0}, {c + 0.1, a + 4.5, 3}));
+      occluders.push_back(*geometry::MakeBox({c - 0.1, a + 5.5, 0}, {c + 0.1, a + 10, 3}));
+      occluders.push_back(*geometry::MakeBox({a, c - 0.1, 0}, {a + 4.5, c + 0.1, 3}));
+      occluders.push_back(*geometry::MakeBox({a + 5.5, c - 0.1, 0}, {a + 10, c + 0.1, 3}));
+    }
+  }
+  for (int i = 0; occluders.size() < 300; ++i) {
+    const double x = 10 * ((i / 2) % 5) + 1 + (i * 37 % 70) / 10.0;
+    const double y = 10 * ((i / 10) % 5) + 1 + (i * 53 % 70) / 10.0;
+    occluders.push_back(i % 2 ? *geometry::MakeBox({x, y, 0}, {x + 1.2, y + 0.4, 2})
+                              : *geometry::MakeBox({x, y, 0}, {x + 0.4, y + 0.4, 3}));
+  }
+  std::vector<const geometry::Solid*> blocking;
+  for (const auto& o : occluders) blocking.push_back(&o);
+  std::vector<geometry::Solid> views;
+  double view_seconds = 0;
+  int failed_views = 0;
+  for (int c = 0; c < 40; ++c) {
+    const int room = c % 25;
+    const double x = 10 * (room % 5) + 1 + 8 * ((c / 25) % 2), y = 10 * (room / 5) + 1;
+    const double yaw = std::atan2(10 * (room / 5) + 5 - y, 10 * (room % 5) + 5 - x);
+    const Eigen::Vector3d centre(x, y, 2.8);
+    const Eigen::Quaterniond look(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                                  Eigen::AngleAxisd(35 * M_PI / 180, Eigen::Vector3d::UnitY()));
+    geometry::Solid frustum = *geometry::MakeFrustum(geometry::Pose{centre, look},
+                                                     70 * M_PI / 180, 45 * M_PI / 180, 0.3, 12);
+    if (occluded) {
+      const auto begun = std::chrono::steady_clock::now();
+      auto visible = geometry::VisibleVolume(frustum, centre, blocking);
+      view_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - begun).count();
+      if (!visible.ok() || !*visible) {
+        // As the knowledge base does: a camera whose view cannot be computed keeps its frustum.
+        ++failed_views;
+        views.push_back(std::move(frustum));
+        continue;
+      }
+      views.push_back(**visible);
+    } else {
+      views.push_back(std::move(frustum));
+    }
+  }
+  auto mover = [](int m, int sec) {
+    const bool car = m >= kPeople;
+    const double speed = car ? 3.0 : 1.2;
+    const double y0 = 2.5 + (m % 25) * 1.9;
+    std::vector<std::pair<Instant, geometry::Pose>> samples;
+    for (int k = 0; k < kHz; ++k) {
+      const int step = sec * kHz + k;
+      const double x = std::fmod(1 + m * 0.7 + step * speed / kHz, 48.0);
+      samples.push_back({step * kSecond / kHz,
+                         geometry::Pose{Eigen::Vector3d(x, y0, 0), Eigen::Quaterniond::Identity()}});
+    }
+    return samples;
+  };
+  int64_t events = 0;
+  for (auto _ : state) {
+    state.PauseTiming();
+    Monitor monitor(&ontology, {});
+    for (std::size_t i = 0; i < occluders.size(); ++i) {
+      if (!monitor.AddEntity(absl::StrCat("occluder-", i), i < 100 ? "Wall" : "Pillar",
+                             occluders[i]).ok()) {
+        std::abort();
+      }
+    }
+    for (std::size_t c = 0; c < views.size(); ++c) {
+      if (!monitor.AddEntity(absl::StrCat("view-", c), "CameraRangeSpace", views[c]).ok()) {
+        std::abort();
+      }
+    }
+    for (int m = 0; m < kPeople + kCars; ++m) {
+      auto shape = m >= kPeople ? geometry::MakeBox({-2.25, -0.9, 0}, {2.25, 0.9, 1.5})
+                                : geometry::MakeBox({-0.25, -0.25, 0}, {0.25, 0.25, 1.8});
+      if (!monitor.AddEntity(absl::StrCat("mover-", m), m >= kPeople ? "Car" : "Person", *shape)
+               .ok()) {
+        std::abort();
+      }
+    }
+    state.ResumeTiming();
+    for (int sec = 0; sec < kSeconds; ++sec) {
+      for (int m = 0; m < kPeople + kCars; ++m) {
+        auto update = monitor.AppendSamples(absl::StrCat("mover-", m), mover(m, sec));
+        if (!update.ok()) std::abort();
+        events += update->events.size();
+      }
+    }
+  }
+  state.counters["samples_per_second"] = benchmark::Counter(
+      static_cast<double>(kSeconds * (kPeople + kCars) * kHz) * state.iterations(),
+      benchmark::Counter::kIsRate);
+  state.counters["events"] = static_cast<double>(events) / state.iterations();
+  state.counters["views_s"] = view_seconds;
+  state.counters["failed_views"] = failed_views;
+}
+BENCHMARK(BM_AmongCameras)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->Iterations(2);
 
 }  // namespace
 }  // namespace qstrr::reasoner

@@ -22,6 +22,7 @@
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_join.h"
 #include "geometry/internal/cgal_ops.h"
+#include "geometry/internal/cgal_mesh.h"
 #include "geometry/internal/slivers.h"
 
 namespace qstrr::geometry {
@@ -155,19 +156,7 @@ absl::StatusOr<RepairedMesh> RepairMesh(const TriangleMesh& mesh,
     PMP::polygon_soup_to_polygon_mesh(soup.points, soup.polygons, sm);
     log.removed_slivers = internal::RemoveSlivers<K>(sm, options.sliver_height);
     // Back to our mesh, vertices in Surface_mesh order less those a collapse removed.
-    std::vector<std::uint32_t> index(sm.number_of_vertices() + sm.number_of_removed_vertices(), 0);
-    out.mesh.vertices.reserve(sm.number_of_vertices());
-    for (Mesh::Vertex_index v : sm.vertices()) {
-      index[v] = static_cast<std::uint32_t>(out.mesh.vertices.size());
-      const Point& p = sm.point(v);
-      out.mesh.vertices.emplace_back(p.x(), p.y(), p.z());
-    }
-    for (Mesh::Face_index f : sm.faces()) {
-      std::array<std::uint32_t, 3> t;
-      int k = 0;
-      for (Mesh::Vertex_index v : CGAL::vertices_around_face(sm.halfedge(f), sm)) t[k++] = index[v];
-      out.mesh.triangles.push_back(t);
-    }
+    out.mesh = internal::FromSurfaceMesh(sm, [](double x) { return x; });
   } catch (const std::exception& e) {
     return absl::InternalError(absl::StrCat("mesh repair failed in CGAL: ", e.what()));
   }

@@ -2,6 +2,7 @@
 #include "geometry/visibility.h"
 
 #include <CGAL/Exact_predicates_exact_constructions_kernel.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
@@ -16,6 +17,7 @@
 
 #include "absl/status/status.h"
 #include "absl/strings/str_cat.h"
+#include "geometry/internal/cgal_mesh.h"
 #include "geometry/internal/cgal_ops.h"
 #include "geometry/internal/exact_mesh.h"
 #include "geometry/internal/slivers.h"
@@ -47,20 +49,27 @@ std::optional<TriangleMesh> Shadow(const std::vector<Eigen::Vector3d>& points,
   return internal::ConvexHullMesh(hull);
 }
 
-}  // namespace
+// The rounded mesh's faces a rounding error from flat removed (edge flips and collapses that move
+// nothing by more than `height`), in doubles.
+TriangleMesh WithoutSlivers(const TriangleMesh& m, double height) {
+  using IK = CGAL::Exact_predicates_inexact_constructions_kernel;
+  using IMesh = CGAL::Surface_mesh<IK::Point_3>;
+  IMesh sm = internal::ToSurfaceMesh<IK::Point_3>(m);
+  internal::RemoveSlivers<IK>(sm, height);
+  return internal::FromSurfaceMesh(sm, [](double x) { return x; });
+}
 
-absl::StatusOr<std::optional<Solid>> VisibleVolume(const Solid& range_space,
-                                                   const Eigen::Vector3d& center,
-                                                   const std::vector<const Solid*>& occluders,
-                                                   VisibilityStats* stats) {
-  VisibilityStats local;
-  VisibilityStats& s = stats != nullptr ? *stats : local;
+// VisibleVolume with the shadows' far points at `far` times the range space's reach.
+absl::StatusOr<std::optional<Solid>> VisibleVolumeAt(const Solid& range_space,
+                                                     const Eigen::Vector3d& center,
+                                                     const std::vector<const Solid*>& occluders,
+                                                     VisibilityStats& s, double far) {
   // Far enough that every shadow reaches past the range space: the hull of the far points cuts
   // below their distance between two of them (by the cosine of half the angle they make at the
-  // centre), so they go far beyond it: ten thousand times the range space's reach.
+  // centre), so they go far beyond it: thousands of times the range space's reach.
   double reach = 0;
   for (const auto& v : range_space.mesh().vertices) reach = std::max(reach, (v - center).norm());
-  reach = 1e4 * (reach + 1);
+  reach = far * (reach + 1);
   std::vector<TriangleMesh> shadows;
   for (const Solid* o : occluders) {
     if (!o->bounds().Intersects(range_space.bounds())) continue;
@@ -98,7 +107,14 @@ absl::StatusOr<std::optional<Solid>> VisibleVolume(const Solid& range_space,
     // Where shadows meet, the corefinement leaves triangles a rounding error thin, which the
     // rounding would fold: removed while exact.
     internal::RemoveSlivers<EK>(visible, 1e-9 * (reach + 1));
-    auto solid = SolidFromMesh(internal::ToDoubles(visible));
+    TriangleMesh rounded = internal::ToDoubles(visible);
+    auto solid = SolidFromMesh(rounded);
+    if (!solid.ok()) {
+      // The rounding may still leave a face flat (a vertex on the line of the two others) or a
+      // hair thin: removed in doubles, moving nothing by more than a tenth of a micrometre.
+      auto again = SolidFromMesh(WithoutSlivers(rounded, 1e-7));
+      if (again.ok()) solid = *std::move(again);
+    }
     if (!solid.ok()) {
       return absl::InvalidArgumentError(
           absl::StrCat("the visible volume, rounded, is not a valid solid: ",
@@ -108,6 +124,29 @@ absl::StatusOr<std::optional<Solid>> VisibleVolume(const Solid& range_space,
   } catch (const std::exception& e) {
     return absl::InternalError(absl::StrCat("visible volume: CGAL failed: ", e.what()));
   }
+}
+
+}  // namespace
+
+absl::StatusOr<std::optional<Solid>> VisibleVolume(const Solid& range_space,
+                                                   const Eigen::Vector3d& center,
+                                                   const std::vector<const Solid*>& occluders,
+                                                   VisibilityStats* stats) {
+  // Where two shadows' planes meet a hair apart, the rounded result can fold (a flat face, a
+  // self-intersection) however it is mended: the shadows' far points placed elsewhere give
+  // other planes through the same silhouettes (the same volume within the range space) whose
+  // meetings are elsewhere too.
+  absl::Status first;
+  for (double far : {1e4, 3.7e4, 2.3e3}) {
+    VisibilityStats local;
+    auto visible = VisibleVolumeAt(range_space, center, occluders, local, far);
+    if (stats != nullptr) *stats = local;
+    if (visible.ok() || visible.status().code() != absl::StatusCode::kInvalidArgument) {
+      return visible;
+    }
+    if (first.ok()) first = visible.status();
+  }
+  return first;
 }
 
 }  // namespace qstrr::geometry

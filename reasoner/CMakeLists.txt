@@ -6,6 +6,7 @@ add_subdirectory(algebra)
 
 add_library(qstrr_reasoner STATIC knowledge_base.cc
   knowledge_base_history.cc knowledge_base_load.cc knowledge_base_monitor.cc knowledge_base_motion.cc
+  knowledge_base_occlusion.cc occlusion.cc
   event_hub.cc events.cc monitor.cc monitor_checkpoint.cc transitions.cc
   scene.cc spatial_reasoner.cc shape_solid.cc)
 target_include_directories(qstrr_reasoner PUBLIC ${PROJECT_SOURCE_DIR})

@@ -28,6 +28,7 @@
 #include "ontology/store.h"
 #include "reasoner/event_hub.h"
 #include "reasoner/monitor.h"
+#include "reasoner/occlusion.h"
 
 namespace qstrr::reasoner {
 
@@ -59,6 +60,10 @@ struct KnowledgeBaseOptions {
   // the samples and pair states of this span in memory; a correction reaching further back
   // replays the whole history from the store first.
   absl::Duration correction_window = absl::Minutes(2);
+  // A camera at rest is followed with what it can see (its visible volume among the opaque
+  // entities at rest of its building: reasoner/occlusion.h), not its whole frustum. Off by
+  // default while it costs what bench/monitor_bench's BM_AmongCameras measures (docs/events.md).
+  bool occlusion = false;
   // Progress while opening (and what a reload costs); unset: silent.
   std::function<void(absl::string_view)> log;
 };
@@ -317,6 +322,20 @@ class KnowledgeBase {
       ontology::Entity entity, EntityFields fields, ontology::TimeNs valid_from,
       const ontology::EntityVersion& before, const std::string& checked_concept);
   void MonitorEntity(const ontology::EntityVersion& version);
+  // Occlusion (knowledge_base_occlusion.cc): tells the model of a followed entity with its
+  // solid (a camera's frustum, an occluder's shape), at rest or not, and appends the cameras
+  // whose views to compute again; `Unocclude` takes an entity that starts to move out of it;
+  // `RefreshViews` gives the monitor those cameras' visible volumes.
+  void Occlude(const ontology::EntityVersion& version, const geometry::Solid& solid, bool at_rest,
+               std::vector<std::string>* affected) ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
+  void Unocclude(const std::string& id) ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
+  void RefreshViews(const std::vector<std::string>& cameras)
+      ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
+  // Whether the entity is a camera's range space (a RangeSpace with a Frustum) or opaque, with
+  // occlusion on.
+  bool OcclusionCandidate(const ontology::Entity& entity) const ABSL_LOCKS_EXCLUDED(mutex_);
+  // Whether the entity is at rest for the monitor: not attached, without samples.
+  bool AtRest(const std::string& id) const ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
   // Follows the entity of `version` in the monitor with `solid`, at rest at `rest`, from when it
   // begins to exist and in the buildings its versions name (its history, when it has more than
   // one version: Monitor::SetScopes).
@@ -458,6 +477,8 @@ class KnowledgeBase {
   // Taken before mutex_ (the monitor reads the ontology's event types).
   absl::Mutex monitor_mutex_ ABSL_ACQUIRED_BEFORE(mutex_);
   std::unique_ptr<Monitor> monitor_ ABSL_GUARDED_BY(monitor_mutex_);
+  // The cameras and occluders at rest of the monitor's entities (options_.occlusion).
+  OcclusionModel occlusion_ ABSL_GUARDED_BY(monitor_mutex_);
   // Samples and joint values followed since the newest checkpoint.
   int64_t updates_since_checkpoint_ ABSL_GUARDED_BY(monitor_mutex_) = 0;
   // The update to commit went back in time (MonitorUpdate::went_back): the stored checkpoint

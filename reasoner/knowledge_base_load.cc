@@ -49,6 +49,7 @@ absl::Status KnowledgeBase::LoadMonitor(bool from_history) {
     absl::ReaderMutexLock lock(&mutex_);
     monitor_ = std::make_unique<Monitor>(&current_, MonitorOptions{});
   }
+  occlusion_ = OcclusionModel();
   updates_since_checkpoint_ = 0;
   if (auto s = LoadAttachments(); !s.ok()) return s;
   if (!options_.monitor) return absl::OkStatus();
@@ -60,6 +61,7 @@ absl::Status KnowledgeBase::LoadMonitor(bool from_history) {
   ontology::EntityQuery query;
   query.limit = 1000;
   std::vector<std::string> followed;
+  std::vector<std::string> cameras;  // whose views to compute once all are known
   while (true) {
     auto page = store_->ListEntities(query);
     if (!page.ok()) return page.status();
@@ -73,11 +75,28 @@ absl::Status KnowledgeBase::LoadMonitor(bool from_history) {
         if (!motion.ok()) return motion.status();
         rest = motion->trajectory().At(ontology::kTimeMax);
       }
+      if (OcclusionCandidate(v.entity)) {
+        // At rest: not attached and without samples (the monitor has none of them yet).
+        bool at_rest = !attachments.contains(v.entity.id);
+        if (at_rest) {
+          auto samples = store_->GetPoseNeighbours(v.entity.id, ontology::kTimeMax, {});
+          if (!samples.ok()) return samples.status();
+          at_rest = !samples->at_or_before && !samples->after;
+        }
+        Occlude(v, **solid, at_rest, &cameras);
+      }
       if (auto s = AddToMonitor(v, **std::move(solid), rest); !s.ok()) return s;
       followed.push_back(v.entity.id);
     }
     if (page->next_after_id.empty()) break;
     query.after_id = page->next_after_id;
+  }
+  if (occlusion_.cameras() > 0) {
+    const absl::Time views_begun = absl::Now();
+    RefreshViews(cameras);
+    Log(absl::StrFormat("monitor: the views of %d cameras among %d occluders in %.3f s",
+                        occlusion_.cameras(), occlusion_.occluders(),
+                        absl::ToDoubleSeconds(absl::Now() - views_begun)));
   }
 
   // The newest checkpoint, unless the whole history is asked for (a correction reaching before

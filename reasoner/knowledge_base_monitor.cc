@@ -168,15 +168,24 @@ void KnowledgeBase::ApplyPending() {
 
 void KnowledgeBase::ApplyEntity(PendingEntity& change) {
   const ontology::EntityVersion& version = change.version;
+  std::vector<std::string> views;  // cameras whose visible volumes to compute again
   if (change.forget || !change.solid) {
     (void)monitor_->Remove(version.entity.id);  // deleted, or a shape taken away
+    occlusion_.Remove(version.entity.id, &views);
+    RefreshViews(views);
     return;
+  }
+  if (occlusion_.Contains(version.entity.id) || OcclusionCandidate(version.entity)) {
+    Occlude(version, *change.solid,
+            !monitor_->Contains(version.entity.id) || AtRest(version.entity.id), &views);
   }
   if (monitor_->Contains(version.entity.id)) {
     (void)monitor_->UpdateSolid(version.entity.id, *std::move(change.solid));
+    RefreshViews(views);
     return;
   }
   (void)AddToMonitor(version, *std::move(change.solid), geometry::Pose::Identity());
+  RefreshViews(views);
   // Given a shape after it was attached, or after what hangs on it was: attach them now (their
   // pairs begin at the next update, as a new entity's do).
   std::vector<AttachmentInfo> mine;
@@ -253,6 +262,7 @@ absl::Status KnowledgeBase::Derive(ontology::PoseBatch* batch, bool* moved) {
   }
   *moved = true;  // past the checks: an error now leaves the monitor half moved
   updates_since_checkpoint_ += batch->samples.size();
+  for (const auto& [id, samples] : by_entity) Unocclude(id);  // it moves now
   auto update = batch->correction ? monitor_->Correct(by_entity) : monitor_->Append(by_entity);
   if (!update.ok()) return update.status();
   went_back_ = update->went_back;

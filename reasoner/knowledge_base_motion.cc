@@ -268,6 +268,7 @@ absl::Status KnowledgeBase::PrepareBatchAttachment(
 absl::StatusOr<MonitorUpdate> KnowledgeBase::AttachInMonitor(
     const AttachmentInfo& a, bool follow, std::optional<geometry::Instant> values_up_to,
     std::vector<std::pair<geometry::Instant, double>>* tail) {
+  Unocclude(a.child);  // it moves with its parent now
   std::vector<std::pair<geometry::Instant, double>> values;
   if (a.kind != Joint::Kind::kFixed) {
     ontology::JointQuery q;

@@ -45,6 +45,11 @@ ABSL_FLAG(int32_t, call_nice, 10,
 ABSL_FLAG(int64_t, checkpoint_every, 50'000,
           "write a checkpoint of the monitor every this many samples followed: reopening the "
           "store replays at most about this many");
+ABSL_FLAG(bool, occlusion, false,
+          "follow each camera at rest with what it can see past the opaque entities of its "
+          "building (its visible volume), not its whole frustum: events and relations do not "
+          "see through walls; costs ingest throughput where many things move in cameras' "
+          "views (docs/events.md)");
 ABSL_FLAG(absl::Duration, correction_window, absl::Minutes(2),
           "how far behind the newest samples a correction stays cheap (kept in memory); one "
           "reaching further back replays the history from the store first");
@@ -85,6 +90,7 @@ int main(int argc, char** argv) {
   options.max_map_points = absl::GetFlag(FLAGS_max_map_points);
   options.checkpoint_every = std::max<int64_t>(1, absl::GetFlag(FLAGS_checkpoint_every));
   options.correction_window = std::max(absl::ZeroDuration(), absl::GetFlag(FLAGS_correction_window));
+  options.occlusion = absl::GetFlag(FLAGS_occlusion);
   options.log = [](absl::string_view message) {
     std::fprintf(stderr, "qstrrd: %.*s\n", static_cast<int>(message.size()), message.data());
   };

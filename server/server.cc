@@ -89,6 +89,7 @@ absl::StatusOr<std::unique_ptr<Server>> Server::Start(const ServerOptions& optio
                                            .watchers = options.watchers,
                                            .checkpoint_every = options.checkpoint_every,
                                            .correction_window = options.correction_window,
+                                           .occlusion = options.occlusion,
                                            .log = options.log});
   if (!kb.ok()) return kb.status();
   state->kb = *std::move(kb);

@@ -36,6 +36,8 @@ struct ServerOptions {
   int watch_threads = 2;
   // The monitor's checkpoints and correction window (reasoner/knowledge_base.h).
   int64_t checkpoint_every = 50'000;
+  // Cameras at rest are followed with their visible volumes (KnowledgeBaseOptions::occlusion).
+  bool occlusion = false;
   absl::Duration correction_window = absl::Minutes(2);
   // Progress while opening the store; unset: silent.
   std::function<void(absl::string_view)> log;

@@ -9,6 +9,10 @@ qstrr_add_test(NAME integration_floor_coverage_test SOURCES floor_coverage_test.
                LIBS qstrr_cctv qstrr_storage LABELS integration)
 target_compile_definitions(integration_floor_coverage_test PRIVATE
   QSTRR_DEFAULT_ONTOLOGY="${QSTRR_DEFAULT_ONTOLOGY}")
+qstrr_add_test(NAME integration_occlusion_test SOURCES occlusion_test.cc
+               LIBS qstrr_reasoner qstrr_storage LABELS integration)
+target_compile_definitions(integration_occlusion_test PRIVATE
+  QSTRR_DEFAULT_ONTOLOGY="${QSTRR_DEFAULT_ONTOLOGY}")
 qstrr_add_test(NAME integration_monitor_checkpoint_test SOURCES monitor_checkpoint_test.cc
                LIBS qstrr_reasoner qstrr_storage LABELS integration)
 target_compile_definitions(integration_monitor_checkpoint_test PRIVATE

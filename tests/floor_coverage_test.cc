@@ -12,6 +12,7 @@
 #include "Eigen/Geometry"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/kb_test_util.h"
 #include "ontology/ontology_format.h"
 #include "storage/sqlite_store.h"
 
@@ -75,19 +76,8 @@ struct Box {
 class FloorCoverageTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("qstrr_floor_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
-    auto store = storage::SqliteStore::Open((dir_ / "kb.db").string());
-    ASSERT_TRUE(store.ok()) << store.status();
-    store_ = *std::move(store);
-    auto defs = ontology::ReadOntologyFile(QSTRR_DEFAULT_ONTOLOGY);
-    ASSERT_TRUE(defs.ok()) << defs.status();
-    auto kb = reasoner::KnowledgeBase::Open(*std::move(defs), store_.get());
-    ASSERT_TRUE(kb.ok()) << kb.status();
-    kb_ = *std::move(kb);
+    dir_ = testing_util::FreshTestDir("qstrr_floor_test_");
+    testing_util::OpenTestKb(dir_, {}, &store_, &kb_);
   }
   void TearDown() override {
     kb_.reset();

@@ -9,6 +9,7 @@
 
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
+#include "tests/kb_test_util.h"
 #include "ontology/ontology_format.h"
 #include "storage/sqlite_store.h"
 
@@ -21,11 +22,7 @@ using ::testing::HasSubstr;
 class KnowledgeBaseTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("qstrr_kb_test_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::remove_all(dir_);
-    std::filesystem::create_directories(dir_);
+    dir_ = testing_util::FreshTestDir("qstrr_kb_test_");
     Open();
   }
   void TearDown() override {
@@ -33,18 +30,7 @@ class KnowledgeBaseTest : public ::testing::Test {
     store_.reset();
     std::filesystem::remove_all(dir_);
   }
-  void Open() {
-    kb_.reset();
-    store_.reset();
-    auto store = storage::SqliteStore::Open((dir_ / "kb.db").string());
-    ASSERT_TRUE(store.ok()) << store.status();
-    store_ = *std::move(store);
-    auto defs = ontology::ReadOntologyFile(QSTRR_DEFAULT_ONTOLOGY);
-    ASSERT_TRUE(defs.ok()) << defs.status();
-    auto kb = reasoner::KnowledgeBase::Open(*std::move(defs), store_.get());
-    ASSERT_TRUE(kb.ok()) << kb.status();
-    kb_ = *std::move(kb);
-  }
+  void Open() { testing_util::OpenTestKb(dir_, {}, &store_, &kb_); }
   ontology::Entity Entity(const std::string& id, const std::string& concept_name) {
     ontology::Entity e;
     e.id = id;

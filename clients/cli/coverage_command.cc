@@ -23,7 +23,7 @@ using qstrr::v1::EventService;
 std::optional<qstrr::v1::DoriLevel> Level(ArgReader& r) {
   if (!r.Has("--level")) return std::nullopt;
   const std::string level = r.String("--level");
-  qstrr::v1::DoriLevel value;
+  qstrr::v1::DoriLevel value = qstrr::v1::DORI_LEVEL_UNSPECIFIED;
   if (level == "detection" || level == "observation" || level == "recognition" ||
       level == "identification") {
     qstrr::v1::DoriLevel_Parse("DORI_" + absl::AsciiStrToUpper(level), &value);

@@ -14,6 +14,7 @@
 #include <utility>
 #include <vector>
 
+#include "geometry/internal/cgal_mesh.h"
 #include "geometry/mesh.h"
 
 namespace qstrr::geometry::internal {
@@ -53,20 +54,7 @@ inline double Rounded(const EK::FT& x) {
 
 // `m` rounded to doubles, vertices in its order (less those removed).
 inline TriangleMesh ToDoubles(const EMesh& m) {
-  TriangleMesh out;
-  std::vector<std::uint32_t> index(m.number_of_vertices() + m.number_of_removed_vertices(), 0);
-  for (EMesh::Vertex_index v : m.vertices()) {
-    index[v] = static_cast<std::uint32_t>(out.vertices.size());
-    const EPoint& p = m.point(v);
-    out.vertices.emplace_back(Rounded(p.x()), Rounded(p.y()), Rounded(p.z()));
-  }
-  for (EMesh::Face_index f : m.faces()) {
-    std::array<std::uint32_t, 3> t;
-    int k = 0;
-    for (EMesh::Vertex_index v : CGAL::vertices_around_face(m.halfedge(f), m)) t[k++] = index[v];
-    out.triangles.push_back(t);
-  }
-  return out;
+  return FromSurfaceMesh(m, [](const EK::FT& x) { return Rounded(x); });
 }
 
 }  // namespace qstrr::geometry::internal

@@ -178,3 +178,41 @@ def test_floor_coverage_usage_errors(cli, tmp_path):
     err = cli.error("coverage", "area", "--region", "nowhere")
     assert "NOT_FOUND: region_id: " in err
     assert "coverage area" in cli.out("coverage", "--help")
+
+
+@pytest.mark.parametrize("occlusion", [True, False])
+def test_qstrrd_occlusion_lets_no_camera_see_through_a_pillar(qstrrd_factory, occlusion):
+    """qstrrd --occlusion: the monitor follows a camera at rest with its visible volume. A
+    person's head walking behind a pillar (tests/occlusion_test.cc computes the instants) leaves
+    the camera's view at 1.875 s and comes back at 4.125 s; without the flag the camera sees
+    through; and after a restart the views are the same."""
+    server = qstrrd_factory(args=["--occlusion"] if occlusion else [])
+    kb = qstrr.Client(server.address)
+    kb.create_entity("CameraRangeSpace", id="view", valid_time=T0,
+                     shape=qstrr.frustum(math.pi / 2, math.pi / 3, 0.1, 10, apex=(0, 0, 1)))
+    kb.create_entity("Pillar", id="pillar", shape=qstrr.box((2, -0.5, 0), (2.5, 0.5, 3)),
+                     valid_time=T0)
+    kb.create_entity("Person", id="head", shape=qstrr.box((-0.1, -0.1, 0.9), (0.1, 0.1, 1.1)),
+                     valid_time=T0)
+    start = T0 + datetime.timedelta(seconds=10)
+
+    def walk(y0, y1, t0):
+        kb.append_poses([qstrr.PoseSample("head", t0 + datetime.timedelta(seconds=i / 2),
+                                          (5, y0 + (y1 - y0) * i / 12, 0)) for i in range(13)])
+
+    def times(kind):
+        return [(e.time - start).total_seconds() for e in kb.events(entity="head", type=kind)
+                if e.object == "view"]
+
+    walk(-3, 3, start)
+    if not occlusion:
+        assert times("onLeave") == []
+        return
+    assert times("onLeave") == [pytest.approx(1.875, abs=1e-3)]
+    assert times("onEnter") == [pytest.approx(4.125, abs=1e-3)]
+    server.stop()
+    server.start()
+    kb = qstrr.Client(server.address)
+    walk(3, -3, start + datetime.timedelta(seconds=10))
+    assert times("onLeave")[1] == pytest.approx(10 + 1.875, abs=1e-3)
+    assert times("onEnter")[1] == pytest.approx(10 + 4.125, abs=1e-3)
