@@ -95,6 +95,9 @@ struct PhysicalAttributes {
   std::string material;
   std::optional<double> friction;
   std::optional<double> restitution;
+  // Whether it blocks the cameras' view, overriding its concept's `opaque` (a glass wall, an
+  // open shelf); unset: as its concept says.
+  std::optional<bool> opaque;
   bool operator==(const PhysicalAttributes&) const = default;
 };
 

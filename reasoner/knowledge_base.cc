@@ -496,7 +496,11 @@ absl::StatusOr<EntityVersion> KnowledgeBase::UpdateEntity(ontology::Entity entit
     if (fields.building) e.building_id = entity.building_id;  // the same (else MoveEntity)
     return absl::OkStatus();
   });
-  if (updated.ok() && fields.shape) MonitorEntity(*updated);
+  // A new shape; with occlusion, also a concept or attributes that may make it opaque or not.
+  if (updated.ok() &&
+      (fields.shape || (options_.occlusion && (fields.concept_name || fields.attributes)))) {
+    MonitorEntity(*updated);
+  }
   return updated;
 }
 

@@ -18,7 +18,7 @@ bool KnowledgeBase::OcclusionCandidate(const ontology::Entity& entity) const {
     return true;
   }
   const ontology::Concept* c = current_.FindConcept(entity.concept_name);
-  return c != nullptr && c->opaque.value_or(false);
+  return entity.attributes.opaque.value_or(c != nullptr && c->opaque.value_or(false));
 }
 
 bool KnowledgeBase::AtRest(const std::string& id) const {

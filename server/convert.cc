@@ -217,6 +217,7 @@ PhysicalAttributes FromProto(const v1::PhysicalAttributes& a) {
   out.material = a.material();
   if (a.has_friction()) out.friction = a.friction();
   if (a.has_restitution()) out.restitution = a.restitution();
+  if (a.has_opaque()) out.opaque = a.opaque();
   return out;
 }
 
@@ -227,6 +228,7 @@ void ToProto(const PhysicalAttributes& a, v1::PhysicalAttributes* out) {
   out->set_material(a.material);
   if (a.friction) out->set_friction(*a.friction);
   if (a.restitution) out->set_restitution(*a.restitution);
+  if (a.opaque) out->set_opaque(*a.opaque);
 }
 
 absl::StatusOr<Entity> FromProto(const v1::Entity& e) {

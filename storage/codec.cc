@@ -247,6 +247,8 @@ std::string EncodeAttributes(const PhysicalAttributes& a) {
   w.Put(a.material);
   PutOptional(w, a.friction);
   PutOptional(w, a.restitution);
+  // Only when set: what was stored before it existed reads the same.
+  if (a.opaque) PutOptional(w, a.opaque);
   return w.Take();
 }
 
@@ -256,7 +258,8 @@ absl::StatusOr<PhysicalAttributes> DecodeAttributes(absl::string_view bytes) {
   PhysicalAttributes a;
   if (!r.Get(format) || format != kFormat || !GetOptional(r, a.mass) ||
       !GetOptional(r, a.center_of_mass) || !r.GetArray(a.inertia) || !r.Get(a.material) ||
-      !GetOptional(r, a.friction) || !GetOptional(r, a.restitution) || !r.done()) {
+      !GetOptional(r, a.friction) || !GetOptional(r, a.restitution) ||
+      (!r.done() && !GetOptional(r, a.opaque)) || !r.done()) {
     return absl::DataLossError("stored physical attributes could not be decoded");
   }
   return a;

@@ -40,6 +40,15 @@ TEST(CodecTest, AttributesRoundTrip) {
   a.friction = 0.4;
   EXPECT_EQ(*DecodeAttributes(EncodeAttributes(a)), a);
   EXPECT_EQ(*DecodeAttributes(EncodeAttributes({})), PhysicalAttributes{});
+  // Opacity is written after the rest, only when set: attributes stored before it existed
+  // are the bytes written now without it, and read back without it.
+  const std::string without = EncodeAttributes(a);
+  a.opaque = false;
+  const std::string with = EncodeAttributes(a);
+  EXPECT_EQ(with.substr(0, without.size()), without);
+  EXPECT_EQ(*DecodeAttributes(with), a);
+  EXPECT_FALSE(DecodeAttributes(without)->opaque.has_value());
+  EXPECT_EQ(DecodeAttributes(with + "x").status().code(), absl::StatusCode::kDataLoss);
 }
 
 TEST(CodecTest, TruncatedBytesAreDataLoss) {

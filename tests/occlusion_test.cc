@@ -147,5 +147,36 @@ TEST_F(OcclusionTest, AWallBuiltLaterIsTakenIn) {
   EXPECT_EQ(enters_after, 0) << ::testing::PrintToString(events);
 }
 
+// Glass: an entity may say it is not opaque whatever its concept says, and a cabinet-like box
+// may say it is. A glass pillar hides nothing; made opaque by its attributes, it does again.
+TEST_F(OcclusionTest, AnEntityOverridesItsConceptsOpacity) {
+  Open();
+  Scene();
+  ontology::Entity glass;
+  {
+    auto v = kb_->GetEntity("pillar", ontology::kTimeMax, {});
+    ASSERT_TRUE(v.ok()) << v.status();
+    glass = v->entity;
+  }
+  glass.attributes.opaque = false;
+  reasoner::EntityFields attributes;
+  attributes.attributes = true;
+  ASSERT_TRUE(kb_->UpdateEntity(glass, attributes, kT0 - 5 * kSecond).ok());
+  Walk(-3, 3, kT0);
+  EXPECT_TRUE(std::isnan(At(Events(), "onLeave"))) << ::testing::PrintToString(Events());
+  // A table (not opaque by its concept) made opaque stands where the pillar stood.
+  Create("screen", "Table", ontology::BoxShape{{2, -0.5, 0}, {2.5, 0.5, 3}}, kT0 + 7 * kSecond);
+  ontology::Entity screen;
+  {
+    auto v = kb_->GetEntity("screen", ontology::kTimeMax, {});
+    ASSERT_TRUE(v.ok()) << v.status();
+    screen = v->entity;
+  }
+  screen.attributes.opaque = true;
+  ASSERT_TRUE(kb_->UpdateEntity(screen, attributes, kT0 + 8 * kSecond).ok());
+  Walk(3, -3, kT0 + 10 * kSecond);
+  EXPECT_NEAR(At(Events(), "onLeave"), 10 + 1.875, 1e-3) << ::testing::PrintToString(Events());
+}
+
 }  // namespace
 }  // namespace qstrr

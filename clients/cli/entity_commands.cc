@@ -58,6 +58,7 @@ void PrintEntity(const Entity& e, std::ostream& out) {
   if (!a.material().empty()) t.Add({"material", a.material()});
   if (a.has_friction()) t.Add({"friction", FormatDouble(a.friction())});
   if (a.has_restitution()) t.Add({"restitution", FormatDouble(a.restitution())});
+  if (a.has_opaque()) t.Add({"opaque", a.opaque() ? "true" : "false"});
   t.Print(out);
 }
 
@@ -407,7 +408,8 @@ std::vector<CommandSpec> EntityCommands() {
        "(\"box\": [minx,miny,minz,maxx,maxy,maxz], \"oriented_box\": [cx,cy,cz,qw,qx,qy,qz,hx,hy,"
        "hz], \"mesh\": \"FILE\" relative to the file's folder, or \"shape\": a qstrr.v1.Shape), "
        "\"mass\", \"center_of_mass\", \"inertia\", \"material\", \"friction\", "
-       "\"restitution\". Blank lines and lines starting with '#' are skipped:\n"
+       "\"restitution\", \"opaque\" (true or false). Blank lines and lines starting with '#' "
+       "are skipped:\n"
        "  {\"id\": \"room-1\", \"concept\": \"Room\", \"box\": [0, 0, 0, 4, 3, 2.5]}\n"
        "The whole file is read first: a line that does not parse sends nothing (exit 2, naming "
        "FILE:LINE). Each batch is one CreateEntities call, created in one transaction; a refused "

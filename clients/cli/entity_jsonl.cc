@@ -19,7 +19,7 @@ using google::protobuf::Value;
 
 const char* const kKeys[] = {"id",      "concept",  "label",    "building",      "box",
                              "oriented_box", "mesh", "shape", "mass", "center_of_mass",
-                             "inertia", "material", "friction", "restitution"};
+                             "inertia", "material", "friction", "restitution", "opaque"};
 const char* const kShapeKeys[] = {"box", "oriented_box", "mesh", "shape"};
 
 absl::Status Wrong(absl::string_view key, absl::string_view expected) {
@@ -168,6 +168,11 @@ absl::StatusOr<bool> ParseEntityLine(absl::string_view line, const std::string& 
     } else {
       a->set_restitution(*v);
     }
+  }
+  if (fields.contains("opaque")) {
+    const Value& v = fields.at("opaque");
+    if (v.kind_case() != Value::kBoolValue) return Wrong("opaque", "true or false");
+    a->set_opaque(v.bool_value());
   }
   if (a->ByteSizeLong() == 0) entity->clear_attributes();
   return true;

@@ -97,6 +97,8 @@ std::vector<FlagSpec> AttributeFlags() {
       {"--material", "NAME", "material name"},
       {"--friction", "MU", "friction coefficient of the material"},
       {"--restitution", "E", "coefficient of restitution of the material"},
+      {"--opaque", "true|false",
+       "whether it blocks the cameras' view, overriding its concept's (a glass wall: false)"},
   };
 }
 
@@ -224,6 +226,15 @@ bool ReadAttributeFlags(ArgReader& r, qstrr::v1::PhysicalAttributes* attrs) {
   if (std::optional<double> v = r.Double("--restitution")) {
     attrs->set_restitution(*v);
     any = true;
+  }
+  if (r.Has("--opaque")) {
+    const std::string v = r.String("--opaque");
+    if (v == "true" || v == "false") {
+      attrs->set_opaque(v == "true");
+      any = true;
+    } else {
+      r.Fail(absl::StrCat("--opaque: '", v, "' is not true or false"));
+    }
   }
   return any && r.ok();
 }

@@ -189,19 +189,17 @@ absl::StatusOr<FloorCoverage> ComputeFloorCoverage(KnowledgeBase* kb,
     }
   }
   const Box2 floor_box = BoundsOf(out.floor);
-  bool taken = false;
   for (const Occluder& o : occluders) {
     if (!(o.solid.bounds().min.z() < out.z && out.z < o.solid.bounds().max.z())) continue;
     auto cut = SectionAt(o.solid, out.z, o.id);
     if (!cut.ok()) return cut.status();
     if (cut->empty() || !BoundsOf(*cut).Meets(floor_box)) continue;
-    taken = true;
     out.obstacles.push_back({o.id, *std::move(cut)});
   }
   // The outline (the region, its rooms) less the obstacles; the cameras' views are cut from
   // the outline and the obstacles near each (cheaper than from the whole floor, the same).
   const Region2 outline = out.floor;
-  if (taken) {
+  if (!out.obstacles.empty()) {
     Region2 all;
     for (const auto& o : out.obstacles) all.insert(all.end(), o.section.begin(), o.section.end());
     auto free = geometry::Difference(out.floor, all);

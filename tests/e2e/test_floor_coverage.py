@@ -216,3 +216,21 @@ def test_qstrrd_occlusion_lets_no_camera_see_through_a_pillar(qstrrd_factory, oc
     walk(3, -3, start + datetime.timedelta(seconds=10))
     assert times("onLeave")[1] == pytest.approx(10 + 1.875, abs=1e-3)
     assert times("onEnter")[1] == pytest.approx(10 + 4.125, abs=1e-3)
+
+
+def test_a_glass_pillar_hides_nothing(room, cli):
+    """An entity's attributes override its concept's opacity: the pillar made of glass
+    (`--opaque false`) casts no shadow and takes no floor; a table made opaque does both."""
+    at = T0 + datetime.timedelta(seconds=10)
+    cli.out("entity", "update", "pillar", "--opaque", "false",
+            "--valid-time", (T0 + datetime.timedelta(seconds=5)).isoformat())
+    assert "opaque      false" in cli.out("entity", "get", "pillar")
+    cov = room.floor_coverage("room", valid_time=at)
+    assert cov.floor_area == pytest.approx(400) and cov.seen_area == pytest.approx(48)
+    assert cov.obstacles == {}
+    room.create_entity("Table", id="screen", shape=qstrr.box((11, 9.5, 0), (12, 10.5, 3)),
+                       attributes=qstrr.Attributes(opaque=True), valid_time=T0)
+    assert room.get_entity("screen").attributes.opaque is True
+    assert room.floor_coverage("room", valid_time=at).seen_area == pytest.approx(42.5)
+    err = cli.error("entity", "update", "pillar", "--opaque", "maybe", rc=2)
+    assert "--opaque: 'maybe' is not true or false" in err

@@ -154,13 +154,15 @@ class ExportedOntology:
 @dataclass(frozen=True)
 class Attributes:
     """Physical attributes: kilograms, metres (local frame), kg m^2 (row-major 3x3 about the
-    center of mass). None (or empty) where unknown."""
+    center of mass). None (or empty) where unknown. ``opaque``: whether it blocks the cameras'
+    view, overriding its concept's (a glass wall: False); None as its concept says."""
     mass: Optional[float] = None
     center_of_mass: Optional[Tuple[float, float, float]] = None
     inertia: Tuple[float, ...] = ()
     material: Optional[str] = None
     friction: Optional[float] = None
     restitution: Optional[float] = None
+    opaque: Optional[bool] = None
 
     def is_empty(self):
         return self == Attributes()
@@ -179,6 +181,8 @@ class Attributes:
             m.friction = float(self.friction)
         if self.restitution is not None:
             m.restitution = float(self.restitution)
+        if self.opaque is not None:
+            m.opaque = bool(self.opaque)
         return m
 
     @classmethod
@@ -190,6 +194,7 @@ class Attributes:
             material=m.material or None,
             friction=m.friction if m.HasField("friction") else None,
             restitution=m.restitution if m.HasField("restitution") else None,
+            opaque=m.opaque if m.HasField("opaque") else None,
         )
 
     @classmethod
