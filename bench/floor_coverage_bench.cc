@@ -42,8 +42,8 @@ Storey MakeStorey(int cameras, int occluders) {
   s.server = *std::move(started);
   qstrr::v1::CreateEntitiesRequest req;
   SetTime(kT, req.mutable_valid_time());
-  auto box = [&](const std::string& id, const char* concept_name, double x0, double y0,
-                 double z0, double x1, double y1, double z1) {
+  auto box = [&](const std::string& id, const char* concept_name, double x0, double y0, double z0,
+                 double x1, double y1, double z1) {
     qstrr::v1::Entity* e = req.add_entities();
     e->set_id(id);
     e->set_concept_name(concept_name);
@@ -88,8 +88,10 @@ Storey MakeStorey(int cameras, int occluders) {
   for (int c = 0; c < cameras; ++c) {
     // Spread over the rooms, in a corner-ish place of each.
     const int room = c % 25;
-    const double x = 10 * (room % 5) + 1 + 8 * ((c / 25) % 2), y = 10 * (room / 5) + 1 + 8 * ((c / 50) % 2);
-    const double a = std::atan2(10 * (room / 5) + 5 - y, 10 * (room % 5) + 5 - x) + 0.2 * yaw(rng) / M_PI;
+    const double x = 10 * (room % 5) + 1 + 8 * ((c / 25) % 2),
+                 y = 10 * (room / 5) + 1 + 8 * ((c / 50) % 2);
+    const double a =
+        std::atan2(10 * (room / 5) + 5 - y, 10 * (room % 5) + 5 - x) + 0.2 * yaw(rng) / M_PI;
     const double p = 35 * M_PI / 180;
     qstrr::v1::Entity* e = req.add_entities();
     e->set_id("cam-" + std::to_string(c));
@@ -151,7 +153,10 @@ BENCHMARK(BM_FloorCoverage)
     ->ArgsProduct({{40}, {300}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
-BENCHMARK(BM_FloorCoverageAtLevel)->Args({40, 300, 1})->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_FloorCoverageAtLevel)
+    ->Args({40, 300, 1})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 }  // namespace
 }  // namespace qstrr::bench

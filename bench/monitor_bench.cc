@@ -14,8 +14,8 @@
 #include <string>
 #include <vector>
 
-#include "absl/strings/str_cat.h"
 #include "Eigen/Geometry"
+#include "absl/strings/str_cat.h"
 #include "benchmark/benchmark.h"
 #include "geometry/shapes.h"
 #include "geometry/visibility.h"
@@ -35,10 +35,10 @@ std::vector<std::pair<Instant, geometry::Pose>> RobotSecond(int m, int sec) {
   std::vector<std::pair<Instant, geometry::Pose>> samples;
   for (int k = 0; k < kHz; ++k) {
     const int step = sec * kHz + k;
-    samples.push_back({step * kSecond / kHz,
-                       geometry::Pose{Eigen::Vector3d(2 + step * 0.1 + (m % 10) * 40,
-                                                      m / 10 * 40 + (m % 2 ? 2.6 : 0.5), 0),
-                                      Eigen::Quaterniond::Identity()}});
+    samples.push_back(
+        {step * kSecond / kHz, geometry::Pose{Eigen::Vector3d(2 + step * 0.1 + (m % 10) * 40,
+                                                              m / 10 * 40 + (m % 2 ? 2.6 : 0.5), 0),
+                                              Eigen::Quaterniond::Identity()}});
   }
   return samples;
 }
@@ -148,8 +148,7 @@ void BM_BuildingChanges(benchmark::State& state) {
         if (!set.ok()) std::abort();
         events += set->events.size();
       }
-      late_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() -
-                                                           start)
+      late_ms += std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                      .count();
     }
   }
@@ -203,12 +202,13 @@ void BM_AmongCameras(benchmark::State& state) {
     const Eigen::Vector3d centre(x, y, 2.8);
     const Eigen::Quaterniond look(Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
                                   Eigen::AngleAxisd(35 * M_PI / 180, Eigen::Vector3d::UnitY()));
-    geometry::Solid frustum = *geometry::MakeFrustum(geometry::Pose{centre, look},
-                                                     70 * M_PI / 180, 45 * M_PI / 180, 0.3, 12);
+    geometry::Solid frustum = *geometry::MakeFrustum(geometry::Pose{centre, look}, 70 * M_PI / 180,
+                                                     45 * M_PI / 180, 0.3, 12);
     if (occluded) {
       const auto begun = std::chrono::steady_clock::now();
       auto visible = geometry::VisibleVolume(frustum, centre, blocking);
-      view_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - begun).count();
+      view_seconds +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - begun).count();
       if (!visible.ok() || !*visible) {
         // As the knowledge base does: a camera whose view cannot be computed keeps its frustum.
         ++failed_views;
@@ -228,8 +228,8 @@ void BM_AmongCameras(benchmark::State& state) {
     for (int k = 0; k < kHz; ++k) {
       const int step = sec * kHz + k;
       const double x = std::fmod(1 + m * 0.7 + step * speed / kHz, 48.0);
-      samples.push_back({step * kSecond / kHz,
-                         geometry::Pose{Eigen::Vector3d(x, y0, 0), Eigen::Quaterniond::Identity()}});
+      samples.push_back({step * kSecond / kHz, geometry::Pose{Eigen::Vector3d(x, y0, 0),
+                                                              Eigen::Quaterniond::Identity()}});
     }
     return samples;
   };
@@ -238,8 +238,9 @@ void BM_AmongCameras(benchmark::State& state) {
     state.PauseTiming();
     Monitor monitor(&ontology, {});
     for (std::size_t i = 0; i < occluders.size(); ++i) {
-      if (!monitor.AddEntity(absl::StrCat("occluder-", i), i < 100 ? "Wall" : "Pillar",
-                             occluders[i]).ok()) {
+      if (!monitor
+               .AddEntity(absl::StrCat("occluder-", i), i < 100 ? "Wall" : "Pillar", occluders[i])
+               .ok()) {
         std::abort();
       }
     }

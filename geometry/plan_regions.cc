@@ -107,11 +107,13 @@ void WalkFaces(const Arrangement& arr, Cross&& cross) {
     auto f = queue[i];
     if (!f->is_unbounded()) {
       auto h = f->outer_ccb();
-      do visit(f, h); while (++h != f->outer_ccb());
+      do visit(f, h);
+      while (++h != f->outer_ccb());
     }
     for (auto hole = f->inner_ccbs_begin(); hole != f->inner_ccbs_end(); ++hole) {
       auto h = *hole;
-      do visit(f, h); while (++h != *hole);
+      do visit(f, h);
+      while (++h != *hole);
     }
   }
 }
@@ -119,7 +121,8 @@ void WalkFaces(const Arrangement& arr, Cross&& cross) {
 std::vector<Point> CcbPoints(Arrangement::Ccb_halfedge_const_circulator start) {
   std::vector<Point> pts;
   auto h = start;
-  do pts.push_back(h->source()->point()); while (++h != start);
+  do pts.push_back(h->source()->point());
+  while (++h != start);
   return pts;
 }
 

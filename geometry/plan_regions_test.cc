@@ -39,7 +39,8 @@ TEST(PlanRegions, ARingThatCrossesItselfIsTakenByItsWinding) {
   ASSERT_TRUE(cut.ok()) << cut.status();
   EXPECT_NEAR(Area(*cut), 0.75, 1e-12);
   // A hair's fold in the outer ring of a square changes nothing measurable.
-  auto folded = Unite({{{{{0, 0}, {2, 0}, {2, 1}, {2 + 1e-12, 1.5}, {2, 1.5 - 1e-12}, {2, 2}, {0, 2}}, {}}}});
+  auto folded =
+      Unite({{{{{0, 0}, {2, 0}, {2, 1}, {2 + 1e-12, 1.5}, {2, 1.5 - 1e-12}, {2, 2}, {0, 2}}, {}}}});
   ASSERT_TRUE(folded.ok()) << folded.status();
   EXPECT_NEAR(Area(*folded), 4, 1e-9);
 }
@@ -58,12 +59,12 @@ TEST(PlanRegions, ARingThatTouchesItselfIsSplitWhereItTouches) {
 
 TEST(PlanRegions, OverlayLabelsEachFaceWithItsRegions) {
   // Region 2 is region 0 again; region 3 is two halves sharing an edge; region 4 has a hole.
-  const std::vector<Region2> regions{{Rect(0, 0, 2, 2)},
-                                     {Rect(1, 1, 3, 3)},
-                                     {Rect(0, 0, 2, 2)},
-                                     {Rect(10, 0, 11, 1), Rect(11, 0, 12, 1)},
-                                     {{{{20, 0}, {23, 0}, {23, 3}, {20, 3}},
-                                       {{{21, 1}, {22, 1}, {22, 2}, {21, 2}}}}}};
+  const std::vector<Region2> regions{
+      {Rect(0, 0, 2, 2)},
+      {Rect(1, 1, 3, 3)},
+      {Rect(0, 0, 2, 2)},
+      {Rect(10, 0, 11, 1), Rect(11, 0, 12, 1)},
+      {{{{20, 0}, {23, 0}, {23, 3}, {20, 3}}, {{{21, 1}, {22, 1}, {22, 2}, {21, 2}}}}}};
   auto faces = Overlay(regions);
   ASSERT_TRUE(faces.ok()) << faces.status();
   std::map<std::vector<int>, double> area;

@@ -70,9 +70,8 @@ std::vector<Polygon2> AssemblePolygons(std::vector<Ring2> rings) {
     const double a = SignedArea(r);
     if (a != 0) by_size.push_back({a, std::move(r)});
   }
-  std::sort(by_size.begin(), by_size.end(), [](const auto& x, const auto& y) {
-    return std::abs(x.first) > std::abs(y.first);
-  });
+  std::sort(by_size.begin(), by_size.end(),
+            [](const auto& x, const auto& y) { return std::abs(x.first) > std::abs(y.first); });
   std::vector<Polygon2> out;
   std::vector<double> areas;
   for (auto& [area, ring] : by_size) {
@@ -160,8 +159,8 @@ absl::StatusOr<std::vector<Polygon2>> SectionOfMesh(const TriangleMesh& mesh, do
     }
     if (crossings == 0) continue;
     if (!next.emplace(down, up).second) {
-      return absl::InternalError(absl::StrCat("section at z = ", z,
-                                              ": an edge is crossed by more than two faces"));
+      return absl::InternalError(
+          absl::StrCat("section at z = ", z, ": an edge is crossed by more than two faces"));
     }
   }
   std::vector<Ring2> rings;
@@ -213,8 +212,7 @@ Ring2 ConvexSection(const std::vector<Vec3>& points, double z) {
   return hull;
 }
 
-Ring2 ShadowOnPlane(const Vec3& center, const std::vector<Vec3>& points, double z,
-                    double reach) {
+Ring2 ShadowOnPlane(const Vec3& center, const std::vector<Vec3>& points, double z, double reach) {
   const double dz = z - center.z();
   std::vector<Vec2> shadow;
   if (dz == 0) {
@@ -228,8 +226,7 @@ Ring2 ShadowOnPlane(const Vec3& center, const std::vector<Vec3>& points, double 
     // The part of the hull between the plane and (nearly) the centre's height, projected from
     // the centre onto the plane: o at s = (o.z - c.z) / dz of the way goes to c + (o - c) / s.
     const double near = center.z() + dz / reach;
-    const std::vector<Vec3> slab =
-        ClipToSlab(points, std::min(near, z), std::max(near, z));
+    const std::vector<Vec3> slab = ClipToSlab(points, std::min(near, z), std::max(near, z));
     for (const Vec3& o : slab) {
       const double s = (o.z() - center.z()) / dz;
       if (!(s > 0)) continue;

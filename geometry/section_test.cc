@@ -96,7 +96,7 @@ TEST(ShadowOnPlane, APillarUpToTheCeilingHidesAllBehindIt) {
     return false;
   };
   for (const Vector2d& p : {Vector2d(10, 0), Vector2d(10, 3), Vector2d(10, 6), Vector2d(1.5, 0),
-                           Vector2d(0.5, 0), Vector2d(100, 40), Vector2d(100, 60)}) {
+                            Vector2d(0.5, 0), Vector2d(100, 40), Vector2d(100, 60)}) {
     EXPECT_EQ(InRing(shadow, p), crosses(p)) << p.transpose();
   }
 }

@@ -68,8 +68,8 @@ void KnowledgeBase::RefreshViews(const std::vector<std::string>& cameras) {
     auto view = occlusion_.View(id);
     geometry::Solid solid = *occlusion_.Frustum(id);
     if (!view.ok()) {
-      Log(absl::StrCat("occlusion: camera '", id, "' keeps its whole frustum: ",
-                       view.status().message()));
+      Log(absl::StrCat("occlusion: camera '", id,
+                       "' keeps its whole frustum: ", view.status().message()));
     } else if (!*view) {
       // It sees nothing: its range space shrinks to (a hair around) its optical centre.
       const Eigen::Vector3d& c = *occlusion_.Center(id);

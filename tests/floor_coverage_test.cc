@@ -12,18 +12,18 @@
 #include "Eigen/Geometry"
 #include "gmock/gmock.h"
 #include "gtest/gtest.h"
-#include "tests/kb_test_util.h"
 #include "ontology/ontology_format.h"
 #include "storage/sqlite_store.h"
+#include "tests/kb_test_util.h"
 
 namespace qstrr {
 namespace {
 
-using ::testing::HasSubstr;
 using reasoner::cctv::ComputeFloorCoverage;
 using reasoner::cctv::DoriLevel;
 using reasoner::cctv::FloorCoverage;
 using reasoner::cctv::FloorCoverageQuery;
+using ::testing::HasSubstr;
 
 constexpr ontology::TimeNs kT0 = 1'000'000'000;
 constexpr double kDeg = M_PI / 180;
@@ -94,8 +94,9 @@ class FloorCoverageTest : public ::testing::Test {
     ASSERT_TRUE(v.ok()) << v.status();
   }
   void AddBox(const std::string& id, const std::string& concept_name, Box b) {
-    Create(id, concept_name,
-           ontology::BoxShape{{b.min.x(), b.min.y(), b.min.z()}, {b.max.x(), b.max.y(), b.max.z()}});
+    Create(
+        id, concept_name,
+        ontology::BoxShape{{b.min.x(), b.min.y(), b.min.z()}, {b.max.x(), b.max.y(), b.max.z()}});
     if (concept_name != "Room" && concept_name != "Garage") boxes_.push_back(b);
   }
   void AddCamera(const Camera& c) {
@@ -205,8 +206,9 @@ TEST_F(FloorCoverageTest, BadQueriesSayWhatIsWrong) {
 
 // The garage of examples/garage/garage.scenario with a corner wall (an L-shaped prism: the
 // path for solids that are not convex) and a beam under the ceiling (an occluder between heights),
-// against a raster of the floor at 1 m in 2 cm cells (within 0.5 %): a cell's centre is seen when it is in a
-// camera's frustum (or DORI zone) and the segment to the camera's centre crosses no occluder.
+// against a raster of the floor at 1 m in 2 cm cells (within 0.5 %): a cell's centre is seen when
+// it is in a camera's frustum (or DORI zone) and the segment to the camera's centre crosses no
+// occluder.
 TEST_F(FloorCoverageTest, TheGarageAgreesWithAnIndependentRaster) {
   ontology::ExtrudedPolygonShape garage;
   garage.polygons.push_back({{{0, 0, 40, 0, 40, 30, 32, 30, 32, 24, 0, 24}}, {}});
@@ -215,7 +217,8 @@ TEST_F(FloorCoverageTest, TheGarageAgreesWithAnIndependentRaster) {
   const double pillars[][2] = {{10, 7}, {10, 17}, {20, 7}, {20, 17}, {30, 7}, {30, 17}};
   for (int i = 0; i < 6; ++i) {
     AddBox(absl::StrCat("pillar-", i + 1), "Pillar",
-           {{pillars[i][0] - 0.3, pillars[i][1] - 0.3, 0}, {pillars[i][0] + 0.3, pillars[i][1] + 0.3, 3}});
+           {{pillars[i][0] - 0.3, pillars[i][1] - 0.3, 0},
+            {pillars[i][0] + 0.3, pillars[i][1] + 0.3, 3}});
   }
   AddBox("beam", "Beam", {{5, 8, 2.3}, {6, 16, 2.8}});
   ontology::ExtrudedPolygonShape corner;
@@ -233,7 +236,8 @@ TEST_F(FloorCoverageTest, TheGarageAgreesWithAnIndependentRaster) {
   auto in_garage = [](double x, double y) {
     return x > 0 && x < 40 && y > 0 && (y < 24 || (x > 32 && y < 30));
   };
-  for (std::optional<DoriLevel> level : {std::optional<DoriLevel>(), std::optional(DoriLevel::kIdentification)}) {
+  for (std::optional<DoriLevel> level :
+       {std::optional<DoriLevel>(), std::optional(DoriLevel::kIdentification)}) {
     FloorCoverageQuery q;
     q.region = "garage";
     q.level = level;

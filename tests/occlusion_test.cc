@@ -9,10 +9,10 @@
 
 #include "Eigen/Geometry"
 #include "gtest/gtest.h"
-#include "tests/kb_test_util.h"
 #include "ontology/ontology_format.h"
 #include "reasoner/knowledge_base.h"
 #include "storage/sqlite_store.h"
+#include "tests/kb_test_util.h"
 
 namespace qstrr {
 namespace {
@@ -22,9 +22,7 @@ constexpr ontology::TimeNs kT0 = 1'800'000'000 * kSecond;
 
 class OcclusionTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = testing_util::FreshTestDir("qstrr_occlusion_test_");
-  }
+  void SetUp() override { dir_ = testing_util::FreshTestDir("qstrr_occlusion_test_"); }
   void TearDown() override {
     kb_.reset();
     store_.reset();

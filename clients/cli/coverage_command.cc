@@ -129,7 +129,8 @@ std::vector<CommandSpec> CoverageCommands() {
        "Prints one row per range space and one for the blind spots, a column marked where the "
        "subject's interior overlaps the range space, with the total time, then every span in "
        "seconds from --from.\n"
-       "  qstrr coverage car-1 --from 2026-12-12T02:00:00Z --to 2026-12-12T02:01:00Z --svg cov.svg\n"
+       "  qstrr coverage car-1 --from 2026-12-12T02:00:00Z --to 2026-12-12T02:01:00Z --svg "
+       "cov.svg\n"
        "Which parts of a floor the cameras see: qstrr coverage area --help.",
        RunCoverage},
       {"coverage", "area", "", 0, 0,
@@ -149,7 +150,8 @@ std::vector<CommandSpec> CoverageCommands() {
        "(seen by two or more) areas, what each camera sees, each room's share and the floor "
        "each set of cameras shares. With --svg, the plan: the floor, each camera's view, the "
        "blind areas in red, the obstacles in black.\n"
-       "  qstrr coverage area --storey house:storey-0 --height 1.0 --level recognition --svg plan.svg",
+       "  qstrr coverage area --storey fzk-haus:0yBEy76WYo3DwzauJBQBOE --height 1.0 "
+       "--level recognition --svg plan.svg",
        RunFloorCoverage},
   };
   // clang-format on

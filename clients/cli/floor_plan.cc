@@ -27,11 +27,20 @@ std::string Escape(const std::string& s) {
   std::string out;
   for (char c : s) {
     switch (c) {
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '&': out += "&amp;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '&':
+        out += "&amp;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -50,7 +59,8 @@ struct Frame {
   }
   void Extend(const Polygons& ps) {
     for (const auto& p : ps) {
-      for (int i = 0; i + 1 < p.outer().xy_size(); i += 2) Extend(p.outer().xy(i), p.outer().xy(i + 1));
+      for (int i = 0; i + 1 < p.outer().xy_size(); i += 2)
+        Extend(p.outer().xy(i), p.outer().xy(i + 1));
     }
   }
   double X(double x) const { return pad + (x - min_x) * scale; }
@@ -106,7 +116,8 @@ void PrintFloorCoverage(const qstrr::v1::GetFloorCoverageRequest& req,
   out << "\n";
   Table cameras({"CAMERA", "SEEN m2", "SHARE"});
   for (const auto& c : resp.cameras()) {
-    cameras.Add({c.range_space_id(), Area(c.seen_area()), Percent(c.seen_area(), resp.floor_area())});
+    cameras.Add(
+        {c.range_space_id(), Area(c.seen_area()), Percent(c.seen_area(), resp.floor_area())});
   }
   if (cameras.size() > 0) {
     cameras.Print(out);

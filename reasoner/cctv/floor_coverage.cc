@@ -119,8 +119,7 @@ absl::Status Named(const std::string& id, const absl::Status& s) {
 
 }  // namespace
 
-absl::StatusOr<FloorCoverage> ComputeFloorCoverage(KnowledgeBase* kb,
-                                                   const FloorCoverageQuery& q) {
+absl::StatusOr<FloorCoverage> ComputeFloorCoverage(KnowledgeBase* kb, const FloorCoverageQuery& q) {
   if (!std::isfinite(q.height) || q.height <= 0) {
     return absl::InvalidArgumentError(absl::StrCat(
         "height: ", q.height, " m: must be a positive height above the floor, in metres"));
@@ -133,9 +132,9 @@ absl::StatusOr<FloorCoverage> ComputeFloorCoverage(KnowledgeBase* kb,
   FloorCoverage out;
   out.z = box.min.z() + q.height;
   if (out.z >= box.max.z()) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "height: ", q.height, " m is not within '", q.region, "' (its floor is at z = ",
-        box.min.z(), ", its top at z = ", box.max.z(), ")"));
+    return absl::InvalidArgumentError(absl::StrCat("height: ", q.height, " m is not within '",
+                                                   q.region, "' (its floor is at z = ", box.min.z(),
+                                                   ", its top at z = ", box.max.z(), ")"));
   }
   auto onto = kb->GetOntology(q.read);
   if (!onto.ok()) return onto.status();
@@ -209,9 +208,9 @@ absl::StatusOr<FloorCoverage> ComputeFloorCoverage(KnowledgeBase* kb,
   if (!q.occlusion) occluders.clear();
   out.floor_area = geometry::Area(out.floor);
   if (out.floor_area <= 0) {
-    return absl::InvalidArgumentError(absl::StrCat(
-        "region_id: '", q.region, "' has no floor at z = ", out.z, " (", q.height,
-        " m above its lowest point)"));
+    return absl::InvalidArgumentError(absl::StrCat("region_id: '", q.region,
+                                                   "' has no floor at z = ", out.z, " (", q.height,
+                                                   " m above its lowest point)"));
   }
 
   // The cameras.
@@ -233,10 +232,10 @@ absl::StatusOr<FloorCoverage> ComputeFloorCoverage(KnowledgeBase* kb,
           absl::StrCat(field, ": '", ids[i], "' is not a camera's frustum"));
     }
     if (const std::string scope = kb->ScopeOf(version->entity); scope != building) {
-      return absl::InvalidArgumentError(absl::StrCat(
-          field, ": '", ids[i], "' is in ", scope.empty() ? "the default building" : scope,
-          ", the region '", q.region, "' in ",
-          building.empty() ? "the default building" : building));
+      return absl::InvalidArgumentError(
+          absl::StrCat(field, ": '", ids[i], "' is in ",
+                       scope.empty() ? "the default building" : scope, ", the region '", q.region,
+                       "' in ", building.empty() ? "the default building" : building));
     }
     ontology::FrustumShape zone = *frustum;
     FloorCoverage::Camera camera{ids[i], {}, {}, 0};

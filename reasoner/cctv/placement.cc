@@ -34,8 +34,8 @@ absl::StatusOr<std::vector<Occluder>> Occluders(KnowledgeBase* kb, const std::st
     if (!page.ok()) return page.status();
     for (const ontology::EntityVersion& v : page->entities) {
       const ontology::Concept* c = onto->FindConcept(v.entity.concept_name);
-      const bool opaque = v.entity.attributes.opaque.value_or(c != nullptr &&
-                                                               c->opaque.value_or(false));
+      const bool opaque =
+          v.entity.attributes.opaque.value_or(c != nullptr && c->opaque.value_or(false));
       if (!opaque) continue;
       auto solid = ToSolid(v.entity.shape);
       if (!solid.ok() || !*solid) continue;  // nothing to block with (checked when stored)
