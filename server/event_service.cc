@@ -209,6 +209,7 @@ grpc::Status EventService::GetFloorCoverage(grpc::ServerContext*,
     v1::FloorPart* m = out->add_parts();
     for (const auto& id : p.cameras) m->add_range_space_ids(id);
     m->set_area(p.area);
+    ToProto(p.region, m->mutable_region());
   }
   for (const auto& room : cov->rooms) {
     v1::RoomFloorCoverage* m = out->add_rooms();

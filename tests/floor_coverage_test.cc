@@ -178,7 +178,10 @@ TEST_F(FloorCoverageTest, APillarsShadowOnTheFloorIsTheHandComputedWedge) {
   EXPECT_GT(two->redundant_area, 0);
   EXPECT_NEAR(geometry::Area(two->redundant), two->redundant_area, 1e-9);
   double parts = 0;
-  for (const auto& p : two->parts) parts += p.area;
+  for (const auto& p : two->parts) {
+    parts += p.area;
+    EXPECT_NEAR(geometry::Area(p.region), p.area, 1e-9);
+  }
   EXPECT_NEAR(parts, two->seen_area, 1e-9);
   EXPECT_NEAR(geometry::Area(two->seen), two->seen_area, 1e-9);
 }

@@ -294,7 +294,11 @@ absl::StatusOr<FloorCoverage> ComputeFloorCoverage(KnowledgeBase* kb, const Floo
   for (const auto& c : out.cameras) layers.push_back(c.seen);
   auto faces = geometry::Overlay(layers);
   if (!faces.ok()) return faces.status();
-  std::map<std::vector<int>, double> by_cameras;
+  struct Shared {
+    double area = 0;
+    Region2 faces;
+  };
+  std::map<std::vector<int>, Shared> by_cameras;
   for (const geometry::OverlayFace& f : *faces) {
     if (f.regions.empty() || f.regions[0] != 0) continue;  // not of the floor
     std::vector<int> cams;
@@ -302,7 +306,9 @@ absl::StatusOr<FloorCoverage> ComputeFloorCoverage(KnowledgeBase* kb, const Floo
       if (r >= first_camera) cams.push_back(r - first_camera);
     }
     if (!cams.empty()) {
-      by_cameras[cams] += f.area;
+      Shared& shared = by_cameras[cams];
+      shared.area += f.area;
+      shared.faces.push_back(f.polygon);
       out.seen_area += f.area;
       if (cams.size() >= 2) out.redundant_area += f.area;
     }
@@ -315,10 +321,13 @@ absl::StatusOr<FloorCoverage> ComputeFloorCoverage(KnowledgeBase* kb, const Floo
     }
   }
   out.blind_area = std::max(0.0, out.floor_area - out.seen_area);
-  for (const auto& [cams, area] : by_cameras) {
+  for (const auto& [cams, shared] : by_cameras) {
     FloorCoverage::Part part;
     for (int c : cams) part.cameras.push_back(out.cameras[c].id);
-    part.area = area;
+    part.area = shared.area;
+    auto region = geometry::Unite({shared.faces});  // the faces joined where they meet
+    if (!region.ok()) return region.status();
+    part.region = *std::move(region);
     out.parts.push_back(std::move(part));
   }
   std::sort(out.parts.begin(), out.parts.end(),

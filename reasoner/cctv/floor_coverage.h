@@ -58,7 +58,7 @@ struct FloorCoverage {
   // The floor seen by exactly this set of cameras, for each set that sees some of it.
   struct Part {
     std::vector<std::string> cameras;
-    geometry::Region2 region;
+    geometry::Region2 region;  // where it is
     double area = 0;
   };
   std::vector<Part> parts;

@@ -57,6 +57,8 @@ def test_the_floor_a_camera_sees_past_a_pillar(room):
     assert cov.seen_fraction == pytest.approx(42.5 / 399)
     assert cov.redundant_area == pytest.approx(0)
     assert cov.parts == {("cam",): pytest.approx(42.5)}
+    (part,) = cov.part_regions[("cam",)]  # one polygon: the square less the wedge
+    assert len(part) == 1 and len(part[0]) >= 5, part
     assert [(r.id, r.area, r.seen_area) for r in cov.rooms] == [
         ("room", pytest.approx(399), pytest.approx(42.5))]
     assert list(cov.obstacles) == ["pillar"]

@@ -91,8 +91,9 @@ class FloorCoverage:
     """Which parts of a floor the cameras see at a height (``z`` in the building's frame): the
     floor, seen (by one camera or more), blind (by none) and redundant (by two or more) as
     polygons with their areas in m^2; ``cameras`` what each sees; ``rooms`` each room's share;
-    ``parts`` the area seen by exactly each set of cameras ({(camera, ...): m^2});
-    ``obstacles`` the opaque entities' sections there ({id: polygons})."""
+    ``parts`` the area seen by exactly each set of cameras ({(camera, ...): m^2}) and
+    ``part_regions`` where it is ({(camera, ...): polygons}); ``obstacles`` the opaque
+    entities' sections there ({id: polygons})."""
     z: float
     floor: Any
     floor_area: float
@@ -106,6 +107,7 @@ class FloorCoverage:
     rooms: Any
     parts: Any
     obstacles: Any
+    part_regions: Any = None
     proto: Any = _proto_field()
 
     @property
@@ -121,7 +123,8 @@ class FloorCoverage:
                    [RoomFloor(m.entity_id, m.label, m.area, m.seen_area, m.redundant_area)
                     for m in r.rooms],
                    {tuple(p.range_space_ids): p.area for p in r.parts},
-                   {o.entity_id: _polygons(o.section) for o in r.obstacles}, r)
+                   {o.entity_id: _polygons(o.section) for o in r.obstacles},
+                   {tuple(p.range_space_ids): _polygons(p.region) for p in r.parts}, r)
 
 
 class EventsMixin:
