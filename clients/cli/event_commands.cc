@@ -45,13 +45,16 @@ int RunList(Context& ctx, const ParsedArgs& args) {
     PrintJson(all, std::cout);
     return kExitOk;
   }
-  std::vector<std::string> header = {"SEQ", "TIME", "EVENT", "SUBJECT", "OBJECT"};
+  std::vector<std::string> header = {"SEQ", "TIME", "EVENT", "SUBJECT", "OBJECT", "BUILDING"};
   if (audit) header.push_back("SUPERSEDES");
   Table table(header);
   for (const qstrr::v1::Event& e : all.events()) {
     std::vector<std::string> row = {absl::StrCat(e.seq()),
-                                    TimeOrDash(e.has_valid_time(), e.valid_time()), e.type(),
-                                    e.subject_id(), e.object_id()};
+                                    TimeOrDash(e.has_valid_time(), e.valid_time()),
+                                    e.type(),
+                                    e.subject_id(),
+                                    e.object_id(),
+                                    e.building_id().empty() ? "-" : e.building_id()};
     if (audit) row.push_back(e.supersedes_seq() == 0 ? "-" : absl::StrCat(e.supersedes_seq()));
     table.Add(row);
   }

@@ -158,9 +158,9 @@ def test_the_command_line(qstrrd, qstrr_bin):
         garage_and_car(kb)
     cli = Cli(qstrr_bin, qstrrd.address)
     rows = table(cli.out("event", "list"))
-    assert rows[0] == ["SEQ", "TIME", "EVENT", "SUBJECT", "OBJECT"]
-    assert [r[2:] for r in rows[1:]] == [["onEnter", "car", "garage"],
-                                         ["onStartInside", "car", "garage"]]
+    assert rows[0] == ["SEQ", "TIME", "EVENT", "SUBJECT", "OBJECT", "BUILDING"]
+    assert [r[2:] for r in rows[1:]] == [["onEnter", "car", "garage", "-"],
+                                         ["onStartInside", "car", "garage", "-"]]
     assert len(table(cli.out("event", "list", "--type", "onEnter"))) == 2
     doc = cli.json("event", "list", "--entity", "garage", "--limit", "1")
     assert len(doc["events"]) == 1 and doc["events"][0]["type"] == "onEnter"
