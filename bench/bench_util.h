@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
@@ -76,6 +77,28 @@ inline absl::StatusOr<InProcess> StartServer(const std::filesystem::path& dir,
   return InProcess{*std::move(started), std::move(channel)};
 }
 
+// A valid time in ns since the epoch as a Timestamp.
+inline void SetTime(int64_t t, google::protobuf::Timestamp* out) {
+  out->set_seconds(t / 1'000'000'000);
+  out->set_nanos(static_cast<int32_t>(t % 1'000'000'000));
+}
+
+// Adds an entity with the box [min, max] to a CreateEntities request.
+inline void AddBox(qstrr::v1::CreateEntitiesRequest* req, const std::string& id,
+                   const char* concept_name, const std::array<double, 3>& min,
+                   const std::array<double, 3>& max) {
+  qstrr::v1::Entity* e = req->add_entities();
+  e->set_id(id);
+  e->set_concept_name(concept_name);
+  auto* b = e->mutable_shape()->mutable_box();
+  b->mutable_min()->set_x(min[0]);
+  b->mutable_min()->set_y(min[1]);
+  b->mutable_min()->set_z(min[2]);
+  b->mutable_max()->set_x(max[0]);
+  b->mutable_max()->set_y(max[1]);
+  b->mutable_max()->set_z(max[2]);
+}
+
 // The lane building of the restart and watcher benchmarks: 2,000 rooms (10 m boxes on a
 // 50 x 40 grid), 100 robots driving lanes through them at 1 m/s sampled at 10 Hz. Robot m
 // drives along y = 10 (m % 40) + 5 (through the rooms' middles), to and fro between x = 0 and
@@ -84,10 +107,7 @@ struct LaneBuilding {
   static constexpr int kRoomsX = 50, kRoomsY = 40, kRobots = 100, kHz = 10;
   static constexpr int64_t kStart = 1'700'000'000'000'000'000;  // ns
 
-  static void SetTime(int64_t t, google::protobuf::Timestamp* out) {
-    out->set_seconds(t / 1'000'000'000);
-    out->set_nanos(static_cast<int32_t>(t % 1'000'000'000));
-  }
+  static void SetTime(int64_t t, google::protobuf::Timestamp* out) { bench::SetTime(t, out); }
 
   // The rooms and robots, existing from an hour before the first sample; with `cabinets`, that
   // many 0.5 m boxes too (in the rooms' corners, off the lanes), for a bigger building.
@@ -98,15 +118,7 @@ struct LaneBuilding {
     SetTime(kStart - 3'600'000'000'000, req.mutable_valid_time());
     auto box = [&](const std::string& id, const char* concept_name, double x0, double y0,
                    double x1, double y1, double z1) {
-      qstrr::v1::Entity* e = req.add_entities();
-      e->set_id(id);
-      e->set_concept_name(concept_name);
-      auto* b = e->mutable_shape()->mutable_box();
-      b->mutable_min()->set_x(x0);
-      b->mutable_min()->set_y(y0);
-      b->mutable_max()->set_x(x1);
-      b->mutable_max()->set_y(y1);
-      b->mutable_max()->set_z(z1);
+      AddBox(&req, id, concept_name, {x0, y0, 0}, {x1, y1, z1});
     };
     for (int i = 0; i < kRoomsX * kRoomsY; ++i) {
       const double x = (i % kRoomsX) * 10.0, y = (i / kRoomsX) * 10.0;

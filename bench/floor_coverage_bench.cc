@@ -21,11 +21,6 @@ namespace {
 
 constexpr int64_t kT = 1'700'000'000'000'000'000;
 
-void SetTime(int64_t t, google::protobuf::Timestamp* out) {
-  out->set_seconds(t / 1'000'000'000);
-  out->set_nanos(static_cast<int32_t>(t % 1'000'000'000));
-}
-
 struct Storey {
   std::filesystem::path dir;
   InProcess server;
@@ -44,16 +39,7 @@ Storey MakeStorey(int cameras, int occluders) {
   SetTime(kT, req.mutable_valid_time());
   auto box = [&](const std::string& id, const char* concept_name, double x0, double y0, double z0,
                  double x1, double y1, double z1) {
-    qstrr::v1::Entity* e = req.add_entities();
-    e->set_id(id);
-    e->set_concept_name(concept_name);
-    auto* b = e->mutable_shape()->mutable_box();
-    b->mutable_min()->set_x(x0);
-    b->mutable_min()->set_y(y0);
-    b->mutable_min()->set_z(z0);
-    b->mutable_max()->set_x(x1);
-    b->mutable_max()->set_y(y1);
-    b->mutable_max()->set_z(z1);
+    AddBox(&req, id, concept_name, {x0, y0, z0}, {x1, y1, z1});
   };
   box("storey", "Storey", 0, 0, 0, 50, 50, 3);
   for (int i = 0; i < 25; ++i) {

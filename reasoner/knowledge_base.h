@@ -334,7 +334,8 @@ class KnowledgeBase {
   // Whether the entity is a camera's range space (a RangeSpace with a Frustum) or opaque, with
   // occlusion on.
   bool OcclusionCandidate(const ontology::Entity& entity) const ABSL_LOCKS_EXCLUDED(mutex_);
-  // Whether the entity is at rest for the monitor: not attached, without samples.
+  // Whether the entity is at rest for the monitor: not attached, without samples (also one the
+  // monitor does not follow yet).
   bool AtRest(const std::string& id) const ABSL_EXCLUSIVE_LOCKS_REQUIRED(monitor_mutex_);
   // Follows the entity of `version` in the monitor with `solid`, at rest at `rest`, from when it
   // begins to exist and in the buildings its versions name (its history, when it has more than

@@ -176,8 +176,7 @@ void KnowledgeBase::ApplyEntity(PendingEntity& change) {
     return;
   }
   if (occlusion_.Contains(version.entity.id) || OcclusionCandidate(version.entity)) {
-    Occlude(version, *change.solid,
-            !monitor_->Contains(version.entity.id) || AtRest(version.entity.id), &views);
+    Occlude(version, *change.solid, AtRest(version.entity.id), &views);
   }
   if (monitor_->Contains(version.entity.id)) {
     (void)monitor_->UpdateSolid(version.entity.id, *std::move(change.solid));

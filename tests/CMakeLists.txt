@@ -1,26 +1,20 @@
 # Integration and end-to-end tests: a real qstrrd on loopback ports with real SQLite files,
 # driven by the qstrr command-line client and the Python client (pytest, Debian's python3).
 
-qstrr_add_test(NAME integration_knowledge_base_test SOURCES knowledge_base_test.cc
-               LIBS qstrr_reasoner qstrr_storage LABELS integration)
-target_compile_definitions(integration_knowledge_base_test PRIVATE
-  QSTRR_DEFAULT_ONTOLOGY="${QSTRR_DEFAULT_ONTOLOGY}")
-qstrr_add_test(NAME integration_floor_coverage_test SOURCES floor_coverage_test.cc
-               LIBS qstrr_cctv qstrr_storage LABELS integration)
-target_compile_definitions(integration_floor_coverage_test PRIVATE
-  QSTRR_DEFAULT_ONTOLOGY="${QSTRR_DEFAULT_ONTOLOGY}")
-qstrr_add_test(NAME integration_occlusion_test SOURCES occlusion_test.cc
-               LIBS qstrr_reasoner qstrr_storage LABELS integration)
-target_compile_definitions(integration_occlusion_test PRIVATE
-  QSTRR_DEFAULT_ONTOLOGY="${QSTRR_DEFAULT_ONTOLOGY}")
-qstrr_add_test(NAME integration_monitor_checkpoint_test SOURCES monitor_checkpoint_test.cc
-               LIBS qstrr_reasoner qstrr_storage LABELS integration)
-target_compile_definitions(integration_monitor_checkpoint_test PRIVATE
-  QSTRR_DEFAULT_ONTOLOGY="${QSTRR_DEFAULT_ONTOLOGY}")
-qstrr_add_test(NAME integration_knowledge_base_fault_test SOURCES knowledge_base_fault_test.cc
-               LIBS qstrr_reasoner qstrr_storage_testing LABELS integration)
-target_compile_definitions(integration_knowledge_base_fault_test PRIVATE
-  QSTRR_DEFAULT_ONTOLOGY="${QSTRR_DEFAULT_ONTOLOGY}")
+# A test of the knowledge base on a real SQLite file with the default ontology.
+function(qstrr_add_kb_test name source)
+  qstrr_add_test(NAME ${name} SOURCES ${source} LIBS ${ARGN} LABELS integration)
+  target_compile_definitions(${name} PRIVATE QSTRR_DEFAULT_ONTOLOGY="${QSTRR_DEFAULT_ONTOLOGY}")
+endfunction()
+
+qstrr_add_kb_test(integration_knowledge_base_test knowledge_base_test.cc
+                  qstrr_reasoner qstrr_storage)
+qstrr_add_kb_test(integration_floor_coverage_test floor_coverage_test.cc qstrr_cctv qstrr_storage)
+qstrr_add_kb_test(integration_occlusion_test occlusion_test.cc qstrr_reasoner qstrr_storage)
+qstrr_add_kb_test(integration_monitor_checkpoint_test monitor_checkpoint_test.cc
+                  qstrr_reasoner qstrr_storage)
+qstrr_add_kb_test(integration_knowledge_base_fault_test knowledge_base_fault_test.cc
+                  qstrr_reasoner qstrr_storage_testing)
 
 if(QSTRR_BUILD_CLIENTS)
   add_test(NAME e2e_pytest

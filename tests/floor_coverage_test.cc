@@ -86,12 +86,7 @@ class FloorCoverageTest : public ::testing::Test {
   }
 
   void Create(const std::string& id, const std::string& concept_name, ontology::Shape shape) {
-    ontology::Entity e;
-    e.id = id;
-    e.concept_name = concept_name;
-    e.shape = std::move(shape);
-    auto v = kb_->CreateEntity(e, kT0);
-    ASSERT_TRUE(v.ok()) << v.status();
+    testing_util::CreateTestEntity(kb_.get(), id, concept_name, std::move(shape), kT0);
   }
   void AddBox(const std::string& id, const std::string& concept_name, Box b) {
     Create(

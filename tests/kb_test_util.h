@@ -44,6 +44,19 @@ inline void OpenTestKb(const std::filesystem::path& dir, reasoner::KnowledgeBase
   *kb = *std::move(made);
 }
 
+// Creates the entity `id` of `concept_name` with `shape`, valid from `from`. Fails the test
+// when refused.
+inline void CreateTestEntity(reasoner::KnowledgeBase* kb, const std::string& id,
+                             const std::string& concept_name, ontology::Shape shape,
+                             ontology::TimeNs from) {
+  ontology::Entity e;
+  e.id = id;
+  e.concept_name = concept_name;
+  e.shape = std::move(shape);
+  auto v = kb->CreateEntity(std::move(e), from);
+  ASSERT_TRUE(v.ok()) << v.status();
+}
+
 }  // namespace qstrr::testing_util
 
 #endif  // QSTRR_TESTS_KB_TEST_UTIL_H_

@@ -35,12 +35,7 @@ class OcclusionTest : public ::testing::Test {
   }
   void Create(const std::string& id, const std::string& concept_name, ontology::Shape shape,
               ontology::TimeNs from = kT0 - 10 * kSecond) {
-    ontology::Entity e;
-    e.id = id;
-    e.concept_name = concept_name;
-    e.shape = std::move(shape);
-    auto v = kb_->CreateEntity(e, from);
-    ASSERT_TRUE(v.ok()) << v.status();
+    testing_util::CreateTestEntity(kb_.get(), id, concept_name, std::move(shape), from);
   }
   // A camera 1 m up at the origin looking along +x: 90 x 60 degrees, 0.1 to 10 m; a pillar
   // from x = 2 to 2.5, y = -0.5 to 0.5, up to 3 m; a person's head (a 0.2 m cube at 1 m) on the

@@ -4,7 +4,6 @@
 #include <iostream>
 #include <optional>
 
-#include "absl/strings/ascii.h"
 #include "absl/strings/str_cat.h"
 #include "clients/cli/command.h"
 #include "clients/cli/atomic_file.h"
@@ -22,16 +21,9 @@ using qstrr::v1::EventService;
 // --level as the API's DoriLevel; nullopt when absent (or wrong: the reader fails then).
 std::optional<qstrr::v1::DoriLevel> Level(ArgReader& r) {
   if (!r.Has("--level")) return std::nullopt;
-  const std::string level = r.String("--level");
-  qstrr::v1::DoriLevel value = qstrr::v1::DORI_LEVEL_UNSPECIFIED;
-  if (level == "detection" || level == "observation" || level == "recognition" ||
-      level == "identification") {
-    qstrr::v1::DoriLevel_Parse("DORI_" + absl::AsciiStrToUpper(level), &value);
-    return value;
-  }
-  r.Fail(absl::StrCat("--level: '", level,
-                      "' is not a DORI level (detection, observation, recognition, "
-                      "identification)"));
+  auto level = ParseDoriLevel(r.String("--level"));
+  if (level.ok()) return *level;
+  r.Fail(absl::StrCat("--level: ", level.status().message()));
   return std::nullopt;
 }
 

@@ -392,11 +392,8 @@ absl::StatusOr<Scenario> ParseScenario(absl::string_view text, absl::string_view
       if (names.size() >= 2 && names[names.size() - 2] == "at") {
         level = names.back();
         names.resize(names.size() - 2);
-        if (level != "detection" && level != "observation" && level != "recognition" &&
-            level != "identification") {
-          return line.Error(absl::StrCat(
-              "'", level,
-              "' is not a DORI level (detection, observation, recognition, identification)"));
+        if (auto known = ParseDoriLevel(level); !known.ok()) {
+          return line.Error(known.status().message());
         }
       }
       if (names.size() >= 2 && names[names.size() - 2] == "in") {
@@ -434,11 +431,8 @@ absl::StatusOr<Scenario> ParseScenario(absl::string_view text, absl::string_view
           q.height = *h;
         } else if (tokens[k] == "at" && q.level.empty()) {
           q.level = tokens[k + 1];
-          if (q.level != "detection" && q.level != "observation" && q.level != "recognition" &&
-              q.level != "identification") {
-            return line.Error(absl::StrCat(
-                "'", q.level,
-                "' is not a DORI level (detection, observation, recognition, identification)"));
+          if (auto known = ParseDoriLevel(q.level); !known.ok()) {
+            return line.Error(known.status().message());
           }
         } else {
           return line.Error(usage);

@@ -6,7 +6,6 @@
 #include <sstream>
 
 #include "absl/container/flat_hash_set.h"
-#include "absl/strings/ascii.h"
 #include "absl/strings/numbers.h"
 #include "absl/strings/str_cat.h"
 #include "absl/strings/str_format.h"
@@ -250,13 +249,8 @@ int RunScenario(Context& ctx, const ParsedArgs& args) {
     }
     for (const std::string& rs : q.range_spaces) creq.add_range_space_ids(id(rs));
     if (!q.area.empty()) creq.set_area_id(id(q.area));
-    if (!q.level.empty()) {
-      qstrr::v1::DoriLevel level;
-      // Checked when parsed: one of the four names.
-      if (qstrr::v1::DoriLevel_Parse("DORI_" + absl::AsciiStrToUpper(q.level), &level)) {
-        creq.set_level(level);
-      }
-    }
+    // Checked when parsed; no level asked when empty.
+    if (auto level = ParseDoriLevel(q.level); level.ok()) creq.set_level(*level);
     *creq.mutable_window()->mutable_begin() = At(scenario->start, 0);
     *creq.mutable_window()->mutable_end() = At(scenario->start, scenario->end + 1);
     qstrr::v1::GetCoverageResponse cresp;
@@ -274,13 +268,8 @@ int RunScenario(Context& ctx, const ParsedArgs& args) {
     freq.set_region_id(id(q.area));
     if (q.height) freq.set_height(*q.height);
     for (const std::string& rs : range_spaces) freq.add_range_space_ids(rs);
-    if (!q.level.empty()) {
-      qstrr::v1::DoriLevel level;
-      // Checked when parsed: one of the four names.
-      if (qstrr::v1::DoriLevel_Parse("DORI_" + absl::AsciiStrToUpper(q.level), &level)) {
-        freq.set_level(level);
-      }
-    }
+    // Checked when parsed; no level asked when empty.
+    if (auto level = ParseDoriLevel(q.level); level.ok()) freq.set_level(*level);
     *freq.mutable_valid_time() = At(scenario->start, scenario->end);
     qstrr::v1::GetFloorCoverageResponse fresp;
     if (auto s = Call(ctx, *events_stub, &qstrr::v1::EventService::Stub::GetFloorCoverage, freq,

@@ -203,4 +203,13 @@ std::vector<std::string> SplitTrimmed(absl::string_view text, char sep) {
   return out;
 }
 
+absl::StatusOr<qstrr::v1::DoriLevel> ParseDoriLevel(absl::string_view name) {
+  for (auto level : {qstrr::v1::DORI_DETECTION, qstrr::v1::DORI_OBSERVATION,
+                     qstrr::v1::DORI_RECOGNITION, qstrr::v1::DORI_IDENTIFICATION}) {
+    if (absl::AsciiStrToLower(qstrr::v1::DoriLevel_Name(level).substr(5)) == name) return level;
+  }
+  return absl::InvalidArgumentError(absl::StrCat(
+      "'", name, "' is not a DORI level (detection, observation, recognition, identification)"));
+}
+
 }  // namespace qstrr::cli

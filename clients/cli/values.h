@@ -10,6 +10,7 @@
 #include "absl/strings/string_view.h"
 #include "absl/time/time.h"
 #include "google/protobuf/timestamp.pb.h"
+#include "qstrr/v1/event.pb.h"
 #include "qstrr/v1/ontology.pb.h"
 
 namespace qstrr::cli {
@@ -33,6 +34,10 @@ absl::StatusOr<std::vector<double>> ParseDoubleList(absl::string_view text);
 
 // The shortest text that reads back as the same double: "0.1", "1e-09", "3".
 std::string FormatDouble(double v);
+
+// A DORI level by its name: detection, observation, recognition, identification; otherwise
+// INVALID_ARGUMENT "'NAME' is not a DORI level (...)", naming the four.
+absl::StatusOr<qstrr::v1::DoriLevel> ParseDoriLevel(absl::string_view name);
 
 // Enum names as the command line spells them: "real_physical_object", "topological".
 absl::StatusOr<qstrr::v1::QualitativeType> ParseQualitativeType(absl::string_view text);
